@@ -1,0 +1,2 @@
+add_executable(placement_bench placement_bench.cc)
+target_link_libraries(placement_bench PRIVATE vantage::core benchmark::benchmark vantage_options)

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Installs the missing Debian packages, then configures and builds one build tree.
+#   scripts/setup.sh [release|asan]   (default: release)
+# A fast no-op for packages already present; CMake rebuilds only what changed.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+kind="${1:-release}"
+
+mapfile -t wanted < <(grep -vE '^\s*(#|$)' "$root/scripts/packages.txt")
+missing=()
+for p in "${wanted[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+case "$kind" in
+  release) build="$root/build"; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
+  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug -DVANTAGE_SANITIZE=ON) ;;
+  *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
+esac
+jobs="$(nproc)"
+cmake -S "$root" -B "$build" "${flags[@]}" >&2
+cmake --build "$build" -j "$jobs" >&2
+echo "$build"

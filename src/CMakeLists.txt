@@ -1,0 +1,16 @@
+# The core: geometry, evaluation (eqs. 1-3, 5), placement (eq. 4), scenario files, figures.
+add_library(vantage_core
+  camera.cc
+  evaluation.cc
+  geometry.cc
+  placement.cc
+  plot.cc
+  scenario.cc
+)
+add_library(vantage::core ALIAS vantage_core)
+target_include_directories(vantage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vantage_core
+  PUBLIC Eigen3::Eigen vantage_options
+  PRIVATE yaml-cpp PkgConfig::PLPLOT)
+
+add_subdirectory(apps)

@@ -1,0 +1,8 @@
+# The vantage CLI: the one place that links every module.
+add_executable(vantage
+  main.cc
+  cli_util.cc
+  placement_command.cc
+)
+target_link_libraries(vantage PRIVATE vantage::core CLI11::CLI11 nlohmann_json::nlohmann_json
+                                      spdlog::spdlog vantage_options)

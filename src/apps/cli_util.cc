@@ -1,0 +1,55 @@
+#include "cli_util.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "vantage/src/error.h"
+
+namespace vantage::cli {
+
+std::vector<std::string> JoinNegativeValues(int argc, char** argv,
+                                            const std::vector<std::string>& value_flags) {
+  std::vector<std::string> out;
+  for (int i = 0; i < argc; ++i) {
+    const std::string arg = argv[i];
+    bool joined = false;
+    if (i + 1 < argc) {
+      const std::string next = argv[i + 1];
+      const bool negative = next.size() > 1 && next[0] == '-' &&
+                            (std::isdigit(static_cast<unsigned char>(next[1])) || next[1] == '.');
+      for (const std::string& flag : value_flags) {
+        if (arg == flag && negative) {
+          out.push_back(arg + "=" + next);
+          ++i;
+          joined = true;
+          break;
+        }
+      }
+    }
+    if (!joined) out.push_back(arg);
+  }
+  return out;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, size_t count,
+                                    const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    char* end = nullptr;
+    const double value = std::strtod(item.c_str(), &end);
+    VANTAGE_THROW_UNLESS(!item.empty() && end != item.c_str() && *end == '\0',
+                         flag << " '" << text << "': '" << item << "' is not a number");
+    VANTAGE_THROW_UNLESS(std::isfinite(value),
+                         flag << " '" << text << "': " << item << " is not finite");
+    values.push_back(value);
+  }
+  VANTAGE_THROW_UNLESS(values.size() == count && !text.empty() && text.back() != ',',
+                       flag << " '" << text << "' has " << values.size() << " numbers, expected "
+                            << count);
+  return values;
+}
+
+}  // namespace vantage::cli

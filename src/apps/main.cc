@@ -1,0 +1,42 @@
+// The vantage command-line tool. Exit codes: 0 success, 2 bad input (flags, files, values),
+// 3 an internal error, 1 anything else.
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_util.h"
+#include "placement_command.h"
+#include "vantage/src/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
+  app.require_subcommand(1);
+  vantage::cli::AddPlacementCommand(app);
+
+  std::vector<std::string> value_flags;
+  for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f) value_flags.push_back(*f);
+  std::vector<std::string> args = vantage::cli::JoinNegativeValues(argc, argv, value_flags);
+  // CLI11 parses a vector in reverse order, without the program name.
+  std::vector<std::string> reversed(args.rbegin(), args.rend() - 1);
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::fprintf(stderr, "vantage: error: %s (see vantage --help)\n", e.what());
+    return 2;
+  } catch (const vantage::InputError& e) {
+    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    return 2;
+  } catch (const vantage::InvariantError& e) {
+    std::fprintf(stderr, "vantage: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,22 @@
+include(GoogleTest)
+
+# One <unit>_test.cc per unit. Tests find ../shared data and the vantage binary through these.
+set(VANTAGE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with real data")
+
+function(vantage_test name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main vantage_options)
+  target_compile_definitions(${name} PRIVATE
+    VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VANTAGE_SHARED_DIR="${VANTAGE_SHARED_DIR}"
+    VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vantage_test(geometry_test vantage::core)
+vantage_test(evaluation_test vantage::core)
+vantage_test(placement_test vantage::core)
+vantage_test(scenario_test vantage::core)
+vantage_test(plot_test vantage::core)
+vantage_test(cli_test vantage::core nlohmann_json::nlohmann_json)
+add_dependencies(cli_test vantage)
