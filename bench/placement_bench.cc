@@ -68,7 +68,12 @@ void BM_DenseGrid1cm(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Search)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_DenseGrid1cm)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_DenseGrid1cm)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 
 }  // namespace

@@ -198,8 +198,8 @@ void ValidatePolygon(const Polygon& polygon, const std::string& name) {
     for (size_t j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
       const bool crossing = SegmentsIntersect(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n]);
-      VANTAGE_THROW_UNLESS(!crossing, name << " edges " << i + 1 << " and " << j + 1
-                                           << " intersect");
+      VANTAGE_THROW_UNLESS(!crossing,
+                           name << " edges " << i + 1 << " and " << j + 1 << " intersect");
     }
   }
 }
@@ -234,9 +234,9 @@ void ValidateRegion(const Region& region) {
     ValidatePolygon(obstacle.polygon, name);
     const auto& v = obstacle.polygon.vertices;
     for (const Vector2& p : v) {
-      VANTAGE_THROW_UNLESS(Contains(region.boundary, p),
-                           name << " vertex (" << p.x() << ", " << p.y()
-                                << ") is outside the boundary");
+      VANTAGE_THROW_UNLESS(Contains(region.boundary, p), name << " vertex (" << p.x() << ", "
+                                                              << p.y()
+                                                              << ") is outside the boundary");
     }
     // With a non-convex boundary an edge between two inside vertices can still leave it.
     for (size_t k = 0; k < v.size(); ++k) {

@@ -29,12 +29,12 @@ void ValidatePlacementInput(const std::vector<Pose2>& targets, const EvaluationP
   VANTAGE_THROW_UNLESS(!targets.empty(), "the target list is empty");
   for (size_t k = 0; k < targets.size(); ++k) {
     const Pose2& t = targets[k];
-    VANTAGE_THROW_UNLESS(std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.theta),
-                         "target " << k + 1 << " is (" << t.x << ", " << t.y << ", " << t.theta
-                                   << ")");
-    VANTAGE_THROW_UNLESS(Contains(region.boundary, t.position()),
-                         "target " << k + 1 << " at (" << t.x << ", " << t.y
-                                   << ") is outside the region");
+    VANTAGE_THROW_UNLESS(
+        std::isfinite(t.x) && std::isfinite(t.y) && std::isfinite(t.theta),
+        "target " << k + 1 << " is (" << t.x << ", " << t.y << ", " << t.theta << ")");
+    VANTAGE_THROW_UNLESS(
+        Contains(region.boundary, t.position()),
+        "target " << k + 1 << " at (" << t.x << ", " << t.y << ") is outside the region");
     const int obstacle = ObstacleAt(region, t.position());
     VANTAGE_THROW_UNLESS(obstacle < 0, "target " << k + 1 << " at (" << t.x << ", " << t.y
                                                  << ") is inside obstacle " << obstacle + 1);
@@ -366,7 +366,8 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
   for (const Cell& leaf : leaves) {
     if (leaf.value >= best_value - tolerance_of(best_value)) near_best.push_back(leaf);
   }
-  if (near_best.empty()) near_best.push_back({Box2{best_point, best_point}, best_value, best_value});
+  if (near_best.empty())
+    near_best.push_back({Box2{best_point, best_point}, best_value, best_value});
   // Polish the best leaf of each group, and the best centre seen (it may belong to a box that was
   // split before it became a leaf); then merge those that converged together.
   std::vector<LocalMaximum> polished;

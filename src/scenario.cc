@@ -80,9 +80,8 @@ std::string Join(const std::string& path, const std::string& key) {
 }
 
 // Reads map[key] as a finite double into `out` when present; `check` names a range problem.
-void ReadNumber(const YAML::Node& map, const std::string& path, const std::string& key,
-                double& out, Problems& problems,
-                const std::function<std::string(double)>& check = nullptr) {
+void ReadNumber(const YAML::Node& map, const std::string& path, const std::string& key, double& out,
+                Problems& problems, const std::function<std::string(double)>& check = nullptr) {
   const YAML::Node node = map[key];
   if (!node.IsDefined()) return;
   double value = 0.0;
@@ -243,8 +242,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                     e.msg);
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
   }
   Scenario scenario;
   scenario.source = source;

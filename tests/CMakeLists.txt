@@ -10,7 +10,13 @@ function(vantage_test name)
     VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VANTAGE_SHARED_DIR="${VANTAGE_SHARED_DIR}"
     VANTAGE_BINARY="$<TARGET_FILE:vantage>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(VANTAGE_SANITIZE)
+    # fontconfig keeps its font cache until exit (scripts/lsan.supp); the CLI tests inherit this.
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                         "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/scripts/lsan.supp")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 vantage_test(geometry_test vantage::core)

@@ -44,8 +44,7 @@ class CliTest : public ::testing::Test {
   // Runs `vantage <args>` (args already shell-quoted where needed).
   Result Run(const std::string& args) {
     const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
-                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() +
-                                "'";
+                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "'";
     const int status = std::system(command.c_str());
     Result r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -79,7 +78,8 @@ TEST_F(CliTest, NegativeValuesWorkInBothForms) {
   ASSERT_EQ(a.at("targets").size(), 2u);
   EXPECT_EQ(a.at("targets")[0].at("x").get<double>(), -1.0);
   EXPECT_EQ(a.at("targets")[1].at("y").get<double>(), -2.0);
-  const Result bounds = Run("placement --target -1,2,0 --bounds -6,-5,4,7 --view-angle -0.5 --json");
+  const Result bounds =
+      Run("placement --target -1,2,0 --bounds -6,-5,4,7 --view-angle -0.5 --json");
   ASSERT_EQ(bounds.exit_code, 0) << bounds.err;
   // With view angle -0.5 the camera stands at bearing -0.5 from the target's facing (+x).
   const auto c = nlohmann::json::parse(bounds.out);
@@ -96,7 +96,8 @@ TEST_F(CliTest, TextOutputNamesTheOptimum) {
 }
 
 TEST_F(CliTest, SymmetricCaseReportsNoSingleMaximum) {
-  const Result r = Run("placement --target 0,0.5,1.5707963267948966 --target 0,-0.5,-1.5707963267948966 --json");
+  const Result r =
+      Run("placement --target 0,0.5,1.5707963267948966 --target 0,-0.5,-1.5707963267948966 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j.at("unique").get<bool>());
@@ -105,7 +106,8 @@ TEST_F(CliTest, SymmetricCaseReportsNoSingleMaximum) {
 
 TEST_F(CliTest, HeatmapIsWritten) {
   const std::string png = (dir_ / "fig2.png").string();
-  const Result r = Run("placement --target 0,0,1.5707963267948966 --bounds -4,-4,4,4 --heatmap '" + png + "'");
+  const Result r =
+      Run("placement --target 0,0,1.5707963267948966 --bounds -4,-4,4,4 --heatmap '" + png + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 10000u);
@@ -120,7 +122,8 @@ TEST_F(CliTest, ScenarioGivesObstaclesAndCamera) {
                              "    - polygon: [[-0.5, 1.5], [0.5, 1.5], [0.5, 2.5], [-0.5, 2.5]]\n"
                              "      height: 1.0\n"
                              "camera: {width: 640, height: 480, fx: 600, fy: 600}\n";
-  const Result r = Run("placement --scenario '" + scenario + "' --target 0,0,1.5707963267948966 --json");
+  const Result r =
+      Run("placement --scenario '" + scenario + "' --target 0,0,1.5707963267948966 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_LT(j.at("value").get<double>(), 1.0);  // the pillar hides the frontal optimum
@@ -133,6 +136,7 @@ TEST_F(CliTest, ScenarioGivesObstaclesAndCamera) {
 }
 
 struct BadInput {
+  const char* name;
   const char* args;
   const char* message;
 };
@@ -150,20 +154,28 @@ TEST_P(CliBadInputTest, OneLineErrorNamingTheParameterAndExitCode2) {
 
 INSTANTIATE_TEST_SUITE_P(
     Placement, CliBadInputTest,
-    ::testing::Values(BadInput{"placement --target 0,0,0 --sigma -1", "--sigma is -1"},
-                      BadInput{"placement --target 0,0,0 --sigma 0", "--sigma is 0"},
-                      BadInput{"placement --target 0,0,0 --d-opt 0", "--d-opt is 0"},
-                      BadInput{"placement --target 0,0,0 --d-opt -3", "--d-opt is -3"},
-                      BadInput{"placement --target 0,0,0 --sigma nan", "--sigma is nan"},
-                      BadInput{"placement --target 0,0,0 --d-opt inf", "--d-opt is inf"},
-                      BadInput{"placement --target 0,nan,0", "--target '0,nan,0': nan is not finite"},
-                      BadInput{"placement --target 1,2", "--target '1,2' has 2 numbers, expected 3"},
-                      BadInput{"placement --target 1,x,2", "'x' is not a number"},
-                      BadInput{"placement", "the target list is empty"},
-                      BadInput{"placement --target 0,0,0 --bounds 5,0,-5,4", "--bounds '5,0,-5,4' is inverted"},
-                      BadInput{"placement --target 9,0,0 --bounds -5,-5,5,5", "target 1 at (9, 0) is outside"},
-                      BadInput{"placement --target 0,0,0 --view-angle nan", "--view-angle is nan"},
-                      BadInput{"placement --target 0,0,0 --scenario /nonexistent/s.yaml", "/nonexistent/s.yaml"},
-                      BadInput{"placement --target 0,0,0 --bogus 1", "--bogus"}));
+    ::testing::Values(
+        BadInput{"NegativeSigma", "placement --target 0,0,0 --sigma -1", "--sigma is -1"},
+        BadInput{"ZeroSigma", "placement --target 0,0,0 --sigma 0", "--sigma is 0"},
+        BadInput{"ZeroDOpt", "placement --target 0,0,0 --d-opt 0", "--d-opt is 0"},
+        BadInput{"NegativeDOpt", "placement --target 0,0,0 --d-opt -3", "--d-opt is -3"},
+        BadInput{"NanSigma", "placement --target 0,0,0 --sigma nan", "--sigma is nan"},
+        BadInput{"InfiniteDOpt", "placement --target 0,0,0 --d-opt inf", "--d-opt is inf"},
+        BadInput{"NanTarget", "placement --target 0,nan,0",
+                 "--target '0,nan,0': nan is not finite"},
+        BadInput{"ShortTarget", "placement --target 1,2",
+                 "--target '1,2' has 2 numbers, expected 3"},
+        BadInput{"NonNumericTarget", "placement --target 1,x,2", "'x' is not a number"},
+        BadInput{"NoTarget", "placement", "the target list is empty"},
+        BadInput{"InvertedBounds", "placement --target 0,0,0 --bounds 5,0,-5,4",
+                 "--bounds '5,0,-5,4' is inverted"},
+        BadInput{"TargetOutsideBounds", "placement --target 9,0,0 --bounds -5,-5,5,5",
+                 "target 1 at (9, 0) is outside"},
+        BadInput{"NanViewAngle", "placement --target 0,0,0 --view-angle nan",
+                 "--view-angle is nan"},
+        BadInput{"MissingScenario", "placement --target 0,0,0 --scenario /nonexistent/s.yaml",
+                 "/nonexistent/s.yaml"},
+        BadInput{"UnknownFlag", "placement --target 0,0,0 --bogus 1", "--bogus"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
 
 }  // namespace

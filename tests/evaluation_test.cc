@@ -66,8 +66,8 @@ TEST(ETotalTest, IsTheProductOfEq1AndEq2) {
   const Pose2 target{0.0, 0.0, M_PI / 2};
   EXPECT_NEAR(ETotal({0.0, 2.0}, target, params), 1.0, 1e-15);  // Fig. 2 optimum
   const Vector2 p(1.0, 1.5);
-  EXPECT_NEAR(ETotal(p, target, params),
-              EDist(p, target, 2.0, 0.4) * PaperEFacing(p, target, 0.0), 1e-12);
+  EXPECT_NEAR(ETotal(p, target, params), EDist(p, target, 2.0, 0.4) * PaperEFacing(p, target, 0.0),
+              1e-12);
 }
 
 TEST(AimTest, AimAngleIsTheBearingTowardTheTarget) {

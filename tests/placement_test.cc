@@ -35,8 +35,8 @@ Obstacle Square(double cx, double cy, double half) {
 // that are local maxima of the grid.
 LocalMaximum DenseReference(const std::vector<Pose2>& targets, const EvaluationParams& params,
                             const Region& region, double step) {
-  const EvaluationGrid grid = SampleEvaluation(targets, params, region,
-                                               BoundingBox(region.boundary), step);
+  const EvaluationGrid grid =
+      SampleEvaluation(targets, params, region, BoundingBox(region.boundary), step);
   std::vector<std::pair<double, int>> peaks;
   for (int j = 0; j < grid.ny; ++j) {
     for (int i = 0; i < grid.nx; ++i) {
@@ -65,8 +65,7 @@ LocalMaximum DenseReference(const std::vector<Pose2>& targets, const EvaluationP
 
 TEST(PlacementTest, Fig2TargetAtOriginFacingPlusY) {
   const EvaluationParams params{2.0, 0.4, 0.0, 0.0};
-  const Placement p =
-      OptimalPlacement({{0.0, 0.0, M_PI / 2}}, params, MakeBoxRegion(-4, -4, 4, 4));
+  const Placement p = OptimalPlacement({{0.0, 0.0, M_PI / 2}}, params, MakeBoxRegion(-4, -4, 4, 4));
   EXPECT_NEAR(p.p_WC.x(), 0.0, 1e-12);
   EXPECT_NEAR(p.p_WC.y(), 2.0, 1e-12);
   EXPECT_NEAR(p.value, 1.0, 1e-12);
@@ -79,8 +78,7 @@ TEST(PlacementTest, Fig2TargetAtOriginFacingPlusY) {
 TEST(PlacementTest, ProfileViewAngleMovesTheOptimumToTheSide) {
   EvaluationParams params;
   params.view_angle = M_PI / 2;
-  const Placement p =
-      OptimalPlacement({{1.0, 1.0, M_PI / 2}}, params, MakeBoxRegion(-5, -5, 5, 5));
+  const Placement p = OptimalPlacement({{1.0, 1.0, M_PI / 2}}, params, MakeBoxRegion(-5, -5, 5, 5));
   EXPECT_NEAR(p.p_WC.x(), 1.0 - 2.0, 1e-12);
   EXPECT_NEAR(p.p_WC.y(), 1.0, 1e-12);
   EXPECT_NEAR(p.value, 1.0, 1e-12);
@@ -193,9 +191,9 @@ TEST(PlacementTest, RejectsBadInput) {
 }
 
 TEST(PlacementTest, SampleEvaluationRejectsABadStep) {
-  EXPECT_THROW(SampleEvaluation({{0, 0, 0}}, {}, MakeBoxRegion(-1, -1, 1, 1),
-                                Box2{{-1, -1}, {1, 1}}, 0.0),
-               InputError);
+  EXPECT_THROW(
+      SampleEvaluation({{0, 0, 0}}, {}, MakeBoxRegion(-1, -1, 1, 1), Box2{{-1, -1}, {1, 1}}, 0.0),
+      InputError);
 }
 
 // A few hundred seeded random cases: the search must find the dense grid's optimum.
@@ -218,9 +216,9 @@ TEST(PlacementPropertyTest, MatchesARefinedDenseGrid) {
     const Region region = MakeBoxRegion(-half, -half, half, half);
     const Placement p = OptimalPlacement(targets, params, region);
     const LocalMaximum reference = DenseReference(targets, params, region, params.sigma / 8.0);
-    SCOPED_TRACE(::testing::Message() << "case " << c << ": " << targets.size()
-                                      << " targets, d_opt " << params.d_opt << ", sigma "
-                                      << params.sigma);
+    SCOPED_TRACE(::testing::Message()
+                 << "case " << c << ": " << targets.size() << " targets, d_opt " << params.d_opt
+                 << ", sigma " << params.sigma);
     ASSERT_NEAR(p.value, reference.value, 1e-4);
     ASSERT_NEAR(p.value, EvaluateInRegion(p.p_WC, targets, params, region), 1e-15);
     non_unique += !p.unique;

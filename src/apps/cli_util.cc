@@ -46,9 +46,9 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
                          flag << " '" << text << "': " << item << " is not finite");
     values.push_back(value);
   }
-  VANTAGE_THROW_UNLESS(values.size() == count && !text.empty() && text.back() != ',',
-                       flag << " '" << text << "' has " << values.size() << " numbers, expected "
-                            << count);
+  VANTAGE_THROW_UNLESS(
+      values.size() == count && !text.empty() && text.back() != ',',
+      flag << " '" << text << "' has " << values.size() << " numbers, expected " << count);
   return values;
 }
 

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   vantage::cli::AddPlacementCommand(app);
 
   std::vector<std::string> value_flags;
-  for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f) value_flags.push_back(*f);
+  for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)
+    value_flags.push_back(*f);
   std::vector<std::string> args = vantage::cli::JoinNegativeValues(argc, argv, value_flags);
   // CLI11 parses a vector in reverse order, without the program name.
   std::vector<std::string> reversed(args.rbegin(), args.rend() - 1);

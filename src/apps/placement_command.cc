@@ -18,8 +18,8 @@
 
 namespace vantage::cli {
 
-const char* const kPlacementValueFlags[] = {"--target", "--d-opt", "--sigma", "--bounds",
-                                            "--view-angle", "--fov", nullptr};
+const char* const kPlacementValueFlags[] = {"--target",     "--d-opt", "--sigma", "--bounds",
+                                            "--view-angle", "--fov",   nullptr};
 
 namespace {
 
@@ -71,8 +71,7 @@ nlohmann::json MaximumJson(const LocalMaximum& m) {
 
 void PrintText(const Placement& placement, const std::vector<Pose2>& targets) {
   std::printf("optimal camera position: x = %.4f m, y = %.4f m, aim = %.4f rad (%.1f deg)\n",
-              placement.p_WC.x(), placement.p_WC.y(), placement.aim,
-              placement.aim * 180.0 / M_PI);
+              placement.p_WC.x(), placement.p_WC.y(), placement.aim, placement.aim * 180.0 / M_PI);
   std::printf("evaluation E = %.4f for %zu target%s (%s)\n", placement.value, targets.size(),
               targets.size() == 1 ? "" : "s",
               placement.closed_form ? "closed form, eq. 4" : "global search, eq. 4 and 5");
@@ -129,9 +128,8 @@ void Run(const PlacementFlags& flags) {
 
   if (!flags.heatmap.empty()) {
     const Box2 box = BoundingBox(region.boundary);
-    const double step = flags.heatmap_step > 0.0
-                            ? flags.heatmap_step
-                            : std::max(box.width(), box.height()) / 400.0;
+    const double step =
+        flags.heatmap_step > 0.0 ? flags.heatmap_step : std::max(box.width(), box.height()) / 400.0;
     HeatmapFigure figure;
     figure.grid = SampleEvaluation(targets, params, region, box, step);
     figure.targets = targets;
@@ -141,16 +139,16 @@ void Run(const PlacementFlags& flags) {
   }
 
   if (flags.json) {
-    nlohmann::json out = MaximumJson(placement.maxima.empty()
-                                         ? LocalMaximum{placement.p_WC, placement.aim,
-                                                        placement.value}
-                                         : placement.maxima.front());
+    nlohmann::json out = MaximumJson(
+        placement.maxima.empty() ? LocalMaximum{placement.p_WC, placement.aim, placement.value}
+                                 : placement.maxima.front());
     out["unique"] = placement.unique;
     out["closed_form"] = placement.closed_form;
     out["maxima"] = nlohmann::json::array();
     for (const LocalMaximum& m : placement.maxima) out["maxima"].push_back(MaximumJson(m));
     out["targets"] = nlohmann::json::array();
-    for (const Pose2& t : targets) out["targets"].push_back({{"x", t.x}, {"y", t.y}, {"phi", t.theta}});
+    for (const Pose2& t : targets)
+      out["targets"].push_back({{"x", t.x}, {"y", t.y}, {"phi", t.theta}});
     out["parameters"] = {{"d_opt", params.d_opt},
                          {"sigma", params.sigma},
                          {"view_angle", params.view_angle},
@@ -175,10 +173,12 @@ void AddPlacementCommand(CLI::App& app) {
                   "A target as x,y,phi (m, m, rad; phi is the direction it faces). Repeatable.")
       ->allow_extra_args(false)
       ->take_all();
-  cmd->add_option("--d-opt", flags->d_opt, "Optimal camera-target distance d_opt (m), eq. 1 "
-                                           "[default 2, or the scenario's]");
-  cmd->add_option("--sigma", flags->sigma, "Distance tolerance sigma (m), eq. 1 "
-                                           "[default 0.4, or the scenario's]");
+  cmd->add_option("--d-opt", flags->d_opt,
+                  "Optimal camera-target distance d_opt (m), eq. 1 "
+                  "[default 2, or the scenario's]");
+  cmd->add_option("--sigma", flags->sigma,
+                  "Distance tolerance sigma (m), eq. 1 "
+                  "[default 0.4, or the scenario's]");
   cmd->add_option("--bounds", flags->bounds,
                   "Region S as xmin,ymin,xmax,ymax (m) [default: the targets' box grown by "
                   "d_opt + 4 sigma]");

@@ -9,12 +9,12 @@ namespace vantage {
 
 /// Pinhole intrinsics (no distortion; the vision module adds distortion on top).
 struct CameraIntrinsics {
-  int width = 640;     ///< image width (px)
-  int height = 480;    ///< image height (px)
-  double fx = 600.0;   ///< focal length along u (px)
-  double fy = 600.0;   ///< focal length along v (px)
-  double cx = 319.5;   ///< principal point u (px), pixel-centre convention
-  double cy = 239.5;   ///< principal point v (px), pixel-centre convention
+  int width = 640;    ///< image width (px)
+  int height = 480;   ///< image height (px)
+  double fx = 600.0;  ///< focal length along u (px)
+  double fy = 600.0;  ///< focal length along v (px)
+  double cx = 319.5;  ///< principal point u (px), pixel-centre convention
+  double cy = 239.5;  ///< principal point v (px), pixel-centre convention
 };
 
 /// Throws InputError unless width, height > 0, fx, fy > 0 and the principal point is finite and

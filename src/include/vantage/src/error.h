@@ -31,13 +31,13 @@ class InvariantError : public std::logic_error {
 
 /// Throws `vantage::InputError` with message `<msg> (requires <cond>)` unless `cond` holds.
 /// `msg` is a stream expression: `VANTAGE_THROW_UNLESS(s > 0, "sigma is " << s);`
-#define VANTAGE_THROW_UNLESS(cond, msg)                           \
-  do {                                                            \
-    if (!(cond)) {                                                \
-      std::ostringstream vantage_message_;                        \
-      vantage_message_ << msg << " (requires " << #cond << ")";   \
-      throw ::vantage::InputError(vantage_message_.str());        \
-    }                                                             \
+#define VANTAGE_THROW_UNLESS(cond, msg)                         \
+  do {                                                          \
+    if (!(cond)) {                                              \
+      std::ostringstream vantage_message_;                      \
+      vantage_message_ << msg << " (requires " << #cond << ")"; \
+      throw ::vantage::InputError(vantage_message_.str());      \
+    }                                                           \
   } while (false)
 
 /// Throws `vantage::InvariantError` naming the condition and the source line unless `cond` holds.

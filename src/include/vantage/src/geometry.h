@@ -95,7 +95,7 @@ Obstacle MakeObstacle(Polygon polygon, double height, const std::string& name);
 /// The region S of the paper: a bounded polygon (the floor where cameras and targets may be)
 /// and the obstacles inside it.
 struct Region {
-  Polygon boundary;                ///< outer boundary in W (m); walls block line of sight
+  Polygon boundary;                 ///< outer boundary in W (m); walls block line of sight
   std::vector<Obstacle> obstacles;  ///< cannot be occupied; block line of sight
 };
 

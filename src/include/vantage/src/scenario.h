@@ -22,10 +22,10 @@ struct ScenarioParameters {
 
 /// A parsed, validated scenario. Plain value.
 struct Scenario {
-  std::string source;                     ///< file path (or name) it was read from
-  Region region;                          ///< boundary and obstacles, validated
+  std::string source;                      ///< file path (or name) it was read from
+  Region region;                           ///< boundary and obstacles, validated
   std::optional<CameraIntrinsics> camera;  ///< the cameras' intrinsics, when given
-  ScenarioParameters parameters;          ///< defaults where the file is silent
+  ScenarioParameters parameters;           ///< defaults where the file is silent
 };
 
 /// Parses YAML text. `source` names it in messages ("file.yaml:12: ...").
