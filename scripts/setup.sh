@@ -21,7 +21,8 @@ fi
 
 case "$kind" in
   release) build="$root/build"; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug -DVANTAGE_SANITIZE=ON) ;;
+  # -O1 keeps the sanitized suite fast (Eigen at -O0 is ~30x slower) and its reports exact.
+  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DVANTAGE_SANITIZE=ON) ;;
   *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
 jobs="$(nproc)"

@@ -1,11 +1,15 @@
 # The core: geometry, evaluation (eqs. 1-3, 5), placement (eq. 4), scenario files, figures.
 add_library(vantage_core
   camera.cc
+  energy.cc
   evaluation.cc
   geometry.cc
+  kinematic.cc
+  metrics.cc
   placement.cc
   plot.cc
   scenario.cc
+  scheduler.cc
 )
 add_library(vantage::core ALIAS vantage_core)
 target_include_directories(vantage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

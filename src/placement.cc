@@ -17,6 +17,8 @@ void Validate(const PlacementOptions& options) {
                        "unique_tolerance is " << options.unique_tolerance);
   VANTAGE_THROW_UNLESS(std::isfinite(options.separation_sigma) && options.separation_sigma > 0.0,
                        "separation_sigma is " << options.separation_sigma);
+  VANTAGE_THROW_UNLESS(options.value_floor >= 0.0 && options.value_floor <= 1.0,
+                       "value_floor is " << options.value_floor);
   VANTAGE_THROW_UNLESS(options.initial_grid >= 1, "initial_grid is " << options.initial_grid);
   VANTAGE_THROW_UNLESS(options.max_boxes >= 1, "max_boxes is " << options.max_boxes);
 }
@@ -309,7 +311,7 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
 
   auto consider = [&](const Box2& box) {
     ++examined;
-    const double floor = best_value - tolerance_of(best_value);
+    const double floor = std::max(best_value - tolerance_of(best_value), options.value_floor);
     const double upper = UpperBound(problem, box, floor);
     if (upper <= 0.0 || upper < floor) return;
     const double value = Evaluate(problem, box.center());
@@ -332,7 +334,10 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
   while (!queue.empty()) {
     const Cell cell = queue.top();
     queue.pop();
-    if (cell.upper <= 0.0 || cell.upper < best_value - tolerance_of(best_value)) break;
+    if (cell.upper <= 0.0 || cell.upper < best_value - tolerance_of(best_value) ||
+        cell.upper < options.value_floor) {
+      break;
+    }
     if (std::max(cell.box.width(), cell.box.height()) <= resolution) {
       leaves.push_back(cell);
       continue;
@@ -353,12 +358,15 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
   Placement placement;
   placement.boxes_examined = examined;
   placement.exhausted = exhausted;
-  if (best_value <= 0.0) {
-    // No free position sees every target.
-    placement.p_WC = best_point;
-    placement.aim = AimAtGroup(best_point, targets).aim;
-    placement.value = 0.0;
+  if (best_value <= 0.0 || best_value < options.value_floor) {
+    // No free position sees every target, or none reaches the floor: report the best seen.
+    const LocalMaximum seen = MakeMaximum(problem, best_point);
+    placement.p_WC = seen.p_WC;
+    placement.aim = seen.aim;
+    placement.value = std::max(seen.value, 0.0);
     placement.unique = false;
+    placement.below_floor = best_value < options.value_floor;
+    if (seen.value > 0.0) placement.maxima = {seen};
     return placement;
   }
 

@@ -141,6 +141,8 @@ struct BadInput {
   const char* message;
 };
 
+void PrintTo(const BadInput& input, std::ostream* os) { *os << input.args; }
+
 class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(CliBadInputTest, OneLineErrorNamingTheParameterAndExitCode2) {

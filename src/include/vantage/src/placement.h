@@ -27,6 +27,11 @@ struct PlacementOptions {
   double separation_sigma = 0.5;
   /// Boxes per axis of the first subdivision of the region's bounding box. >= 1.
   int initial_grid = 8;
+  /// Values below this are of no interest (a scheduler asking "does this group reach the
+  /// threshold?"): boxes whose upper bound is below it are dropped at once, which makes hopeless
+  /// groups cheap. When no position reaches it, Placement::below_floor is set and the result is
+  /// the best position seen, not a certified optimum. 0 searches everything. In [0, 1].
+  double value_floor = 0.0;
   /// Upper limit on the boxes the search may examine; it stops there with the best found so far
   /// (Placement::exhausted). Bounds the time on degenerate inputs. >= 1.
   int max_boxes = 400000;
@@ -56,6 +61,8 @@ struct Placement {
   bool closed_form = false;  ///< true when the closed form for one target applied
   int boxes_examined = 0;    ///< boxes the branch-and-bound search examined (0: closed form)
   bool exhausted = false;    ///< true when the search stopped at PlacementOptions::max_boxes
+  /// True when no position reaches PlacementOptions::value_floor; unique is then false.
+  bool below_floor = false;
 };
 
 /// Checks the inputs of OptimalPlacement.
