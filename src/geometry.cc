@@ -223,6 +223,16 @@ Region MakeBoxRegion(double xmin, double ymin, double xmax, double ymax) {
                                      << " (xmin,ymin,xmax,ymax)");
   Region region;
   region.boundary.vertices = {{xmin, ymin}, {xmax, ymin}, {xmax, ymax}, {xmin, ymax}};
+  region.boundary_convex = true;
+  return region;
+}
+
+Region MakeRegion(Polygon boundary, std::vector<Obstacle> obstacles) {
+  Region region;
+  region.boundary_convex = IsConvex(boundary);
+  region.boundary = std::move(boundary);
+  region.obstacles = std::move(obstacles);
+  ValidateRegion(region);
   return region;
 }
 
@@ -265,7 +275,7 @@ bool HasLineOfSight(const Region& region, const Vector2& a, const Vector2& b) {
   }
   // A wall of the boundary blocks the view when the segment leaves the region; touching the
   // boundary (both ends on an edge of a box region, say) does not.
-  return StaysWithinBoundary(region.boundary, a, b);
+  return region.boundary_convex || StaysWithinBoundary(region.boundary, a, b);
 }
 
 }  // namespace vantage

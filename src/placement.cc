@@ -59,8 +59,28 @@ struct Problem {
   std::vector<size_t> convex_obstacles;
 };
 
+// EvaluateInRegion with the targets' unit vectors precomputed and the cheap factors first: the
+// search's hot path.
 double Evaluate(const Problem& problem, const Vector2& p) {
-  return EvaluateInRegion(p, problem.targets, problem.params, problem.region);
+  const EvaluationParams& params = problem.params;
+  if (!IsFree(problem.region, p)) return 0.0;
+  double value = 1.0;
+  for (const PreparedTarget& t : problem.prepared) {
+    const Vector2 to_target = t.p_WG - p;
+    const double distance = to_target.norm();
+    if (distance == 0.0) return 0.0;
+    const double z = (distance - params.d_opt) / params.sigma;
+    value *= std::exp(-0.5 * z * z) * 0.5 * (1.0 - to_target.dot(t.u_best) / distance);
+  }
+  if (value == 0.0) return 0.0;
+  for (const PreparedTarget& t : problem.prepared) {
+    if (!HasLineOfSight(problem.region, p, t.p_WG)) return 0.0;
+  }
+  if (params.fov > 0.0 && problem.targets.size() > 1 &&
+      AimAtGroup(p, problem.targets).span > params.fov) {
+    return 0.0;
+  }
+  return value;
 }
 
 // Largest E_dist over the box: the distance interval from the target to the box, clamped at d_opt.
@@ -93,20 +113,23 @@ double FacingBound(const Box2& box, const PreparedTarget& target) {
   return 0.5 * (1.0 + best_cos);
 }
 
+// A box whose centre is inside cannot be wholly outside; only then are the edges worth testing.
 bool BoxOutsidePolygon(const Box2& box, const Polygon& polygon) {
+  if (Contains(polygon, box.center())) return false;
   const auto& v = polygon.vertices;
   for (size_t i = 0; i < v.size(); ++i) {
     if (SegmentIntersectsBox(v[i], v[(i + 1) % v.size()], box)) return false;
   }
-  return !Contains(polygon, box.center());
+  return true;
 }
 
 bool BoxInsidePolygon(const Box2& box, const Polygon& polygon) {
+  if (!Contains(polygon, box.center())) return false;
   const auto& v = polygon.vertices;
   for (size_t i = 0; i < v.size(); ++i) {
     if (SegmentIntersectsBox(v[i], v[(i + 1) % v.size()], box)) return false;
   }
-  return Contains(polygon, box.center());
+  return true;
 }
 
 // The shadow of a convex obstacle seen from a point is convex, so a box whose four corners it
@@ -211,14 +234,12 @@ std::vector<std::vector<size_t>> GroupLeaves(const std::vector<Cell>& leaves, do
   return groups;
 }
 
-}  // namespace
-
-LocalMaximum RefineLocally(const Vector2& start, double initial_step,
-                           const std::vector<Pose2>& targets, const EvaluationParams& params,
-                           const Region& region) {
+// Nelder-Mead maximisation of `value` from `start`; returns the best point and its value.
+template <typename Value>
+std::pair<Vector2, double> Maximise(const Value& value, const Vector2& start, double initial_step) {
   // Nelder-Mead on -E with the standard coefficients (reflection 1, expansion 2, contraction
   // 1/2, shrink 1/2). Infeasible points evaluate 0, which the simplex steps away from.
-  auto f = [&](const Vector2& p) { return -EvaluateInRegion(p, targets, params, region); };
+  auto f = [&](const Vector2& p) { return -value(p); };
   std::array<Vector2, 3> x = {start, start + Vector2(initial_step, 0.0),
                               start + Vector2(0.0, initial_step)};
   std::array<double, 3> fx = {f(x[0]), f(x[1]), f(x[2])};
@@ -266,7 +287,24 @@ LocalMaximum RefineLocally(const Vector2& start, double initial_step,
     }
   }
   const int best = static_cast<int>(std::min_element(fx.begin(), fx.end()) - fx.begin());
-  return {x[best], AimAtGroup(x[best], targets).aim, -fx[best]};
+  return {x[best], -fx[best]};
+}
+
+LocalMaximum Polish(const Problem& problem, const Vector2& start, double step) {
+  const auto [p, value] =
+      Maximise([&](const Vector2& q) { return Evaluate(problem, q); }, start, step);
+  return {p, AimAtGroup(p, problem.targets).aim, value};
+}
+
+}  // namespace
+
+LocalMaximum RefineLocally(const Vector2& start, double initial_step,
+                           const std::vector<Pose2>& targets, const EvaluationParams& params,
+                           const Region& region) {
+  const auto [p, value] =
+      Maximise([&](const Vector2& q) { return EvaluateInRegion(q, targets, params, region); },
+               start, initial_step);
+  return {p, AimAtGroup(p, targets).aim, value};
 }
 
 Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationParams& params,
@@ -285,6 +323,13 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
   for (const PreparedTarget& t : problem.prepared) {
     const LocalMaximum candidate = MakeMaximum(problem, t.p_WG + params.d_opt * t.u_best);
     if (candidate.value > incumbent.value) incumbent = candidate;
+  }
+  LocalMaximum seeded = incumbent;
+  for (const Vector2& seed : options.seeds) {
+    VANTAGE_THROW_UNLESS(seed.allFinite(),
+                         "placement seed (" << seed.x() << ", " << seed.y() << ") is not finite");
+    const LocalMaximum candidate = MakeMaximum(problem, seed);
+    if (candidate.value > seeded.value) seeded = candidate;
   }
   if (targets.size() == 1 && incumbent.value > 0.0) {
     // Eq. (4) in closed form: E_dist = E_facing = 1 only at this point, so it is the unique
@@ -306,8 +351,8 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
   std::priority_queue<Cell, std::vector<Cell>, ByUpper> queue;
   std::vector<Cell> leaves;
   int examined = 0;
-  double best_value = std::max(incumbent.value, 0.0);
-  Vector2 best_point = incumbent.p_WC;
+  double best_value = std::max(seeded.value, 0.0);
+  Vector2 best_point = seeded.p_WC;
 
   auto consider = [&](const Box2& box) {
     ++examined;
@@ -384,10 +429,9 @@ Placement OptimalPlacement(const std::vector<Pose2>& targets, const EvaluationPa
     const size_t top = *std::max_element(group.begin(), group.end(), [&](size_t a, size_t b) {
       return near_best[a].value < near_best[b].value;
     });
-    polished.push_back(
-        RefineLocally(near_best[top].box.center(), resolution, targets, params, region));
+    polished.push_back(Polish(problem, near_best[top].box.center(), resolution));
   }
-  polished.push_back(RefineLocally(best_point, resolution, targets, params, region));
+  polished.push_back(Polish(problem, best_point, resolution));
   std::sort(polished.begin(), polished.end(),
             [](const LocalMaximum& a, const LocalMaximum& b) { return a.value > b.value; });
   const double best = polished.front().value;

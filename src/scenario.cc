@@ -153,6 +153,7 @@ void ReadRegion(const YAML::Node& node, Scenario& scenario, Problems& problems) 
     problems.Add(node, "region.boundary", "missing");
   } else if (auto boundary = ReadPolygon(node["boundary"], "region.boundary", problems)) {
     scenario.region.boundary = *boundary;
+    scenario.region.boundary_convex = IsConvex(*boundary);
   }
   const YAML::Node obstacles = node["obstacles"];
   if (!obstacles.IsDefined()) return;

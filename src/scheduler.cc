@@ -464,14 +464,20 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
     a.target_ids = group_ids[g];
     Placement placement = groups[g].placement;
     if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
-      // Aim where the group will be on arrival; two fixed-point rounds settle the arrival time.
-      std::vector<Pose2> group_poses;
-      for (int round = 0; round < 2; ++round) {
-        const double horizon =
-            std::min(config.max_prediction,
-                     (robot.pose.position() - placement.p_WC).norm() / robot.max_speed);
-        group_poses = Predict(targets, groups[g].members, horizon, region);
-        placement = OptimalPlacement(group_poses, config.evaluation, region, config.placement);
+      // Aim where the group will be when the robot arrives, the arrival time taken from the
+      // current goal. Skipped when the group would move less than the search resolution.
+      const double horizon = std::min(
+          config.max_prediction, (robot.pose.position() - placement.p_WC).norm() / robot.max_speed);
+      double drift = 0.0;
+      for (int m : groups[g].members) drift = std::max(drift, horizon * targets[m].velocity.norm());
+      if (drift > config.placement.resolution_sigma * config.evaluation.sigma) {
+        // The current optimum moved by the group's mean drift is a good first guess.
+        Vector2 drift_mean(0.0, 0.0);
+        for (int m : groups[g].members) drift_mean += horizon * targets[m].velocity;
+        PlacementOptions options = config.placement;
+        options.seeds.push_back(placement.p_WC + drift_mean / groups[g].members.size());
+        placement = OptimalPlacement(Predict(targets, groups[g].members, horizon, region),
+                                     config.evaluation, region, options);
       }
     }
     a.goal = {placement.p_WC.x(), placement.p_WC.y(), placement.aim};

@@ -97,7 +97,14 @@ Obstacle MakeObstacle(Polygon polygon, double height, const std::string& name);
 struct Region {
   Polygon boundary;                 ///< outer boundary in W (m); walls block line of sight
   std::vector<Obstacle> obstacles;  ///< cannot be occupied; block line of sight
+  /// Cached IsConvex(boundary), set by MakeRegion and MakeBoxRegion: a segment between two points
+  /// of a convex region never leaves it, so line of sight skips the walls. false is always safe.
+  bool boundary_convex = false;
 };
+
+/// A region from its boundary and obstacles, with the convexity cache set.
+/// @throws InputError as ValidateRegion.
+Region MakeRegion(Polygon boundary, std::vector<Obstacle> obstacles);
 
 /// The rectangular region [xmin, xmax] x [ymin, ymax] (m) with no obstacles.
 /// @throws InputError unless xmin < xmax and ymin < ymax, all finite (names "bounds").

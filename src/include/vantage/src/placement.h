@@ -17,7 +17,7 @@ namespace vantage {
 struct PlacementOptions {
   /// Search resolution, as a fraction of sigma: boxes this small are not split further. Smaller
   /// resolves nearby maxima and constrained optima more finely, at more evaluations. > 0.
-  double resolution_sigma = 1.0 / 32.0;
+  double resolution_sigma = 1.0 / 16.0;
   /// Tolerance on E, relative to the best value: a second maximum, separated from the best,
   /// whose value is at least best * (1 - unique_tolerance) makes the optimum not unique. Larger
   /// calls more optima ambiguous (and so, in the scheduler, adds cameras sooner). In [0, 1).
@@ -32,6 +32,10 @@ struct PlacementOptions {
   /// groups cheap. When no position reaches it, Placement::below_floor is set and the result is
   /// the best position seen, not a certified optimum. 0 searches everything. In [0, 1].
   double value_floor = 0.0;
+  /// Extra candidate camera positions (m, in W) evaluated before the search. A good guess (the
+  /// previous optimum moved with its targets) prunes more boxes early; the optimum found does not
+  /// depend on the seeds.
+  std::vector<Vector2> seeds;
   /// Upper limit on the boxes the search may examine; it stops there with the best found so far
   /// (Placement::exhausted). Bounds the time on degenerate inputs. >= 1.
   int max_boxes = 400000;
