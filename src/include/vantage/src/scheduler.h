@@ -73,9 +73,11 @@ struct SchedulerConfig {
   /// units of lost evaluation). Larger: fewer handoffs, slower to react. >= 0.
   double handoff_margin = 0.15;
   /// balanced: weight of the battery term, capacity / charge - 1 + trip energy / charge, in
-  /// periods of lost view: at 1 a robot at half charge yields to a full one that arrives up to
-  /// one period later. Larger spreads the work more evenly at the price of longer trips. >= 0.
-  double battery_weight = 1.0;
+  /// periods of lost view: at 8 a robot at half charge yields to a full one that arrives up to
+  /// eight periods later. Larger spreads the work more evenly at the price of longer trips; 0
+  /// ignores batteries. The default was chosen with bench/policy_comparison (docs/benchmarks.md).
+  /// >= 0.
+  double battery_weight = 8.0;
   /// balanced: the longest look-ahead (s) when predicting where targets will be on arrival. >= 0;
   /// 0 turns prediction off.
   double max_prediction = 4.0;
