@@ -276,15 +276,26 @@ int Incumbent(const std::vector<int>& target_ids, const SchedulerMemory& memory)
 // - A robot low on charge pays capacity / charge - 1 (0 when full, 1 at half charge, 9 at a
 //   tenth), plus the trip's share of what it has left, so the work moves to fuller robots.
 // - A robot that does not already observe the group pays the handoff margin.
+// Energy (J) a robot needs to drive straight to `goal` with its camera on.
+double TripEnergy(const RobotState& robot, const Vector2& goal) {
+  const double distance = (robot.pose.position() - goal).norm();
+  return EnergyDrawn(robot.energy, distance, 0.0, distance / robot.max_speed, /*camera_on=*/true);
+}
+
+// A robot that cannot reach the goal ranks after every robot that can, nearest first; the
+// battery term is capped below that tier.
+constexpr double kUnreachableCost = 1e12;
+constexpr double kMaxBatteryTerm = 1e6;
+
 double BalancedCost(const RobotState& robot, const Vector2& goal, double group_value,
                     bool incumbent, const SchedulerConfig& config) {
   const double distance = (robot.pose.position() - goal).norm();
   const double travel_time = distance / robot.max_speed;
-  const double trip_energy =
-      EnergyDrawn(robot.energy, distance, 0.0, travel_time, /*camera_on=*/true);
-  if (trip_energy >= robot.charge) return 1e6 + distance;  // cannot get there
+  const double trip_energy = TripEnergy(robot, goal);
+  if (trip_energy >= robot.charge) return kUnreachableCost + distance;
   const double lost_view = group_value * travel_time / config.period;
-  const double battery = robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge;
+  const double battery = std::min(
+      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
   return lost_view + config.battery_weight * battery + (incumbent ? 0.0 : config.handoff_margin);
 }
 
@@ -302,6 +313,46 @@ std::vector<Pose2> Predict(const std::vector<TargetEstimate>& targets,
     poses.push_back(p);
   }
   return poses;
+}
+
+// Balanced: a group whose shared view will have fallen below the threshold (or lost its single
+// maximum) by the time the nearest robot gets there is split now, on the predicted poses.
+std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
+                                         const std::vector<TargetEstimate>& targets,
+                                         const std::vector<RobotState>& robots,
+                                         const Region& region, const SchedulerConfig& config) {
+  std::vector<TargetGroup> out;
+  PlacementOptions floor_options = config.placement;
+  floor_options.value_floor = config.threshold;
+  for (const TargetGroup& g : groups) {
+    if (g.members.size() < 2) {
+      out.push_back(g);
+      continue;
+    }
+    double arrival = config.max_prediction;
+    for (const RobotState& r : robots) {
+      arrival = std::min(arrival, (r.pose.position() - g.placement.p_WC).norm() / r.max_speed);
+    }
+    const std::vector<Pose2> predicted = Predict(targets, g.members, arrival, region);
+    const Placement later = OptimalPlacement(predicted, config.evaluation, region, floor_options);
+    if (later.unique && later.value >= config.threshold) {
+      out.push_back(g);
+      continue;
+    }
+    for (const TargetGroup& sub :
+         GroupTargets(predicted, config.evaluation, region, config.threshold, config.placement,
+                      GroupingMethod::kAuto, config.exact_partition_limit)) {
+      TargetGroup now;
+      std::vector<Pose2> current;
+      for (int m : sub.members) {
+        now.members.push_back(g.members[m]);
+        current.push_back(targets[g.members[m]].pose);
+      }
+      now.placement = OptimalPlacement(current, config.evaluation, region, config.placement);
+      out.push_back(now);
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -401,9 +452,12 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   // Step 2: groups and their optimal positions.
   std::vector<Pose2> poses;
   for (const TargetEstimate& t : targets) poses.push_back(t.pose);
-  const std::vector<TargetGroup> groups =
+  std::vector<TargetGroup> groups =
       GroupTargets(poses, config.evaluation, region, config.threshold, config.placement,
                    GroupingMethod::kAuto, config.exact_partition_limit);
+  if (config.policy == Policy::kBalanced && config.max_prediction > 0.0 && !available.empty()) {
+    groups = SplitForArrival(groups, targets, available, region, config);
+  }
   decision.camera_count = static_cast<int>(groups.size());
   std::vector<std::vector<int>> group_ids;
   std::vector<Vector2> goals;
@@ -489,12 +543,19 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
       if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
       result.memory.observer_of_target[id] = robot.id;
     }
+    if (TripEnergy(robot, placement.p_WC) >= robot.charge) {
+      std::ostringstream warning;
+      warning << "robot " << robot.id << " has " << robot.charge << " J but needs about "
+              << TripEnergy(robot, placement.p_WC) << " J to reach its goal";
+      decision.warnings.push_back(warning.str());
+    }
     decision.assignments.push_back(a);
   }
   for (size_t r = 0; r < available.size(); ++r) {
     if (!robot_assigned[r]) decision.released.push_back(available[r].id);
   }
   std::sort(decision.released.begin(), decision.released.end());
+  std::sort(decision.depleted.begin(), decision.depleted.end());
   if (!decision.unobserved.empty()) {
     std::ostringstream warning;
     warning << groups.size() << " camera groups but " << available.size()

@@ -264,6 +264,37 @@ TEST(ScheduleTest, BalancedAimsWhereTheTargetWillBe) {
   EXPECT_NEAR(ahead.goal.y, 0.0, 1e-9);
 }
 
+TEST(ScheduleTest, BalancedRanksUnreachableRobotsLastAndWarnsWhenOnlyTheyRemain) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  RobotState nearly_empty = Robot(1, 0.0, 2.0);  // on the goal: no trip, almost no charge
+  nearly_empty.charge = 0.0005;
+  RobotState short_of_charge = Robot(2, 0.5, 2.0);  // 0.5 m away, needs about 11 J
+  short_of_charge.charge = 1.0;
+  const Decision d = Schedule({nearly_empty, short_of_charge}, targets, region, config).decision;
+  EXPECT_EQ(d.assignments.at(0).robot_id, 1);
+  // Alone and unable to get there: still assigned (an imperfect view beats none), with a warning.
+  const Decision alone = Schedule({short_of_charge}, targets, region, config).decision;
+  ASSERT_EQ(alone.assignments.size(), 1u);
+  ASSERT_EQ(alone.warnings.size(), 1u);
+  EXPECT_THAT(alone.warnings[0], HasSubstr("robot 2 has 1 J but needs about"));
+}
+
+TEST(ScheduleTest, BalancedSplitsAGroupThatWillDrawApartBeforeTheCameraArrives) {
+  KinematicScene hallway = HallwayScene();
+  SchedulerConfig config;
+  const std::vector<TargetEstimate>& targets = hallway.targets;
+  const Decision paper = Schedule(hallway.robots, targets, hallway.region, config).decision;
+  EXPECT_EQ(paper.camera_count, 1);
+  config.policy = Policy::kBalanced;
+  config.max_prediction = 8.0;
+  const Decision balanced = Schedule(hallway.robots, targets, hallway.region, config).decision;
+  EXPECT_EQ(balanced.camera_count, 2);
+  for (const Assignment& a : balanced.assignments) EXPECT_GE(a.predicted_value, 0.5);
+}
+
 TEST(ScheduleTest, MoreGroupsThanRobotsAssignsWhatItCanAndWarns) {
   const std::vector<TargetEstimate> targets = {Walker(1, -8.0, 0.0, M_PI / 2, 0.0),
                                                Walker(2, 0.0, 0.0, M_PI / 2, 0.0),

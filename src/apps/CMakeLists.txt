@@ -3,6 +3,7 @@ add_executable(vantage
   main.cc
   cli_util.cc
   placement_command.cc
+  schedule_command.cc
 )
 target_link_libraries(vantage PRIVATE vantage::core CLI11::CLI11 nlohmann_json::nlohmann_json
                                       spdlog::spdlog vantage_options)

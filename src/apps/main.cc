@@ -10,12 +10,14 @@
 
 #include "cli_util.h"
 #include "placement_command.h"
+#include "schedule_command.h"
 #include "vantage/src/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
   app.require_subcommand(1);
   vantage::cli::AddPlacementCommand(app);
+  vantage::cli::AddScheduleCommand(app);
 
   std::vector<std::string> value_flags;
   for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)
