@@ -30,7 +30,12 @@ enum Colour0 : PLINT {
   kObstacleGrey = 3,
   kObstacleEdge = 4,
   kLabelBox = 5,
-  kColour0Count = 6,
+  kRobotBlue = 6,
+  kFovFill = 7,
+  kReleasedGrey = 8,
+  kOptimumGreen = 9,
+  kFloor = 10,
+  kColour0Count = 11,
 };
 
 // Sizes of the overlays as fractions of the larger plot extent, so a 2 m and a 50 m region read
@@ -161,10 +166,10 @@ std::string TitleOf(const HeatmapFigure& figure) {
 void SetColourMaps() {
   // White background, black ink; the rest are the overlays, chosen to read on viridis' dark
   // violet and bright yellow alike.
-  const PLINT r[kColour0Count] = {255, 0, 230, 170, 60, 255};
-  const PLINT g[kColour0Count] = {255, 0, 40, 170, 60, 255};
-  const PLINT b[kColour0Count] = {255, 0, 40, 170, 60, 255};
-  const PLFLT alpha[kColour0Count] = {1.0, 1.0, 1.0, 1.0, 1.0, 0.8};
+  const PLINT r[kColour0Count] = {255, 0, 230, 170, 60, 255, 30, 70, 150, 20, 245};
+  const PLINT g[kColour0Count] = {255, 0, 40, 170, 60, 255, 90, 140, 150, 150, 243};
+  const PLINT b[kColour0Count] = {255, 0, 40, 170, 60, 255, 200, 230, 150, 60, 235};
+  const PLFLT alpha[kColour0Count] = {1.0, 1.0, 1.0, 1.0, 1.0, 0.8, 1.0, 0.35, 1.0, 1.0, 1.0};
   plscmap0a(r, g, b, alpha, kColour0Count);
 
   // Viridis (van der Walt and Smith, matplotlib) at nine points: perceptually uniform, ordered
@@ -184,9 +189,9 @@ void SetColourMaps() {
   plscmap1l(/*itype=*/1, kPoints, pos, r1, g1, b1, nullptr);
 }
 
-void StartPage(const HeatmapFigure& figure, const std::string& file_path) {
+void StartPage(int width_px, int height_px, const std::string& file_path) {
   std::ostringstream geometry;
-  geometry << figure.width_px << "x" << figure.height_px;
+  geometry << width_px << "x" << height_px;
   VANTAGE_DEMAND(plsetopt("geometry", geometry.str().c_str()) == 0);
   plsdev("pngcairo");
   plsfnam(file_path.c_str());
@@ -494,32 +499,116 @@ void DrawFigure(const HeatmapFigure& figure) {
 }
 
 void Render(const HeatmapFigure& figure, const std::string& file_path) {
+  OwnStream stream;
+  StartPage(figure.width_px, figure.height_px, file_path);
+  DrawFigure(figure);
+}
+
+// Writes through a temporary name and renames it into place, so an interrupted run leaves no
+// partial PNG; `what` names the figure in messages.
+template <typename Draw>
+void WritePng(const std::string& path, const char* what, const Draw& draw) {
+  VANTAGE_THROW_UNLESS(!path.empty(), what << " PNG path is empty");
   VANTAGE_THROW_UNLESS(HasPngCairo(),
                        "PLplot has no pngcairo device; install "
-                       "plplot-driver-cairo to write heatmap PNGs");
-  OwnStream stream;
-  StartPage(figure, file_path);
-  DrawFigure(figure);
+                       "plplot-driver-cairo to write "
+                           << what << " PNGs");
+  // Held until the rename: the temporary's name is per process, not per call.
+  std::lock_guard<std::mutex> lock(PlplotMutex());
+  TempFile temp(path + ".tmp" + std::to_string(::getpid()));
+  CreateEmptyFile(temp.path(), path);
+  draw(temp.path());
+  VANTAGE_THROW_UNLESS(HasPngSignature(temp.path()), "PLplot wrote no PNG for "
+                                                         << what << " '" << path
+                                                         << "' (see its messages above)");
+  const int renamed = std::rename(temp.path().c_str(), path.c_str());
+  const int error = errno;
+  VANTAGE_THROW_UNLESS(renamed == 0, "cannot write " << what << " PNG '" << path
+                                                     << "': rename from '" << temp.path()
+                                                     << "' failed: " << std::strerror(error));
+  temp.Keep();
+}
+
+void DrawFovWedge(const MapRobot& robot, double range) {
+  constexpr int kSteps = 24;
+  std::vector<Vector2> wedge = {robot.position};
+  for (int k = 0; k <= kSteps; ++k) {
+    const double a = robot.view_direction - 0.5 * robot.fov + robot.fov * k / kSteps;
+    wedge.push_back(robot.position + range * UnitVector(a));
+  }
+  FillPolygon(wedge, kFovFill, kRobotBlue, 0.8);
+}
+
+void DrawLabel(const Vector2& at, const std::string& text, PLINT colour) {
+  plcol0(colour);
+  plschr(0.0, 0.8);
+  plptex(at.x(), at.y(), 1.0, 0.0, 0.0, text.c_str());
+  plschr(0.0, 1.0);
+}
+
+void DrawMapPaths(const std::vector<MapPath>& paths) {
+  for (const MapPath& path : paths) {
+    const PLINT colour = path.kind == MapPath::Kind::kTarget  ? kTargetRed
+                         : path.kind == MapPath::Kind::kRobot ? kRobotBlue
+                                                              : kOptimumGreen;
+    if (path.points.size() >= 2) DrawPolyline(path.points, colour, 1.5);
+  }
+}
+
+void DrawMap(const MapFigure& figure) {
+  Box2 window = BoundingBox(figure.region.boundary);
+  const double margin = 0.04 * std::max(window.width(), window.height());
+  window.min -= Vector2::Constant(margin);
+  window.max += Vector2::Constant(margin);
+  const double extent = std::max(window.width(), window.height());
+  plvpas(0.13, 0.95, 0.1, 0.9, window.height() / window.width());
+  plwind(window.min.x(), window.max.x(), window.min.y(), window.max.y());
+  FillPolygon(figure.region.boundary.vertices, kFloor, kFloor, 0.0);
+  // Wedges first, so obstacles (which block the view) and paths stay legible on top of them.
+  const double range = figure.fov_range > 0.0 ? figure.fov_range : 0.15 * extent;
+  for (const MapRobot& robot : figure.robots) {
+    if (robot.active && robot.fov > 0.0) DrawFovWedge(robot, range);
+  }
+  DrawRegion(figure.region);
+  DrawMapPaths(figure.paths);
+  const double half = 0.012 * extent;
+  for (const MapRobot& robot : figure.robots) {
+    const Vector2 d(half, half);
+    const Vector2 p = robot.position;
+    FillPolygon({p - d, p + Vector2(half, -half), p + d, p + Vector2(-half, half)},
+                robot.active ? kRobotBlue : kReleasedGrey, kBlack, 1.2);
+    DrawLabel(p + Vector2(0.0, -3.2 * half), "R" + std::to_string(robot.id), kBlack);
+  }
+  for (const MapTarget& target : figure.targets) {
+    DrawArrow(target.pose.position(), target.pose.theta, kArrowFraction * extent, kTargetRed);
+    FillPolygon(Circle(target.pose.position(), kTargetDotFraction * extent), kTargetRed, kBlack,
+                1.5);
+    DrawLabel(target.pose.position() + Vector2(0.0, -3.2 * half), "T" + std::to_string(target.id),
+              kTargetRed);
+  }
+  DrawAxes(figure.title.empty() ? "Top-down map" : EscapeText(figure.title));
 }
 
 }  // namespace
 
 void WriteHeatmapPng(const HeatmapFigure& figure, const std::string& path) {
   ValidateFigure(figure);
-  VANTAGE_THROW_UNLESS(!path.empty(), "heatmap PNG path is empty");
-  // Held until the rename: the temporary's name is per process, not per call.
-  std::lock_guard<std::mutex> lock(PlplotMutex());
-  TempFile temp(path + ".tmp" + std::to_string(::getpid()));
-  CreateEmptyFile(temp.path(), path);
-  Render(figure, temp.path());
-  VANTAGE_THROW_UNLESS(HasPngSignature(temp.path()),
-                       "PLplot wrote no PNG for heatmap '" << path << "' (see its messages above)");
-  const int renamed = std::rename(temp.path().c_str(), path.c_str());
-  const int error = errno;
-  VANTAGE_THROW_UNLESS(renamed == 0, "cannot write heatmap PNG '"
-                                         << path << "': rename from '" << temp.path()
-                                         << "' failed: " << std::strerror(error));
-  temp.Keep();
+  WritePng(path, "heatmap", [&](const std::string& file) { Render(figure, file); });
+}
+
+void WriteMapPng(const MapFigure& figure, const std::string& path) {
+  VANTAGE_THROW_UNLESS(
+      figure.region.boundary.vertices.size() >= 3,
+      "map region boundary has " << figure.region.boundary.vertices.size() << " vertices");
+  VANTAGE_THROW_UNLESS(figure.width_px > 0 && figure.width_px <= kMaxPagePx,
+                       "map width_px is " << figure.width_px);
+  VANTAGE_THROW_UNLESS(figure.height_px > 0 && figure.height_px <= kMaxPagePx,
+                       "map height_px is " << figure.height_px);
+  WritePng(path, "map", [&](const std::string& file) {
+    OwnStream stream;
+    StartPage(figure.width_px, figure.height_px, file);
+    DrawMap(figure);
+  });
 }
 
 }  // namespace vantage

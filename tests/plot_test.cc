@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "vantage/src/error.h"
@@ -167,6 +168,47 @@ TEST_F(PlotTest, FailedRenameThrowsAndRemovesTheTemporary) {
     EXPECT_NE(std::string(e.what()).find(target.string()), std::string::npos) << e.what();
   }
   EXPECT_EQ(Files(), std::vector<std::string>{"occupied"});
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+MapFigure Hallway() {
+  MapFigure f;
+  f.region = MakeBoxRegion(-8, -2, 10, 4);
+  f.region.obstacles.push_back(
+      MakeObstacle(Polygon{{{2, 1}, {3, 1}, {3, 2}, {2, 2}}}, 1.0, "obstacle 1"));
+  for (int i = 0; i < 8; ++i) {
+    f.robots.push_back({i + 1, {-6.0 + 2 * i, 3.0}, -M_PI / 2, 0.98, i != 3});
+  }
+  f.targets = {{1, {-6, 0, 0}}, {2, {-5.5, 0.3, 0}}};
+  f.paths.push_back({MapPath::Kind::kTarget, {{-6, 0}, {-3, 0}, {0, 0.2}}});
+  return f;
+}
+
+TEST_F(PlotTest, WritesATopDownMap) {
+  const fs::path png = dir_ / "map.png";
+  MapFigure figure = Hallway();
+  figure.width_px = 900;
+  figure.height_px = 500;
+  WriteMapPng(figure, png);
+  ExpectPng(png, 900, 500);
+  EXPECT_EQ(Files(), std::vector<std::string>{"map.png"});
+}
+
+TEST_F(PlotTest, MapNeedsARegion) {
+  MapFigure figure = Hallway();
+  figure.region.boundary.vertices.clear();
+  try {
+    WriteMapPng(figure, dir_ / "map.png");
+    FAIL() << "no exception";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("map region boundary has 0 vertices"));
+  }
+  EXPECT_TRUE(Files().empty());
 }
 
 }  // namespace
