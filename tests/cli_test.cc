@@ -11,53 +11,22 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <nlohmann/json.hpp>
 
 namespace {
 
+using vantage::test::CliResult;
+using vantage::test::Slurp;
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("vantage_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  // Runs `vantage <args>` (args already shell-quoted where needed).
-  Result Run(const std::string& args) {
-    const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
-                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "'";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(dir_ / "out");
-    r.err = Slurp(dir_ / "err");
-    return r;
-  }
-
-  std::filesystem::path dir_;
-};
+using CliTest = vantage::test::CliTest;
 
 TEST_F(CliTest, Fig2JsonIsExactlyOneObject) {
-  const Result r = Run("placement --target 0,0,1.5707963267948966 --d-opt 2 --sigma 0.4 --json");
+  const CliResult r = Run("placement --target 0,0,1.5707963267948966 --d-opt 2 --sigma 0.4 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);  // throws on trailing text
   EXPECT_NEAR(j.at("x").get<double>(), 0.0, 1e-9);
@@ -68,9 +37,9 @@ TEST_F(CliTest, Fig2JsonIsExactlyOneObject) {
 }
 
 TEST_F(CliTest, NegativeValuesWorkInBothForms) {
-  const Result spaced = Run("placement --target -1,2,0 --target=-1,-2,0.5 --json");
+  const CliResult spaced = Run("placement --target -1,2,0 --target=-1,-2,0.5 --json");
   ASSERT_EQ(spaced.exit_code, 0) << spaced.err;
-  const Result joined = Run("placement --target=-1,2,0 --target -1,-2,0.5 --json");
+  const CliResult joined = Run("placement --target=-1,2,0 --target -1,-2,0.5 --json");
   ASSERT_EQ(joined.exit_code, 0) << joined.err;
   const auto a = nlohmann::json::parse(spaced.out);
   const auto b = nlohmann::json::parse(joined.out);
@@ -78,7 +47,7 @@ TEST_F(CliTest, NegativeValuesWorkInBothForms) {
   ASSERT_EQ(a.at("targets").size(), 2u);
   EXPECT_EQ(a.at("targets")[0].at("x").get<double>(), -1.0);
   EXPECT_EQ(a.at("targets")[1].at("y").get<double>(), -2.0);
-  const Result bounds =
+  const CliResult bounds =
       Run("placement --target -1,2,0 --bounds -6,-5,4,7 --view-angle -0.5 --json");
   ASSERT_EQ(bounds.exit_code, 0) << bounds.err;
   // With view angle -0.5 the camera stands at bearing -0.5 from the target's facing (+x).
@@ -88,7 +57,7 @@ TEST_F(CliTest, NegativeValuesWorkInBothForms) {
 }
 
 TEST_F(CliTest, TextOutputNamesTheOptimum) {
-  const Result r = Run("placement --target 0,0,1.5707963267948966");
+  const CliResult r = Run("placement --target 0,0,1.5707963267948966");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("x = 0.0000 m, y = 2.0000 m"));
   EXPECT_THAT(r.out, HasSubstr("E = 1.0000"));
@@ -96,7 +65,7 @@ TEST_F(CliTest, TextOutputNamesTheOptimum) {
 }
 
 TEST_F(CliTest, SymmetricCaseReportsNoSingleMaximum) {
-  const Result r =
+  const CliResult r =
       Run("placement --target 0,0.5,1.5707963267948966 --target 0,-0.5,-1.5707963267948966 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -106,7 +75,7 @@ TEST_F(CliTest, SymmetricCaseReportsNoSingleMaximum) {
 
 TEST_F(CliTest, HeatmapIsWritten) {
   const std::string png = (dir_ / "fig2.png").string();
-  const Result r =
+  const CliResult r =
       Run("placement --target 0,0,1.5707963267948966 --bounds -4,-4,4,4 --heatmap '" + png + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   ASSERT_TRUE(std::filesystem::exists(png));
@@ -122,7 +91,7 @@ TEST_F(CliTest, ScenarioGivesObstaclesAndCamera) {
                              "    - polygon: [[-0.5, 1.5], [0.5, 1.5], [0.5, 2.5], [-0.5, 2.5]]\n"
                              "      height: 1.0\n"
                              "camera: {width: 640, height: 480, fx: 600, fy: 600}\n";
-  const Result r =
+  const CliResult r =
       Run("placement --scenario '" + scenario + "' --target 0,0,1.5707963267948966 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -130,7 +99,7 @@ TEST_F(CliTest, ScenarioGivesObstaclesAndCamera) {
   EXPECT_GT(std::abs(j.at("x").get<double>()), 0.5);
   EXPECT_NEAR(j.at("parameters").at("fov").get<double>(), 2.0 * std::atan(320.0 / 600.0), 1e-9);
 
-  const Result inside = Run("placement --scenario '" + scenario + "' --target 0,2,0");
+  const CliResult inside = Run("placement --scenario '" + scenario + "' --target 0,2,0");
   EXPECT_EQ(inside.exit_code, 2);
   EXPECT_THAT(inside.err, HasSubstr("target 1 at (0, 2) is inside obstacle 1"));
 }
@@ -146,7 +115,7 @@ void PrintTo(const BadInput& input, std::ostream* os) { *os << input.args; }
 class CliBadInputTest : public CliTest, public ::testing::WithParamInterface<BadInput> {};
 
 TEST_P(CliBadInputTest, OneLineErrorNamingTheParameterAndExitCode2) {
-  const Result r = Run(GetParam().args);
+  const CliResult r = Run(GetParam().args);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_THAT(r.err, HasSubstr(GetParam().message));
   EXPECT_THAT(r.err, HasSubstr("error"));

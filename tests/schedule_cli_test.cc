@@ -16,26 +16,18 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "cli_runner.h"
 #include <nlohmann/json.hpp>
 
 namespace {
 
+using vantage::test::CliResult;
+using vantage::test::Slurp;
+
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 using Json = nlohmann::json;
-
-struct Result {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const std::filesystem::path& path) {
-  std::ifstream file(path);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 std::string Example(const std::string& name) {
   return std::string(VANTAGE_SOURCE_DIR) + "/data/schedule/" + name;
@@ -51,28 +43,8 @@ Json AssignmentOf(const Json& decision, int robot) {
   return nullptr;
 }
 
-class ScheduleCliTest : public ::testing::Test {
+class ScheduleCliTest : public vantage::test::CliTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("vantage_schedule_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-
-  // Runs `vantage <args>` (args already shell-quoted where needed).
-  Result Run(const std::string& args) {
-    const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
-                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "'";
-    const int status = std::system(command.c_str());
-    Result r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = Slurp(dir_ / "out");
-    r.err = Slurp(dir_ / "err");
-    return r;
-  }
-
   // Writes `text` to a file in the test's directory and returns its path.
   std::string Write(const std::string& text, const std::string& name = "state.json") {
     const std::string path = (dir_ / name).string();
@@ -83,18 +55,17 @@ class ScheduleCliTest : public ::testing::Test {
   // Runs `vantage schedule` on a state and parses the decision, which must be exactly one JSON
   // object (parse throws on trailing text).
   Json Decide(const std::string& path) {
-    const Result r = Run("schedule '" + path + "'");
+    const CliResult r = Run("schedule '" + path + "'");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? Json::parse(r.out) : Json();
   }
 
-  std::filesystem::path dir_;
 };
 
 TEST_F(ScheduleCliTest, PaperFig5StartGivesEachObjectItsOwnCamera) {
   // At t = 0 one camera for both objects evaluates far below 0.5 (paper, Fig. 5 top): two
   // groups, camera 1 on object 2 and camera 2 on object 1.
-  const Result r = Run("schedule '" + Example("paper_fig5_start.json") + "'");
+  const CliResult r = Run("schedule '" + Example("paper_fig5_start.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const Json d = Json::parse(r.out);
@@ -139,7 +110,7 @@ TEST_F(ScheduleCliTest, HallwayStartOneCameraForBoth) {
 }
 
 TEST_F(ScheduleCliTest, MoreGroupsThanRobotsWarnsAndLeavesOneGroupUnobserved) {
-  const Result r = Run("schedule '" + Example("more_groups_than_robots.json") + "'");
+  const CliResult r = Run("schedule '" + Example("more_groups_than_robots.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json d = Json::parse(r.out);
   EXPECT_EQ(d.at("camera_count"), 3);
@@ -185,11 +156,11 @@ TEST_F(ScheduleCliTest, EmptyBatteryIsDepleted) {
 
 TEST_F(ScheduleCliTest, DashReadsStdin) {
   const std::string file = Example("paper_fig5_start.json");
-  const Result from_file = Run("schedule '" + file + "'");
-  const Result from_stdin = Run("schedule - < '" + file + "'");
+  const CliResult from_file = Run("schedule '" + file + "'");
+  const CliResult from_stdin = Run("schedule - < '" + file + "'");
   ASSERT_EQ(from_stdin.exit_code, 0) << from_stdin.err;
   EXPECT_EQ(from_stdin.out, from_file.out);
-  const Result piped = Run("schedule - < /dev/null");
+  const CliResult piped = Run("schedule - < /dev/null");
   EXPECT_EQ(piped.exit_code, 2);
   EXPECT_THAT(piped.err, HasSubstr("(stdin): JSON syntax error at byte 1"));
 }
@@ -271,7 +242,7 @@ class ScheduleBadInputTest : public ScheduleCliTest,
 
 TEST_P(ScheduleBadInputTest, OneLineErrorNamingTheFieldAndExitCode2) {
   const std::string path = Write(GetParam().json);
-  const Result r = Run("schedule '" + path + "'");
+  const CliResult r = Run("schedule '" + path + "'");
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_THAT(r.err, StartsWith("vantage: error: "));
   EXPECT_THAT(r.err, HasSubstr(GetParam().message));
@@ -360,14 +331,14 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadState>& info) { return std::string(info.param.name); });
 
 TEST_F(ScheduleCliTest, UnreadableFileIsNamed) {
-  const Result missing = Run("schedule /nonexistent/state.json");
+  const CliResult missing = Run("schedule /nonexistent/state.json");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("vantage: error: state file '/nonexistent/state.json' cannot "
                                      "be read: No such file or directory"));
-  const Result directory = Run("schedule '" + dir_.string() + "'");
+  const CliResult directory = Run("schedule '" + dir_.string() + "'");
   EXPECT_EQ(directory.exit_code, 2);
   EXPECT_THAT(directory.err, HasSubstr("is a directory"));
-  const Result none = Run("schedule");
+  const CliResult none = Run("schedule");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_THAT(none.err, HasSubstr("STATE is required"));
 }

@@ -1,0 +1,63 @@
+#pragma once
+
+// A GoogleTest fixture that runs the vantage binary as a user would, in a fresh directory per
+// test, and captures its exit code, stdout and stderr. Shared by the CLI tests.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace vantage::test {
+
+/// What one run of the binary did.
+struct CliResult {
+  int exit_code = -1;  ///< the process's exit code; -1 when it did not exit normally
+  std::string out;     ///< everything it printed on stdout
+  std::string err;     ///< everything it printed on stderr
+};
+
+/// A file's whole content ("" when it cannot be read).
+inline std::string Slurp(const std::filesystem::path& path) {
+  std::ifstream file(path);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+/// A fresh directory per test (removed afterwards) and Run().
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vantage_cli_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_suite()->name() + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  /// Runs `vantage <args>` through the shell (args already quoted where needed).
+  CliResult Run(const std::string& args) const {
+    const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
+                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() +
+                                "'";
+    const int status = std::system(command.c_str());
+    CliResult r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = Slurp(dir_ / "out");
+    r.err = Slurp(dir_ / "err");
+    return r;
+  }
+
+  std::filesystem::path dir_;
+};
+
+}  // namespace vantage::test
