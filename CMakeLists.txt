@@ -26,6 +26,8 @@ include(cmake/dependencies.cmake)
 
 enable_testing()
 add_subdirectory(src)
+add_subdirectory(sim)
+add_subdirectory(vision)
 add_subdirectory(tests)
 if(VANTAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

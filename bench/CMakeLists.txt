@@ -4,3 +4,6 @@ add_executable(scheduler_bench scheduler_bench.cc)
 target_link_libraries(scheduler_bench PRIVATE vantage::core benchmark::benchmark vantage_options)
 add_executable(policy_comparison policy_comparison.cc)
 target_link_libraries(policy_comparison PRIVATE vantage::core vantage_options)
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE vantage::sim benchmark::benchmark PkgConfig::OSMESA
+                                           PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} vantage_options)

@@ -4,6 +4,7 @@ add_executable(vantage
   cli_util.cc
   placement_command.cc
   schedule_command.cc
+  render_command.cc
 )
-target_link_libraries(vantage PRIVATE vantage::core CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage::core vantage::sim opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json
                                       spdlog::spdlog vantage_options)

@@ -10,6 +10,7 @@
 
 #include "cli_util.h"
 #include "placement_command.h"
+#include "render_command.h"
 #include "schedule_command.h"
 #include "vantage/src/error.h"
 
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vantage::cli::AddPlacementCommand(app);
   vantage::cli::AddScheduleCommand(app);
+  vantage::cli::AddRenderCommand(app);
 
   std::vector<std::string> value_flags;
   for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)

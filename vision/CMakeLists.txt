@@ -1,0 +1,19 @@
+# The vision module: AprilTag detection (libapriltag), planar tag pose (OpenCV IPPE), camera
+# models and calibration files. Depends on the core only, never on sim or servo.
+
+# ViSP camera files are XML; libxml2 comes with libvisp-dev (libvisp-core-dev depends on
+# libxml2-dev). TEMPORARY here until cmake/dependencies.cmake finds it.
+if(NOT TARGET LibXml2::LibXml2)
+  find_package(LibXml2 REQUIRED)
+endif()
+
+add_library(vantage_vision
+  calibration.cc
+  detector.cc
+  pose.cc
+)
+add_library(vantage::vision ALIAS vantage_vision)
+target_include_directories(vantage_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vantage_vision
+  PUBLIC vantage::core opencv_core opencv_calib3d vantage_options
+  PRIVATE PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} yaml-cpp LibXml2::LibXml2)
