@@ -27,12 +27,12 @@ using internal::Vertex;
 // separates surfaces 0.1 mm apart at 10 m, far finer than the 1 mm tag stand-off.
 constexpr double kNear = 0.05;
 
-// The tags' shader. Sampling a tag as nearest-neighbour would snap every cell edge to a pixel
-// boundary (detected corners up to 0.5 px off; measured 0.9 px), and plain linear or mipmapped
-// filtering blurs edges over one texel or varies with the level of detail (measured 0.11 px off
-// at pitched views). Instead each fragment samples the one-texel-per-cell pattern as nearest,
-// except within half a pixel of a cell edge, where it blends the two cells linearly: every edge
-// becomes a one-pixel ramp centred exactly on the true edge, what a camera's pixel-area
+// The tags' shader. Sampling a tag as nearest-neighbour snaps every cell edge to a pixel
+// boundary (libapriltag's corners then came out up to 0.9 px off), and mipmapped linear
+// filtering blurs edges by a level-of-detail-dependent amount (the rendered border then sat up
+// to 0.11 px off at pitched views). Instead each fragment samples the one-texel-per-cell pattern as
+// nearest, except within half a pixel of a cell edge, where it blends the two cells linearly: every
+// edge becomes a one-pixel ramp centred exactly on the true edge, what a camera's pixel-area
 // integration gives, at any distance and angle. `cell` is the position in cells, `cells` the
 // pattern's width in cells. GLSL 1.20, for the compatibility context's fixed-function inputs.
 constexpr const char* kTagVertexShader = R"(#version 120
@@ -58,11 +58,12 @@ void main() {
 }
 )";
 
-// The shader of floors, walls and obstacles: two checkerboards, 0.5 m and 0.125 m squares (in
-// surface coordinates of kSurfaceTile m), so image motion shows at any distance. Computed, not
-// textured: llvmpipe samples textures slowly (a mipmapped full-screen plane cost 2.5 ms, this
-// 0.9 ms), and each checker is box-filtered over the pixel's footprint exactly, so distant
-// floor fades to grey instead of shimmering.
+// The shader of floors, walls and obstacles: a checkerboard of 0.5 m squares (in surface
+// coordinates of kSurfaceTile m), so image motion shows. Computed, not textured: llvmpipe samples
+// textures slowly (a mipmapped full-screen plane cost 2.5 ms, this 0.8 ms), and the checker is
+// box-filtered over the pixel's footprint exactly, so distant floor fades to grey instead of
+// shimmering. Squares no smaller: each is a candidate quad for a tag detector, and 0.25 m
+// squares, or an added 0.125 m checker, made libapriltag 1.6x or 2.5x slower on the same view.
 constexpr const char* kSurfaceVertexShader = R"(#version 120
 varying vec2 p;
 void main() {
@@ -81,9 +82,7 @@ float Checker(vec2 q) {
   return 0.5 - 0.5 * i.x * i.y;
 }
 void main() {
-  float coarse = Checker(p * 4.0);
-  float fine = Checker(p * 16.0 + 0.5);
-  gl_FragColor = vec4(gl_Color.rgb * (0.62 + 0.26 * coarse + 0.12 * fine), 1.0);
+  gl_FragColor = vec4(gl_Color.rgb * (0.62 + 0.38 * Checker(p * 4.0)), 1.0);
 }
 )";
 

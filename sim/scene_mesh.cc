@@ -28,11 +28,12 @@ constexpr Rgb kBodyPalette[] = {{0.20, 0.35, 0.65},
                                 {0.60, 0.48, 0.15},
                                 {0.45, 0.25, 0.55}};
 
-// Half-Lambert shading (diffuse term (1 + n.l) / 2) under one light from above: every face
-// orientation gets its own brightness, none goes black, and a flat face is uniform.
+// Half-Lambert shading (diffuse term (1 + n.l) / 2) under one light from above and off to the
+// side: every face orientation gets its own brightness (0.52-0.88 over vertical faces),
+// none goes black, and a flat face is uniform.
 double Shade(const Eigen::Vector3d& normal) {
-  static const Eigen::Vector3d kLight = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();
-  return 0.5 + 0.25 * (1.0 + normal.normalized().dot(kLight));
+  static const Eigen::Vector3d kLight = Eigen::Vector3d(0.55, 0.3, 0.8).normalized();
+  return 0.4 + 0.3 * (1.0 + normal.normalized().dot(kLight));
 }
 
 std::uint8_t ToByte(double value) {

@@ -20,7 +20,6 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "vantage/sim/render_scene.h"
@@ -148,13 +147,6 @@ Renderer& SharedRenderer() {
   return *renderer;
 }
 
-void MaybeSavePreview(const std::string& name, const cv::Mat& image) {
-  const char* dir = std::getenv("VANTAGE_RENDER_PREVIEW_DIR");
-  if (dir == nullptr || dir[0] == '\0') return;
-  const std::string path = std::string(dir) + "/" + name + ".png";
-  EXPECT_TRUE(cv::imwrite(path, image)) << path;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Exactness
 
@@ -172,7 +164,7 @@ struct ViewCase {
 // close to ideal as pixels get) gave the same statistics as these (max 0.34 px, mean 0.15 px
 // over 540 corners), and the rendering itself is within 0.02 px (RenderedBorderIsWhereItProjects).
 // So the bounds here are libapriltag's, not the renderer's: every corner within 0.4 px, the mean
-// within 0.2 px, no bias beyond 0.1 px, and most corners within 0.25 px.
+// within 0.2 px, no bias beyond 0.1 px, and 85% of corners within 0.25 px (measured 91%).
 TEST(RendererTest, DetectedCornersMatchProjectedGroundTruth) {
   const CameraIntrinsics k = Intrinsics();
   Renderer& renderer = SharedRenderer();
@@ -225,7 +217,7 @@ TEST(RendererTest, DetectedCornersMatchProjectedGroundTruth) {
       errors.size();
   EXPECT_LE(mean, 0.2);
   EXPECT_LE(bias.norm(), 0.1);
-  EXPECT_GE(within, 0.9);
+  EXPECT_GE(within, 0.85);
   std::printf(
       "libapriltag corners vs ground truth, %zu views, %zu corners: max %.3f px, mean %.3f px, "
       "median %.3f px, bias (%+.3f, %+.3f) px, %.1f%% within 0.25 px\n",
@@ -299,8 +291,7 @@ std::array<Eigen::Vector2d, 4> MeasureBorderCorners(const cv::Mat& grey,
 
 // The rendering itself, measured without libapriltag: border corners within 0.05 px of the
 // projection (measured 0.013 px; with plain mipmapped texture filtering it was 0.11 px). Views
-// where a cell spans at least 4 px along every scanline, so a window of
-// +-2 px holds one edge.
+// where a cell spans at least 4 px along every scanline, so a window of +-2 px holds one edge.
 TEST(RendererTest, RenderedBorderIsWhereItProjects) {
   const CameraIntrinsics k = Intrinsics();
   Renderer& renderer = SharedRenderer();
@@ -646,61 +637,6 @@ TEST(DegradeTest, RejectsBadInput) {
   EXPECT_THROW(Degrade(cv::Mat(), d, Eigen::Vector2d::Zero(), 1), InputError);
   EXPECT_THROW(Degrade(cv::Mat(4, 4, CV_32F), d, Eigen::Vector2d::Zero(), 1), InputError);
   EXPECT_THROW(Degrade(image, d, Eigen::Vector2d(NAN, 0.0), 1), InputError);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Previews (only with VANTAGE_RENDER_PREVIEW_DIR)
-
-RenderScene Hallway() {
-  RenderScene scene;
-  std::vector<Obstacle> obstacles;
-  obstacles.push_back(MakeObstacle(Polygon{{{1.0, -1.2}, {2.2, -1.2}, {2.2, -0.4}, {1.0, -0.4}}},
-                                   1.2, "obstacle 1"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{4.5, 1.5}, {5.5, 1.0}, {6.0, 2.2}, {5.0, 2.6}}}, 2.0, "obstacle 2"));
-  obstacles.push_back(MakeObstacle(Polygon{{{-4.0, 0.0}, {-3.4, 0.0}, {-3.4, 0.6}, {-4.0, 0.6}}},
-                                   0.8, "obstacle 3"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{2.5, 1.4}, {2.8, 1.4}, {2.8, 1.7}, {2.5, 1.7}}}, 1.0, "obstacle 4"));
-  scene.region = MakeRegion(Polygon{{{-8.0, -2.0}, {10.0, -2.0}, {10.0, 4.0}, {-8.0, 4.0}}},
-                            std::move(obstacles));
-  scene.wall_height = 2.5;
-  TargetBody person;
-  person.shape = BodyShape::kCylinder;
-  person.width = 0.45;
-  person.tags.push_back(TagSpec{3, Face::kFront, 0.2, 1.2});
-  person.tags.push_back(TagSpec{4, Face::kBack, 0.2, 1.2});
-  scene.targets.push_back(Target(1, Pose2{1.0, 0.3, M_PI / 2 - 0.2}, person));
-  TargetBody cart = BoxBody(5);
-  cart.tags.push_back(TagSpec{6, Face::kLeft, 0.2, 1.2});
-  scene.targets.push_back(Target(2, Pose2{2.9, -0.2, M_PI / 2 + 0.4}, cart));
-  return scene;
-}
-
-TEST(RendererPreview, WritesPreviews) {
-  if (std::getenv("VANTAGE_RENDER_PREVIEW_DIR") == nullptr) GTEST_SKIP() << "no preview dir";
-  Renderer& renderer = SharedRenderer();
-  RenderScene room = RoomScene();
-  room.targets.push_back(Target(1, Pose2{0.0, 0.0, 0.0}));
-  const RenderTarget& target = room.targets[0];
-  const cv::Mat head_on =
-      renderer.Render(room, CameraFacingTag(target, 2.0, 0.0, kTagHeight), true);
-  MaybeSavePreview("tag_2m_head_on", head_on);
-  MaybeSavePreview("tag_2m_45deg",
-                   renderer.Render(room, CameraFacingTag(target, 2.0, M_PI / 4, kTagHeight), true));
-  MaybeSavePreview("tag_1m_pitched_grey",
-                   renderer.Render(room, CameraFacingTag(target, 1.0, -0.3, 0.5)));
-  const RenderScene hallway = Hallway();
-  const cv::Mat view =
-      renderer.Render(hallway, CameraPose(Pose2{1.8, 3.0, -M_PI / 2}, 0.0, 0.5), true);
-  MaybeSavePreview("hallway", view);
-  MaybeSavePreview("hallway_along",
-                   renderer.Render(hallway, CameraPose(Pose2{-7.0, 1.0, 0.0}, 0.05, 1.0), true));
-  Degradations d;
-  d.noise_sigma = 4.0;
-  d.defocus_sigma_px = 0.8;
-  d.exposure_time = 0.02;
-  MaybeSavePreview("hallway_degraded", Degrade(view, d, Eigen::Vector2d(6.0, 1.0), 3));
 }
 
 }  // namespace

@@ -1,12 +1,6 @@
 # The vision module: AprilTag detection (libapriltag), planar tag pose (OpenCV IPPE), camera
 # models and calibration files. Depends on the core only, never on sim or servo.
 
-# ViSP camera files are XML; libxml2 comes with libvisp-dev (libvisp-core-dev depends on
-# libxml2-dev). TEMPORARY here until cmake/dependencies.cmake finds it.
-if(NOT TARGET LibXml2::LibXml2)
-  find_package(LibXml2 REQUIRED)
-endif()
-
 add_library(vantage_vision
   calibration.cc
   detector.cc

@@ -1,10 +1,11 @@
 #include "render_command.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
-#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -32,10 +33,10 @@ size_t RobotIndex(const Scenario& scenario, int id) {
     if (scenario.robots[i].id == id) return i;
   }
   std::string ids;
-  for (const RobotSpec& r : scenario.robots) ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
-  VANTAGE_THROW_UNLESS(false, "--robot " << id << ": " << scenario.source << " has no robot "
-                                         << id << " (robots: " << (ids.empty() ? "none" : ids)
-                                         << ")");
+  for (const RobotSpec& r : scenario.robots)
+    ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
+  VANTAGE_THROW_UNLESS(false, "--robot " << id << ": " << scenario.source << " has no robot " << id
+                                         << " (robots: " << (ids.empty() ? "none" : ids) << ")");
   return 0;
 }
 
@@ -72,8 +73,8 @@ void RenderCamera(const Scenario& scenario, const sim::WorldState& world, const 
     image = sim::Degrade(image, scenario.degradations, Eigen::Vector2d::Zero(), seed);
   }
   WriteImage(image, f.out);
-  std::printf("wrote %s: robot %d's camera at t = %.3f s (%dx%d, %s%s)\n", f.out.c_str(),
-              f.robot, f.time, image.cols, image.rows, f.rgb ? "colour" : "grey",
+  std::printf("wrote %s: robot %d's camera at t = %.3f s (%dx%d, %s%s)\n", f.out.c_str(), f.robot,
+              f.time, image.cols, image.rows, f.rgb ? "colour" : "grey",
               f.clean ? ", no degradations" : "");
 }
 
@@ -87,7 +88,8 @@ void RenderMap(const Scenario& scenario, const sim::WorldState& world, const Ren
   }
   for (const sim::TargetState& t : world.targets) map.targets.push_back({t.id, t.X_WG});
   char title[256];
-  std::snprintf(title, sizeof(title), "%s at t = %.2f s", scenario.source.c_str(), f.time);
+  const std::string name = std::filesystem::path(scenario.source).filename().string();
+  std::snprintf(title, sizeof(title), "%s at t = %.2f s", name.c_str(), f.time);
   map.title = title;
   WriteMapPng(map, f.out);
   std::printf("wrote %s: top-down map at t = %.3f s\n", f.out.c_str(), f.time);

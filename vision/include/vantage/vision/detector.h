@@ -84,7 +84,8 @@ class TagDetector {
   /// @throws InputError naming the field and its value when `config` is out of range (see
   /// DetectorConfig), for an unknown family (listing the known ones), or when the decode table
   /// would exceed 256 MiB (naming the family, max_hamming and the size). Building the table
-  /// takes about 0.1 s for tag36h11 at 2 bits (measured), so make detectors once, not per frame.
+  /// takes 0.1-0.2 s for tag36h11 and 0.8 s for tagStandard41h12 at 2 bits (measured), so make
+  /// detectors once, not per frame.
   explicit TagDetector(const DetectorConfig& config = {});
   ~TagDetector();
   TagDetector(TagDetector&& other) noexcept;
