@@ -17,20 +17,12 @@
 
 #include <apriltag/apriltag.h>
 #include <apriltag/common/image_u8.h>
-#include <apriltag/tag16h5.h>
-#include <apriltag/tag25h9.h>
-#include <apriltag/tag36h10.h>
-#include <apriltag/tag36h11.h>
-#include <apriltag/tagCircle21h7.h>
-#include <apriltag/tagCircle49h12.h>
-#include <apriltag/tagCustom48h12.h>
-#include <apriltag/tagStandard41h12.h>
-#include <apriltag/tagStandard52h13.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "vantage/src/apriltag_families.h"
 #include "vantage/src/error.h"
 
 namespace vantage::vision {
@@ -146,31 +138,13 @@ TEST(DetectorTest, RealPhotoWithDecimationAndThreads) {
 // width_at_border; in our convention pixel column j covers u in [j - 0.5, j + 0.5], so the border's
 // left edge is at u = ox + scale * b - 0.5.
 
-struct Family {
-  const char* name;
-  apriltag_family_t* (*create)();
-  void (*destroy)(apriltag_family_t*);
-};
-
-const Family kFamilies[] = {
-    {"tag36h11", tag36h11_create, tag36h11_destroy},
-    {"tag25h9", tag25h9_create, tag25h9_destroy},
-    {"tag16h5", tag16h5_create, tag16h5_destroy},
-    {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
-    {"tagCircle49h12", tagCircle49h12_create, tagCircle49h12_destroy},
-    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
-    {"tagStandard52h13", tagStandard52h13_create, tagStandard52h13_destroy},
-    {"tagCustom48h12", tagCustom48h12_create, tagCustom48h12_destroy},
-    {"tag36h10", tag36h10_create, tag36h10_destroy},
-};
-
 struct SyntheticTag {
   cv::Mat image;                              // CV_8UC1, white background
   std::array<Eigen::Vector2d, 4> corners_px;  // exact, libapriltag's order
   Eigen::Vector2d center_px;                  // exact
 };
 
-SyntheticTag MakeSyntheticTag(const Family& family, int id, int scale, int ox, int oy,
+SyntheticTag MakeSyntheticTag(const AprilTagFamily& family, int id, int scale, int ox, int oy,
                               cv::Size size = {480, 360}) {
   apriltag_family_t* f = family.create();
   image_u8_t* bitmap = apriltag_to_image(f, id);
@@ -219,7 +193,8 @@ TEST(DetectorTest, SyntheticCornersAreExactInThePixelCentreConvention) {
     for (auto offset : {std::pair{40, 30}, std::pair{101, 77}, std::pair{250, 150}}) {
       SCOPED_TRACE(testing::Message()
                    << "id " << id << " at " << offset.first << ", " << offset.second);
-      const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], id, 20, offset.first, offset.second);
+      const SyntheticTag tag =
+          MakeSyntheticTag(kAprilTagFamilies[0], id, 20, offset.first, offset.second);
       const auto detections = detector.Detect(tag.image);
       ASSERT_EQ(detections.size(), 1u);
       EXPECT_EQ(detections[0].id, id);
@@ -245,10 +220,10 @@ TEST(DetectorTest, SyntheticCornersAreExactInThePixelCentreConvention) {
 
 TEST(DetectorTest, EveryFamilyIsSelectableByName) {
   std::vector<std::string> names;
-  for (const Family& f : kFamilies) names.push_back(f.name);
+  for (const AprilTagFamily& f : kAprilTagFamilies) names.push_back(f.name);
   EXPECT_EQ(TagFamilyNames(), names);
 
-  for (const Family& family : kFamilies) {
+  for (const AprilTagFamily& family : kAprilTagFamilies) {
     SCOPED_TRACE(family.name);
     const TagDetector detector(ConfigFor(family.name));
     EXPECT_EQ(detector.config().family, family.name);
@@ -263,7 +238,7 @@ TEST(DetectorTest, EveryFamilyIsSelectableByName) {
 }
 
 TEST(DetectorTest, OtherFamiliesAreNotDetected) {
-  const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], 5, 20, 60, 50);  // tag36h11
+  const SyntheticTag tag = MakeSyntheticTag(kAprilTagFamilies[0], 5, 20, 60, 50);  // tag36h11
   DetectorConfig config;
   config.family = "tag25h9";
   EXPECT_TRUE(TagDetector(config).Detect(tag.image).empty());
@@ -320,7 +295,7 @@ TEST(DetectorTest, RejectsImagesThatAreNotGrey8) {
 }
 
 TEST(DetectorTest, ImageViewsWithAStrideWork) {
-  const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], 42, 16, 150, 100);
+  const SyntheticTag tag = MakeSyntheticTag(kAprilTagFamilies[0], 42, 16, 150, 100);
   const cv::Rect roi(101, 67, 300, 250);  // odd offsets; rows keep the parent's stride
   const cv::Mat view = tag.image(roi);
   ASSERT_FALSE(view.isContinuous());
@@ -333,7 +308,7 @@ TEST(DetectorTest, ImageViewsWithAStrideWork) {
 }
 
 TEST(DetectorTest, BlurDoesNotTouchTheCallersImage) {
-  const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], 3, 20, 60, 50);
+  const SyntheticTag tag = MakeSyntheticTag(kAprilTagFamilies[0], 3, 20, 60, 50);
   const cv::Mat before = tag.image.clone();
   for (double sigma : {0.8, -0.8}) {
     DetectorConfig config;
@@ -346,7 +321,7 @@ TEST(DetectorTest, BlurDoesNotTouchTheCallersImage) {
 }
 
 TEST(DetectorTest, MinDecisionMarginFilters) {
-  const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], 3, 20, 60, 50);
+  const SyntheticTag tag = MakeSyntheticTag(kAprilTagFamilies[0], 3, 20, 60, 50);
   const auto all = TagDetector().Detect(tag.image);
   ASSERT_EQ(all.size(), 1u);
   DetectorConfig config;
@@ -372,7 +347,7 @@ TEST(DetectorTest, BlankImageHasNoTags) {
 }
 
 TEST(DetectorTest, MovesOwnership) {
-  const SyntheticTag tag = MakeSyntheticTag(kFamilies[0], 9, 20, 60, 50);
+  const SyntheticTag tag = MakeSyntheticTag(kAprilTagFamilies[0], 9, 20, 60, 50);
   DetectorConfig config;
   config.family = "tag36h11";
   config.decimate = 1.5;

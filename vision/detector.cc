@@ -6,40 +6,12 @@
 #include <utility>
 
 #include <apriltag/apriltag.h>
-#include <apriltag/tag16h5.h>
-#include <apriltag/tag25h9.h>
-#include <apriltag/tag36h10.h>
-#include <apriltag/tag36h11.h>
-#include <apriltag/tagCircle21h7.h>
-#include <apriltag/tagCircle49h12.h>
-#include <apriltag/tagCustom48h12.h>
-#include <apriltag/tagStandard41h12.h>
-#include <apriltag/tagStandard52h13.h>
 
+#include "vantage/src/apriltag_families.h"
 #include "vantage/src/error.h"
 
 namespace vantage::vision {
 namespace {
-
-struct FamilyFunctions {
-  const char* name;
-  apriltag_family_t* (*create)();
-  void (*destroy)(apriltag_family_t*);
-};
-
-// Every family Debian's libapriltag 3.3 ships. tag36h10 is kept for old prints (upstream
-// recommends tag36h11 over it).
-constexpr FamilyFunctions kFamilies[] = {
-    {"tag36h11", tag36h11_create, tag36h11_destroy},
-    {"tag25h9", tag25h9_create, tag25h9_destroy},
-    {"tag16h5", tag16h5_create, tag16h5_destroy},
-    {"tagCircle21h7", tagCircle21h7_create, tagCircle21h7_destroy},
-    {"tagCircle49h12", tagCircle49h12_create, tagCircle49h12_destroy},
-    {"tagStandard41h12", tagStandard41h12_create, tagStandard41h12_destroy},
-    {"tagStandard52h13", tagStandard52h13_create, tagStandard52h13_destroy},
-    {"tagCustom48h12", tagCustom48h12_create, tagCustom48h12_destroy},
-    {"tag36h10", tag36h10_create, tag36h10_destroy},
-};
 
 // The smallest family (tag16h5) is 8 cells wide with its white border: an image (after
 // decimation) narrower than 8 px cannot hold a tag at even 1 px per cell.
@@ -62,12 +34,6 @@ double DecodeTableBytes(const apriltag_family_t& family, int max_hamming) {
   return 3.0 * entries * 16.0;
 }
 
-std::string KnownFamilies() {
-  std::ostringstream out;
-  for (const FamilyFunctions& f : kFamilies) out << (&f == kFamilies ? "" : ", ") << f.name;
-  return out.str();
-}
-
 void Validate(const DetectorConfig& c) {
   VANTAGE_THROW_UNLESS(std::isfinite(c.decimate) && c.decimate >= 1.0,
                        "detector decimate is " << c.decimate);
@@ -85,7 +51,7 @@ void Validate(const DetectorConfig& c) {
 
 struct TagDetector::Impl {
   DetectorConfig config;
-  const FamilyFunctions* functions = nullptr;
+  const AprilTagFamily* functions = nullptr;
   apriltag_family_t* family = nullptr;
   apriltag_detector_t* detector = nullptr;
 
@@ -99,7 +65,7 @@ struct TagDetector::Impl {
 const std::vector<std::string>& TagFamilyNames() {
   static const std::vector<std::string>* names = [] {
     auto* list = new std::vector<std::string>();
-    for (const FamilyFunctions& f : kFamilies) list->push_back(f.name);
+    for (const AprilTagFamily& f : kAprilTagFamilies) list->push_back(f.name);
     return list;
   }();
   return *names;
@@ -108,12 +74,10 @@ const std::vector<std::string>& TagFamilyNames() {
 TagDetector::TagDetector(const DetectorConfig& config) : impl_(std::make_unique<Impl>()) {
   Validate(config);
   impl_->config = config;
-  for (const FamilyFunctions& f : kFamilies) {
-    if (config.family == f.name) impl_->functions = &f;
-  }
+  impl_->functions = FindAprilTagFamily(config.family);
   VANTAGE_THROW_UNLESS(
       impl_->functions != nullptr,
-      "detector family is \"" << config.family << "\"; known families: " << KnownFamilies());
+      "detector family is \"" << config.family << "\"; known families: " << AprilTagFamilyList());
   impl_->family = impl_->functions->create();
   VANTAGE_DEMAND(impl_->family != nullptr);
   const double table_bytes = DecodeTableBytes(*impl_->family, config.max_hamming);
