@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -13,6 +14,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vantage/src/calibration.h"
 #include "vantage/src/error.h"
 
 namespace vantage {
@@ -453,9 +455,47 @@ void ReadRegion(const YAML::Node& node, Context& context) {
   if (node["entrances"].IsDefined()) ReadEntrances(node["entrances"], context);
 }
 
+// A calibration file named relative to the scenario file, unless absolute.
+std::string ResolveBeside(const std::string& source, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(source).parent_path() / p).string();
+}
+
+void ReadCalibration(const YAML::Node& node, Scenario& scenario, Problems& problems) {
+  for (const char* key : {"width", "height", "fx", "fy", "cx", "cy"}) {
+    if (node[key].IsDefined()) {
+      problems.Add(node[key], std::string("camera.") + key,
+                   "give either camera.calibration or the intrinsics, not both");
+    }
+  }
+  std::string path;
+  try {
+    path = node["calibration"].as<std::string>();
+  } catch (const YAML::Exception&) {
+    problems.Add(node["calibration"], "camera.calibration", "expected a file path");
+    return;
+  }
+  const std::string resolved = ResolveBeside(problems.source(), path);
+  const bool xml = std::filesystem::path(resolved).extension() == ".xml";
+  try {
+    const CameraModel model = xml ? LoadVispCameraXml(resolved) : LoadCameraYaml(resolved);
+    scenario.camera = model.intrinsics;
+    scenario.camera_distortion = model.distortion;
+  } catch (const InputError& e) {
+    problems.Add(node["calibration"], "camera.calibration", e.what());
+  }
+}
+
 void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) {
-  if (!CheckKeys(node, "camera", {"width", "height", "fx", "fy", "cx", "cy", "frame_rate"},
+  if (!CheckKeys(node, "camera",
+                 {"width", "height", "fx", "fy", "cx", "cy", "frame_rate", "calibration"},
                  problems)) {
+    return;
+  }
+  ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems, Positive);
+  if (node["calibration"].IsDefined()) {
+    ReadCalibration(node, scenario, problems);
     return;
   }
   CameraIntrinsics camera;
@@ -466,7 +506,6 @@ void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) 
   ReadInt(node, "camera", "height", camera.height, problems);
   ReadNumber(node, "camera", "fx", camera.fx, problems, Positive);
   ReadNumber(node, "camera", "fy", camera.fy, problems, Positive);
-  ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems, Positive);
   // Without cx, cy the principal point is the image centre (pixel-centre convention).
   camera.cx = 0.5 * (camera.width - 1);
   camera.cy = 0.5 * (camera.height - 1);

@@ -2,7 +2,7 @@
 // YAML files written to a temporary folder and loaded exactly, ViSP's distortion converted to
 // OpenCV's, projection through the distortion, and error messages naming file, line and field.
 
-#include "vantage/vision/calibration.h"
+#include "vantage/src/calibration.h"
 
 #include <cmath>
 #include <cstdio>

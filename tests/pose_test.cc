@@ -19,7 +19,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "vantage/src/error.h"
-#include "vantage/vision/calibration.h"
+#include "vantage/src/calibration.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {

@@ -11,7 +11,7 @@
 
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
-#include "vantage/vision/calibration.h"
+#include "vantage/src/calibration.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/pose.h"
 

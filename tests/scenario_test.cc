@@ -3,7 +3,10 @@
 
 #include "vantage/src/scenario.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -977,6 +980,48 @@ TEST(LoadScenarioTest, DocumentedSimulationExampleParses) {
   EXPECT_EQ(s.robots.size(), 2u);
   EXPECT_EQ(s.entrances.size(), 1u);
   EXPECT_EQ(s.parameters.seed, 42u);
+}
+
+}  // namespace
+}  // namespace vantage
+
+namespace vantage {
+namespace {
+
+// A camera named by a calibration file beside the scenario: ROS YAML with distortion.
+TEST(ParseScenarioTest, CameraFromACalibrationFileBesideTheScenario) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("vantage_scenario_calib_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "cam.yaml") << "image_width: 800\nimage_height: 600\n"
+                                     "camera_matrix: {rows: 3, cols: 3, data: [700, 0, 401.5, 0, "
+                                     "710, 298.5, 0, 0, 1]}\n"
+                                     "distortion_coefficients: {rows: 1, cols: 5, data: [-0.1, "
+                                     "0.02, 0.001, -0.002, 0]}\n";
+  const std::string yaml =
+      std::string(kRegion) + "camera: {calibration: cam.yaml, frame_rate: 15}\n";
+  const Scenario s = ParseScenario(yaml, (dir / "room.yaml").string());
+  ASSERT_TRUE(s.camera.has_value());
+  EXPECT_EQ(s.camera->width, 800);
+  EXPECT_EQ(s.camera->height, 600);
+  EXPECT_DOUBLE_EQ(s.camera->fx, 700.0);
+  EXPECT_DOUBLE_EQ(s.camera->fy, 710.0);
+  EXPECT_DOUBLE_EQ(s.camera->cx, 401.5);
+  EXPECT_DOUBLE_EQ(s.camera->cy, 298.5);
+  EXPECT_DOUBLE_EQ(s.frame_rate, 15.0);
+  ASSERT_EQ(s.camera_distortion.size(), 5u);
+  EXPECT_DOUBLE_EQ(s.camera_distortion[0], -0.1);
+  EXPECT_DOUBLE_EQ(s.camera_distortion[3], -0.002);
+
+  const std::string both =
+      ParseError(std::string(kRegion) + "camera: {calibration: cam.yaml, fx: 600}\n",
+                 (dir / "both.yaml").string());
+  EXPECT_THAT(both, ::testing::HasSubstr("camera.fx: give either camera.calibration"));
+  const std::string missing = ParseError(
+      std::string(kRegion) + "camera: {calibration: nope.yaml}\n", (dir / "missing.yaml").string());
+  EXPECT_THAT(missing, ::testing::HasSubstr("camera.calibration"));
+  EXPECT_THAT(missing, ::testing::HasSubstr("nope.yaml"));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

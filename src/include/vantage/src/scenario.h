@@ -64,13 +64,13 @@ enum class TrajectoryKind {
 /// A target's trajectory. Plain value; the fields used depend on `kind`.
 struct TrajectorySpec {
   TrajectoryKind kind = TrajectoryKind::kConstantVelocity;  ///< the model
-  Vector2 start{0.0, 0.0};              ///< position at t = 0 (m)
-  Vector2 velocity{0.0, 0.0};           ///< kConstantVelocity: velocity (m/s)
-  std::vector<Vector2> waypoints;       ///< kWaypoints: points after start (m)
-  std::vector<double> speeds;           ///< kWaypoints: one speed per leg (m/s), or one for all
-  double speed = 0.0;                   ///< kRandom: speed (m/s)
-  double heading = 0.0;                 ///< kRandom: initial heading (rad)
-  double manoeuvre_index = 0.0;         ///< kRandom: heading noise (rad/s^0.5). >= 0.
+  Vector2 start{0.0, 0.0};                                  ///< position at t = 0 (m)
+  Vector2 velocity{0.0, 0.0};                               ///< kConstantVelocity: velocity (m/s)
+  std::vector<Vector2> waypoints;                           ///< kWaypoints: points after start (m)
+  std::vector<double> speeds;    ///< kWaypoints: one speed per leg (m/s), or one for all
+  double speed = 0.0;            ///< kRandom: speed (m/s)
+  double heading = 0.0;          ///< kRandom: initial heading (rad)
+  double manoeuvre_index = 0.0;  ///< kRandom: heading noise (rad/s^0.5). >= 0.
   /// The facing direction phi: when absent the target faces its direction of travel (and keeps
   /// its last one when it stops); when given it faces this fixed angle (rad).
   std::optional<double> facing;
@@ -88,42 +88,45 @@ enum class Kinematics { kHolonomic, kUnicycle };
 
 /// A camera robot of a scenario.
 struct RobotSpec {
-  int id = 0;                              ///< unique robot id
-  Pose2 start;                             ///< base pose at t = 0 in W (m, rad)
+  int id = 0;                                      ///< unique robot id
+  Pose2 start;                                     ///< base pose at t = 0 in W (m, rad)
   Kinematics kinematics = Kinematics::kHolonomic;  ///< the paper assumes holonomic
-  double max_speed = 0.6;                  ///< base speed limit (m/s). > 0.
-  double max_acceleration = 1.0;           ///< base acceleration limit (m/s^2). > 0.
-  double max_turn_rate = 2.0;              ///< unicycle heading rate limit (rad/s). > 0.
-  double pan_start = 0.0;                  ///< pan angle at t = 0, relative to the base (rad)
-  double pan_min = -M_PI;                  ///< pan lower limit (rad)
-  double pan_max = M_PI;                   ///< pan upper limit (rad), > pan_min
-  double pan_max_rate = 2.0;               ///< pan rate limit (rad/s). > 0.
-  double mount_height = 0.5;               ///< camera optical centre above the floor (m). > 0.
-  EnergyModel energy;                      ///< battery model
-  double charge = -1.0;                    ///< initial charge (J); negative means full
+  double max_speed = 0.6;                          ///< base speed limit (m/s). > 0.
+  double max_acceleration = 1.0;                   ///< base acceleration limit (m/s^2). > 0.
+  double max_turn_rate = 2.0;                      ///< unicycle heading rate limit (rad/s). > 0.
+  double pan_start = 0.0;     ///< pan angle at t = 0, relative to the base (rad)
+  double pan_min = -M_PI;     ///< pan lower limit (rad)
+  double pan_max = M_PI;      ///< pan upper limit (rad), > pan_min
+  double pan_max_rate = 2.0;  ///< pan rate limit (rad/s). > 0.
+  double mount_height = 0.5;  ///< camera optical centre above the floor (m). > 0.
+  EnergyModel energy;         ///< battery model
+  double charge = -1.0;       ///< initial charge (J); negative means full
 };
 
 /// Image degradations applied to rendered images (all off by default).
 struct Degradations {
-  double noise_sigma = 0.0;         ///< Gaussian noise standard deviation (grey levels, 0-255)
-  double defocus_sigma_px = 0.0;    ///< Gaussian defocus blur standard deviation (px)
-  double exposure_time = 0.0;       ///< exposure (s) for motion blur; 0 disables it
-  double gain = 1.0;                ///< exposure/gain multiplier on intensities. > 0.
+  double noise_sigma = 0.0;       ///< Gaussian noise standard deviation (grey levels, 0-255)
+  double defocus_sigma_px = 0.0;  ///< Gaussian defocus blur standard deviation (px)
+  double exposure_time = 0.0;     ///< exposure (s) for motion blur; 0 disables it
+  double gain = 1.0;              ///< exposure/gain multiplier on intensities. > 0.
 };
 
 /// A parsed, validated scenario. Plain value.
 struct Scenario {
-  std::string source;                      ///< file path (or name) it was read from
-  Region region;                           ///< boundary and obstacles, validated
-  double wall_height = 2.5;                ///< height of the boundary walls (m), for rendering
+  std::string source;        ///< file path (or name) it was read from
+  Region region;             ///< boundary and obstacles, validated
+  double wall_height = 2.5;  ///< height of the boundary walls (m), for rendering
   /// Entrances and exits: segments on the boundary where targets may enter or leave (m).
   std::vector<std::pair<Vector2, Vector2>> entrances;
   std::optional<CameraIntrinsics> camera;  ///< the cameras' intrinsics, when given
-  double frame_rate = 30.0;                ///< camera frames per second (Hz). > 0.
-  ScenarioParameters parameters;           ///< defaults where the file is silent
-  Degradations degradations;               ///< image degradations
-  std::vector<TargetSpec> targets;         ///< the targets
-  std::vector<RobotSpec> robots;           ///< the camera robots
+  /// Lens distortion of camera.calibration (OpenCV order k1 k2 p1 p2 [k3 ...]); empty for a
+  /// pinhole camera. The renderer draws the pinhole image; the vision module undistorts.
+  std::vector<double> camera_distortion;
+  double frame_rate = 30.0;         ///< camera frames per second (Hz). > 0.
+  ScenarioParameters parameters;    ///< defaults where the file is silent
+  Degradations degradations;        ///< image degradations
+  std::vector<TargetSpec> targets;  ///< the targets
+  std::vector<RobotSpec> robots;    ///< the camera robots
 };
 
 /// Parses YAML text. `source` names it in messages ("file.yaml:12: ...").

@@ -20,7 +20,7 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/vision/calibration.h"
+#include "vantage/src/calibration.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {

@@ -1,4 +1,4 @@
-#include "vantage/vision/calibration.h"
+#include "vantage/src/calibration.h"
 
 #include <cerrno>
 #include <cmath>
@@ -18,7 +18,7 @@
 
 #include "vantage/src/error.h"
 
-namespace vantage::vision {
+namespace vantage {
 namespace {
 
 // "<source>:<line>: <field>: <problem>", the format of scenario errors (docs/scenario.md).
@@ -196,7 +196,10 @@ CameraModel CameraModelFromIntrinsics(const CameraIntrinsics& intrinsics) {
 CameraModel CameraModelFromScenario(const Scenario& scenario) {
   VANTAGE_THROW_UNLESS(scenario.camera.has_value(),
                        scenario.source << ": camera: missing; the scenario gives no intrinsics");
-  return CameraModelFromIntrinsics(*scenario.camera);
+  CameraModel model = CameraModelFromIntrinsics(*scenario.camera);
+  model.distortion = scenario.camera_distortion;
+  ValidateCameraModel(model, scenario.source + ": camera");
+  return model;
 }
 
 Eigen::Vector2d Project(const CameraModel& camera, const Eigen::Vector3d& p_C) {
@@ -491,4 +494,4 @@ CameraModel LoadCameraYaml(const std::string& path) {
   return ParseCameraYaml(ReadFile(path), path);
 }
 
-}  // namespace vantage::vision
+}  // namespace vantage

@@ -24,7 +24,7 @@
 #include "vantage/src/camera.h"
 #include "vantage/src/scenario.h"
 
-namespace vantage::vision {
+namespace vantage {
 
 /// A calibrated camera: pinhole intrinsics and OpenCV's distortion coefficients. Plain value.
 struct CameraModel {
@@ -117,4 +117,4 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
 /// @throws InputError when the file cannot be read, or as ParseCameraYaml.
 CameraModel LoadCameraYaml(const std::string& path);
 
-}  // namespace vantage::vision
+}  // namespace vantage
