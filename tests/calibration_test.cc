@@ -12,6 +12,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "input_error.h"
+
 #include "vantage/src/error.h"
 #include "vantage/src/scenario.h"
 
@@ -20,16 +22,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string InputErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using vantage::test::InputErrorOf;
 
 // Writes `text` to a file in the test temp folder; returns its path.
 std::string WriteTemp(const std::string& name, const std::string& text) {

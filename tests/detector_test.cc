@@ -19,8 +19,10 @@
 #include <apriltag/common/image_u8.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "input_error.h"
 
 #include "vantage/src/apriltag_families.h"
 #include "vantage/src/error.h"
@@ -32,17 +34,7 @@ using ::testing::HasSubstr;
 
 const std::string kDataDir = VANTAGE_SHARED_DIR "/data/visp-apriltag";
 
-// Returns the InputError message `f` throws, or fails the test.
-template <typename F>
-std::string InputErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using vantage::test::InputErrorOf;
 
 // ---------------------------------------------------------------------------------------------
 // The real photograph

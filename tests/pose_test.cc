@@ -16,10 +16,12 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
 
-#include "vantage/src/error.h"
+#include <opencv2/imgcodecs.hpp>
+#include "input_error.h"
+
 #include "vantage/src/calibration.h"
+#include "vantage/src/error.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {
@@ -36,16 +38,7 @@ double RotationError(const Eigen::Matrix3d& R_a, const Eigen::Matrix3d& R_b) {
   return Eigen::AngleAxisd(R_a.transpose() * R_b).angle();
 }
 
-template <typename F>
-std::string InputErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
+using vantage::test::InputErrorOf;
 
 CameraModel Pinhole() { return CameraModel{CameraIntrinsics{}, {}}; }  // 640x480, f 600
 
