@@ -39,3 +39,4 @@ vantage_test(detector_test vantage::vision PkgConfig::APRILTAG ${APRILTAG_UTILS_
 vantage_test(pose_test vantage::vision opencv_imgcodecs)
 vantage_test(calibration_test vantage::vision)
 vantage_test(render_pose_test vantage::vision vantage::sim)
+vantage_test(facing_test vantage::vision vantage::sim)

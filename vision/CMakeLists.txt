@@ -4,6 +4,7 @@
 
 add_library(vantage_vision
   detector.cc
+  facing.cc
   pose.cc
 )
 add_library(vantage::vision ALIAS vantage_vision)
