@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "input_error.h"
+
 #include "vantage/src/error.h"
 
 namespace vantage {
@@ -32,17 +34,7 @@ Polygon UShape() {
   return Polygon{{{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}};
 }
 
-// Returns the message of the InputError that `f` throws, or fails the test.
-template <typename F>
-std::string InputErrorMessage(F f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return "";
-}
+using test::InputErrorOf;
 
 // ---------------------------------------------------------------------------------------------
 // Angles and vectors
@@ -191,18 +183,18 @@ TEST(ValidatePolygonTest, AcceptsSimplePolygons) {
 }
 
 TEST(ValidatePolygonTest, TooFewVertices) {
-  const std::string msg = InputErrorMessage([] {
+  const std::string msg = InputErrorOf([] {
     ValidatePolygon(Polygon{{{0, 0}, {1, 0}}}, "obstacle 3");
   });
   EXPECT_THAT(msg, HasSubstr("obstacle 3"));
   EXPECT_THAT(msg, HasSubstr("has 2 vertices"));
-  EXPECT_THAT(InputErrorMessage([] { ValidatePolygon(Polygon{}, "boundary"); }),
+  EXPECT_THAT(InputErrorOf([] { ValidatePolygon(Polygon{}, "boundary"); }),
               HasSubstr("boundary has 0 vertices"));
 }
 
 TEST(ValidatePolygonTest, NanVertex) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  const std::string msg = InputErrorMessage([nan] {
+  const std::string msg = InputErrorOf([nan] {
     ValidatePolygon(Polygon{{{0, 0}, {1, 0}, {nan, 1}}}, "pillar");
   });
   EXPECT_THAT(msg, HasSubstr("pillar"));
@@ -211,7 +203,7 @@ TEST(ValidatePolygonTest, NanVertex) {
 }
 
 TEST(ValidatePolygonTest, ZeroArea) {
-  const std::string msg = InputErrorMessage([] {
+  const std::string msg = InputErrorOf([] {
     ValidatePolygon(Polygon{{{0, 0}, {1, 1}, {2, 2}}}, "wall");
   });
   EXPECT_THAT(msg, HasSubstr("wall"));
@@ -221,12 +213,12 @@ TEST(ValidatePolygonTest, ZeroArea) {
 TEST(ValidatePolygonTest, SelfIntersectingBowTie) {
   // (0,0)-(2,2) crosses (2,0)-(0,1) at (2/3, 2/3); signed area -1 m^2, so only the crossing check
   // can reject it. (A symmetric bow-tie has area 0 and fails the area check first.)
-  const std::string msg = InputErrorMessage([] {
+  const std::string msg = InputErrorOf([] {
     ValidatePolygon(Polygon{{{0, 0}, {2, 2}, {2, 0}, {0, 1}}}, "shelf");
   });
   EXPECT_THAT(msg, HasSubstr("shelf"));
   EXPECT_THAT(msg, HasSubstr("edges 1 and 3 intersect"));
-  const std::string symmetric = InputErrorMessage([] {
+  const std::string symmetric = InputErrorOf([] {
     ValidatePolygon(Polygon{{{0, 0}, {1, 1}, {1, 0}, {0, 1}}}, "bow-tie");
   });
   EXPECT_THAT(symmetric, HasSubstr("bow-tie"));
@@ -247,15 +239,15 @@ TEST(MakeObstacleTest, CachesConvexityAndBounds) {
 }
 
 TEST(MakeObstacleTest, NonPositiveHeightThrows) {
-  const std::string zero = InputErrorMessage([] { MakeObstacle(Square(0, 0, 1), 0.0, "pillar"); });
+  const std::string zero = InputErrorOf([] { MakeObstacle(Square(0, 0, 1), 0.0, "pillar"); });
   EXPECT_THAT(zero, HasSubstr("pillar height is 0 m"));
   const std::string negative =
-      InputErrorMessage([] { MakeObstacle(Square(0, 0, 1), -1.5, "obstacle 2"); });
+      InputErrorOf([] { MakeObstacle(Square(0, 0, 1), -1.5, "obstacle 2"); });
   EXPECT_THAT(negative, HasSubstr("obstacle 2 height is -1.5 m"));
   EXPECT_THROW(MakeObstacle(Square(0, 0, 1), std::numeric_limits<double>::infinity(), "p"),
                InputError);
   // The polygon is validated too.
-  EXPECT_THAT(InputErrorMessage([] {
+  EXPECT_THAT(InputErrorOf([] {
                 MakeObstacle(Polygon{{{0, 0}}}, 1.0, "obstacle 4");
               }),
               HasSubstr("obstacle 4 has 1 vertices"));
@@ -272,10 +264,10 @@ TEST(MakeBoxRegionTest, BuildsRectangle) {
 }
 
 TEST(MakeBoxRegionTest, InvertedBoundsThrow) {
-  const std::string msg = InputErrorMessage([] { MakeBoxRegion(5, -4, -5, 4); });
+  const std::string msg = InputErrorOf([] { MakeBoxRegion(5, -4, -5, 4); });
   EXPECT_THAT(msg, HasSubstr("bounds"));
   EXPECT_THAT(msg, HasSubstr("5,-4,-5,4"));
-  EXPECT_THAT(InputErrorMessage([] { MakeBoxRegion(0, 1, 1, 1); }), HasSubstr("bounds"));
+  EXPECT_THAT(InputErrorOf([] { MakeBoxRegion(0, 1, 1, 1); }), HasSubstr("bounds"));
   EXPECT_THROW(MakeBoxRegion(0, 0, std::numeric_limits<double>::quiet_NaN(), 1), InputError);
 }
 
@@ -284,7 +276,7 @@ TEST(ValidateRegionTest, ObstacleOutsideBoundaryThrows) {
   region.obstacles.push_back(MakeObstacle(Square(1, 1, 1), 1.0, "a"));
   EXPECT_NO_THROW(ValidateRegion(region));
   region.obstacles.push_back(MakeObstacle(Square(3.5, 1, 1), 1.0, "b"));
-  const std::string msg = InputErrorMessage([&region] { ValidateRegion(region); });
+  const std::string msg = InputErrorOf([&region] { ValidateRegion(region); });
   EXPECT_THAT(msg, HasSubstr("obstacle 2"));
   EXPECT_THAT(msg, HasSubstr("(4.5, 1) is outside the boundary"));
 }
@@ -295,7 +287,7 @@ TEST(ValidateRegionTest, ObstacleSpanningNotchOfUShapeThrows) {
   region.boundary = UShape();
   region.obstacles.push_back(
       MakeObstacle(Polygon{{{0.5, 2.0}, {2.5, 2.0}, {2.5, 2.5}, {0.5, 2.5}}}, 1.0, "bridge"));
-  const std::string msg = InputErrorMessage([&region] { ValidateRegion(region); });
+  const std::string msg = InputErrorOf([&region] { ValidateRegion(region); });
   EXPECT_THAT(msg, HasSubstr("obstacle 1"));
   EXPECT_THAT(msg, HasSubstr("outside the boundary"));
 }
