@@ -16,6 +16,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
+  app.name("vantage");
   app.require_subcommand(1);
   vantage::cli::AddPlacementCommand(app);
   vantage::cli::AddScheduleCommand(app);
