@@ -8,33 +8,14 @@
 
 #include "vantage/src/energy.h"
 #include "vantage/src/error.h"
+#include "vantage/src/random.h"
 
 namespace vantage::sim {
 namespace {
 
-// splitmix64's output function: a bijection of 64-bit integers that mixes every bit.
-std::uint64_t Mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-// A uniform number in [0, 1) from a splitmix64 generator state.
-double NextUniform(std::uint64_t& state) {
-  state += 0x9E3779B97F4A7C15ull;
-  return static_cast<double>(Mix(state) >> 11) * 0x1.0p-53;
-}
-
-// A standard normal number (Box-Muller).
-double NextGaussian(std::uint64_t& state) {
-  const double u1 = std::max(NextUniform(state), 1e-300);
-  const double u2 = NextUniform(state);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
 // The initial generator state of a random target: distinct for every (seed, id) pair.
 std::uint64_t TargetSeed(std::uint32_t seed, int id) {
-  return Mix((std::uint64_t{seed} << 32) | static_cast<std::uint32_t>(id));
+  return Mix64((std::uint64_t{seed} << 32) | static_cast<std::uint32_t>(id));
 }
 
 // True when a body may move straight from `a` to `b`: `b` is free and the segment meets no

@@ -4,23 +4,10 @@
 #include <cmath>
 
 #include "vantage/src/error.h"
+#include "vantage/src/random.h"
 
 namespace vantage {
 namespace {
-
-// A small, copyable generator state so the run state stays a plain value (splitmix64).
-double NextGaussian(std::uint64_t& state) {
-  auto next = [&state]() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-  };
-  // Box-Muller.
-  const double u1 = std::max(next(), 1e-300);
-  const double u2 = next();
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
 
 void MoveTarget(TargetEstimate& t, const Region& region, double dt, double manoeuvre,
                 std::uint64_t& rng) {
