@@ -4,6 +4,7 @@ add_library(vantage_core
   camera.cc
   energy.cc
   evaluation.cc
+  frames.cc
   geometry.cc
   kinematic.cc
   metrics.cc

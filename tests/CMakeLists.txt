@@ -40,3 +40,5 @@ vantage_test(pose_test vantage::vision opencv_imgcodecs)
 vantage_test(calibration_test vantage::vision)
 vantage_test(render_pose_test vantage::vision vantage::sim)
 vantage_test(facing_test vantage::vision vantage::sim)
+
+# Servo tests (servo/): appended below this line.

@@ -29,7 +29,7 @@ Eigen::Isometry3d CameraLookingAtTag(const Eigen::Isometry3d& X_WT, double dista
   const double normal = std::atan2(outward.y(), outward.x());
   const Vector2 p_WC = X_WT.translation().head<2>() + distance * UnitVector(normal + yaw);
   const Vector2 to_tag = X_WT.translation().head<2>() - p_WC;
-  return sim::CameraPose(Pose2{p_WC.x(), p_WC.y(), std::atan2(to_tag.y(), to_tag.x())}, 0.0,
+  return CameraPose(Pose2{p_WC.x(), p_WC.y(), std::atan2(to_tag.y(), to_tag.x())}, 0.0,
                          X_WT.translation().z());
 }
 
@@ -38,9 +38,9 @@ TEST(FacingTest, ExactFromEveryFaceAndHeading) {
   body.tags = {TagSpec{0, Face::kFront, 0.2, 1.2}, TagSpec{1, Face::kLeft, 0.2, 1.2},
                TagSpec{2, Face::kBack, 0.2, 1.2}, TagSpec{3, Face::kRight, 0.2, 1.2}};
   for (double phi : {0.0, 0.7, -2.0, 3.1}) {
-    const Eigen::Isometry3d X_WG = sim::TargetPose(Pose2{1.0, -2.0, phi});
+    const Eigen::Isometry3d X_WG = TargetPose(Pose2{1.0, -2.0, phi});
     for (const TagSpec& tag : body.tags) {
-      const Eigen::Isometry3d X_WT = X_WG * sim::TagPoseInTarget(body, tag);
+      const Eigen::Isometry3d X_WT = X_WG * TagPoseInTarget(body, tag);
       for (double yaw : {-0.8, 0.0, 0.5}) {
         const Eigen::Isometry3d X_WC = CameraLookingAtTag(X_WT, 2.5, yaw);
         const Eigen::Isometry3d X_CT = X_WC.inverse() * X_WT;
@@ -74,11 +74,11 @@ TEST(FacingTest, FromRenderedImages) {
   sim::RenderTarget target;
   target.id = 1;
   const double phi = 0.4;
-  target.X_WG = sim::TargetPose(Pose2{1.0, 0.5, phi});
+  target.X_WG = TargetPose(Pose2{1.0, 0.5, phi});
   target.body.tags.push_back(TagSpec{7, Face::kFront, 0.2, 0.5});
   scene.targets.push_back(target);
   const Eigen::Isometry3d X_WT =
-      target.X_WG * sim::TagPoseInTarget(target.body, target.body.tags[0]);
+      target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
   const CameraIntrinsics k;
   sim::Renderer renderer(k);
   const TagDetector detector;

@@ -46,18 +46,18 @@ View MakeView(double distance, double yaw) {
   view.scene.region = MakeBoxRegion(-8.0, -8.0, 8.0, 8.0);
   sim::RenderTarget target;
   target.id = 1;
-  target.X_WG = sim::TargetPose(Pose2{1.0, 0.5, 0.0});
+  target.X_WG = TargetPose(Pose2{1.0, 0.5, 0.0});
   target.body.tags.push_back(TagSpec{kTagId, Face::kFront, kTagSize, kTagHeight});
   view.scene.targets.push_back(target);
 
   const Eigen::Isometry3d X_WT =
-      target.X_WG * sim::TagPoseInTarget(target.body, target.body.tags[0]);
+      target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
   const Eigen::Vector3d p_WT = X_WT.translation();
   const Eigen::Vector3d outward = -X_WT.linear().col(2);
   const double normal = std::atan2(outward.y(), outward.x());
   const Eigen::Vector2d p_WC = p_WT.head<2>() + distance * UnitVector(normal + yaw);
   const double heading = std::atan2(p_WT.y() - p_WC.y(), p_WT.x() - p_WC.x());
-  view.X_WC = sim::CameraPose(Pose2{p_WC.x(), p_WC.y(), heading}, 0.0, kTagHeight);
+  view.X_WC = CameraPose(Pose2{p_WC.x(), p_WC.y(), heading}, 0.0, kTagHeight);
   view.X_CT = view.X_WC.inverse() * X_WT;
   return view;
 }

@@ -6,21 +6,6 @@
 
 namespace vantage::vision {
 
-double FaceDirection(Face face) {
-  switch (face) {
-    case Face::kFront:
-      return 0.0;
-    case Face::kLeft:
-      return M_PI / 2;
-    case Face::kBack:
-      return M_PI;
-    case Face::kRight:
-      return -M_PI / 2;
-  }
-  VANTAGE_DEMAND(false);
-  return 0.0;
-}
-
 double FacingFromTag(const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CT, Face face) {
   const Eigen::Vector3d outward_W = -(X_WC.linear() * X_CT.linear()).col(2);
   const double horizontal = outward_W.head<2>().norm();

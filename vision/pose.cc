@@ -48,12 +48,6 @@ Eigen::Isometry3d ToIsometry(const cv::Mat& rvec, const cv::Mat& tvec) {
 
 }  // namespace
 
-std::array<Eigen::Vector3d, 4> TagCornersInTag(double tag_size) {
-  const double h = 0.5 * tag_size;
-  return {Eigen::Vector3d(-h, h, 0.0), Eigen::Vector3d(h, h, 0.0), Eigen::Vector3d(h, -h, 0.0),
-          Eigen::Vector3d(-h, -h, 0.0)};
-}
-
 std::vector<TagPose> EstimateTagPoses(const std::array<Eigen::Vector2d, 4>& corners_px,
                                       double tag_size, const CameraModel& camera) {
   VANTAGE_THROW_UNLESS(std::isfinite(tag_size) && tag_size > 0.0,

@@ -9,14 +9,11 @@
 #include <Eigen/Geometry>
 
 #include "vantage/src/evaluation.h"
+#include "vantage/src/frames.h"
 #include "vantage/src/geometry.h"
 #include "vantage/src/scenario.h"
 
 namespace vantage::vision {
-
-/// The direction (rad, counter-clockwise from G's x) of a face's outward normal: front 0, left
-/// pi/2, back pi, right -pi/2.
-double FaceDirection(Face face);
 
 /// The target's facing angle phi in W (rad, in (-pi, pi]): the outward normal of the tag (-z_T)
 /// expressed in W, taken on the floor plane, turned back by the face's direction.

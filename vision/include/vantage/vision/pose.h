@@ -21,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include "vantage/src/calibration.h"
+#include "vantage/src/frames.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {
@@ -34,11 +35,6 @@ struct TagPose {
   /// this divided by sqrt(2), an RMS per coordinate.)
   double reprojection_error_px = 0.0;
 };
-
-/// The black border's corners of a tag of `tag_size` (m) in T, in libapriltag's detection order,
-/// which is also the order SOLVEPNP_IPPE_SQUARE requires: (-s/2, +s/2, 0), (+s/2, +s/2, 0),
-/// (+s/2, -s/2, 0), (-s/2, -s/2, 0) (m).
-std::array<Eigen::Vector3d, 4> TagCornersInTag(double tag_size);
 
 /// Both planar pose solutions of a square tag of `tag_size` (m, across the black border,
 /// libapriltag's "tagsize") whose corners, in TagCornersInTag's order, were seen at `corners_px`
