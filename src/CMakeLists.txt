@@ -12,6 +12,7 @@ add_library(vantage_core
   plot.cc
   scenario.cc
   scheduler.cc
+  tag_bundle.cc
 )
 add_library(vantage::core ALIAS vantage_core)
 target_include_directories(vantage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

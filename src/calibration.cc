@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <filesystem>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -492,6 +493,11 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
 
 CameraModel LoadCameraYaml(const std::string& path) {
   return ParseCameraYaml(ReadFile(path), path);
+}
+
+CameraModel LoadCalibration(const std::string& path) {
+  const bool xml = std::filesystem::path(path).extension() == ".xml";
+  return xml ? LoadVispCameraXml(path) : LoadCameraYaml(path);
 }
 
 }  // namespace vantage

@@ -117,4 +117,9 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
 /// @throws InputError when the file cannot be read, or as ParseCameraYaml.
 CameraModel LoadCameraYaml(const std::string& path);
 
+/// Loads a calibration file by its extension: ".xml" as a ViSP camera file (LoadVispCameraXml,
+/// preferring the model with distortion), anything else as YAML (LoadCameraYaml).
+/// @throws InputError as those.
+CameraModel LoadCalibration(const std::string& path);
+
 }  // namespace vantage
