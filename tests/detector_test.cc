@@ -70,7 +70,10 @@ TEST(DetectorTest, RealPhotoFindsTheTwelveTagsAtViSPsCorners) {
   const auto reference = ReadReferenceCorners(corners_path);
   ASSERT_EQ(reference.size(), 12u);
 
-  const TagDetector detector;  // tag36h11, decimate 1, no blur, edges refined: ViSP's settings
+  // tag36h11, decimate 1, no blur, edges refined: ViSP's settings; libapriltag's own corners.
+  DetectorConfig config;
+  config.subpixel_corners = false;
+  const TagDetector detector(config);
   const std::vector<TagDetection> detections = detector.Detect(image);
   std::vector<int> ids;
   for (const TagDetection& d : detections) ids.push_back(d.id);

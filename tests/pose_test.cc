@@ -330,39 +330,54 @@ TEST(PoseTest, RealPhotoPosesMatchViSPsReference) {
   constexpr double kTagSize = 0.053;
   const Eigen::Matrix3d R_TV = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
 
-  const auto detections = TagDetector().Detect(cv::imread(image_path, cv::IMREAD_UNCHANGED));
-  ASSERT_EQ(detections.size(), 12u);
-  double sum_translation = 0.0, sum_rotation = 0.0, max_component = 0.0, max_error_px = 0.0;
-  for (const TagDetection& d : detections) {
-    SCOPED_TRACE(testing::Message() << "tag " << d.id);
-    ASSERT_EQ(reference.count(d.id), 1u);
-    const auto poses = EstimateTagPoses(d, kTagSize, camera);
-    ASSERT_EQ(poses.size(), 2u);
-    max_error_px = std::max(max_error_px, poses[0].reprojection_error_px);
-    // ViSP's tag frame V: X_CV = X_CT * X_TV.
-    const Eigen::Matrix3d R_CV = poses[0].X_CT.linear() * R_TV;
-    const Eigen::Vector3d p_CV = poses[0].X_CT.translation();
-    const Eigen::Isometry3d& X_CV_ref = reference.at(d.id);
-    const Eigen::Vector3d dt = p_CV - X_CV_ref.translation();
-    const Eigen::Vector3d dtu = ThetaU(R_CV) - ThetaU(X_CV_ref.linear());
-    // ViSP's own regression tolerance (the data's README): 0.005 per component.
-    for (int i = 0; i < 3; ++i) {
-      EXPECT_LT(std::abs(dt[i]), 0.005) << "t"
-                                        << "xyz"[i];
-      EXPECT_LT(std::abs(dtu[i]), 0.005) << "tu"
-                                         << "xyz"[i];
+  const cv::Mat image = cv::imread(image_path, cv::IMREAD_UNCHANGED);
+  // libapriltag's corners (what ViSP's reference poses come from) must reproduce ViSP's poses
+  // to its regression tolerance; vantage's sub-pixel corners are a different, line-fitted
+  // estimate, so they are held to twice it and the difference is reported.
+  for (const bool subpixel : {false, true}) {
+    SCOPED_TRACE(subpixel ? "sub-pixel corners" : "libapriltag corners");
+    DetectorConfig config;
+    config.subpixel_corners = subpixel;
+    const double tolerance = subpixel ? 0.01 : 0.005;
+    const auto detections = TagDetector(config).Detect(image);
+    ASSERT_EQ(detections.size(), 12u);
+    double sum_translation = 0.0, sum_rotation = 0.0, max_component = 0.0, max_error_px = 0.0;
+    double sum_error_px = 0.0;
+    for (const TagDetection& d : detections) {
+      SCOPED_TRACE(testing::Message() << "tag " << d.id);
+      ASSERT_EQ(reference.count(d.id), 1u);
+      const auto poses = EstimateTagPoses(d, kTagSize, camera);
+      ASSERT_EQ(poses.size(), 2u);
+      max_error_px = std::max(max_error_px, poses[0].reprojection_error_px);
+      sum_error_px += poses[0].reprojection_error_px;
+      // ViSP's tag frame V: X_CV = X_CT * X_TV.
+      const Eigen::Matrix3d R_CV = poses[0].X_CT.linear() * R_TV;
+      const Eigen::Vector3d p_CV = poses[0].X_CT.translation();
+      const Eigen::Isometry3d& X_CV_ref = reference.at(d.id);
+      const Eigen::Vector3d dt = p_CV - X_CV_ref.translation();
+      const Eigen::Vector3d dtu = ThetaU(R_CV) - ThetaU(X_CV_ref.linear());
+      // ViSP's own regression tolerance (the data's README): 0.005 per component.
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(std::abs(dt[i]), tolerance) << "t"
+                                              << "xyz"[i];
+        EXPECT_LT(std::abs(dtu[i]), tolerance) << "tu"
+                                               << "xyz"[i];
+      }
+      max_component =
+          std::max({max_component, dt.cwiseAbs().maxCoeff(), dtu.cwiseAbs().maxCoeff()});
+      sum_translation += dt.norm();
+      sum_rotation += RotationError(R_CV, X_CV_ref.linear());
+      // The second solution is far off on these oblique views, and explains the corners worse.
+      EXPECT_GT(RotationError(poses[1].X_CT.linear() * R_TV, X_CV_ref.linear()), 1.0);
+      EXPECT_GT(poses[1].reprojection_error_px, 2.0 * poses[0].reprojection_error_px);
     }
-    max_component = std::max({max_component, dt.cwiseAbs().maxCoeff(), dtu.cwiseAbs().maxCoeff()});
-    sum_translation += dt.norm();
-    sum_rotation += RotationError(R_CV, X_CV_ref.linear());
-    // The second solution is far off on these oblique views, and explains the corners worse.
-    EXPECT_GT(RotationError(poses[1].X_CT.linear() * R_TV, X_CV_ref.linear()), 1.0);
-    EXPECT_GT(poses[1].reprojection_error_px, 2.0 * poses[0].reprojection_error_px);
+    std::cout << "[ measured ] real photo vs ViSP, " << (subpixel ? "sub-pixel" : "libapriltag")
+              << " corners: mean translation error " << sum_translation / detections.size()
+              << " m, mean rotation error " << sum_rotation / detections.size()
+              << " rad, max component " << max_component
+              << ", best-solution reprojection error mean " << sum_error_px / detections.size()
+              << " px, max " << max_error_px << " px\n";
   }
-  std::cout << "[ measured ] real photo vs ViSP: mean translation error "
-            << sum_translation / detections.size() << " m, mean rotation error "
-            << sum_rotation / detections.size() << " rad, max component " << max_component
-            << ", max best-solution reprojection error " << max_error_px << " px\n";
 }
 
 }  // namespace

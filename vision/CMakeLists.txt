@@ -3,9 +3,13 @@
 # never on sim or servo.
 
 add_library(vantage_vision
+  corner_refine.cc
   detector.cc
   facing.cc
+  observe.cc
   pose.cc
+  target_pose.cc
+  tracker.cc
 )
 add_library(vantage::vision ALIAS vantage_vision)
 target_include_directories(vantage_vision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -5,10 +5,12 @@
 #include <sstream>
 #include <utility>
 
+#include <Eigen/LU>
 #include <apriltag/apriltag.h>
 
 #include "vantage/src/apriltag_families.h"
 #include "vantage/src/error.h"
+#include "vantage/vision/corner_refine.h"
 
 namespace vantage::vision {
 namespace {
@@ -138,6 +140,25 @@ std::vector<TagDetection> TagDetector::Detect(const cv::Mat& grey) const {
     // (docs/notation.md). This is the one place the offset is removed.
     for (int c = 0; c < 4; ++c) detection.corners_px[c] = {d->p[c][0] - 0.5, d->p[c][1] - 0.5};
     detection.center_px = {d->c[0] - 0.5, d->c[1] - 0.5};
+    if (impl_->config.subpixel_corners) {
+      CornerRefineConfig refine;
+      refine.border_cells = impl_->family->width_at_border;
+      if (const auto refined = RefineTagCorners(grey, detection.corners_px, refine)) {
+        detection.corners_px = *refined;
+        // The centre's image is where the diagonals cross (a projective invariant).
+        const Eigen::Vector2d& p0 = detection.corners_px[0];
+        const Eigen::Vector2d& p1 = detection.corners_px[1];
+        const Eigen::Vector2d& p2 = detection.corners_px[2];
+        const Eigen::Vector2d& p3 = detection.corners_px[3];
+        Eigen::Matrix2d m;
+        m.col(0) = p2 - p0;
+        m.col(1) = p3 - p1;
+        if (std::abs(m.determinant()) > 1e-9) {
+          const Eigen::Vector2d st = m.inverse() * (p3 - p0);
+          detection.center_px = p0 + st(0) * (p2 - p0);
+        }
+      }
+    }
     detection.decision_margin = d->decision_margin;
     detection.hamming = d->hamming;
     detections.push_back(detection);

@@ -90,6 +90,28 @@ std::vector<TagPose> EstimateTagPoses(const std::array<Eigen::Vector2d, 4>& corn
   cv::solvePnPGeneric(object, undistorted, K, cv::noArray(), rvecs, tvecs, false,
                       cv::SOLVEPNP_IPPE_SQUARE);
   VANTAGE_DEMAND(rvecs.size() == tvecs.size());
+  // OpenCV 4.6's IPPE_SQUARE returns NaN for some exact, well-conditioned squares (seen on
+  // noise-free projections 20 degrees off-axis); general IPPE solves the same problem from the
+  // homography and does not.
+  const auto finite = [&] {
+    for (size_t s = 0; s < rvecs.size(); ++s) {
+      if (!cv::checkRange(rvecs[s]) || !cv::checkRange(tvecs[s])) return false;
+    }
+    return !rvecs.empty();
+  };
+  if (!finite()) {
+    rvecs.clear();
+    tvecs.clear();
+    cv::solvePnPGeneric(object, undistorted, K, cv::noArray(), rvecs, tvecs, false,
+                        cv::SOLVEPNP_IPPE);
+    VANTAGE_DEMAND(rvecs.size() == tvecs.size());
+    for (size_t s = rvecs.size(); s-- > 0;) {
+      if (!cv::checkRange(rvecs[s]) || !cv::checkRange(tvecs[s])) {
+        rvecs.erase(rvecs.begin() + s);
+        tvecs.erase(tvecs.begin() + s);
+      }
+    }
+  }
 
   std::vector<TagPose> poses;
   for (std::size_t s = 0; s < rvecs.size(); ++s) {

@@ -43,6 +43,12 @@ struct DetectorConfig {
   /// perfectly sharp synthetic step edges it moves corners by up to 0.25 px (measured), where
   /// off they are exact to 0.02 px.
   bool refine_edges = true;
+  /// Refine every corner to sub-pixel accuracy from straight lines fitted to the black border's
+  /// edges (corner_refine.h), after libapriltag. Costs 10-30 us per tag (measured); on exact
+  /// renders it brings the corners from up to 0.34 px to within 0.05 px, which is what keeps the
+  /// facing error of a small head-on tag low. Tags with cells under 2.5 px keep libapriltag's
+  /// corners. Turn it off to reproduce libapriltag's (and ViSP's) corners exactly.
+  bool subpixel_corners = true;
   /// Sharpening of the sampled bit values before decoding, >= 0 (libapriltag's
   /// decode_sharpening). Helps small tags; may hurt in odd lighting.
   double decode_sharpening = 0.25;

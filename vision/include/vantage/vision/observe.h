@@ -1,0 +1,68 @@
+#pragma once
+
+/// @file
+/// One camera frame through the vision pipeline: detection (detector.h), each tag's pose
+/// hypotheses (pose.h) and every bundle's joint pose hypotheses (target_pose.h). What the footage
+/// command writes and the closed loop feeds the tracker (tracker.h).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "vantage/src/calibration.h"
+#include "vantage/src/tag_bundle.h"
+#include "vantage/vision/detector.h"
+#include "vantage/vision/pose.h"
+#include "vantage/vision/target_pose.h"
+
+namespace vantage::vision {
+
+/// A detected tag with its pose hypotheses. Plain value.
+struct TagObservation {
+  TagDetection detection;  ///< corners (px), id, margin
+  double size = 0.0;       ///< the tag size used for its pose (m)
+  /// Both IPPE solutions, best first (EstimateTagPoses); empty when the corners are degenerate.
+  std::vector<TagPose> poses;
+};
+
+/// Everything one frame says. Plain value.
+struct FrameObservation {
+  std::vector<TagObservation> tags;        ///< every detected tag, by id
+  std::vector<TargetObservation> targets;  ///< every target with a visible bundle tag, by id
+};
+
+/// Pixel rectangles to search instead of the whole image (vision's region-of-interest mode).
+/// Each is clipped to the image; empty after clipping means skipped. Overlapping rectangles are
+/// searched separately, and a tag found in two is reported once (the one with the larger margin).
+using SearchRegions = std::vector<cv::Rect>;
+
+/// The tags in `grey` (TagDetector::Detect), or only those inside `regions` when given.
+/// @throws InputError as TagDetector::Detect.
+std::vector<TagDetection> DetectTags(const TagDetector& detector, const cv::Mat& grey,
+                                     const std::optional<SearchRegions>& regions = std::nullopt);
+
+/// The poses of detected tags of `family`: each tag's pose with the size its bundle gives it (or
+/// `default_tag_size` (m) for ids in no bundle; 0 skips their poses), and the joint pose of every
+/// target in `bundles` of that family.
+/// @throws InputError as EstimateTargetPoses, or when default_tag_size is negative or not finite.
+FrameObservation ObserveDetections(const std::vector<TagDetection>& detections,
+                                   const std::string& family, const std::vector<TagBundle>& bundles,
+                                   double default_tag_size, const CameraModel& camera,
+                                   const TargetPoseConfig& config = {});
+
+/// DetectTags then ObserveDetections with the detector's family.
+/// @throws InputError as those.
+FrameObservation ObserveFrame(const TagDetector& detector, const cv::Mat& grey,
+                              const std::vector<TagBundle>& bundles, double default_tag_size,
+                              const CameraModel& camera, const TargetPoseConfig& config = {},
+                              const std::optional<SearchRegions>& regions = std::nullopt);
+
+/// The pixel rectangle around the projections of a bundle's tags (with their white borders)
+/// for a target predicted at X_CG, grown by `margin` (px on each side), or an empty rectangle
+/// when no tag is in front of the camera. For SearchRegions.
+cv::Rect PredictedRegion(const TagBundle& bundle, const Eigen::Isometry3d& X_CG,
+                         const CameraModel& camera, double margin);
+
+}  // namespace vantage::vision
