@@ -1,0 +1,405 @@
+#include "vantage/servo/navigation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "vantage/src/error.h"
+
+namespace vantage::servo {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double PointSegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
+  const Vector2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+// Distance between two closed segments: 0 when they meet, otherwise the smallest of the four
+// endpoint-to-segment distances.
+double SegmentSegmentDistance(const Vector2& a, const Vector2& b, const Vector2& c,
+                              const Vector2& d) {
+  if (SegmentsIntersect(a, b, c, d)) return 0.0;
+  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
+                   PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
+}
+
+template <typename F>
+void ForEachEdge(const Region& region, F&& f) {
+  auto polygon_edges = [&f](const Polygon& polygon) {
+    const size_t n = polygon.vertices.size();
+    for (size_t i = 0; i < n; ++i) f(polygon.vertices[i], polygon.vertices[(i + 1) % n]);
+  };
+  polygon_edges(region.boundary);
+  for (const Obstacle& obstacle : region.obstacles) polygon_edges(obstacle.polygon);
+}
+
+bool Inside(const Region& region, const Vector2& p) {
+  return Contains(region.boundary, p) && ObstacleAt(region, p) < 0;
+}
+
+// Position after one step at forward speed v and turn rate omega from `pose` (the exact arc the
+// simulator follows).
+Vector2 ArcEnd(const Pose2& pose, double v, double omega, double dt) {
+  const double turn = omega * dt;
+  if (std::abs(turn) < 1e-9) return pose.position() + v * dt * UnitVector(pose.theta + 0.5 * turn);
+  const double radius = v / omega;
+  return {pose.x + radius * (std::sin(pose.theta + turn) - std::sin(pose.theta)),
+          pose.y - radius * (std::cos(pose.theta + turn) - std::cos(pose.theta))};
+}
+
+// The motion a candidate commits to: one step from p0 to p1 at velocity v1 (a straight segment,
+// widened by `bulge` for an arc), then braking straight along `direction` over `brake` metres.
+struct Motion {
+  Vector2 p0, p1;
+  Vector2 v1;          // velocity over the first step (m/s)
+  Vector2 direction;   // unit braking direction (zero when at rest)
+  double speed = 0.0;  // |v1| (m/s)
+  double brake = 0.0;  // braking distance after the step (m)
+  double bulge = 0.0;  // how far the true first-step path may stray from the chord (m)
+};
+
+// Position along the motion at time t (s) from now, braking at `a` (m/s^2).
+Vector2 MotionAt(const Motion& m, double t, double a, double dt) {
+  if (t <= dt) return m.p0 + (m.p1 - m.p0) * (t / dt);
+  const double tau = std::min(t - dt, m.speed / a);
+  return m.p1 + m.direction * (m.speed * tau - 0.5 * a * tau * tau);
+}
+
+struct Assessment {
+  bool admissible = false;
+  double clearance = 0.0;  // static clearance of the whole motion (m)
+  double penalty = 0.0;    // margin penalty (m^2)
+};
+
+Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
+                  const NavigationConfig& config, double a, double dt, const Motion& m,
+                  double clearance_now, const std::vector<double>& distance_now) {
+  Assessment result;
+  const Vector2 end = m.p1 + m.direction * m.brake;
+  const double c = std::min(SegmentClearance(region, m.p0, m.p1) - m.bulge,
+                            SegmentClearance(region, m.p1, end));
+  result.clearance = c;
+  const double r = config.robot_radius;
+  // A robot already inside its radius (placed there) may move, but never closer.
+  const double required = std::min(r, clearance_now - 1e-9);
+  if (!(c >= required) || c <= 0.0) return result;
+  const double deficit = std::max(0.0, r + config.clearance_margin - c);
+  result.penalty = deficit * deficit;
+
+  // Other robots: sample the motion every step until it is at rest. Another robot is within
+  // 0.5 a t (t + dt) of its constant-velocity prediction at time t; between samples two discs
+  // close in by at most (relative speed) * dt / 2.
+  const double horizon = dt + m.speed / a;
+  const int samples = static_cast<int>(std::ceil(horizon / dt)) + 1;
+  for (size_t i = 0; i < others.size(); ++i) {
+    const DiscObstacle& o = others[i];
+    const double sum = r + o.radius;
+    const bool overlapping = distance_now[i] < sum;  // placed so: only never closer
+    double worst = kInf;  // smallest distance beyond the requirement (m)
+    for (int k = 0; k <= samples; ++k) {
+      const double t = std::min(horizon, k * dt);
+      const double d = (MotionAt(m, t, a, dt) - (o.position + t * o.velocity)).norm();
+      if (overlapping) {
+        if (d < distance_now[i] - 1e-9) return result;
+        continue;
+      }
+      const double slack = 0.5 * (m.speed + o.velocity.norm() + o.max_acceleration * t) * dt;
+      const double need = sum + slack + 0.5 * o.max_acceleration * t * (t + dt);
+      if (d < need) return result;
+      worst = std::min(worst, d - need);
+    }
+    const double gap = std::max(0.0, config.clearance_margin - worst);
+    result.penalty += gap * gap;
+  }
+  result.admissible = true;
+  return result;
+}
+
+void CheckFinite(const Vector2& v, const char* name) {
+  VANTAGE_THROW_UNLESS(v.allFinite(), name << " is not finite: (" << v.x() << ", " << v.y() << ")");
+}
+
+void CheckCommon(const std::vector<DiscObstacle>& others, const NavigationConfig& config,
+                 double dt) {
+  Validate(config);
+  VANTAGE_THROW_UNLESS(std::isfinite(dt) && dt > 0.0, "navigation dt is " << dt << " s");
+  for (size_t i = 0; i < others.size(); ++i) {
+    VANTAGE_THROW_UNLESS(others[i].position.allFinite() && others[i].velocity.allFinite() &&
+                             std::isfinite(others[i].radius) && others[i].radius > 0.0,
+                         "other robot " << i << " is not a finite disc (radius "
+                                        << others[i].radius << " m)");
+    VANTAGE_THROW_UNLESS(std::isfinite(others[i].max_acceleration) &&
+                             others[i].max_acceleration >= 0.0,
+                         "other robot " << i << " max_acceleration is "
+                                        << others[i].max_acceleration << " m/s^2");
+  }
+}
+
+// Current centre distances to the other robots: when a robot is already closer than allowed
+// (placed there), moves that do not close in further stay admissible.
+std::vector<double> DistancesNow(const std::vector<DiscObstacle>& others, const Vector2& p) {
+  std::vector<double> d;
+  d.reserve(others.size());
+  for (const DiscObstacle& o : others) d.push_back((o.position - p).norm());
+  return d;
+}
+
+}  // namespace
+
+void Validate(const NavigationConfig& config) {
+  VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
+                       "navigation robot_radius is " << config.robot_radius << " m");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.clearance_margin) && config.clearance_margin >= 0.0,
+                       "navigation clearance_margin is " << config.clearance_margin << " m");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.margin_weight) && config.margin_weight >= 0.0,
+                       "navigation margin_weight is " << config.margin_weight);
+  VANTAGE_THROW_UNLESS(config.samples >= 4 && config.samples <= 64,
+                       "navigation samples is " << config.samples);
+  VANTAGE_THROW_UNLESS(std::isfinite(config.goal_tolerance) && config.goal_tolerance > 0.0,
+                       "navigation goal_tolerance is " << config.goal_tolerance << " m");
+}
+
+double PointClearance(const Region& region, const Vector2& p) {
+  if (!Inside(region, p)) return 0.0;
+  double d = kInf;
+  ForEachEdge(region, [&](const Vector2& a, const Vector2& b) {
+    d = std::min(d, PointSegmentDistance(p, a, b));
+  });
+  return d;
+}
+
+double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b) {
+  if (!Inside(region, a) || !Inside(region, b)) return 0.0;
+  double d = kInf;
+  ForEachEdge(region, [&](const Vector2& c, const Vector2& e) {
+    d = std::min(d, SegmentSegmentDistance(a, b, c, e));
+  });
+  return d;
+}
+
+double StoppingDistance(double speed, double deceleration, double dt) {
+  return speed * dt + speed * speed / (2.0 * deceleration);
+}
+
+std::vector<Vector2> PlanPath(const Region& region, const Vector2& start, const Vector2& goal,
+                              double clearance) {
+  const double c_start = PointClearance(region, start);
+  const double c_goal = PointClearance(region, goal);
+  if (c_start <= 1e-6 || c_goal <= 1e-6) return {};
+  // A start or goal closer than `clearance` to an obstacle is still usable: segments touching it
+  // need only its own clearance.
+  auto clear = [&region, clearance](const Vector2& a, double ca, const Vector2& b, double cb) {
+    const double need = 0.999 * std::min({clearance, ca, cb});
+    return SegmentClearance(region, a, b) >= need;
+  };
+  if (clear(start, c_start, goal, c_goal)) return {goal};
+
+  // Nodes: 0 start, 1 goal, then every polygon vertex pushed out along its bisector far enough
+  // that both adjacent edges' lines are 1.05 clearance away.
+  std::vector<Vector2> nodes{start, goal};
+  std::vector<double> node_clearance{c_start, c_goal};
+  auto add_vertices = [&](const Polygon& polygon, bool is_boundary) {
+    const size_t n = polygon.vertices.size();
+    const double orientation = (SignedArea(polygon) > 0.0 ? 1.0 : -1.0) * (is_boundary ? -1.0 : 1.0);
+    for (size_t i = 0; i < n; ++i) {
+      const Vector2& prev = polygon.vertices[(i + n - 1) % n];
+      const Vector2& v = polygon.vertices[i];
+      const Vector2& next = polygon.vertices[(i + 1) % n];
+      const Vector2 d1 = (v - prev).normalized();
+      const Vector2 d2 = (next - v).normalized();
+      const Vector2 n1 = orientation * Vector2(d1.y(), -d1.x());
+      const Vector2 n2 = orientation * Vector2(d2.y(), -d2.x());
+      Vector2 m = n1 + n2;
+      if (m.norm() < 1e-9) m = n1;
+      m.normalize();
+      const double offset = 1.05 * clearance / std::max(m.dot(n1), 0.2);
+      const Vector2 node = v + offset * m;
+      const double c = PointClearance(region, node);
+      if (c >= 0.999 * clearance) {
+        nodes.push_back(node);
+        node_clearance.push_back(c);
+      }
+    }
+  };
+  add_vertices(region.boundary, true);
+  for (const Obstacle& obstacle : region.obstacles) add_vertices(obstacle.polygon, false);
+
+  // Dijkstra over the visibility graph, edges tested lazily.
+  const size_t n = nodes.size();
+  std::vector<double> cost(n, kInf);
+  std::vector<int> parent(n, -1);
+  std::vector<bool> done(n, false);
+  cost[0] = 0.0;
+  for (;;) {
+    int u = -1;
+    for (size_t i = 0; i < n; ++i) {
+      if (!done[i] && cost[i] < kInf && (u < 0 || cost[i] < cost[u])) u = static_cast<int>(i);
+    }
+    if (u < 0 || u == 1) break;
+    done[u] = true;
+    for (size_t w = 1; w < n; ++w) {
+      if (done[w]) continue;
+      const double candidate = cost[u] + (nodes[w] - nodes[u]).norm();
+      if (candidate >= cost[w]) continue;
+      if (!clear(nodes[u], node_clearance[u], nodes[w], node_clearance[w])) continue;
+      cost[w] = candidate;
+      parent[w] = u;
+    }
+  }
+  if (parent[1] < 0) return {};
+  std::vector<Vector2> path;
+  for (int i = 1; i != 0; i = parent[i]) path.push_back(nodes[i]);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+SafeCommand SafeHolonomic(const Region& region, const std::vector<DiscObstacle>& others,
+                          const NavigationConfig& config, const RobotSpec& spec,
+                          const Vector2& position, const Vector2& velocity_W,
+                          const Vector2& preferred_W, double dt) {
+  CheckCommon(others, config, dt);
+  CheckFinite(position, "navigation position");
+  CheckFinite(velocity_W, "navigation velocity_W");
+  CheckFinite(preferred_W, "navigation preferred velocity");
+  const double a = spec.max_acceleration;
+  const double window = a * dt;
+  auto limit = [&spec](Vector2 v) {
+    if (v.norm() > spec.max_speed) v *= spec.max_speed / v.norm();
+    return v;
+  };
+  auto reachable = [&](const Vector2& v) {
+    Vector2 dv = v - velocity_W;
+    if (dv.norm() > window) dv *= window / dv.norm();
+    return limit(velocity_W + dv);
+  };
+
+  std::vector<Vector2> candidates{reachable(preferred_W), reachable(Vector2::Zero()),
+                                  limit(velocity_W)};
+  const int rings = 3;
+  for (int ring = 1; ring <= rings; ++ring) {
+    for (int k = 0; k < config.samples; ++k) {
+      const double angle = 2.0 * M_PI * k / config.samples;
+      candidates.push_back(limit(velocity_W + (window * ring / rings) * UnitVector(angle)));
+    }
+  }
+
+  const double clearance_now = PointClearance(region, position);
+  const std::vector<double> distance_now = DistancesNow(others, position);
+  SafeCommand best;
+  double best_cost = kInf;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Vector2& v = candidates[i];
+    // The penalty only adds: a candidate whose velocity error alone loses needs no check.
+    if ((v - preferred_W).squaredNorm() >= best_cost) continue;
+    Motion m;
+    m.p0 = position;
+    m.p1 = position + v * dt;
+    m.v1 = v;
+    m.speed = v.norm();
+    m.direction = m.speed > 1e-12 ? Vector2(v / m.speed) : Vector2::Zero();
+    m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
+    const Assessment assessment =
+        Assess(region, others, config, a, dt, m, clearance_now, distance_now);
+    if (!assessment.admissible) continue;
+    const double cost =
+        (v - preferred_W).squaredNorm() + config.margin_weight * assessment.penalty;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best.velocity_W = v;
+      best.clearance = assessment.clearance;
+      best.modified = i != 0;
+    }
+  }
+  if (best_cost == kInf) {
+    // Nothing admissible: brake along the path checked on the previous step.
+    best.velocity_W = reachable(Vector2::Zero());
+    best.braking = true;
+    best.modified = true;
+    best.clearance = clearance_now;
+  }
+  return best;
+}
+
+SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& others,
+                         const NavigationConfig& config, const RobotSpec& spec, const Pose2& pose,
+                         double forward_speed, double preferred_speed, double preferred_turn_rate,
+                         double dt) {
+  CheckCommon(others, config, dt);
+  CheckFinite(pose.position(), "navigation position");
+  VANTAGE_THROW_UNLESS(std::isfinite(pose.theta) && std::isfinite(forward_speed) &&
+                           std::isfinite(preferred_speed) && std::isfinite(preferred_turn_rate),
+                       "navigation unicycle input is not finite: heading "
+                           << pose.theta << ", forward_speed " << forward_speed
+                           << ", preferred speed " << preferred_speed << ", preferred turn rate "
+                           << preferred_turn_rate);
+  const double a = spec.max_acceleration;
+  const double window = a * dt;
+  const double w_max = spec.max_turn_rate;
+  auto reachable = [&](double v) {
+    return std::clamp(forward_speed + std::clamp(v - forward_speed, -window, window),
+                      -spec.max_speed, spec.max_speed);
+  };
+  std::vector<double> speeds{reachable(preferred_speed), reachable(0.0)};
+  for (int j = -2; j <= 2; ++j) speeds.push_back(reachable(forward_speed + window * j / 2.0));
+  std::vector<double> turns{std::clamp(preferred_turn_rate, -w_max, w_max), 0.0};
+  const int half = config.samples / 2;
+  for (int k = 1; k <= half; ++k) {
+    turns.push_back(w_max * k / half);
+    turns.push_back(-w_max * k / half);
+  }
+
+  const double clearance_now = PointClearance(region, pose.position());
+  const std::vector<double> distance_now =
+      DistancesNow(others, pose.position());
+  SafeCommand best;
+  double best_cost = kInf;
+  // Turn-rate errors cost as much as speed errors 0.2 times their size (m/s per rad/s).
+  constexpr double kTurnWeight = 0.04;
+  for (size_t i = 0; i < speeds.size(); ++i) {
+    for (size_t j = 0; j < turns.size(); ++j) {
+      const double v = speeds[i];
+      const double w = turns[j];
+      const double error = (v - preferred_speed) * (v - preferred_speed) +
+                           kTurnWeight * (w - preferred_turn_rate) * (w - preferred_turn_rate);
+      if (error >= best_cost) continue;  // the penalty only adds
+      Motion m;
+      m.p0 = pose.position();
+      m.p1 = ArcEnd(pose, v, w, dt);
+      m.speed = std::abs(v);
+      const double heading = pose.theta + w * dt;
+      m.v1 = v * UnitVector(heading);
+      m.direction = m.speed > 1e-12 ? Vector2((v > 0.0 ? 1.0 : -1.0) * UnitVector(heading))
+                                    : Vector2::Zero();
+      m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
+      m.bulge = m.speed * dt * std::abs(w * dt) / 8.0;  // sagitta of the step's arc
+      const Assessment assessment =
+          Assess(region, others, config, a, dt, m, clearance_now, distance_now);
+      if (!assessment.admissible) continue;
+      const double cost = error + config.margin_weight * assessment.penalty;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best.forward_speed = v;
+        best.turn_rate = w;
+        best.velocity_W = m.v1;
+        best.clearance = assessment.clearance;
+        best.modified = !(i == 0 && j == 0);
+      }
+    }
+  }
+  if (best_cost == kInf) {
+    best.forward_speed = reachable(0.0);
+    best.turn_rate = 0.0;
+    best.velocity_W = best.forward_speed * UnitVector(pose.theta);
+    best.braking = true;
+    best.modified = true;
+    best.clearance = clearance_now;
+  }
+  return best;
+}
+
+}  // namespace vantage::servo
