@@ -40,5 +40,19 @@ vantage_test(pose_test vantage::vision opencv_imgcodecs)
 vantage_test(calibration_test vantage::vision)
 vantage_test(render_pose_test vantage::vision vantage::sim)
 vantage_test(facing_test vantage::vision vantage::sim)
+vantage_test(corner_refine_test vantage::vision vantage::sim opencv_imgproc)
+vantage_test(target_pose_test vantage::vision vantage::sim)
+vantage_test(observe_test vantage::vision vantage::sim)
+vantage_test(footage_cli_test vantage::sim opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+add_dependencies(footage_cli_test vantage)
+vantage_test(eval_facing_cli_test nlohmann_json::nlohmann_json)
+add_dependencies(eval_facing_cli_test vantage)
+
+vantage_test(frames_test vantage::core)
+vantage_test(tag_bundle_test vantage::core)
+vantage_test(tracker_test vantage::vision)
 
 # Servo tests (servo/): appended below this line.
+
+vantage_test(servo_test vantage::servo)
+vantage_test(navigation_test vantage::servo)

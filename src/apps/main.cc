@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_util.h"
+#include "eval_facing_command.h"
+#include "footage_command.h"
 #include "placement_command.h"
 #include "render_command.h"
 #include "schedule_command.h"
@@ -21,10 +23,14 @@ int main(int argc, char** argv) {
   vantage::cli::AddPlacementCommand(app);
   vantage::cli::AddScheduleCommand(app);
   vantage::cli::AddRenderCommand(app);
+  vantage::cli::AddFootageCommand(app);
+  vantage::cli::AddEvalFacingCommand(app);
 
   std::vector<std::string> value_flags;
   for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)
     value_flags.push_back(*f);
+  // eval-facing's lists may start with a negative angle or value.
+  for (const char* f : {"--angles", "--noise", "--distances"}) value_flags.push_back(f);
   std::vector<std::string> args = vantage::cli::JoinNegativeValues(argc, argv, value_flags);
   // CLI11 parses a vector in reverse order, without the program name.
   std::vector<std::string> reversed(args.rbegin(), args.rend() - 1);

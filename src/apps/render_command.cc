@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "cli_util.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
 #include "vantage/src/error.h"
@@ -40,23 +41,6 @@ size_t RobotIndex(const Scenario& scenario, int id) {
   return 0;
 }
 
-// Written to a temporary name and renamed, so an interrupted run leaves no partial image.
-void WriteImage(const cv::Mat& image, const std::string& path) {
-  const std::string temp = path + ".tmp" + std::to_string(::getpid()) + ".png";
-  bool written = false;
-  try {
-    written = cv::imwrite(temp, image);
-  } catch (const cv::Exception& e) {
-    std::remove(temp.c_str());
-    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': " << e.what());
-  }
-  VANTAGE_THROW_UNLESS(written, "cannot write '" << path << "'");
-  if (std::rename(temp.c_str(), path.c_str()) != 0) {
-    std::remove(temp.c_str());
-    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': rename failed");
-  }
-}
-
 void RenderCamera(const Scenario& scenario, const sim::WorldState& world, const RenderFlags& f) {
   VANTAGE_THROW_UNLESS(scenario.camera.has_value(),
                        scenario.source << " has no camera section; a view needs the intrinsics");
@@ -72,7 +56,7 @@ void RenderCamera(const Scenario& scenario, const sim::WorldState& world, const 
         static_cast<std::uint32_t>(std::lround(f.time * scenario.frame_rate));
     image = sim::Degrade(image, scenario.degradations, Eigen::Vector2d::Zero(), seed);
   }
-  WriteImage(image, f.out);
+  WriteImageAtomically(f.out, image);
   std::printf("wrote %s: robot %d's camera at t = %.3f s (%dx%d, %s%s)\n", f.out.c_str(), f.robot,
               f.time, image.cols, image.rows, f.rgb ? "colour" : "grey",
               f.clean ? ", no degradations" : "");

@@ -1,0 +1,540 @@
+#include "eval_facing_command.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
+#include "vantage/src/error.h"
+#include "vantage/src/frames.h"
+#include "vantage/src/plot.h"
+#include "vantage/src/random.h"
+#include "vantage/src/tag_bundle.h"
+#include "vantage/vision/observe.h"
+#include "vantage/vision/target_pose.h"
+#include "vantage/vision/tracker.h"
+
+namespace vantage::cli {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+// The target stands at the origin facing this way (rad): off the axes, so tag edges are not
+// aligned with the pixel grid in any view.
+constexpr double kTargetFacing = 0.3;
+constexpr double kTagHeight = 1.2;   // tag centres above the floor (m); cameras at this height
+constexpr double kFrameRate = 30.0;  // frames per second of a cell's sequence (Hz)
+// Per-frame camera jitter: position (m, uniform per axis) and aim (rad, uniform), so the frames
+// of a cell are not the same image with different noise.
+constexpr double kPositionJitter = 0.02;
+constexpr double kAimJitter = 1.5 * kDeg;
+// The tracked error is taken over frames after this many (the filter's warm-up).
+constexpr int kWarmUpFrames = 5;
+// Two hypotheses closer than this in facing are not an ambiguity worth counting a flip on.
+constexpr double kFlipGap = 1.0 * kDeg;
+// The accuracy goal of issue 5, checked on the reference condition.
+constexpr double kGoalRmsDeg = 1.0;
+constexpr double kGoalMaxAngleDeg = 75.0;
+constexpr double kGoalMaxDistance = 3.0;
+
+struct EvalFlags {
+  std::string out = "out/eval-facing";
+  std::string distances = "0.5,1,1.5,2,3,4,5,6";
+  std::string angles = "-85,-75,-60,-45,-30,-15,-5,0,5,15,30,45,60,75,85";
+  std::string noises = "2,6";
+  std::string resolutions = "640x480,1280x960";
+  std::string bodies = "single,bundle";
+  int frames = 20;
+  int threads = 2;
+  double tag_size = 0.2;
+  std::uint64_t seed = 1;
+  bool quick = false;
+};
+
+struct Resolution {
+  int width = 640;
+  int height = 480;
+};
+
+// One cell of the sweep.
+struct Cell {
+  std::string body;  // "single" or "bundle"
+  Resolution resolution;
+  double noise = 0.0;     // grey levels
+  double distance = 0.0;  // camera to front tag centre (m)
+  double angle = 0.0;     // relative facing angle (rad): the camera's bearing from the facing
+  bool reference = false;
+  size_t index = 0;
+};
+
+struct CellResult {
+  Cell cell;
+  int frames = 0;
+  int detected = 0;
+  std::vector<double> single_errors;   // |facing error| of the best hypothesis (rad)
+  std::vector<double> tracked_errors;  // |facing error| of the track after warm-up (rad)
+  int single_wrong = 0;                // frames where the best-fitting hypothesis was the wrong one
+  int flips = 0;                       // tracked frames nearer the wrong hypothesis than the truth
+  int ambiguous = 0;                   // frames with two hypotheses over kFlipGap apart
+};
+
+std::vector<double> ParseList(const std::string& text, const std::string& flag) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    VANTAGE_THROW_UNLESS(!item.empty() && end && *end == '\0' && std::isfinite(v),
+                         flag << " '" << text << "': '" << item << "' is not a number");
+    values.push_back(v);
+  }
+  VANTAGE_THROW_UNLESS(!values.empty(), flag << " is empty");
+  return values;
+}
+
+std::vector<Resolution> ParseResolutions(const std::string& text) {
+  std::vector<Resolution> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    Resolution r;
+    char x = 0;
+    std::istringstream parse(item);
+    const bool ok =
+        static_cast<bool>(parse >> r.width >> x >> r.height) && x == 'x' && parse.peek() == EOF;
+    VANTAGE_THROW_UNLESS(
+        ok && r.width >= 64 && r.height >= 48 && r.width <= 8192 && r.height <= 8192,
+        "--resolutions '" << text << "': '" << item
+                          << "' is not WIDTHxHEIGHT in 64x48 .. 8192x8192");
+    out.push_back(r);
+  }
+  VANTAGE_THROW_UNLESS(!out.empty(), "--resolutions is empty");
+  return out;
+}
+
+// The intrinsics of a resolution: the field of view of 640x480 at fx = 600, scaled.
+CameraIntrinsics IntrinsicsOf(const Resolution& r) {
+  CameraIntrinsics k;
+  k.width = r.width;
+  k.height = r.height;
+  k.fx = k.fy = 600.0 * r.width / 640.0;
+  k.cx = 0.5 * (r.width - 1);
+  k.cy = 0.5 * (r.height - 1);
+  return k;
+}
+
+// A 0.3 m x 0.5 m x 1.7 m box with a front tag, and for the bundle also tags on both sides.
+TargetBody BodyOf(const std::string& body, double tag_size) {
+  TargetBody b;
+  b.length = 0.3;
+  b.width = 0.5;
+  b.height = 1.7;
+  b.tags.push_back(TagSpec{0, Face::kFront, tag_size, kTagHeight});
+  if (body == "bundle") {
+    b.tags.push_back(TagSpec{1, Face::kLeft, tag_size, kTagHeight});
+    b.tags.push_back(TagSpec{2, Face::kRight, tag_size, kTagHeight});
+  }
+  return b;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const double rank = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(rank));
+  const size_t hi = std::min(v.size() - 1, lo + 1);
+  return v[lo] + (rank - lo) * (v[hi] - v[lo]);
+}
+
+double Rms(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return std::sqrt(s / v.size());
+}
+
+double Max(const std::vector<double>& v) {
+  return v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+}
+
+// Each worker thread owns its renderers (one per resolution) and its detector.
+struct Worker {
+  std::map<std::pair<int, int>, std::unique_ptr<sim::Renderer>> renderers;
+  vision::TagDetector detector;
+
+  sim::Renderer& RendererFor(const CameraIntrinsics& k) {
+    auto& r = renderers[{k.width, k.height}];
+    if (!r) r = std::make_unique<sim::Renderer>(k);
+    return *r;
+  }
+};
+
+CellResult RunCell(const Cell& cell, const EvalFlags& flags, Worker& worker) {
+  CellResult result;
+  result.cell = cell;
+  const CameraIntrinsics k = IntrinsicsOf(cell.resolution);
+  CameraModel camera;
+  camera.intrinsics = k;
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-30.0, -30.0, 30.0, 30.0);
+  scene.wall_height = 2.5;
+  TargetSpec target;
+  target.id = 1;
+  target.body = BodyOf(cell.body, flags.tag_size);
+  const Eigen::Isometry3d X_WG = TargetPose(Pose2{0.0, 0.0, kTargetFacing});
+  scene.targets.push_back(sim::RenderTarget{1, X_WG, target.body});
+  const std::vector<TagBundle> bundles = {BundleFromTarget(target)};
+  const Eigen::Vector3d p_WT =
+      X_WG * TagPoseInTarget(target.body, target.body.tags[0]).translation();
+
+  std::uint64_t rng = Mix64(flags.seed * 0x9E3779B97F4A7C15ull + cell.index);
+  vision::TrackerState tracker;
+  const vision::TrackerConfig tracker_config;
+  for (int f = 0; f < flags.frames; ++f) {
+    const double bearing = kTargetFacing + cell.angle;
+    Vector2 p_WC = p_WT.head<2>() + cell.distance * UnitVector(bearing);
+    p_WC += kPositionJitter * Vector2(2.0 * NextUniform(rng) - 1.0, 2.0 * NextUniform(rng) - 1.0);
+    const Vector2 to_tag = p_WT.head<2>() - p_WC;
+    const double aim =
+        std::atan2(to_tag.y(), to_tag.x()) + kAimJitter * (2.0 * NextUniform(rng) - 1.0);
+    const Eigen::Isometry3d X_WC = CameraPose(Pose2{p_WC.x(), p_WC.y(), aim}, 0.0, kTagHeight);
+    cv::Mat image = worker.RendererFor(k).Render(scene, X_WC);
+    Degradations noise;
+    noise.noise_sigma = cell.noise;
+    if (cell.noise > 0.0) {
+      image = sim::Degrade(image, noise, Eigen::Vector2d::Zero(),
+                           static_cast<std::uint32_t>(NextUniform(rng) * 4294967295.0));
+    }
+    ++result.frames;
+    const vision::FrameObservation seen =
+        vision::ObserveFrame(worker.detector, image, bundles, 0.0, camera);
+    if (seen.targets.empty()) continue;
+    ++result.detected;
+    const vision::TargetObservation& obs = seen.targets.front();
+    std::vector<double> facings;
+    for (const auto& h : obs.hypotheses) facings.push_back(vision::FacingFromTarget(X_WC, h.X_CG));
+    const auto error_of = [](double phi) { return std::abs(WrapAngle(phi - kTargetFacing)); };
+    result.single_errors.push_back(error_of(facings[0]));
+    const double time = f / kFrameRate;
+    const auto update = vision::UpdateTracker(
+        tracker, {vision::MeasurementFromObservation(obs, X_WC, time, 0)}, tracker_config);
+    tracker = update.state;
+    const double tracked = vision::TrackedTargets(tracker, time, tracker_config).front().pose.theta;
+    if (f >= kWarmUpFrames) result.tracked_errors.push_back(error_of(tracked));
+    if (facings.size() >= 2 && std::abs(WrapAngle(facings[0] - facings[1])) > kFlipGap) {
+      ++result.ambiguous;
+      const size_t right = error_of(facings[0]) <= error_of(facings[1]) ? 0 : 1;
+      const size_t wrong = 1 - right;
+      if (right != 0) ++result.single_wrong;
+      // A flip: the track sits nearer the wrong solution than the truth (it followed it).
+      if (std::abs(WrapAngle(tracked - facings[wrong])) < error_of(tracked)) {
+        ++result.flips;
+      }
+    }
+  }
+  return result;
+}
+
+std::string CellRow(const CellResult& r) {
+  const auto deg = [](double rad) { return FormatNumber(rad / kDeg, 4); };
+  std::vector<double> single_deg = r.single_errors;
+  std::ostringstream row;
+  const Cell& c = r.cell;
+  row << c.body << "," << c.resolution.width << "," << c.resolution.height << ","
+      << FormatNumber(600.0 * c.resolution.width / 640.0) << "," << FormatNumber(c.noise) << ","
+      << FormatNumber(c.distance) << "," << FormatNumber(c.angle / kDeg) << ","
+      << (c.reference ? 1 : 0) << "," << r.frames << "," << r.detected << ","
+      << FormatNumber(r.frames ? static_cast<double>(r.detected) / r.frames : 0.0, 4) << ","
+      << deg(Percentile(r.single_errors, 0.5)) << "," << deg(Percentile(r.single_errors, 0.95))
+      << "," << deg(Max(r.single_errors)) << "," << deg(Rms(r.single_errors)) << ","
+      << deg(Rms(r.tracked_errors)) << "," << deg(Max(r.tracked_errors)) << "," << r.ambiguous
+      << "," << r.single_wrong << "," << r.flips;
+  return row.str();
+}
+
+constexpr const char* kCellHeader =
+    "body,width_px,height_px,fx_px,noise_sigma,distance_m,angle_deg,reference,frames,detected,"
+    "detection_rate,single_median_deg,single_p95_deg,single_max_deg,single_rms_deg,"
+    "tracked_rms_deg,tracked_max_deg,ambiguous_frames,single_wrong_choices,tracked_flips";
+
+void WritePlot(const std::vector<CellResult>& results, const std::vector<std::string>& bodies,
+               const std::vector<double>& distances, const std::string& path) {
+  LineFigure figure;
+  figure.title = "Facing error from rendered images (reference condition)";
+  figure.columns = static_cast<int>(bodies.size());
+  figure.width_px = 600 * figure.columns;
+  figure.height_px = 900;
+  for (const bool tracked : {false, true}) {
+    for (const std::string& body : bodies) {
+      LinePanel panel;
+      panel.title = (body == "single" ? std::string("one front tag") : "bundle: front + sides") +
+                    (tracked ? ", tracked" : ", single frame");
+      panel.x_label = "relative facing angle [deg]";
+      panel.y_label = tracked ? "tracked RMS error [deg]" : "single-frame RMS error [deg]";
+      panel.log_y = true;
+      panel.y_range = std::pair{0.01, 30.0};
+      panel.x_range = std::pair{-90.0, 90.0};
+      panel.horizontal_lines.push_back({kGoalRmsDeg, "goal 1 deg"});
+      int colour = 0;
+      for (double d : distances) {
+        PlotSeries series;
+        char label[32];
+        std::snprintf(label, sizeof(label), "%.1f m", d);
+        series.label = label;
+        series.colour = colour++;
+        series.markers = true;
+        for (const CellResult& r : results) {
+          if (!r.cell.reference || r.cell.body != body || r.cell.distance != d) continue;
+          const double rms = tracked ? Rms(r.tracked_errors) : Rms(r.single_errors);
+          if (std::isfinite(rms)) {
+            series.points.emplace_back(r.cell.angle / kDeg, std::max(rms / kDeg, 0.01));
+          }
+        }
+        std::sort(series.points.begin(), series.points.end(),
+                  [](const Vector2& a, const Vector2& b) { return a.x() < b.x(); });
+        panel.series.push_back(series);
+      }
+      figure.panels.push_back(panel);
+    }
+  }
+  WriteLineFigurePng(figure, path);
+}
+
+void Run(const EvalFlags& in) {
+  EvalFlags flags = in;
+  if (flags.quick) {
+    flags.distances = "1,3";
+    flags.angles = "-60,0,60";
+    flags.noises = flags.noises == EvalFlags{}.noises ? "2" : flags.noises;
+    flags.resolutions = "640x480";
+    flags.frames = std::min(flags.frames, 10);
+  }
+  const std::vector<double> distances = ParseList(flags.distances, "--distances");
+  const std::vector<double> angles = ParseList(flags.angles, "--angles");
+  const std::vector<double> noises = ParseList(flags.noises, "--noise");
+  const std::vector<Resolution> resolutions = ParseResolutions(flags.resolutions);
+  std::vector<std::string> bodies;
+  {
+    std::stringstream in_bodies(flags.bodies);
+    std::string b;
+    while (std::getline(in_bodies, b, ',')) {
+      VANTAGE_THROW_UNLESS(b == "single" || b == "bundle", "--bodies '"
+                                                               << flags.bodies << "': '" << b
+                                                               << "' is not one of single, bundle");
+      bodies.push_back(b);
+    }
+    VANTAGE_THROW_UNLESS(!bodies.empty(), "--bodies is empty");
+  }
+  for (double d : distances) {
+    VANTAGE_THROW_UNLESS(d >= 0.3 && d <= 50.0,
+                         "--distances: " << d << " m is outside 0.3 .. 50 m");
+  }
+  for (double a : angles) {
+    VANTAGE_THROW_UNLESS(std::abs(a) < 90.0, "--angles: " << a << " deg is not in (-90, 90)");
+  }
+  for (double n : noises) {
+    VANTAGE_THROW_UNLESS(n >= 0.0 && n <= 100.0, "--noise: " << n << " is outside 0 .. 100");
+  }
+  VANTAGE_THROW_UNLESS(flags.frames >= 1 && flags.frames <= 10000,
+                       "--frames is " << flags.frames << ", expected 1 .. 10000");
+  VANTAGE_THROW_UNLESS(flags.threads >= 1 && flags.threads <= 64,
+                       "--threads is " << flags.threads << ", expected 1 .. 64");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(flags.tag_size) && flags.tag_size > 0.0 && flags.tag_size <= 0.3 * 0.8,
+      "--tag-size is " << flags.tag_size << " m, expected > 0 and <= 0.24 m (the 0.3 m side face)");
+  MakeOutputDir(flags.out, "--out");
+
+  std::vector<Cell> cells;
+  for (const std::string& body : bodies) {
+    for (size_t r = 0; r < resolutions.size(); ++r) {
+      for (size_t n = 0; n < noises.size(); ++n) {
+        for (double d : distances) {
+          for (double a : angles) {
+            Cell c;
+            c.body = body;
+            c.resolution = resolutions[r];
+            c.noise = noises[n];
+            c.distance = d;
+            c.angle = a * kDeg;
+            c.reference = r == 0 && n == 0;
+            c.index = cells.size();
+            cells.push_back(c);
+          }
+        }
+      }
+    }
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  CsvWriter csv(flags.out + "/facing_cells.csv", kCellHeader);
+  std::vector<CellResult> results(cells.size());
+  std::atomic<size_t> next{0};
+  std::atomic<long> done{0};
+  std::mutex output;
+  Progress progress("eval-facing", static_cast<long>(cells.size()));
+  std::string failure;
+  const auto work = [&] {
+    try {
+      Worker worker;
+      for (size_t i = next++; i < cells.size(); i = next++) {
+        results[i] = RunCell(cells[i], flags, worker);
+        std::lock_guard<std::mutex> lock(output);
+        csv.Row(CellRow(results[i]));
+        progress.Update(++done);
+      }
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(output);
+      if (failure.empty()) failure = e.what();
+      next = cells.size();
+    }
+  };
+  const int threads = std::min<int>(flags.threads, static_cast<int>(cells.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  progress.Finish();
+  VANTAGE_THROW_UNLESS(failure.empty(), "eval-facing: " << failure);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // The summary: per body, the reference condition's tracked RMS by distance and angle, and the
+  // goal's verdict.
+  nlohmann::json summary;
+  summary["conditions"] = {
+      {"target",
+       "0.3 m x 0.5 m x 1.7 m box, tags 0.2 m (tag36h11) centred 1.2 m up; bundle adds "
+       "the two 0.3 m side faces"},
+      {"camera",
+       "level at the tag height, aimed at the front tag +-1.5 deg, position jittered "
+       "+-2 cm per frame; fx = 600 px per 640 px of width"},
+      {"reference",
+       {{"width_px", resolutions[0].width},
+        {"height_px", resolutions[0].height},
+        {"noise_sigma", noises[0]}}},
+      {"frames_per_cell", flags.frames},
+      {"frame_rate_hz", kFrameRate},
+      {"tracker_warm_up_frames", kWarmUpFrames},
+      {"seed", flags.seed},
+      {"distances_m", distances},
+      {"angles_deg", angles},
+      {"noise_sigmas", noises},
+  };
+  std::printf(
+      "eval-facing: %zu cells x %d frames in %.1f s; tracked facing RMS (deg), %dx%d, "
+      "noise %g\n",
+      cells.size(), flags.frames, wall, resolutions[0].width, resolutions[0].height, noises[0]);
+  bool goal_met = true;
+  int goal_cells = 0, goal_failed = 0, total_flips = 0;
+  double worst = 0.0;
+  std::string worst_cell;
+  for (const std::string& body : bodies) {
+    std::printf("%-7s  d\\angle", body.c_str());
+    for (double a : angles) std::printf(" %6.0f", a);
+    std::printf("\n");
+    for (double d : distances) {
+      std::printf("         %5.1f m", d);
+      for (const CellResult& r : results) {
+        if (!r.cell.reference || r.cell.body != body || r.cell.distance != d) continue;
+        const double rms = Rms(r.tracked_errors) / kDeg;
+        if (std::isfinite(rms)) {
+          std::printf(" %6.2f", rms);
+        } else {
+          std::printf(" %6s", "-");
+        }
+      }
+      std::printf("\n");
+    }
+  }
+  nlohmann::json cells_json = nlohmann::json::array();
+  for (const CellResult& r : results) {
+    total_flips += r.flips;
+    if (!r.cell.reference) continue;
+    const double rms = Rms(r.tracked_errors) / kDeg;
+    const bool in_goal = std::abs(r.cell.angle / kDeg) <= kGoalMaxAngleDeg + 1e-9 &&
+                         r.cell.distance <= kGoalMaxDistance + 1e-9;
+    if (in_goal) {
+      ++goal_cells;
+      const bool ok = std::isfinite(rms) && rms <= kGoalRmsDeg && r.flips == 0;
+      if (!ok) {
+        ++goal_failed;
+        goal_met = false;
+      }
+      if (!std::isfinite(rms) || rms > worst) {
+        worst = std::isfinite(rms) ? rms : INFINITY;
+        char text[128];
+        std::snprintf(text, sizeof(text), "%s at %.1f m, %.0f deg", r.cell.body.c_str(),
+                      r.cell.distance, r.cell.angle / kDeg);
+        worst_cell = text;
+      }
+    }
+  }
+  summary["goal"] = {{"statement",
+                      "tracked facing RMS <= 1 deg and no flips for |angle| <= 75 "
+                      "deg, distance <= 3 m, reference condition, each body"},
+                     {"cells", goal_cells},
+                     {"cells_failed", goal_failed},
+                     {"met", goal_met && goal_cells > 0},
+                     {"worst_tracked_rms_deg",
+                      std::isfinite(worst) ? nlohmann::json(worst) : nlohmann::json(nullptr)},
+                     {"worst_cell", worst_cell}};
+  summary["tracked_flips_total"] = total_flips;
+  summary["wall_time_s"] = wall;
+  WriteFileAtomically(flags.out + "/facing_summary.json", summary.dump(2) + "\n");
+  WritePlot(results, bodies, distances, flags.out + "/facing_error.png");
+  std::printf(
+      "goal (tracked RMS <= %.0f deg, no flips, |angle| <= %.0f deg, d <= %.0f m): %s "
+      "(%d of %d cells fail; worst %.2f deg: %s); flips in all cells: %d\n",
+      kGoalRmsDeg, kGoalMaxAngleDeg, kGoalMaxDistance, goal_met ? "met" : "NOT met", goal_failed,
+      goal_cells, worst, worst_cell.c_str(), total_flips);
+  std::printf("wrote %s/facing_cells.csv, facing_summary.json, facing_error.png\n",
+              flags.out.c_str());
+}
+
+}  // namespace
+
+void AddEvalFacingCommand(CLI::App& app) {
+  auto flags = std::make_shared<EvalFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "eval-facing",
+      "The accuracy benchmark of the vision pipeline: render a tagged target (one tag, and a "
+      "bundle) over a sweep of distance, relative facing angle, image noise and resolution; "
+      "estimate its facing from the images, frame by frame and tracked; write per-cell error "
+      "statistics (CSV), a plot (PNG) and a summary.");
+  cmd->add_option("--out", flags->out, "Output folder [default out/eval-facing]");
+  cmd->add_option("--distances", flags->distances,
+                  "Camera-to-tag distances (m), comma-separated [default 0.5,1,1.5,2,3,4,5,6]");
+  cmd->add_option("--angles", flags->angles,
+                  "Relative facing angles (deg, the camera's bearing from the target's facing; "
+                  "0 is head-on), comma-separated [default -85,-75,...,85]");
+  cmd->add_option("--noise", flags->noises,
+                  "Gaussian image noise sigmas (grey levels); the first is the reference "
+                  "[default 2,6]");
+  cmd->add_option("--resolutions", flags->resolutions,
+                  "Image sizes WxH (fx = 600 px per 640 px); the first is the reference "
+                  "[default 640x480,1280x960]");
+  cmd->add_option("--bodies", flags->bodies, "single, bundle or both [default single,bundle]");
+  cmd->add_option("--frames", flags->frames, "Frames per cell (30 Hz) [default 20]");
+  cmd->add_option("--tag-size", flags->tag_size, "Tag size across the black border (m) [0.2]");
+  cmd->add_option("--threads", flags->threads, "Worker threads [default 2]");
+  cmd->add_option("--seed", flags->seed, "Seed of the jitter and noise [default 1]");
+  cmd->add_flag("--quick", flags->quick,
+                "A small sweep (1 and 3 m; -60, 0, 60 deg; 640x480; 10 frames) for a smoke test");
+  cmd->callback([flags] { Run(*flags); });
+}
+
+}  // namespace vantage::cli
