@@ -7,3 +7,6 @@ target_link_libraries(policy_comparison PRIVATE vantage::core vantage_options)
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE vantage::sim benchmark::benchmark PkgConfig::OSMESA
                                            PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} vantage_options)
+add_executable(vision_bench vision_bench.cc)
+target_link_libraries(vision_bench PRIVATE vantage::sim vantage::vision benchmark::benchmark
+                                           vantage_options)

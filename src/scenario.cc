@@ -259,11 +259,19 @@ void ReadCalibration(const YAML::Node& node, Scenario& scenario, Problems& probl
 
 void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) {
   if (!CheckKeys(node, "camera",
-                 {"width", "height", "fx", "fy", "cx", "cy", "frame_rate", "calibration"},
+                 {"width", "height", "fx", "fy", "cx", "cy", "frame_rate", "released_frame_rate",
+                  "calibration"},
                  problems)) {
     return;
   }
   ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems, Positive);
+  if (ReadNumber(node, "camera", "released_frame_rate", scenario.released_frame_rate, problems,
+                 NonNegative) &&
+      scenario.released_frame_rate > scenario.frame_rate) {
+    problems.Add(node["released_frame_rate"], "camera.released_frame_rate",
+                 "must be <= camera.frame_rate = " + Format(scenario.frame_rate) + ", got " +
+                     Format(scenario.released_frame_rate));
+  }
   if (node["calibration"].IsDefined()) {
     ReadCalibration(node, scenario, problems);
     return;

@@ -875,7 +875,7 @@ TEST(LoadScenarioTest, ShippedPaperFig4) {
   EXPECT_NEAR(s.robots[1].start.x, -3.5, kTol);
   EXPECT_NEAR(s.robots[1].start.y, 2.0, kTol);
   for (const RobotSpec& r : s.robots) {
-    EXPECT_EQ(r.start.theta, 0.0);
+    EXPECT_NEAR(r.start.theta, -M_PI / 2, 1e-12);  // facing the targets
     EXPECT_EQ(r.kinematics, Kinematics::kHolonomic);
     EXPECT_NEAR(r.max_speed, 0.6, kTol);
     EXPECT_NEAR(r.mount_height, 0.5, kTol);

@@ -3,8 +3,12 @@
 # docs/scenario.md.
 #
 # For the first 5 s no single camera position gives both objects a frontal view above the
-# threshold, so each gets its own camera; afterwards one camera can hold both and the other is
-# released. The state at t = 0 is also data/schedule/paper_fig5_start.json.
+# threshold, so each gets its own camera; afterwards, in the paper (which ignores the field of
+# view), one camera can hold both and the other is released. That joint optimum lies between the
+# two objects, which face 52 degrees apart: a real camera there would need a ~130 degree field of
+# view to see both, so with this scenario's 56 degree camera (and in `vantage simulate`) both
+# cameras stay on; `vantage placement --fov 0` and the kinematic scheduler tests show the paper's
+# switch. The state at t = 0 is also data/schedule/paper_fig5_start.json.
 #
 # World frame W: x, y on the floor in metres; angles in radians counter-clockwise from +x.
 
@@ -55,15 +59,17 @@ targets:
       velocity: [-0.08082239171587584, 0.23657502192185362]
 
 # Two holonomic camera robots (the squares of Fig. 4), 0.6 m/s, camera 0.5 m above the floor;
-# battery and pan head at their defaults.
+# battery and pan head at their defaults. The bases face -y, toward the targets' start (the paper
+# assumes the targets are already being estimated): camera 1 sees object 2 and camera 2 sees
+# object 1 from the first frame.
 robots:
   - id: 1
-    start: [1.5, 2.5, 0.0]  # x (m), y (m), base heading (rad)
+    start: [1.5, 2.5, -1.5707963267948966]  # x (m), y (m), base heading (rad)
     kinematics: holonomic
     max_speed: 0.6        # m/s
     mount_height: 0.5     # m
   - id: 2
-    start: [-3.5, 2.0, 0.0]
+    start: [-3.5, 2.0, -1.5707963267948966]
     kinematics: holonomic
     max_speed: 0.6
     mount_height: 0.5

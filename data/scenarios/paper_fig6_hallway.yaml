@@ -26,16 +26,17 @@ parameters:
   duration: 15.0  # s
   seed: 1
 
-# People-sized boxes with a 0.2 m tag36h11 front tag at the cameras' height (0.5 m); they face
-# their direction of travel, +x.
+# People-sized boxes with 0.2 m tag36h11 tags at the cameras' height (0.5 m) on the front and on
+# the left side (which faces the robots' wall while they walk +x); they face their direction of
+# travel. A front and a side tag together also remove the single tag's head-on ambiguity.
 targets:
   - id: 1
     body: {shape: box, length: 0.3, width: 0.5, height: 1.7}
-    tags: {family: tag36h11, size: 0.2, height: 0.5, front: 0}
+    tags: {family: tag36h11, size: 0.2, height: 0.5, front: 0, left: 2}
     trajectory: {type: constant_velocity, start: [-6.0, 0.0], velocity: [0.6, 0.0]}
   - id: 2
     body: {shape: box, length: 0.3, width: 0.5, height: 1.7}
-    tags: {family: tag36h11, size: 0.2, height: 0.5, front: 1}
+    tags: {family: tag36h11, size: 0.2, height: 0.5, front: 1, left: 3}
     trajectory: {type: constant_velocity, start: [-5.5, 0.3], velocity: [0.3, 0.0]}
 
 # Eight holonomic robots every 2 m along y = 3, x = -6, -4, ..., 8, bases facing -y

@@ -7,6 +7,10 @@ add_executable(vantage
   render_command.cc
   footage_command.cc
   eval_facing_command.cc
+  simulate_command.cc
+  simulation.cc
+  simulation_video.cc
 )
-target_link_libraries(vantage PRIVATE vantage::core vantage::sim vantage::vision opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(vantage PRIVATE vantage::core vantage::sim vantage::vision vantage::servo yaml-cpp opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11 nlohmann_json::nlohmann_json
                                       spdlog::spdlog vantage_options)
+target_compile_definitions(vantage PRIVATE VANTAGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -153,8 +153,8 @@ void CsvWriter::Row(const std::string& line) {
   VANTAGE_THROW_UNLESS(ok, "cannot write '" << path_ << "' (disk full?)");
 }
 
-Progress::Progress(std::string what, long total)
-    : what_(std::move(what)), total_(std::max(1L, total)), terminal_(::isatty(2) == 1) {}
+Progress::Progress(std::string what, long total, bool enabled)
+    : what_(std::move(what)), total_(std::max(1L, total)), terminal_(enabled && ::isatty(2) == 1) {}
 
 void Progress::Update(long done, const std::string& note) {
   if (!terminal_) return;

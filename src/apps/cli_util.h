@@ -58,8 +58,9 @@ class CsvWriter {
 /// (quiet otherwise, so logs and pipes stay clean).
 class Progress {
  public:
-  /// `what` prefixes the line; `total` is the number of steps (> 0).
-  Progress(std::string what, long total);
+  /// `what` prefixes the line; `total` is the number of steps (> 0); `enabled` false keeps it
+  /// quiet even on a terminal (e.g. parallel batch runs).
+  Progress(std::string what, long total, bool enabled = true);
   /// Reports `done` steps of the total and an optional note; redraws at most 10 times a second.
   void Update(long done, const std::string& note = "");
   /// Ends the line (when one was drawn).

@@ -14,6 +14,7 @@
 #include "placement_command.h"
 #include "render_command.h"
 #include "schedule_command.h"
+#include "simulate_command.h"
 #include "vantage/src/error.h"
 
 int main(int argc, char** argv) {
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   vantage::cli::AddRenderCommand(app);
   vantage::cli::AddFootageCommand(app);
   vantage::cli::AddEvalFacingCommand(app);
+  vantage::cli::AddSimulateCommand(app);
 
   std::vector<std::string> value_flags;
   for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)

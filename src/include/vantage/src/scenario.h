@@ -123,6 +123,10 @@ struct Scenario {
   /// pinhole camera. The renderer draws the pinhole image; the vision module undistorts.
   std::vector<double> camera_distortion;
   double frame_rate = 30.0;         ///< camera frames per second (Hz). > 0.
+  /// Frames per second (Hz) of a released robot's camera, which keeps watching so targets that
+  /// enter are found; 0 turns released cameras off. >= 0, <= frame_rate. Lower saves energy and
+  /// processing, finds entering targets later.
+  double released_frame_rate = 5.0;
   ScenarioParameters parameters;    ///< defaults where the file is silent
   Degradations degradations;        ///< image degradations
   std::vector<TargetSpec> targets;  ///< the targets

@@ -1,0 +1,222 @@
+#include "simulate_command.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "cli_util.h"
+#include "simulation.h"
+#include "vantage/src/error.h"
+#include "vantage/src/scenario.h"
+
+namespace vantage::cli {
+namespace {
+
+struct SimulateFlags {
+  std::string scenario;
+  std::string out = "out/simulate";
+  std::string policy = "paper";
+  bool oracle = false;
+  bool no_video = false;
+  bool no_plots = false;
+  double duration = -1.0;
+  long long seed = -1;
+  std::string batch;
+  int threads = 2;
+};
+
+// The bundled default: the paper's hallway (Fig. 6).
+std::string DefaultScenario() {
+  return std::string(VANTAGE_DATA_DIR) + "/scenarios/paper_fig6_hallway.yaml";
+}
+
+void PrintResult(const SimulationResult& r, const std::string& out) {
+  std::printf(
+      "simulate %s (%s%s, seed %u): %.1f s simulated in %.1f s (%.2fx real time), %ld frames "
+      "rendered\n  mean evaluation %.3f, time above threshold %.0f %%, handoffs %d, distance "
+      "%.1f m, energy %.0f J, collisions %d, facing error mean %.2f deg (p95 %.2f)\n  wrote "
+      "%s/timeline.csv, events.csv, summary.json, topdown.png, evaluation.png, simulation.mp4\n",
+      std::filesystem::path(r.scenario).filename().c_str(), r.policy.c_str(),
+      r.oracle ? ", oracle" : "", r.seed, r.duration, r.wall_time, r.realtime_factor,
+      r.frames_rendered, r.mean_evaluation, 100.0 * r.fraction_above, r.handoffs, r.total_distance,
+      r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, out.c_str());
+}
+
+// One run of a batch file.
+struct BatchRun {
+  std::string scenario;
+  Policy policy = Policy::kPaper;
+  bool oracle = false;
+  long long seed = -1;
+  double duration = -1.0;
+};
+
+// Batch files (docs/simulate.md): runs: [{scenario, policy, seed, seeds, oracle, duration}],
+// paths relative to the file; `seeds: [a, b]` expands to one run per seed.
+std::vector<BatchRun> LoadBatch(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    VANTAGE_THROW_UNLESS(false, "--batch '" << path << "' cannot be read");
+  } catch (const YAML::ParserException& e) {
+    VANTAGE_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg);
+  }
+  VANTAGE_THROW_UNLESS(root.IsMap() && root["runs"].IsSequence() && root["runs"].size() > 0,
+                       path << ": expected a mapping with a non-empty list 'runs'");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  std::vector<BatchRun> runs;
+  for (size_t i = 0; i < root["runs"].size(); ++i) {
+    const YAML::Node n = root["runs"][i];
+    const std::string where =
+        path + ":" + std::to_string(n.Mark().line + 1) + ": runs[" + std::to_string(i) + "]";
+    VANTAGE_THROW_UNLESS(n.IsMap(), where << ": expected a mapping");
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      VANTAGE_THROW_UNLESS(key == "scenario" || key == "policy" || key == "seed" ||
+                               key == "seeds" || key == "oracle" || key == "duration",
+                           where << "." << key
+                                 << ": unknown key (known: duration, oracle, policy, scenario, "
+                                    "seed, seeds)");
+    }
+    BatchRun run;
+    try {
+      VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
+      const std::filesystem::path s = n["scenario"].as<std::string>();
+      run.scenario = s.is_absolute() ? s.string() : (base / s).string();
+      if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
+      if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
+      if (n["duration"].IsDefined()) run.duration = n["duration"].as<double>();
+      if (n["seed"].IsDefined()) run.seed = n["seed"].as<long long>();
+      if (n["seeds"].IsDefined()) {
+        for (const auto& seed : n["seeds"]) {
+          BatchRun copy = run;
+          copy.seed = seed.as<long long>();
+          runs.push_back(copy);
+        }
+        continue;
+      }
+    } catch (const YAML::Exception& e) {
+      VANTAGE_THROW_UNLESS(false, where << ": " << e.msg);
+    } catch (const InputError& e) {
+      VANTAGE_THROW_UNLESS(false, where << ": " << e.what());
+    }
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+void RunBatch(const SimulateFlags& f) {
+  const std::vector<BatchRun> runs = LoadBatch(f.batch);
+  // Every scenario is read first, so a bad one fails the batch before any run.
+  std::vector<Scenario> scenarios;
+  for (const BatchRun& r : runs) scenarios.push_back(LoadScenario(r.scenario));
+  MakeOutputDir(f.out, "--out");
+  CsvWriter table(f.out + "/batch_summary.csv",
+                  "run,scenario,policy,oracle,seed,duration_s,mean_evaluation,fraction_above,"
+                  "handoffs,total_distance_m,total_energy_j,collisions,facing_error_mean_deg,"
+                  "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor");
+  std::atomic<size_t> next{0};
+  std::mutex lock;
+  std::string failure;
+  long done = 0;
+  Progress progress("simulate --batch", static_cast<long>(runs.size()));
+  const auto work = [&] {
+    for (size_t i = next++; i < runs.size(); i = next++) {
+      try {
+        SimulationOptions o;
+        o.out = f.out + "/run_" + std::to_string(i);
+        o.policy = runs[i].policy;
+        o.oracle = runs[i].oracle;
+        o.seed = runs[i].seed;
+        o.duration = runs[i].duration;
+        o.video = !f.no_video;
+        o.plots = !f.no_plots;
+        o.progress = false;
+        const SimulationResult r = RunSimulation(scenarios[i], o);
+        char row[1024];
+        std::snprintf(row, sizeof(row),
+                      "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f", i,
+                      r.scenario.c_str(), r.policy.c_str(), r.oracle ? 1 : 0, r.seed, r.duration,
+                      r.mean_evaluation, r.fraction_above, r.handoffs, r.total_distance,
+                      r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg,
+                      r.frames_rendered, r.wall_time, r.realtime_factor);
+        std::lock_guard<std::mutex> guard(lock);
+        table.Row(row);
+        progress.Update(++done);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> guard(lock);
+        if (failure.empty())
+          failure = "run " + std::to_string(i) + " (" + runs[i].scenario + "): " + e.what();
+      }
+    }
+  };
+  const int threads = std::max(1, std::min<int>(f.threads, static_cast<int>(runs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  progress.Finish();
+  VANTAGE_THROW_UNLESS(failure.empty(), failure);
+  std::printf("simulate --batch: %zu runs on %d threads; wrote %s/batch_summary.csv\n", runs.size(),
+              threads, f.out.c_str());
+}
+
+void Run(const SimulateFlags& f) {
+  VANTAGE_THROW_UNLESS(f.threads >= 1 && f.threads <= 64, "--threads is " << f.threads);
+  if (!f.batch.empty()) {
+    VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
+    RunBatch(f);
+    return;
+  }
+  const Scenario scenario = LoadScenario(f.scenario.empty() ? DefaultScenario() : f.scenario);
+  SimulationOptions o;
+  o.out = f.out;
+  o.policy = ParsePolicy(f.policy);
+  o.oracle = f.oracle;
+  o.video = !f.no_video;
+  o.plots = !f.no_plots;
+  o.duration = f.duration;
+  o.seed = f.seed;
+  PrintResult(RunSimulation(scenario, o), f.out);
+}
+
+}  // namespace
+
+void AddSimulateCommand(CLI::App& app) {
+  auto flags = std::make_shared<SimulateFlags>();
+  CLI::App* cmd = app.add_subcommand(
+      "simulate",
+      "Run the closed loop on a scenario: the simulator renders every active camera, vision "
+      "estimates the targets from those images, the scheduler decides every period, ViSP servo "
+      "controllers drive pan and base, the world steps. Writes timeline.csv, events.csv, "
+      "summary.json, figures and a video. Without a scenario: the paper's hallway.");
+  cmd->add_option(
+      "scenario", flags->scenario,
+      "Scenario YAML (docs/scenario.md) [default data/scenarios/paper_fig6_hallway.yaml]");
+  cmd->add_option("--out", flags->out, "Output folder [default out/simulate]");
+  cmd->add_option("--policy", flags->policy,
+                  "Scheduling policy: paper or balanced [default paper]");
+  cmd->add_flag("--oracle", flags->oracle,
+                "Use ground-truth target estimates instead of vision (for comparison)");
+  cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");
+  cmd->add_flag("--no-plots", flags->no_plots, "Skip the PNG figures");
+  cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]");
+  cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]");
+  cmd->add_option("--batch", flags->batch,
+                  "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
+  cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]");
+  cmd->callback([flags] { Run(*flags); });
+}
+
+}  // namespace vantage::cli
