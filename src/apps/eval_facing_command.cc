@@ -57,7 +57,7 @@ struct EvalFlags {
   std::string noises = "2,6";
   std::string resolutions = "640x480,1280x960";
   std::string bodies = "single,bundle";
-  int frames = 20;
+  int frames = 12;
   int threads = 2;
   double tag_size = 0.2;
   std::uint64_t seed = 1;
@@ -528,7 +528,7 @@ void AddEvalFacingCommand(CLI::App& app) {
                   "Image sizes WxH (fx = 600 px per 640 px); the first is the reference "
                   "[default 640x480,1280x960]");
   cmd->add_option("--bodies", flags->bodies, "single, bundle or both [default single,bundle]");
-  cmd->add_option("--frames", flags->frames, "Frames per cell (30 Hz) [default 20]");
+  cmd->add_option("--frames", flags->frames, "Frames per cell (30 Hz) [default 12]");
   cmd->add_option("--tag-size", flags->tag_size, "Tag size across the black border (m) [0.2]");
   cmd->add_option("--threads", flags->threads, "Worker threads [default 2]");
   cmd->add_option("--seed", flags->seed, "Seed of the jitter and noise [default 1]");

@@ -33,6 +33,8 @@ struct SimulateFlags {
   long long seed = -1;
   std::string batch;
   int threads = 2;
+  double snapshot = -1.0;
+  bool no_roi = false;
 };
 
 // The bundled default: the paper's hallway (Fig. 6).
@@ -188,6 +190,8 @@ void Run(const SimulateFlags& f) {
   o.plots = !f.no_plots;
   o.duration = f.duration;
   o.seed = f.seed;
+  o.snapshot = f.snapshot;
+  o.no_roi = f.no_roi;
   PrintResult(RunSimulation(scenario, o), f.out);
 }
 
@@ -216,6 +220,11 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
   cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]");
+  cmd->add_flag("--no-roi", flags->no_roi,
+                "Detect tags in whole frames only (default: tracking cameras search around the "
+                "tracker's predictions, with a full frame every 10 frames)");
+  cmd->add_option("--snapshot", flags->snapshot,
+                  "Also write the video frame at this simulated time (s) as snapshot.png");
   cmd->callback([flags] { Run(*flags); });
 }
 

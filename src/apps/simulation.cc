@@ -41,6 +41,11 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 // Robots are discs of this radius for contacts and the navigation layer (servo's default).
 constexpr double kRobotRadius = 0.3;
+// Region-of-interest detection of tracking cameras: a full-frame pass every so many frames, and
+// the predicted tag boxes grown by this margin (px; a target walking 1 m/s 2 m away moves ~10 px
+// per frame at fx = 600).
+constexpr int kFullFrameEvery = 10;
+constexpr double kRoiMarginPx = 40.0;
 
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -63,6 +68,8 @@ struct LoopState {
   std::vector<servo::ControllerState> servo;
   std::vector<servo::ServoCommand> command;  // the last command per robot
   std::vector<long> frames;                  // frames captured per robot
+  std::vector<int> since_full;               // region-of-interest frames since a full one
+  std::vector<bool> missed;                  // a group target was missed in the last frame
 };
 
 struct Timing {
@@ -81,7 +88,6 @@ const Assignment* AssignmentOf(const Decision& d, int robot_id) {
   }
   return nullptr;
 }
-
 
 // Whether a target at p_WG is in the camera's horizontal field of view and line of sight.
 bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG) {
@@ -147,11 +153,13 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
   const std::vector<TagBundle> bundles = BundlesFromScenario(scenario);
   std::set<std::string> families;
   for (const TagBundle& b : bundles) families.insert(b.family);
-  std::map<std::string, vision::TagDetector> detectors;
+  std::map<std::string, vision::TagDetector> detectors, survey_detectors;
   for (const std::string& f : families) {
     vision::DetectorConfig c;
     c.family = f;
     detectors.emplace(f, vision::TagDetector(c));
+    c.decimate = 2.0;
+    survey_detectors.emplace(f, vision::TagDetector(c));
   }
   // The height of each target's aim point: its first tag's centre.
   std::map<int, double> aim_height;
@@ -159,7 +167,7 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     aim_height[t.id] = t.body.tags.empty() ? 1.0 : t.body.tags[0].center_height;
   }
   std::unique_ptr<sim::Renderer> renderer;
-  const bool need_renderer = !options.oracle || options.video;
+  const bool need_renderer = !options.oracle || options.video || options.snapshot >= 0.0;
   if (need_renderer) renderer = std::make_unique<sim::Renderer>(intrinsics);
 
   LoopState state;
@@ -167,6 +175,8 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
   state.servo.resize(n_robots);
   state.command.resize(n_robots);
   state.frames.assign(n_robots, 0);
+  state.since_full.assign(n_robots, 0);
+  state.missed.assign(n_robots, true);
   // Before the first decision every camera surveys at the full frame rate, pan still.
   for (servo::ServoCommand& c : state.command) {
     c.camera_on = true;
@@ -210,8 +220,9 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
   std::vector<std::vector<Vector2>> robot_evaluation(n_robots);  // (t, E_true of its group)
   std::vector<std::vector<Vector2>> target_evaluation(n_targets);
   std::vector<double> handoff_times;
-  std::vector<Pose2> sampled_targets;
+  std::vector<std::pair<int, Pose2>> sampled_targets;  // (id, pose) every 3 s
   std::vector<bool> robot_blocked(n_robots, false);
+  std::map<int, Pose2> estimate_of_prev;  // the tracker's estimates of the previous step
   Progress progress("simulate", steps, options.progress);
 
   for (int step = 0; step < steps; ++step) {
@@ -222,7 +233,11 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     std::vector<CameraFrame> frames(n_robots);
     auto t0 = Clock::now();
     const sim::RenderScene scene = sim::MakeRenderScene(scenario, state.world);
-    const bool video_frame = options.video && step % video_every == 0;
+    const bool video_step = options.video && step % video_every == 0;
+    const bool snapshot_step =
+        options.snapshot >= 0.0 &&
+        step == static_cast<int>(std::lround(options.snapshot * scenario.parameters.rate));
+    const bool video_frame = video_step || snapshot_step;
     std::vector<vision::TargetMeasurement> measurements;
     for (size_t i = 0; i < n_robots; ++i) {
       const servo::ServoCommand& c = state.command[i];
@@ -248,15 +263,44 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       const auto r1 = Clock::now();
       timing.render += Seconds(r1 - r0);
       if (!options.oracle) {
-        for (auto& [family, detector] : detectors) {
+        // A released camera only has to notice targets: a decimated quad search is enough.
+        // A tracking camera searches where its tracker predicts its targets, with a full-frame
+        // pass every kFullFrameEvery frames and whenever a predicted target was missed.
+        const bool tracking = state.decided && AssignmentOf(state.decision, scenario.robots[i].id);
+        std::optional<vision::SearchRegions> regions;
+        if (tracking && !options.no_roi && !state.missed[i] &&
+            state.since_full[i] + 1 < kFullFrameEvery) {
+          vision::SearchRegions rois;
+          const Eigen::Isometry3d X_CW = truth.robots[i].X_WC.inverse();
+          for (const TagBundle& b : bundles) {
+            const auto e = estimate_of_prev.find(b.target_id);
+            if (e == estimate_of_prev.end()) continue;
+            const cv::Rect r =
+                vision::PredictedRegion(b, X_CW * TargetPose(e->second), camera, kRoiMarginPx);
+            if (!r.empty()) rois.push_back(r);
+          }
+          if (!rois.empty()) regions = rois;
+        }
+        state.since_full[i] = regions ? state.since_full[i] + 1 : 0;
+        for (auto& [family, detector] : (tracking ? detectors : survey_detectors)) {
           vision::FrameObservation seen =
-              vision::ObserveFrame(detector, image, bundles, 0.0, camera);
+              vision::ObserveFrame(detector, image, bundles, 0.0, camera, {}, regions);
           for (auto& tag : seen.tags) frames[i].observation.tags.push_back(std::move(tag));
           for (auto& target : seen.targets) {
             measurements.push_back(vision::MeasurementFromObservation(target, truth.robots[i].X_WC,
                                                                       t, scenario.robots[i].id));
             frames[i].observation.targets.push_back(std::move(target));
           }
+        }
+        if (tracking) {
+          // Missed: a target of its group that the regions were meant to hold was not seen.
+          bool missed = false;
+          for (int id : AssignmentOf(state.decision, scenario.robots[i].id)->target_ids) {
+            bool seen = false;
+            for (const auto& o : frames[i].observation.targets) seen = seen || o.target_id == id;
+            missed = missed || !seen;
+          }
+          state.missed[i] = missed;
         }
         ++frames_processed;
         timing.vision += Seconds(Clock::now() - r1);
@@ -288,6 +332,12 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     for (const TargetEstimate& e : estimates) {
       estimate_of[e.id] = e.pose;
       velocity_of[e.id] = e.velocity;
+    }
+    estimate_of_prev.clear();
+    for (const TargetEstimate& e : estimates) {
+      // Predicted one step ahead, for the next frame's search regions.
+      estimate_of_prev[e.id] =
+          Pose2{e.pose.x + e.velocity.x() * dt, e.pose.y + e.velocity.y() * dt, e.pose.theta};
     }
     timing.tracker += Seconds(Clock::now() - t0);
 
@@ -559,8 +609,8 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       row << "," << FormatNumber(sample.target_value[k], 5);
       target_paths[k].push_back(tt.pose.position());
       target_evaluation[k].emplace_back(state.world.time, sample.target_value[k]);
-      if (step % static_cast<int>(std::max(1.0, std::round(scenario.parameters.rate * 2.0))) == 0) {
-        sampled_targets.push_back(tt.pose);
+      if (step % static_cast<int>(std::max(1.0, std::round(scenario.parameters.rate * 3.0))) == 0) {
+        sampled_targets.emplace_back(tt.id, tt.pose);
       }
     }
     timeline.Row(row.str());
@@ -598,7 +648,9 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       }
       canvas.robot_paths = robot_paths;
       canvas.target_paths = target_paths;
-      video->Write(ComposeVideoFrame(DrawTopDown(canvas, 720, 480), images, 480));
+      const cv::Mat composed = ComposeVideoFrame(DrawTopDown(canvas, 720, 480), images, 480);
+      if (video_step) video->Write(composed);
+      if (snapshot_step) WriteImageAtomically(options.out + "/snapshot.png", composed);
     }
     timing.output += Seconds(Clock::now() - t0);
     char note[64];
@@ -614,9 +666,13 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
   if (options.plots) {
     MapFigure map;
     map.region = scenario.region;
-    map.title = name + ": targets every 2 s, robot paths from their starts (" +
-                PolicyName(options.policy) + (options.oracle ? ", oracle)" : ")");
-    for (const Pose2& p : sampled_targets) map.targets.push_back(MapTarget{0, p});
+    map.title = name + ", " + PolicyName(options.policy) + (options.oracle ? ", oracle" : "") +
+                ": targets every 3 s, robot paths";
+    // Wide regions get a short page, so the map fills it.
+    const Box2 box = BoundingBox(scenario.region.boundary);
+    map.height_px =
+        static_cast<int>(std::clamp(1000.0 * box.height() / box.width() + 260.0, 420.0, 900.0));
+    for (const auto& [id, p] : sampled_targets) map.targets.push_back(MapTarget{id, p});
     for (size_t i = 0; i < n_robots; ++i) {
       map.robots.push_back(
           MapRobot{scenario.robots[i].id, scenario.robots[i].start.position(), 0.0, 0.0, false});

@@ -21,11 +21,15 @@ struct SimulationOptions {
   /// except for the video.
   bool oracle = false;
   bool video = true;        ///< write simulation.mp4 (top-down view beside the cameras)
+  /// Detect in whole frames only (no search regions around the tracker's predictions).
+  bool no_roi = false;
   bool plots = true;        ///< write the PNG figures
   bool progress = true;     ///< a progress bar on stderr when it is a terminal
   double duration = -1.0;   ///< s; < 0 keeps the scenario's
   long long seed = -1;      ///< < 0 keeps the scenario's
   double video_fps = 10.0;  ///< video frames per simulated second (Hz)
+  /// Also write the video frame at this simulated time (s) as snapshot.png; < 0 writes none.
+  double snapshot = -1.0;
 };
 
 /// The headline numbers of a run, for batch tables. Plain value.
