@@ -584,8 +584,11 @@ void BM_Sequence(benchmark::State& state) {
   const SequenceResult& reference = FullFrameReference();
   SequenceResult last;
   double detect_seconds = 0.0;
+  double seconds = 0.0;
   for (auto _ : state) {
+    const auto t0 = Clock::now();
     last = RunSequence(mode);
+    seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     detect_seconds += last.detect_seconds;
   }
   // Recall: tags this mode found among those the full-frame run found, over all frames.
@@ -603,6 +606,7 @@ void BM_Sequence(benchmark::State& state) {
     }
     for (int id : last.found[i]) extra += !reference.found[i].count(id);
   }
+  // VISION_BENCH_DEBUG=1 lists the tags of every frame, to see which frames a mode missed.
   if (std::getenv("VISION_BENCH_DEBUG") != nullptr) {
     for (int i = 0; i < kSequenceFrames; ++i) {
       std::string a, b;
@@ -613,8 +617,7 @@ void BM_Sequence(benchmark::State& state) {
     }
   }
   const double frames = static_cast<double>(kSequenceFrames) * state.iterations();
-  state.counters["ms_per_frame"] =
-      benchmark::Counter(frames / 1e3, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_frame"] = 1e3 * seconds / frames;
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
   state.counters["detect_ms"] = 1e3 * detect_seconds / frames;
   state.counters["recall"] = static_cast<double>(found) / reference_found;

@@ -550,12 +550,14 @@ void Render(const HeatmapFigure& figure, const std::string& file_path) {
 template <typename Draw>
 void WritePng(const std::string& path, const char* what, const Draw& draw) {
   VANTAGE_THROW_UNLESS(!path.empty(), what << " PNG path is empty");
+  // Held from the device query (PLplot's device list is global state too: queried from two
+  // threads at once it came back without pngcairo) until the rename (the temporary's name is
+  // per process, not per call).
+  std::lock_guard<std::mutex> lock(PlplotMutex());
   VANTAGE_THROW_UNLESS(HasPngCairo(),
                        "PLplot has no pngcairo device; install "
                        "plplot-driver-cairo to write "
                            << what << " PNGs");
-  // Held until the rename: the temporary's name is per process, not per call.
-  std::lock_guard<std::mutex> lock(PlplotMutex());
   TempFile temp(path + ".tmp" + std::to_string(::getpid()));
   CreateEmptyFile(temp.path(), path, what);
   draw(temp.path());

@@ -52,9 +52,9 @@ vantage_test(frames_test vantage::core)
 vantage_test(tag_bundle_test vantage::core)
 vantage_test(tracker_test vantage::vision)
 
-vantage_test(simulation_video_test vantage::core opencv_imgproc opencv_imgcodecs opencv_videoio)
-target_sources(simulation_video_test PRIVATE ${PROJECT_SOURCE_DIR}/src/apps/simulation_video.cc)
-target_include_directories(simulation_video_test PRIVATE ${PROJECT_SOURCE_DIR}/src/apps)
+vantage_test(simulation_video_test vantage_cli opencv_imgproc opencv_imgcodecs opencv_videoio)
+vantage_test(simulate_cli_test nlohmann_json::nlohmann_json)
+add_dependencies(simulate_cli_test vantage)
 # Servo tests (servo/): appended below this line.
 
 vantage_test(servo_test vantage::servo)

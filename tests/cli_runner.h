@@ -9,8 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -31,6 +33,40 @@ inline std::string Slurp(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// A CSV file as its header and rows of named columns (no quoting; a trailing comma is an empty
+/// last cell). Empty when the file cannot be read.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::map<std::string, std::string>> rows;
+};
+
+/// The comma-separated cells of one line.
+inline std::vector<std::string> SplitCsvLine(const std::string& text) {
+  std::vector<std::string> cells;
+  std::stringstream s(text);
+  std::string cell;
+  while (std::getline(s, cell, ',')) cells.push_back(cell);
+  if (!text.empty() && text.back() == ',') cells.push_back("");
+  return cells;
+}
+
+/// Reads a CSV written by vantage.
+inline Csv ReadCsv(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  Csv csv;
+  if (!std::getline(in, line)) return csv;
+  csv.header = SplitCsvLine(line);
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = SplitCsvLine(line);
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < csv.header.size() && i < cells.size(); ++i)
+      row[csv.header[i]] = cells[i];
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
 /// A fresh directory per test (removed afterwards) and Run().
 class CliTest : public ::testing::Test {
  protected:
@@ -47,8 +83,7 @@ class CliTest : public ::testing::Test {
   /// Runs `vantage <args>` through the shell (args already quoted where needed).
   CliResult Run(const std::string& args) const {
     const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
-                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() +
-                                "'";
+                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "'";
     const int status = std::system(command.c_str());
     CliResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -33,29 +33,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr int kFrames = 12;
 constexpr double kTagSize = 0.2;
 
-// A CSV as rows of named columns.
 std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  const auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::stringstream s(text);
-    std::string cell;
-    while (std::getline(s, cell, ',')) cells.push_back(cell);
-    if (!text.empty() && text.back() == ',') cells.push_back("");
-    return cells;
-  };
-  if (!std::getline(in, line)) return rows;
-  header = split(line);
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
+  return test::ReadCsv(path).rows;
 }
 
 class FootageCliTest : public test::CliTest {
@@ -132,8 +111,7 @@ TEST_F(FootageCliTest, FolderOfImagesGivesTheTagPosesAndFacing) {
     // camera, which sits off the tag's normal by the tag's offset from the turning axis.
     const Eigen::Vector3d p_CT = X_CT_[k].translation();
     const double bearing_offset = std::atan2(p_CT.x(), p_CT.z()) / kDeg;
-    EXPECT_NEAR(std::stod(row.at("facing_rel_deg")), yaw[k] + bearing_offset, 0.5)
-        << "frame " << k;
+    EXPECT_NEAR(std::stod(row.at("facing_rel_deg")), yaw[k] + bearing_offset, 0.5) << "frame " << k;
     EXPECT_FALSE(row.at("facing_rel_tracked_deg").empty());
     const double e = std::stod(row.at("evaluation"));
     EXPECT_GT(e, 0.0);

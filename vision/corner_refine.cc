@@ -10,10 +10,14 @@
 namespace vantage::vision {
 namespace {
 
-constexpr double kProfileStep = 0.25;  // px between samples along a profile
-constexpr double kEdgeMargin = 0.15;   // fraction of an edge left out at each corner
-constexpr int kRecentre = 3;           // centroid re-centring passes per profile
-constexpr int kMinPoints = 5;          // edge points needed for a line
+// Samples along a profile: at least this many per half-window, spaced at most this far (px).
+// 0.25 px everywhere gave the same corners on large tags (mean error 0.003 px on clean renders,
+// 0.025 with noise) at 1.6x the cost (bench/vision_bench.cc); small windows need the finer step.
+constexpr double kSamplesPerHalf = 5.0;
+constexpr double kMaxProfileStep = 0.5;
+constexpr double kEdgeMargin = 0.15;  // fraction of an edge left out at each corner
+constexpr int kRecentre = 3;          // centroid re-centring passes per profile
+constexpr int kMinPoints = 5;         // edge points needed for a line
 
 // Bilinear interpolation with pixel centres at integer coordinates; nothing outside the image.
 std::optional<double> Sample(const cv::Mat& grey, double u, double v) {
@@ -31,11 +35,12 @@ std::optional<double> Sample(const cv::Mat& grey, double u, double v) {
 std::optional<double> EdgeOffset(const cv::Mat& grey, const Eigen::Vector2d& p,
                                  const Eigen::Vector2d& n, double half, double min_contrast) {
   double centre = 0.0;
-  const int steps = static_cast<int>(std::floor(2.0 * half / kProfileStep));
+  const double step = std::min(kMaxProfileStep, half / kSamplesPerHalf);
+  const int steps = static_cast<int>(std::floor(2.0 * half / step));
   std::vector<double> profile(steps + 1);
   for (int pass = 0; pass < kRecentre; ++pass) {
     for (int k = 0; k <= steps; ++k) {
-      const double s = centre - half + k * kProfileStep;
+      const double s = centre - half + k * step;
       const auto value = Sample(grey, p.x() + s * n.x(), p.y() + s * n.y());
       if (!value) return std::nullopt;
       profile[k] = *value;
@@ -44,7 +49,7 @@ std::optional<double> EdgeOffset(const cv::Mat& grey, const Eigen::Vector2d& p,
     for (int k = 0; k < steps; ++k) {
       const double g = std::max(0.0, profile[k + 1] - profile[k]);
       weight += g;
-      moment += g * (centre - half + (k + 0.5) * kProfileStep);
+      moment += g * (centre - half + (k + 0.5) * step);
     }
     if (weight < min_contrast) return std::nullopt;
     const double next = moment / weight;

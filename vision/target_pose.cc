@@ -63,15 +63,18 @@ struct CornerSet {
   std::vector<cv::Point2d> image_px;
 };
 
+// The hypothesis at `X_CG_start`, refined by Levenberg-Marquardt over all corners when `refine`.
 TargetPoseHypothesis Refine(const Eigen::Isometry3d& X_CG_start, const CornerSet& corners,
                             const cv::Matx33d& K, const cv::Mat& distortion,
-                            const TargetPoseConfig& config) {
+                            const TargetPoseConfig& config, bool refine) {
   const Vector6d start = ToVector(X_CG_start);
   cv::Mat rvec = (cv::Mat_<double>(3, 1) << start(0), start(1), start(2));
   cv::Mat tvec = (cv::Mat_<double>(3, 1) << start(3), start(4), start(5));
-  cv::solvePnPRefineLM(corners.object_G, corners.image_px, K, distortion, rvec, tvec,
-                       cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                        config.max_iterations, 1e-10));
+  if (refine) {
+    cv::solvePnPRefineLM(corners.object_G, corners.image_px, K, distortion, rvec, tvec,
+                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                          config.max_iterations, 1e-10));
+  }
   std::vector<cv::Point2d> projected;
   cv::Mat jacobian;
   cv::projectPoints(corners.object_G, rvec, tvec, K, distortion, projected, jacobian);
@@ -171,7 +174,11 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
     if (starts.empty()) continue;
     observation.coplanar = IsCoplanar(visible);
     for (const Eigen::Isometry3d& start : starts) {
-      TargetPoseHypothesis h = Refine(start, corners, K, distortion, config);
+      // With one tag the IPPE solutions already fit its four corners (the LM moved the facing
+      // by 0.4 mrad and the fit by 0.04 px at most, for 12x the cost: vision_bench); the joint
+      // fit matters when several tags share the pose.
+      TargetPoseHypothesis h =
+          Refine(start, corners, K, distortion, config, observation.tag_ids.size() > 1);
       if (!(h.reprojection_error_px <= config.max_reprojection_error_px)) continue;
       const auto same = std::find_if(
           observation.hypotheses.begin(), observation.hypotheses.end(),

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -42,16 +43,21 @@ std::string DefaultScenario() {
   return std::string(VANTAGE_DATA_DIR) + "/scenarios/paper_fig6_hallway.yaml";
 }
 
-void PrintResult(const SimulationResult& r, const std::string& out) {
+void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
+  std::string files = "timeline.csv, events.csv, summary.json";
+  if (o.plots) files += ", topdown.png, evaluation.png";
+  if (o.video) files += ", simulation.mp4";
+  if (o.snapshot >= 0.0) files += ", snapshot.png";
   std::printf(
       "simulate %s (%s%s, seed %u): %.1f s simulated in %.1f s (%.2fx real time), %ld frames "
       "rendered\n  mean evaluation %.3f, time above threshold %.0f %%, handoffs %d, distance "
       "%.1f m, energy %.0f J, collisions %d, facing error mean %.2f deg (p95 %.2f)\n  wrote "
-      "%s/timeline.csv, events.csv, summary.json, topdown.png, evaluation.png, simulation.mp4\n",
+      "%s/: %s\n",
       std::filesystem::path(r.scenario).filename().c_str(), r.policy.c_str(),
       r.oracle ? ", oracle" : "", r.seed, r.duration, r.wall_time, r.realtime_factor,
       r.frames_rendered, r.mean_evaluation, 100.0 * r.fraction_above, r.handoffs, r.total_distance,
-      r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, out.c_str());
+      r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, o.out.c_str(),
+      files.c_str());
 }
 
 // One run of a batch file.
@@ -92,18 +98,26 @@ std::vector<BatchRun> LoadBatch(const std::string& path) {
                                     "seed, seeds)");
     }
     BatchRun run;
+    VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
     try {
-      VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
       const std::filesystem::path s = n["scenario"].as<std::string>();
       run.scenario = s.is_absolute() ? s.string() : (base / s).string();
       if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
       if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
-      if (n["duration"].IsDefined()) run.duration = n["duration"].as<double>();
-      if (n["seed"].IsDefined()) run.seed = n["seed"].as<long long>();
+      if (n["duration"].IsDefined()) {
+        run.duration = n["duration"].as<double>();
+        VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,
+                             "duration is " << run.duration << " s, expected > 0");
+      }
+      if (n["seed"].IsDefined()) {
+        run.seed = n["seed"].as<long long>();
+        VANTAGE_THROW_UNLESS(run.seed >= 0, "seed is " << run.seed << ", expected >= 0");
+      }
       if (n["seeds"].IsDefined()) {
         for (const auto& seed : n["seeds"]) {
           BatchRun copy = run;
           copy.seed = seed.as<long long>();
+          VANTAGE_THROW_UNLESS(copy.seed >= 0, "seeds: " << copy.seed << " is negative");
           runs.push_back(copy);
         }
         continue;
@@ -178,6 +192,11 @@ void Run(const SimulateFlags& f) {
   VANTAGE_THROW_UNLESS(f.threads >= 1 && f.threads <= 64, "--threads is " << f.threads);
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
+    VANTAGE_THROW_UNLESS(f.policy == "paper" && !f.oracle && f.duration < 0.0 && f.seed < 0 &&
+                             f.snapshot < 0.0 && !f.no_roi,
+                         "--batch takes each run's policy, oracle, duration and seed from the "
+                         "batch file; drop --policy, --oracle, --duration, --seed, --snapshot "
+                         "and --no-roi");
     RunBatch(f);
     return;
   }
@@ -192,7 +211,7 @@ void Run(const SimulateFlags& f) {
   o.seed = f.seed;
   o.snapshot = f.snapshot;
   o.no_roi = f.no_roi;
-  PrintResult(RunSimulation(scenario, o), f.out);
+  PrintResult(RunSimulation(scenario, o), o);
 }
 
 }  // namespace
@@ -215,8 +234,10 @@ void AddSimulateCommand(CLI::App& app) {
                 "Use ground-truth target estimates instead of vision (for comparison)");
   cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");
   cmd->add_flag("--no-plots", flags->no_plots, "Skip the PNG figures");
-  cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]");
-  cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]");
+  cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
   cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]");

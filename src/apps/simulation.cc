@@ -392,7 +392,12 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       observer = new_observer;
       state.decision = decision;
       state.decided = true;
-      // The single-camera optimum of all targets, for the top-down figure.
+    }
+    timing.scheduler += Seconds(Clock::now() - t0);
+    if (t >= state.next_schedule - scenario.parameters.period - 1e-9 &&
+        t < state.next_schedule - scenario.parameters.period + 0.5 * dt) {
+      // The single-camera optimum of all targets, for the top-down figure (outside the
+      // scheduler's timing: it is not part of the loop).
       if (options.plots && !truth.targets.empty()) {
         std::vector<Pose2> poses;
         for (const sim::TargetTruth& tt : truth.targets) poses.push_back(tt.pose);
@@ -401,7 +406,6 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
         optimum_path.push_back(p.p_WC);
       }
     }
-    timing.scheduler += Seconds(Clock::now() - t0);
 
     // 4. Servo: one step per robot.
     t0 = Clock::now();

@@ -2,14 +2,14 @@
 
 /// @file
 /// A target's pose from every visible tag of its bundle at once: one Levenberg-Marquardt
-/// reprojection fit over all their corners (OpenCV solvePnPRefineLM), started from each IPPE
-/// solution of each visible tag, so the planar ambiguity of a single tag (pose.h) shows up as two
-/// distinct local minima and disappears when tags in different planes are seen. Each hypothesis
-/// carries its fit, its likelihood under a stated corner noise and the covariance of its pose
-/// (Gauss-Newton, sigma^2 (J^T J)^-1), which is what lets the tracker (tracker.h) weigh an
-/// ambiguous head-on view less than a clear one.
-/// Frames (docs/notation.md): C camera optical, G target (x along its facing, z up), T tag,
-/// W world.
+/// reprojection fit over all their corners (OpenCV solvePnPRefineLM; skipped when one tag is
+/// seen, whose IPPE solutions already fit it), started from each IPPE solution of each visible tag,
+/// so the planar ambiguity of a single tag (pose.h) shows up as two distinct local minima and
+/// disappears when tags in different planes are seen. Each hypothesis carries its fit, its
+/// likelihood under a stated corner noise and the covariance of its pose (Gauss-Newton, sigma^2
+/// (J^T J)^-1), which is what lets the tracker (tracker.h) weigh an ambiguous head-on view less
+/// than a clear one. Frames (docs/notation.md): C camera optical, G target (x along its facing, z
+/// up), T tag, W world.
 
 #include <string>
 #include <vector>
@@ -37,9 +37,11 @@ struct TargetPoseConfig {
   /// Two refined hypotheses whose rotations differ by less than this (rad) and positions by less
   /// than 1 cm are one local minimum. > 0.
   double distinct_angle = 0.002;
-  /// Levenberg-Marquardt iterations per hypothesis, >= 1. 20 converge from IPPE starts (measured);
-  /// more cost time without moving the result.
-  int max_iterations = 20;
+  /// Levenberg-Marquardt iterations per hypothesis when several tags are seen, >= 1. From IPPE
+  /// starts 5 give the same facing as 20 to 1e-4 mrad at half the cost (bench/vision_bench.cc);
+  /// fewer leave the tilt up to 9 mrad short. A single tag is not refined: its IPPE solutions
+  /// already fit its four corners.
+  int max_iterations = 5;
 };
 
 /// One pose hypothesis of a target. Plain value.

@@ -1,0 +1,58 @@
+// The closed loop's speed (issue 6): simulated seconds per wall second of `vantage simulate` on
+// the bundled hallway (8 robots, 640x480 at 30 Hz per active camera, released cameras at 5 Hz),
+// from images and with the oracle, and the per-step cost split (render, vision, tracker,
+// scheduler, servo, world, outputs) from the run's summary.json. Single thread.
+//
+//   build/bench/simulate_bench --benchmark_repetitions=3
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <nlohmann/json.hpp>
+
+#include "simulation.h"
+#include "vantage/src/scenario.h"
+
+namespace {
+
+constexpr double kSimulated = 6.0;  // s per run: through the hallway's 1 -> 2 camera switch
+
+void Run(benchmark::State& state, bool oracle, bool roi) {
+  const vantage::Scenario scenario = vantage::LoadScenario(
+      std::string(VANTAGE_SOURCE_DIR) + "/data/scenarios/paper_fig6_hallway.yaml");
+  vantage::cli::SimulationOptions options;
+  options.out = (std::filesystem::temp_directory_path() / "vantage_simulate_bench").string();
+  options.oracle = oracle;
+  options.no_roi = !roi;
+  options.video = false;
+  options.plots = false;
+  options.progress = false;
+  options.duration = kSimulated;
+  double realtime = 0.0;
+  nlohmann::json cost;
+  for (auto _ : state) {
+    const vantage::cli::SimulationResult r = vantage::cli::RunSimulation(scenario, options);
+    realtime = r.realtime_factor;
+    std::ifstream in(options.out + "/summary.json");
+    cost = nlohmann::json::parse(in)["step_cost_s"];
+  }
+  state.counters["realtime_factor"] = realtime;
+  const double steps = kSimulated * scenario.parameters.rate;
+  for (const auto& [stage, seconds] : cost.items()) {
+    state.counters[stage + "_ms_per_step"] = 1e3 * seconds.get<double>() / steps;
+  }
+}
+
+void BM_SimulateFromImages(benchmark::State& state) { Run(state, false, true); }
+void BM_SimulateFromImagesFullFrames(benchmark::State& state) { Run(state, false, false); }
+void BM_SimulateOracle(benchmark::State& state) { Run(state, true, true); }
+
+BENCHMARK(BM_SimulateFromImages)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SimulateFromImagesFullFrames)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SimulateOracle)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
