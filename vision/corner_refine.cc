@@ -11,9 +11,10 @@ namespace vantage::vision {
 namespace {
 
 // Samples along a profile: at least this many per half-window, spaced at most this far (px).
-// 0.25 px everywhere gave the same corners on large tags (mean error 0.003 px on clean renders,
-// 0.025 with noise) at 1.6x the cost (bench/vision_bench.cc); small windows need the finer step.
-constexpr double kSamplesPerHalf = 5.0;
+// Large tags keep their corners (mean error 0.003 px clean, 0.025 with noise) at 0.5 px steps for
+// 0.6x the cost of 0.25 px (bench/vision_bench.cc); on 40 px tags 5 samples per half-window
+// doubled the tracked facing error near head-on (eval-facing, 3 m, 5 degrees), 9 did not.
+constexpr double kSamplesPerHalf = 9.0;
 constexpr double kMaxProfileStep = 0.5;
 constexpr double kEdgeMargin = 0.15;  // fraction of an edge left out at each corner
 constexpr int kRecentre = 3;          // centroid re-centring passes per profile

@@ -32,75 +32,96 @@ void Validate(const TargetPoseConfig& c) {
   VANTAGE_THROW_UNLESS(c.max_iterations >= 1, "target pose max_iterations is " << c.max_iterations);
 }
 
-Vector6d ToVector(const Eigen::Isometry3d& X) {
-  cv::Mat R_cv, rvec;
-  cv::eigen2cv(Eigen::Matrix3d(X.linear()), R_cv);
-  cv::Rodrigues(R_cv, rvec);
-  Vector6d v;
-  v << rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2), X.translation();
-  return v;
-}
-
-Eigen::Isometry3d FromVector(const Vector6d& v) {
-  const cv::Mat rvec = (cv::Mat_<double>(3, 1) << v(0), v(1), v(2));
-  cv::Mat R_cv;
-  cv::Rodrigues(rvec, R_cv);
-  Eigen::Matrix3d R;
-  cv::cv2eigen(R_cv, R);
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = R;
-  X.translation() = v.tail<3>();
-  return X;
-}
-
 double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a.transpose() * b).angle();
 }
 
 // The joint problem of one target: every corner of its visible tags, in G and in the image.
 struct CornerSet {
-  std::vector<cv::Point3d> object_G;
-  std::vector<cv::Point2d> image_px;
+  std::vector<Eigen::Vector3d> object_G;
+  std::vector<Eigen::Vector2d> image_px;  // undistorted: as the pinhole camera would see them
 };
 
-// The hypothesis at `X_CG_start`, refined by Levenberg-Marquardt over all corners when `refine`.
-TargetPoseHypothesis Refine(const Eigen::Isometry3d& X_CG_start, const CornerSet& corners,
-                            const cv::Matx33d& K, const cv::Mat& distortion,
-                            const TargetPoseConfig& config, bool refine) {
-  const Vector6d start = ToVector(X_CG_start);
-  cv::Mat rvec = (cv::Mat_<double>(3, 1) << start(0), start(1), start(2));
-  cv::Mat tvec = (cv::Mat_<double>(3, 1) << start(3), start(4), start(5));
-  if (refine) {
-    cv::solvePnPRefineLM(corners.object_G, corners.image_px, K, distortion, rvec, tvec,
-                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                          config.max_iterations, 1e-10));
-  }
-  std::vector<cv::Point2d> projected;
-  cv::Mat jacobian;
-  cv::projectPoints(corners.object_G, rvec, tvec, K, distortion, projected, jacobian);
-  const int n = static_cast<int>(projected.size());
-  double sum_squares = 0.0;
-  Eigen::Matrix<double, 6, 6> JtJ = Eigen::Matrix<double, 6, 6>::Zero();
+// Residuals (projected - detected, px) of all corners at X_CG and, when J is given, their
+// Jacobian with respect to a left perturbation [w; v] of the pose in C:
+// X_CG' = (exp(w) R_CG, exp(w) p_CG + v), so d p_C = -[p_C]x w + v.
+double Residuals(const Eigen::Isometry3d& X_CG, const CornerSet& corners, const CameraIntrinsics& k,
+                 Eigen::VectorXd& r, Eigen::MatrixXd* J) {
+  const int n = static_cast<int>(corners.object_G.size());
+  r.resize(2 * n);
+  if (J) J->resize(2 * n, 6);
+  double sum = 0.0;
   for (int i = 0; i < n; ++i) {
-    const double du = projected[i].x - corners.image_px[i].x;
-    const double dv = projected[i].y - corners.image_px[i].y;
-    sum_squares += du * du + dv * dv;
-    for (int row = 2 * i; row < 2 * i + 2; ++row) {
-      Eigen::Matrix<double, 1, 6> j;
-      for (int c = 0; c < 6; ++c) j(c) = jacobian.at<double>(row, c);
-      JtJ += j.transpose() * j;
+    const Eigen::Vector3d p_C = X_CG * corners.object_G[i];
+    const double z = std::max(p_C.z(), 1e-9);
+    const double u = k.fx * p_C.x() / z + k.cx, v = k.fy * p_C.y() / z + k.cy;
+    r(2 * i) = u - corners.image_px[i].x();
+    r(2 * i + 1) = v - corners.image_px[i].y();
+    sum += r(2 * i) * r(2 * i) + r(2 * i + 1) * r(2 * i + 1);
+    if (!J) continue;
+    Eigen::Matrix<double, 2, 3> dpi;
+    dpi << k.fx / z, 0.0, -k.fx * p_C.x() / (z * z), 0.0, k.fy / z, -k.fy * p_C.y() / (z * z);
+    Eigen::Matrix<double, 3, 6> dp;
+    dp.leftCols<3>() << 0.0, p_C.z(), -p_C.y(), -p_C.z(), 0.0, p_C.x(), p_C.y(), -p_C.x(), 0.0;
+    dp.rightCols<3>().setIdentity();
+    J->middleRows<2>(2 * i) = dpi * dp;
+  }
+  return sum;
+}
+
+Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const Vector6d& delta) {
+  const double angle = delta.head<3>().norm();
+  const Eigen::Matrix3d R =
+      angle > 0.0 ? Eigen::AngleAxisd(angle, delta.head<3>() / angle).toRotationMatrix()
+                  : Eigen::Matrix3d::Identity();
+  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+  out.linear() = R * X.linear();
+  out.translation() = R * X.translation() + delta.tail<3>();
+  return out;
+}
+
+// The hypothesis at `X_CG_start` refined by Levenberg-Marquardt over all corners (undistorted,
+// so the model is the pinhole of `k`). Written out rather than cv::solvePnPRefineLM, which
+// spent ~60 us per fit on cv::Mat overhead where this takes a few (bench/vision_bench.cc).
+TargetPoseHypothesis Refine(const Eigen::Isometry3d& X_CG_start, const CornerSet& corners,
+                            const CameraIntrinsics& k, const TargetPoseConfig& config) {
+  Eigen::Isometry3d X = X_CG_start;
+  Eigen::VectorXd r;
+  Eigen::MatrixXd J;
+  double cost = Residuals(X, corners, k, r, &J);
+  double lambda = 1e-3;
+  for (int it = 0; it < config.max_iterations; ++it) {
+    const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
+    const Vector6d g = J.transpose() * r;
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Eigen::Matrix<double, 6, 6> A = JtJ;
+      A.diagonal() += lambda * JtJ.diagonal().cwiseMax(1e-12);
+      const Vector6d delta = -A.ldlt().solve(g);
+      if (!delta.allFinite()) break;
+      const Eigen::Isometry3d candidate = Perturb(X, delta);
+      Eigen::VectorXd r_new;
+      const double cost_new = Residuals(candidate, corners, k, r_new, nullptr);
+      if (cost_new < cost) {
+        X = candidate;
+        cost = Residuals(X, corners, k, r, &J);
+        lambda = std::max(lambda * 0.1, 1e-9);
+        improved = true;
+      } else {
+        lambda *= 10.0;
+      }
     }
+    if (!improved) break;  // at a minimum (to rounding)
   }
   TargetPoseHypothesis h;
-  Vector6d v;
-  v << rvec.at<double>(0), rvec.at<double>(1), rvec.at<double>(2), tvec.at<double>(0),
-      tvec.at<double>(1), tvec.at<double>(2);
-  h.X_CG = FromVector(v);
-  h.reprojection_error_px = std::sqrt(sum_squares / n);
+  h.X_CG = X;
+  const int n = static_cast<int>(corners.object_G.size());
+  h.reprojection_error_px = std::sqrt(cost / n);
   const double sigma2 = config.corner_sigma_px * config.corner_sigma_px;
-  h.log_likelihood = -sum_squares / (2.0 * sigma2);
+  h.log_likelihood = -cost / (2.0 * sigma2);
   // Four coplanar corners always constrain all six parameters (J^T J is positive definite, if
   // poorly conditioned head-on); the pseudo-inverse only guards exact degeneracy.
+  const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
   h.covariance = sigma2 * JtJ.completeOrthogonalDecomposition().pseudoInverse();
   return h;
 }
@@ -166,19 +187,28 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
       const auto corners_T = TagCornersInTag(tag.size);
       for (int c = 0; c < 4; ++c) {
         const Eigen::Vector3d p_G = tag.X_GT * corners_T[c];
-        corners.object_G.emplace_back(p_G.x(), p_G.y(), p_G.z());
-        corners.image_px.emplace_back(detection->corners_px[c].x(), detection->corners_px[c].y());
+        corners.object_G.push_back(p_G);
+        corners.image_px.push_back(detection->corners_px[c]);
       }
       for (const TagPose& pose : poses) starts.push_back(pose.X_CT * tag.X_GT.inverse());
     }
     if (starts.empty()) continue;
     observation.coplanar = IsCoplanar(visible);
+    if (!camera.distortion.empty() && !corners.image_px.empty()) {
+      std::vector<cv::Point2d> distorted, undistorted;
+      for (const Eigen::Vector2d& p : corners.image_px) distorted.emplace_back(p.x(), p.y());
+      cv::undistortPoints(
+          distorted, undistorted, K, distortion, cv::noArray(), K,
+          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
+      for (size_t i = 0; i < undistorted.size(); ++i) {
+        corners.image_px[i] = Eigen::Vector2d(undistorted[i].x, undistorted[i].y);
+      }
+    }
     for (const Eigen::Isometry3d& start : starts) {
-      // With one tag the IPPE solutions already fit its four corners (the LM moved the facing
-      // by 0.4 mrad and the fit by 0.04 px at most, for 12x the cost: vision_bench); the joint
-      // fit matters when several tags share the pose.
-      TargetPoseHypothesis h =
-          Refine(start, corners, K, distortion, config, observation.tag_ids.size() > 1);
+      // Refined even for one tag: IPPE's solutions are not the maximum-likelihood poses, and
+      // near head-on their likelihoods ranked the mirrored one first often enough for the
+      // tracker to follow it (eval-facing: 4-5 degrees tracked RMS at 5 degrees, 3 m, without).
+      TargetPoseHypothesis h = Refine(start, corners, k, config);
       if (!(h.reprojection_error_px <= config.max_reprojection_error_px)) continue;
       const auto same = std::find_if(
           observation.hypotheses.begin(), observation.hypotheses.end(),
@@ -220,13 +250,12 @@ PlanarEstimate PlanarPoseInWorld(const Eigen::Isometry3d& X_WC,
     return Eigen::Vector3d(p_WG.x(), p_WG.y(), FacingFromTarget(X_WC, X_CG));
   };
   const Eigen::Vector3d value = planar(hypothesis.X_CG);
-  const Vector6d v = ToVector(hypothesis.X_CG);
   Eigen::Matrix<double, 3, 6> J;
   for (int c = 0; c < 6; ++c) {
-    Vector6d plus = v, minus = v;
-    plus(c) += kJacobianStep;
-    minus(c) -= kJacobianStep;
-    Eigen::Vector3d d = planar(FromVector(plus)) - planar(FromVector(minus));
+    Vector6d step = Vector6d::Zero();
+    step(c) = kJacobianStep;
+    Eigen::Vector3d d =
+        planar(Perturb(hypothesis.X_CG, step)) - planar(Perturb(hypothesis.X_CG, -step));
     d.z() = WrapAngle(d.z());
     J.col(c) = d / (2.0 * kJacobianStep);
   }

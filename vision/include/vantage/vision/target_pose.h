@@ -2,8 +2,8 @@
 
 /// @file
 /// A target's pose from every visible tag of its bundle at once: one Levenberg-Marquardt
-/// reprojection fit over all their corners (OpenCV solvePnPRefineLM; skipped when one tag is
-/// seen, whose IPPE solutions already fit it), started from each IPPE solution of each visible tag,
+/// reprojection fit over all their (undistorted) corners, started from each IPPE
+/// solution of each visible tag,
 /// so the planar ambiguity of a single tag (pose.h) shows up as two distinct local minima and
 /// disappears when tags in different planes are seen. Each hypothesis carries its fit, its
 /// likelihood under a stated corner noise and the covariance of its pose (Gauss-Newton, sigma^2
@@ -37,24 +37,25 @@ struct TargetPoseConfig {
   /// Two refined hypotheses whose rotations differ by less than this (rad) and positions by less
   /// than 1 cm are one local minimum. > 0.
   double distinct_angle = 0.002;
-  /// Levenberg-Marquardt iterations per hypothesis when several tags are seen, >= 1. From IPPE
-  /// starts 5 give the same facing as 20 to 1e-4 mrad at half the cost (bench/vision_bench.cc);
-  /// fewer leave the tilt up to 9 mrad short. A single tag is not refined: its IPPE solutions
-  /// already fit its four corners.
-  int max_iterations = 5;
+  /// Levenberg-Marquardt iterations per hypothesis, >= 1 (the fit also stops at a minimum). A
+  /// start in the wrong basin needs more than 5 to reach its own minimum (with fewer it stays a
+  /// spurious, half-way hypothesis); 20 cost ~15 us for four corners. Not refining at all (IPPE
+  /// alone) let the tracker follow the mirrored solution near head-on (eval-facing).
+  int max_iterations = 20;
 };
 
 /// One pose hypothesis of a target. Plain value.
 struct TargetPoseHypothesis {
   Eigen::Isometry3d X_CG = Eigen::Isometry3d::Identity();  ///< target pose in C (m)
-  /// RMS over all corners used of the distance between detected and reprojected corner (px).
+  /// RMS over all corners used of the distance between detected and reprojected corner (px),
+  /// measured in the undistorted image when the camera has distortion.
   double reprojection_error_px = 0.0;
   /// log p(corners | pose) up to a constant shared by all hypotheses of the observation:
   /// -sum of squared corner residuals / (2 corner_sigma_px^2) (dimensionless).
   double log_likelihood = 0.0;
-  /// Covariance of the pose as OpenCV parametrises it: [Rodrigues vector of R_CG (rad);
-  /// p_CG (m)], from sigma^2 (J^T J)^-1 at the fit. Large (not infinite) along directions the
-  /// corners barely constrain, such as the tilt of a single tag seen head-on.
+  /// Covariance of the pose as a left perturbation [w (rad); v (m)] in C, X_CG' = (exp(w) R_CG,
+  /// exp(w) p_CG + v), from sigma^2 (J^T J)^-1 at the fit. Large (not infinite) along directions
+  /// the corners barely constrain, such as the tilt of a single tag seen head-on.
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
 };
 
