@@ -671,7 +671,7 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     MapFigure map;
     map.region = scenario.region;
     map.title = name + ", " + PolicyName(options.policy) + (options.oracle ? ", oracle" : "") +
-                ": targets every 3 s, robot paths";
+                ": targets every 3 s";
     // Wide regions get a short page, so the map fills it.
     const Box2 box = BoundingBox(scenario.region.boundary);
     map.height_px =
