@@ -21,8 +21,10 @@ fi
 
 case "$kind" in
   release) build="$root/build"; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  # -O1 keeps the sanitized suite fast (Eigen at -O0 is ~30x slower) and its reports exact.
-  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1" -DVANTAGE_SANITIZE=ON) ;;
+  # -O1 keeps the sanitized suite fast (Eigen at -O0 is ~30x slower) and its reports exact; the
+  # benchmarks are built (and so checked) in Release only.
+  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1"
+                                         -DVANTAGE_SANITIZE=ON -DVANTAGE_BUILD_BENCHMARKS=OFF) ;;
   *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
 jobs="$(nproc)"
