@@ -148,7 +148,7 @@ TEST(ComposeVideoFrameTest, SizesWithZeroOneAndThreeCameras) {
   EXPECT_EQ(none.type(), CV_8UC3);
   EXPECT_EQ(none.rows, 480);
   EXPECT_EQ(none.cols, 960 + 640);
-  // The placeholder text is drawn in the panel.
+  // The "no active camera" text is drawn in the empty panel.
   cv::Mat panel_grey;
   cv::cvtColor(none(cv::Rect(960, 0, 640, 480)), panel_grey, cv::COLOR_BGR2GRAY);
   EXPECT_GT(cv::countNonZero(panel_grey > 100), 100);

@@ -232,7 +232,7 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     // 1. Cameras: render and observe those due this step.
     std::vector<CameraFrame> frames(n_robots);
     auto t0 = Clock::now();
-    const sim::RenderScene scene = sim::MakeRenderScene(scenario, state.world);
+    std::optional<sim::RenderScene> scene;  // made on the first frame rendered this step
     const bool video_step = options.video && step % video_every == 0;
     const bool snapshot_step =
         options.snapshot >= 0.0 &&
@@ -250,7 +250,8 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       ++state.frames[i];
       if (options.oracle && !video_frame) continue;
       const auto r0 = Clock::now();
-      cv::Mat image = renderer->Render(scene, truth.robots[i].X_WC);
+      if (!scene) scene = sim::MakeRenderScene(scenario, state.world);
+      cv::Mat image = renderer->Render(*scene, truth.robots[i].X_WC);
       if (scenario.degradations.noise_sigma > 0.0 || scenario.degradations.defocus_sigma_px > 0.0 ||
           scenario.degradations.gain != 1.0) {
         Degradations d = scenario.degradations;
