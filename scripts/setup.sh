@@ -21,9 +21,10 @@ fi
 
 case "$kind" in
   release) build="$root/build"; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
-  # -O1 keeps the sanitized suite fast (Eigen at -O0 is ~30x slower) and its reports exact; the
+  # -O1 keeps the sanitized suite fast (Eigen at -O0 is ~30x slower) and its reports exact; -g1
+  # (line tables only) is all the reports need and builds and links much faster than -g; the
   # benchmarks are built (and so checked) in Release only.
-  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g -O1"
+  asan) build="$root/build-asan"; flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1"
                                          -DVANTAGE_SANITIZE=ON -DVANTAGE_BUILD_BENCHMARKS=OFF) ;;
   *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
