@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 #include "cli_util.h"
 #include "eval_facing_command.h"
@@ -18,6 +19,9 @@
 #include "vantage/src/error.h"
 
 int main(int argc, char** argv) {
+  // Every command is single-threaded by design (one camera's pipeline per step; batch runs use
+  // their own threads): OpenCV's worker pool would only compete with them for the cores.
+  cv::setNumThreads(0);
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
   app.name("vantage");
   app.require_subcommand(1);
