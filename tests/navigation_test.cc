@@ -14,6 +14,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "servo_integrator.h"
+
 #include "input_error.h"
 #include "vantage/servo/servo.h"
 #include "vantage/src/geometry.h"
@@ -41,49 +43,15 @@ RobotSpec Spec(Kinematics kinematics) {
   return spec;
 }
 
-struct Robot {
-  Pose2 base;
-  Vector2 velocity_W{0.0, 0.0};
-  double forward_speed = 0.0;
-};
-
-// One step with the simulator's semantics (sim/world.cc StepRobot); obstacles are not enforced
-// here, so collisions stay visible to the test.
-void Integrate(Robot& r, const RobotSpec& spec, const ServoCommand& c, double dt) {
-  const double max_dv = spec.max_acceleration * dt;
-  if (spec.kinematics == Kinematics::kHolonomic) {
-    Vector2 desired = c.velocity_W;
-    if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-    Vector2 dv = desired - r.velocity_W;
-    if (dv.norm() > max_dv) dv *= max_dv / dv.norm();
-    r.velocity_W += dv;
-    r.base.x += r.velocity_W.x() * dt;
-    r.base.y += r.velocity_W.y() * dt;
-  } else {
-    const double desired = std::clamp(c.forward_speed, -spec.max_speed, spec.max_speed);
-    const double v = r.forward_speed + std::clamp(desired - r.forward_speed, -max_dv, max_dv);
-    const double w = std::clamp(c.turn_rate, -spec.max_turn_rate, spec.max_turn_rate);
-    const double turn = w * dt;
-    if (std::abs(turn) < 1e-9) {
-      r.base.x += v * dt * std::cos(r.base.theta);
-      r.base.y += v * dt * std::sin(r.base.theta);
-    } else {
-      const double radius = v / w;
-      r.base.x += radius * (std::sin(r.base.theta + turn) - std::sin(r.base.theta));
-      r.base.y -= radius * (std::cos(r.base.theta + turn) - std::cos(r.base.theta));
-    }
-    r.base.theta = WrapAngle(r.base.theta + turn);
-    r.forward_speed = v;
-    r.velocity_W = v * UnitVector(r.base.theta);
-  }
-}
+using servo_test::Integrate;
+using servo_test::Robot;
 
 TEST(Clearance, PointsAndSegments) {
   const Region region = Room({Box(1, -1, 2, 1)});
   EXPECT_NEAR(PointClearance(region, {0, 0}), 1.0, 1e-12);
   EXPECT_NEAR(PointClearance(region, {4.5, 0}), 0.5, 1e-12);
-  EXPECT_EQ(PointClearance(region, {1.5, 0}), 0.0);  // inside the box
-  EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);    // outside the room
+  EXPECT_EQ(PointClearance(region, {1.5, 0}), 0.0);          // inside the box
+  EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);            // outside the room
   EXPECT_EQ(SegmentClearance(region, {0, 0}, {3, 0}), 0.0);  // crosses the box
   EXPECT_NEAR(SegmentClearance(region, {0, 2}, {3, 2}), 1.0, 1e-12);
   EXPECT_NEAR(StoppingDistance(0.6, 1.0, 0.1), 0.06 + 0.18, 1e-12);
@@ -104,7 +72,7 @@ TEST(PlanPath, GoesAroundABoxKeepingClearance) {
   }
   EXPECT_LT(length, 8.5);  // around the short side, not the room
   EXPECT_EQ(PlanPath(region, {-3, 0}, {-3.5, 0}, clearance).size(), 1u);  // straight
-  EXPECT_TRUE(PlanPath(region, {-3, 0}, {0, 0}, clearance).empty());  // goal inside the box
+  EXPECT_TRUE(PlanPath(region, {-3, 0}, {0, 0}, clearance).empty());      // goal inside the box
 }
 
 TEST(SafetyFilter, BrakesBeforeAWall) {
@@ -119,8 +87,8 @@ TEST(SafetyFilter, BrakesBeforeAWall) {
     for (int k = 0; k < 200; ++k) {  // pushing at full speed into the wall at x = 5
       SafeCommand safe =
           kinematics == Kinematics::kHolonomic
-              ? SafeHolonomic(region, {}, config, spec, r.base.position(), r.velocity_W,
-                              {0.6, 0.0}, dt)
+              ? SafeHolonomic(region, {}, config, spec, r.base.position(), r.velocity_W, {0.6, 0.0},
+                              dt)
               : SafeUnicycle(region, {}, config, spec, r.base, r.forward_speed, 0.6, 0.0, dt);
       ServoCommand c;
       c.velocity_W = safe.velocity_W;
@@ -201,16 +169,15 @@ SceneResult RunScene(std::mt19937& rng, Kinematics kinematics, int robot_count, 
       const Vector2 p = robots[i].base.position();
       if (PointClearance(region, p) < r - 1e-9) {
         ++result.collisions;
-        ADD_FAILURE() << "robot " << i << " hits an obstacle or wall at (" << p.x() << ", "
-                      << p.y() << "), clearance " << PointClearance(region, p) << " at t "
-                      << k * dt;
+        ADD_FAILURE() << "robot " << i << " hits an obstacle or wall at (" << p.x() << ", " << p.y()
+                      << "), clearance " << PointClearance(region, p) << " at t " << k * dt;
       }
       for (int j = i + 1; j < robot_count; ++j) {
         const double d = (robots[j].base.position() - p).norm();
         if (d < 2.0 * r - 1e-9) {
           ++result.collisions;
-          ADD_FAILURE() << "robots " << i << " and " << j << " collide, distance " << d
-                        << " at t " << k * dt;
+          ADD_FAILURE() << "robots " << i << " and " << j << " collide, distance " << d << " at t "
+                        << k * dt;
         }
       }
     }
@@ -234,8 +201,8 @@ TEST(Navigation, ZeroCollisionsInSeededRandomScenes) {
     EXPECT_EQ(collisions, 0) << "kinematics " << static_cast<int>(kinematics);
     // Every robot gets to its goal within 10 cm in 30 s (36 of 36 for both kinematics when
     // written): no robot stays stuck behind a box or face to face with another.
-    EXPECT_EQ(reached, robots)
-        << "kinematics " << static_cast<int>(kinematics) << ": " << reached << " of " << robots;
+    EXPECT_EQ(reached, robots) << "kinematics " << static_cast<int>(kinematics) << ": " << reached
+                               << " of " << robots;
     RecordProperty(kinematics == Kinematics::kHolonomic ? "holonomic_reached" : "unicycle_reached",
                    std::to_string(reached) + " of " + std::to_string(robots));
   }
@@ -280,14 +247,14 @@ TEST(NavigationConfigCheck, BadValuesAreNamed) {
   bad.clearance_margin = -0.1;
   EXPECT_THAT(test::InputErrorOf([&] { Validate(bad); }),
               HasSubstr("navigation clearance_margin is -0.1 m"));
+  EXPECT_THAT(
+      test::InputErrorOf([] {
+        SafeHolonomic(Room({}), {}, {}, Spec(Kinematics::kHolonomic), {0, 0}, {0, 0}, {0, 0}, -1.0);
+      }),
+      HasSubstr("navigation dt is -1 s"));
   EXPECT_THAT(test::InputErrorOf([] {
-                SafeHolonomic(Room({}), {}, {}, Spec(Kinematics::kHolonomic), {0, 0}, {0, 0},
-                              {0, 0}, -1.0);
-              }),
-              HasSubstr("navigation dt is -1 s"));
-  EXPECT_THAT(test::InputErrorOf([] {
-                SafeHolonomic(Room({}), {{{1, 1}, -0.3, {0, 0}, 1.0}}, {}, Spec(Kinematics::kHolonomic),
-                              {0, 0}, {0, 0}, {0, 0}, 0.1);
+                SafeHolonomic(Room({}), {{{1, 1}, -0.3, {0, 0}, 1.0}}, {},
+                              Spec(Kinematics::kHolonomic), {0, 0}, {0, 0}, {0, 0}, 0.1);
               }),
               HasSubstr("other robot 0 is not a finite disc (radius -0.3 m)"));
 }

@@ -16,6 +16,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "servo_integrator.h"
+
 #include "input_error.h"
 #include "vantage/src/frames.h"
 #include "vantage/src/geometry.h"
@@ -29,45 +31,8 @@ using ::testing::HasSubstr;
 constexpr double kHalfFov = 0.5236;  // 60 degrees horizontal field of view
 constexpr double kAimHeight = 1.2;   // tag centre height (m)
 
-// The robot as the simulator would hold it.
-struct Robot {
-  Pose2 base;
-  double pan = 0.0;
-  Vector2 velocity_W{0.0, 0.0};
-  double forward_speed = 0.0;
-};
-
-// One step with the simulator's semantics (sim/world.cc StepRobot), without obstacles.
-void Integrate(Robot& r, const RobotSpec& spec, const ServoCommand& c, double dt) {
-  const double max_dv = spec.max_acceleration * dt;
-  if (spec.kinematics == Kinematics::kHolonomic) {
-    Vector2 desired = c.velocity_W;
-    if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-    Vector2 dv = desired - r.velocity_W;
-    if (dv.norm() > max_dv) dv *= max_dv / dv.norm();
-    r.velocity_W += dv;
-    r.base.x += r.velocity_W.x() * dt;
-    r.base.y += r.velocity_W.y() * dt;
-  } else {
-    const double desired = std::clamp(c.forward_speed, -spec.max_speed, spec.max_speed);
-    const double v = r.forward_speed + std::clamp(desired - r.forward_speed, -max_dv, max_dv);
-    const double w = std::clamp(c.turn_rate, -spec.max_turn_rate, spec.max_turn_rate);
-    const double turn = w * dt;
-    if (std::abs(turn) < 1e-9) {
-      r.base.x += v * dt * std::cos(r.base.theta);
-      r.base.y += v * dt * std::sin(r.base.theta);
-    } else {
-      const double radius = v / w;
-      r.base.x += radius * (std::sin(r.base.theta + turn) - std::sin(r.base.theta));
-      r.base.y -= radius * (std::cos(r.base.theta + turn) - std::cos(r.base.theta));
-    }
-    r.base.theta = WrapAngle(r.base.theta + turn);
-    r.forward_speed = v;
-    r.velocity_W = v * UnitVector(r.base.theta);
-  }
-  const double rate = std::clamp(c.pan_rate, -spec.pan_max_rate, spec.pan_max_rate);
-  r.pan = std::clamp(r.pan + rate * dt, spec.pan_min, spec.pan_max);
-}
+using servo_test::Integrate;
+using servo_test::Robot;
 
 // What a camera on the robot sees of a target at X_WG: its centre at kAimHeight above the target
 // origin, and X_CG, when the centre is within the field of view.
