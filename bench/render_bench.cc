@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scene.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
 
@@ -24,27 +25,11 @@ namespace vantage::sim {
 namespace {
 
 RenderScene Hallway() {
-  std::vector<Obstacle> obstacles;
-  obstacles.push_back(MakeObstacle(Polygon{{{1.0, -1.2}, {2.2, -1.2}, {2.2, -0.4}, {1.0, -0.4}}},
-                                   1.2, "obstacle 1"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{4.5, 1.5}, {5.5, 1.0}, {6.0, 2.2}, {5.0, 2.6}}}, 2.0, "obstacle 2"));
-  obstacles.push_back(MakeObstacle(Polygon{{{-4.0, 0.0}, {-3.4, 0.0}, {-3.4, 0.6}, {-4.0, 0.6}}},
-                                   0.8, "obstacle 3"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{2.5, 1.4}, {2.8, 1.4}, {2.8, 1.7}, {2.5, 1.7}}}, 1.0, "obstacle 4"));
   RenderScene scene;
-  scene.region = MakeRegion(Polygon{{{-8.0, -2.0}, {10.0, -2.0}, {10.0, 4.0}, {-8.0, 4.0}}},
-                            std::move(obstacles));
+  scene.region = bench::HallwayRegion();
   scene.wall_height = 2.5;
-  TargetBody person;
-  person.shape = BodyShape::kCylinder;
-  person.width = 0.45;
-  person.tags = {TagSpec{3, Face::kFront, 0.2, 1.2}, TagSpec{4, Face::kBack, 0.2, 1.2}};
-  scene.targets.push_back({1, TargetPose(Pose2{1.0, 0.3, M_PI / 2 - 0.2}), person});
-  TargetBody cart;
-  cart.tags = {TagSpec{5, Face::kFront, 0.2, 1.2}, TagSpec{6, Face::kLeft, 0.2, 1.2}};
-  scene.targets.push_back({2, TargetPose(Pose2{2.9, -0.2, M_PI / 2 + 0.4}), cart});
+  scene.targets.push_back({1, TargetPose(Pose2{1.0, 0.3, M_PI / 2 - 0.2}), bench::Person().body});
+  scene.targets.push_back({2, TargetPose(Pose2{2.9, -0.2, M_PI / 2 + 0.4}), bench::Cart().body});
   return scene;
 }
 

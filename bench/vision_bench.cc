@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scene.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/src/calibration.h"
@@ -65,36 +66,13 @@ constexpr int kFullEvery = 10;
 constexpr double kRoiGrowth = 0.6;
 constexpr double kRoiMinMargin = 24.0;
 
-TargetSpec Person() {
-  TargetSpec spec;
-  spec.id = 1;
-  spec.body.shape = BodyShape::kCylinder;
-  spec.body.width = 0.45;
-  spec.body.tags = {TagSpec{3, Face::kFront, 0.2, 1.2}, TagSpec{4, Face::kBack, 0.2, 1.2}};
-  return spec;
-}
-
-TargetSpec Cart() {
-  TargetSpec spec;
-  spec.id = 2;
-  spec.body.tags = {TagSpec{5, Face::kFront, 0.2, 1.2}, TagSpec{6, Face::kLeft, 0.2, 1.2}};
-  return spec;
-}
+using bench::Cart;
+using bench::Person;
 
 // render_bench's hallway with the targets at the given poses.
 sim::RenderScene Hallway(const Pose2& person, const Pose2& cart) {
-  std::vector<Obstacle> obstacles;
-  obstacles.push_back(MakeObstacle(Polygon{{{1.0, -1.2}, {2.2, -1.2}, {2.2, -0.4}, {1.0, -0.4}}},
-                                   1.2, "obstacle 1"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{4.5, 1.5}, {5.5, 1.0}, {6.0, 2.2}, {5.0, 2.6}}}, 2.0, "obstacle 2"));
-  obstacles.push_back(MakeObstacle(Polygon{{{-4.0, 0.0}, {-3.4, 0.0}, {-3.4, 0.6}, {-4.0, 0.6}}},
-                                   0.8, "obstacle 3"));
-  obstacles.push_back(
-      MakeObstacle(Polygon{{{2.5, 1.4}, {2.8, 1.4}, {2.8, 1.7}, {2.5, 1.7}}}, 1.0, "obstacle 4"));
   sim::RenderScene scene;
-  scene.region = MakeRegion(Polygon{{{-8.0, -2.0}, {10.0, -2.0}, {10.0, 4.0}, {-8.0, 4.0}}},
-                            std::move(obstacles));
+  scene.region = bench::HallwayRegion();
   scene.wall_height = 2.5;
   scene.targets.push_back({1, TargetPose(person), Person().body});
   scene.targets.push_back({2, TargetPose(cart), Cart().body});
