@@ -1,12 +1,12 @@
 add_executable(placement_bench placement_bench.cc)
-target_link_libraries(placement_bench PRIVATE vantage::core benchmark::benchmark vantage_options)
+target_link_libraries(placement_bench PRIVATE vantage::placement benchmark::benchmark vantage_options)
 add_executable(scheduler_bench scheduler_bench.cc)
-target_link_libraries(scheduler_bench PRIVATE vantage::core benchmark::benchmark vantage_options)
+target_link_libraries(scheduler_bench PRIVATE vantage::schedule benchmark::benchmark vantage_options)
 add_executable(policy_comparison policy_comparison.cc)
-target_link_libraries(policy_comparison PRIVATE vantage::core vantage_options)
+target_link_libraries(policy_comparison PRIVATE vantage::schedule vantage_options)
 add_executable(render_bench render_bench.cc)
 target_link_libraries(render_bench PRIVATE vantage::sim benchmark::benchmark PkgConfig::OSMESA
-                                           PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} vantage_options)
+                                           vantage::apriltag vantage_options)
 add_executable(vision_bench vision_bench.cc)
 target_link_libraries(vision_bench PRIVATE vantage::sim vantage::vision benchmark::benchmark
                                            vantage_options)

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::bench {
 

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <random>
 
-#include "vantage/src/placement.h"
+#include "vantage/placement/placement.h"
 
 namespace vantage {
 namespace {

@@ -7,7 +7,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "vantage/src/kinematic.h"
+#include "vantage/schedule/kinematic.h"
 
 namespace vantage {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "vantage/src/scheduler.h"
+#include "vantage/schedule/scheduler.h"
 
 namespace vantage {
 namespace {

@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "simulation.h"
-#include "vantage/src/scenario.h"
+#include "vantage/io/scenario_io.h"
 
 namespace {
 

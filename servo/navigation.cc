@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::servo {
 namespace {

@@ -14,8 +14,8 @@
 #include <visp3/vs/vpAdaptiveGain.h>
 #include <visp3/vs/vpServo.h>
 
-#include "vantage/src/error.h"
-#include "vantage/src/frames.h"
+#include "vantage/core/error.h"
+#include "vantage/core/frames.h"
 
 namespace vantage::servo {
 namespace {

@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "vantage/sim/renderer.h"
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim {
 namespace {

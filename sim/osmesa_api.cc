@@ -8,7 +8,7 @@
 #include <mutex>
 #include <string>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim::internal {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim {
 Eigen::Vector2d Project(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& p_C) {

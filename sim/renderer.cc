@@ -13,7 +13,7 @@
 #include "osmesa_api.h"
 #include "scene_mesh.h"
 #include "tag_pattern.h"
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim {
 namespace {

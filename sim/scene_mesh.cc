@@ -4,7 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "vantage/src/error.h"
+#include "vantage/model/body_frames.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim::internal {
 namespace {

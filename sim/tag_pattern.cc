@@ -6,8 +6,8 @@
 
 #include <apriltag/apriltag.h>
 
-#include "vantage/src/apriltag_families.h"
-#include "vantage/src/error.h"
+#include "vantage/apriltag/families.h"
+#include "vantage/core/error.h"
 
 namespace vantage::sim::internal {
 

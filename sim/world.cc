@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "vantage/src/energy.h"
-#include "vantage/src/error.h"
-#include "vantage/src/random.h"
+#include "vantage/model/energy.h"
+#include "vantage/core/error.h"
+#include "vantage/core/random.h"
 
 namespace vantage::sim {
 namespace {
@@ -406,29 +406,6 @@ RenderScene MakeRenderScene(const Scenario& scenario, const WorldState& state) {
     scene.targets.push_back(target);
   }
   return scene;
-}
-
-std::vector<TargetEstimate> TrueTargetEstimates(const WorldState& state) {
-  std::vector<TargetEstimate> estimates;
-  for (const TargetState& t : state.targets) estimates.push_back({t.id, t.X_WG, t.velocity});
-  return estimates;
-}
-
-std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const WorldState& state) {
-  CheckBelongs(scenario, state);
-  std::vector<RobotState> robots;
-  for (size_t i = 0; i < state.robots.size(); ++i) {
-    const RobotWorldState& r = state.robots[i];
-    const RobotSpec& spec = scenario.robots[i];
-    RobotState s;
-    s.id = r.id;
-    s.pose = {r.base.x, r.base.y, WrapAngle(r.base.theta + r.pan)};
-    s.max_speed = spec.max_speed;
-    s.charge = r.charge;
-    s.energy = spec.energy;
-    robots.push_back(s);
-  }
-  return robots;
 }
 
 }  // namespace vantage::sim

@@ -1,23 +1,10 @@
-# The core: geometry, evaluation (eqs. 1-3, 5), placement (eq. 4), scenario files, figures.
-add_library(vantage_core
-  calibration.cc
-  camera.cc
-  energy.cc
-  evaluation.cc
-  frames.cc
-  geometry.cc
-  kinematic.cc
-  metrics.cc
-  placement.cc
-  plot.cc
-  scenario.cc
-  scheduler.cc
-  tag_bundle.cc
-)
-add_library(vantage::core ALIAS vantage_core)
-target_include_directories(vantage_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vantage_core
-  PUBLIC Eigen3::Eigen vantage_options
-  PRIVATE yaml-cpp PkgConfig::PLPLOT LibXml2::LibXml2 opencv_core opencv_calib3d)
-
-add_subdirectory(apps)
+# One CMake target per concern, each with its own include folder named after the module:
+# #include "vantage/<module>/x.h", link vantage::<module>. What each may depend on is in
+# docs/architecture.md and checked by scripts/check_modules.py.
+add_subdirectory(core)
+add_subdirectory(placement)
+add_subdirectory(model)
+add_subdirectory(schedule)
+add_subdirectory(io)
+# The modules above are the library's foundation; vision/, servo/ and sim/ (top level) build on
+# core and model; the loop joins them, the report writes what a run produced, apps are the CLI.

@@ -1,61 +1,74 @@
 include(GoogleTest)
 
-# One <unit>_test.cc per unit. Tests find ../shared data and the vantage binary through these.
-set(VANTAGE_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "The shared/ folder with real data")
-
-function(vantage_test name)
-  add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gmock GTest::gtest_main vantage_options)
+# Tests sit by module (tests/<module>/<unit>_test.cc), each labelled with its module
+# (`ctest -L vision`). They find the bundled data, the copied real data (tests/data/) and the
+# vantage binary through these definitions.
+function(vantage_test module name)
+  cmake_parse_arguments(T "" "TIMEOUT" "LIBS" ${ARGN})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  add_executable(${name} ${module}/${name}.cc)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main vantage_options)
   target_compile_definitions(${name} PRIVATE
     VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    VANTAGE_SHARED_DIR="${VANTAGE_SHARED_DIR}"
+    VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+  set(properties LABELS ${module} TIMEOUT ${T_TIMEOUT})
   if(VANTAGE_SANITIZE)
     # fontconfig keeps its font cache until exit (scripts/lsan.supp); the CLI tests inherit this.
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
-                         "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/scripts/lsan.supp")
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    list(APPEND properties ENVIRONMENT
+         "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/scripts/lsan.supp")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  if(module STREQUAL "apps")
+    add_dependencies(${name} vantage)
   endif()
 endfunction()
 
-vantage_test(geometry_test vantage::core)
-vantage_test(evaluation_test vantage::core)
-vantage_test(placement_test vantage::core)
-vantage_test(scenario_test vantage::core)
-vantage_test(plot_test vantage::core)
-vantage_test(cli_test vantage::core nlohmann_json::nlohmann_json)
-add_dependencies(cli_test vantage)
-vantage_test(scheduler_test vantage::core)
-vantage_test(metrics_test vantage::core)
-vantage_test(schedule_cli_test vantage::core nlohmann_json::nlohmann_json)
-add_dependencies(schedule_cli_test vantage)
-vantage_test(render_scene_test vantage::sim)
-vantage_test(render_test vantage::sim PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} opencv_imgcodecs)
-vantage_test(world_test vantage::sim)
-vantage_test(render_cli_test opencv_core opencv_imgcodecs)
-add_dependencies(render_cli_test vantage)
-vantage_test(detector_test vantage::vision PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB} opencv_imgcodecs opencv_imgproc)
-vantage_test(pose_test vantage::vision opencv_imgcodecs)
-vantage_test(calibration_test vantage::vision)
-vantage_test(render_pose_test vantage::vision vantage::sim)
-vantage_test(facing_test vantage::vision vantage::sim)
-vantage_test(corner_refine_test vantage::vision vantage::sim opencv_imgproc)
-vantage_test(target_pose_test vantage::vision vantage::sim)
-vantage_test(observe_test vantage::vision vantage::sim)
-vantage_test(footage_cli_test vantage::sim opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
-add_dependencies(footage_cli_test vantage)
-vantage_test(eval_facing_cli_test nlohmann_json::nlohmann_json)
-add_dependencies(eval_facing_cli_test vantage)
+vantage_test(core geometry_test LIBS vantage::core)
+vantage_test(core frames_test LIBS vantage::core vantage::model)
 
-vantage_test(frames_test vantage::core)
-vantage_test(tag_bundle_test vantage::core)
-vantage_test(tracker_test vantage::vision)
+vantage_test(placement evaluation_test LIBS vantage::placement)
+vantage_test(placement placement_test LIBS vantage::placement)
 
-vantage_test(simulation_video_test vantage_cli opencv_imgproc opencv_imgcodecs opencv_videoio)
-vantage_test(simulate_cli_test nlohmann_json::nlohmann_json)
-add_dependencies(simulate_cli_test vantage)
-# Servo tests (servo/): appended below this line.
+vantage_test(schedule scheduler_test LIBS vantage::schedule)
+vantage_test(schedule metrics_test LIBS vantage::schedule)
 
-vantage_test(servo_test vantage::servo)
-vantage_test(navigation_test vantage::servo)
+vantage_test(io scenario_test LIBS vantage::io)
+vantage_test(io calibration_test LIBS vantage::io)
+vantage_test(io tag_bundle_test LIBS vantage::io)
+
+vantage_test(report plot_test LIBS vantage::report)
+vantage_test(report simulation_video_test LIBS vantage::report opencv_imgproc opencv_imgcodecs
+             opencv_videoio)
+
+vantage_test(sim render_scene_test LIBS vantage::sim)
+vantage_test(sim render_test LIBS vantage::sim vantage::apriltag opencv_imgcodecs)
+vantage_test(sim world_test LIBS vantage::sim vantage::io)
+
+# Vision tests render their images with the simulator (the tests may join modules the
+# libraries keep apart).
+vantage_test(vision detector_test LIBS vantage::vision vantage::apriltag opencv_imgcodecs
+             opencv_imgproc)
+vantage_test(vision pose_test LIBS vantage::vision opencv_imgcodecs)
+vantage_test(vision render_pose_test LIBS vantage::vision vantage::sim)
+vantage_test(vision facing_test LIBS vantage::vision vantage::sim)
+vantage_test(vision corner_refine_test LIBS vantage::vision vantage::sim opencv_imgproc)
+vantage_test(vision target_pose_test LIBS vantage::vision vantage::sim)
+vantage_test(vision observe_test LIBS vantage::vision vantage::sim)
+vantage_test(vision tracker_test LIBS vantage::vision)
+
+vantage_test(servo servo_test LIBS vantage::servo)
+vantage_test(servo navigation_test LIBS vantage::servo)
+
+vantage_test(loop adapters_test LIBS vantage::loop vantage::io)
+
+vantage_test(apps cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
+vantage_test(apps schedule_cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
+vantage_test(apps render_cli_test LIBS opencv_core opencv_imgcodecs)
+vantage_test(apps footage_cli_test LIBS vantage::sim opencv_imgcodecs opencv_imgproc
+             opencv_videoio nlohmann_json::nlohmann_json TIMEOUT 300)
+vantage_test(apps eval_facing_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+vantage_test(apps simulate_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 600)

@@ -8,8 +8,8 @@
 #include <Eigen/LU>
 #include <apriltag/apriltag.h>
 
-#include "vantage/src/apriltag_families.h"
-#include "vantage/src/error.h"
+#include "vantage/apriltag/families.h"
+#include "vantage/core/error.h"
 #include "vantage/vision/corner_refine.h"
 
 namespace vantage::vision {

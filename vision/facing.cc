@@ -1,8 +1,9 @@
+#include "vantage/model/body_frames.h"
 #include "vantage/vision/facing.h"
 
 #include <cmath>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::vision {
 

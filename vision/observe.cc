@@ -4,8 +4,8 @@
 #include <cmath>
 #include <map>
 
-#include "vantage/src/error.h"
-#include "vantage/src/frames.h"
+#include "vantage/core/error.h"
+#include "vantage/core/frames.h"
 
 namespace vantage::vision {
 namespace {

@@ -7,7 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::vision {
 namespace {

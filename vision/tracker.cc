@@ -6,7 +6,7 @@
 
 #include <Eigen/Cholesky>
 
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 namespace vantage::vision {
 namespace {
@@ -273,14 +273,6 @@ std::vector<TrackedTarget> TrackedTargets(const TrackerState& state, double time
     t.since_update = p.time - p.last_update_time;
     t.lost = t.since_update > config.lost_after;
     out.push_back(t);
-  }
-  return out;
-}
-
-std::vector<TargetEstimate> SchedulerEstimates(const std::vector<TrackedTarget>& targets) {
-  std::vector<TargetEstimate> out;
-  for (const TrackedTarget& t : targets) {
-    if (!t.lost) out.push_back(TargetEstimate{t.target_id, t.pose, t.velocity});
   }
   return out;
 }

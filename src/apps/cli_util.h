@@ -6,7 +6,8 @@
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
+#include "vantage/core/numbers.h"
+#include "vantage/io/output_files.h"
 
 namespace vantage::cli {
 
@@ -18,41 +19,6 @@ std::vector<std::string> JoinNegativeValues(int argc, char** argv,
 /// Parses "a,b,c" into exactly `count` finite numbers.
 /// @throws InputError naming `flag` and the text when it does not parse.
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& flag);
-
-/// Writes `text` to `path` through a temporary file in the same folder and a rename, so an
-/// interrupted run leaves either the old file or the whole new one.
-/// @throws InputError naming the path when it cannot be written.
-void WriteFileAtomically(const std::string& path, const std::string& text);
-
-/// cv::imwrite through a temporary file and a rename (PNG by the path's extension).
-/// @throws InputError naming the path when it cannot be written.
-void WriteImageAtomically(const std::string& path, const cv::Mat& image);
-
-/// Creates `dir` (and its parents) when missing.
-/// @throws InputError naming `flag` and the path when it cannot be made or is not a folder.
-void MakeOutputDir(const std::string& dir, const std::string& flag);
-
-/// A CSV file written row by row, each row flushed as it is written, so an interrupted run
-/// keeps every finished row. Movable, not copyable; closes on destruction.
-class CsvWriter {
- public:
-  /// Opens (truncates) `path` and writes the header line.
-  /// @throws InputError naming the path when it cannot be opened.
-  CsvWriter(const std::string& path, const std::string& header);
-  ~CsvWriter();
-  CsvWriter(CsvWriter&& other) noexcept;
-  CsvWriter& operator=(CsvWriter&& other) noexcept;
-  CsvWriter(const CsvWriter&) = delete;
-  CsvWriter& operator=(const CsvWriter&) = delete;
-
-  /// Writes one line (without its newline) and flushes it.
-  /// @throws InputError naming the path when the write fails (disk full).
-  void Row(const std::string& line);
-
- private:
-  std::string path_;
-  std::FILE* file_ = nullptr;
-};
 
 /// A one-line progress report on stderr, redrawn in place, only when stderr is a terminal
 /// (quiet otherwise, so logs and pipes stay clean).
@@ -75,7 +41,5 @@ class Progress {
   double last_draw_ = -1.0;
 };
 
-/// Formats a double with `digits` significant digits ("%.*g"), "nan" for NaN.
-std::string FormatNumber(double value, int digits = 6);
 
 }  // namespace vantage::cli

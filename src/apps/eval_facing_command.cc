@@ -19,11 +19,13 @@
 #include "cli_util.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
-#include "vantage/src/error.h"
-#include "vantage/src/frames.h"
-#include "vantage/src/plot.h"
-#include "vantage/src/random.h"
-#include "vantage/src/tag_bundle.h"
+#include "vantage/core/error.h"
+#include "vantage/core/numbers.h"
+#include "vantage/core/frames.h"
+#include "vantage/model/body_frames.h"
+#include "vantage/report/plot.h"
+#include "vantage/core/random.h"
+#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/observe.h"
 #include "vantage/vision/target_pose.h"
 #include "vantage/vision/tracker.h"
@@ -31,7 +33,6 @@
 namespace vantage::cli {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // The target stands at the origin facing this way (rad): off the axes, so tag edges are not
 // aligned with the pixel grid in any view.
 constexpr double kTargetFacing = 0.3;
@@ -40,11 +41,11 @@ constexpr double kFrameRate = 30.0;  // frames per second of a cell's sequence (
 // Per-frame camera jitter: position (m, uniform per axis) and aim (rad, uniform), so the frames
 // of a cell are not the same image with different noise.
 constexpr double kPositionJitter = 0.02;
-constexpr double kAimJitter = 1.5 * kDeg;
+constexpr double kAimJitter = 1.5 * kRadPerDeg;
 // The tracked error is taken over frames after this many (the filter's warm-up).
 constexpr int kWarmUpFrames = 5;
 // Two hypotheses closer than this in facing are not an ambiguity worth counting a flip on.
-constexpr double kFlipGap = 1.0 * kDeg;
+constexpr double kFlipGap = 1.0 * kRadPerDeg;
 // The accuracy goal of issue 5, checked on the reference condition.
 constexpr double kGoalRmsDeg = 1.0;
 constexpr double kGoalMaxAngleDeg = 75.0;
@@ -151,15 +152,6 @@ TargetBody BodyOf(const std::string& body, double tag_size) {
   return b;
 }
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const double rank = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(rank));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (rank - lo) * (v[hi] - v[lo]);
-}
-
 double Rms(const std::vector<double>& v) {
   if (v.empty()) return NAN;
   double s = 0.0;
@@ -250,13 +242,13 @@ CellResult RunCell(const Cell& cell, const EvalFlags& flags, Worker& worker) {
 }
 
 std::string CellRow(const CellResult& r) {
-  const auto deg = [](double rad) { return FormatNumber(rad / kDeg, 4); };
+  const auto deg = [](double rad) { return FormatNumber(rad / kRadPerDeg, 4); };
   std::vector<double> single_deg = r.single_errors;
   std::ostringstream row;
   const Cell& c = r.cell;
   row << c.body << "," << c.resolution.width << "," << c.resolution.height << ","
       << FormatNumber(600.0 * c.resolution.width / 640.0) << "," << FormatNumber(c.noise) << ","
-      << FormatNumber(c.distance) << "," << FormatNumber(c.angle / kDeg) << ","
+      << FormatNumber(c.distance) << "," << FormatNumber(c.angle / kRadPerDeg) << ","
       << (c.reference ? 1 : 0) << "," << r.frames << "," << r.detected << ","
       << FormatNumber(r.frames ? static_cast<double>(r.detected) / r.frames : 0.0, 4) << ","
       << deg(Percentile(r.single_errors, 0.5)) << "," << deg(Percentile(r.single_errors, 0.95))
@@ -301,7 +293,7 @@ void WritePlot(const std::vector<CellResult>& results, const std::vector<std::st
           if (!r.cell.reference || r.cell.body != body || r.cell.distance != d) continue;
           const double rms = tracked ? Rms(r.tracked_errors) : Rms(r.single_errors);
           if (std::isfinite(rms)) {
-            series.points.emplace_back(r.cell.angle / kDeg, std::max(rms / kDeg, 0.01));
+            series.points.emplace_back(r.cell.angle / kRadPerDeg, std::max(rms / kRadPerDeg, 0.01));
           }
         }
         std::sort(series.points.begin(), series.points.end(),
@@ -369,7 +361,7 @@ void Run(const EvalFlags& in) {
             c.resolution = resolutions[r];
             c.noise = noises[n];
             c.distance = d;
-            c.angle = a * kDeg;
+            c.angle = a * kRadPerDeg;
             c.reference = r == 0 && n == 0;
             c.index = cells.size();
             cells.push_back(c);
@@ -450,7 +442,7 @@ void Run(const EvalFlags& in) {
       std::printf("         %5.1f m", d);
       for (const CellResult& r : results) {
         if (!r.cell.reference || r.cell.body != body || r.cell.distance != d) continue;
-        const double rms = Rms(r.tracked_errors) / kDeg;
+        const double rms = Rms(r.tracked_errors) / kRadPerDeg;
         if (std::isfinite(rms)) {
           std::printf(" %6.2f", rms);
         } else {
@@ -464,8 +456,8 @@ void Run(const EvalFlags& in) {
   for (const CellResult& r : results) {
     total_flips += r.flips;
     if (!r.cell.reference) continue;
-    const double rms = Rms(r.tracked_errors) / kDeg;
-    const bool in_goal = std::abs(r.cell.angle / kDeg) <= kGoalMaxAngleDeg + 1e-9 &&
+    const double rms = Rms(r.tracked_errors) / kRadPerDeg;
+    const bool in_goal = std::abs(r.cell.angle / kRadPerDeg) <= kGoalMaxAngleDeg + 1e-9 &&
                          r.cell.distance <= kGoalMaxDistance + 1e-9;
     if (in_goal) {
       ++goal_cells;
@@ -478,7 +470,7 @@ void Run(const EvalFlags& in) {
         worst = std::isfinite(rms) ? rms : INFINITY;
         char text[128];
         std::snprintf(text, sizeof(text), "%s at %.1f m, %.0f deg", r.cell.body.c_str(),
-                      r.cell.distance, r.cell.angle / kDeg);
+                      r.cell.distance, r.cell.angle / kRadPerDeg);
         worst_cell = text;
       }
     }

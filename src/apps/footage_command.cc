@@ -20,10 +20,12 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli_util.h"
-#include "vantage/src/calibration.h"
-#include "vantage/src/error.h"
-#include "vantage/src/evaluation.h"
-#include "vantage/src/tag_bundle.h"
+#include "vantage/io/calibration_io.h"
+#include "vantage/core/error.h"
+#include "vantage/core/numbers.h"
+#include "vantage/placement/evaluation.h"
+#include "vantage/io/bundle_io.h"
+#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/facing.h"
 #include "vantage/vision/observe.h"
@@ -33,7 +35,6 @@
 namespace vantage::cli {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // A video whose reads keep failing for this many frames in a row has ended (or is beyond
 // repair); isolated failures are reported and skipped.
 constexpr int kMaxFailuresInRow = 25;
@@ -345,13 +346,13 @@ void Run(const FootageFlags& f) {
         const Eigen::Isometry3d& X_CT = tag.poses[0].X_CT;
         row << "," << Fmt(X_CT.translation().x(), 8) << "," << Fmt(X_CT.translation().y(), 8) << ","
             << Fmt(X_CT.translation().z(), 8) << "," << QuaternionColumns(X_CT.linear()) << ","
-            << Fmt(vision::RelativeYaw(X_CT) / kDeg, 6) << ","
+            << Fmt(vision::RelativeYaw(X_CT) / kRadPerDeg, 6) << ","
             << Fmt(tag.poses[0].reprojection_error_px, 5);
       } else {
         row << ",,,,,,,,,";
       }
       if (tag.poses.size() >= 2) {
-        row << "," << Fmt(vision::RelativeYaw(tag.poses[1].X_CT) / kDeg, 6) << ","
+        row << "," << Fmt(vision::RelativeYaw(tag.poses[1].X_CT) / kRadPerDeg, 6) << ","
             << Fmt(tag.poses[1].reprojection_error_px, 5);
       } else {
         row << ",,";
@@ -403,9 +404,9 @@ void Run(const FootageFlags& f) {
           << "," << t.hypotheses.size() << "," << Fmt(h.X_CG.translation().x(), 8) << ","
           << Fmt(h.X_CG.translation().y(), 8) << "," << Fmt(h.X_CG.translation().z(), 8) << ","
           << QuaternionColumns(h.X_CG.linear()) << "," << Fmt(h.reprojection_error_px, 5) << ","
-          << Fmt(h.X_CG.translation().norm(), 6) << "," << Fmt(relative / kDeg, 6) << ","
-          << (std::isnan(tracked_relative) ? "" : Fmt(tracked_relative / kDeg, 6)) << ","
-          << Fmt(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kDeg, 4) << "," << Fmt(e, 6);
+          << Fmt(h.X_CG.translation().norm(), 6) << "," << Fmt(relative / kRadPerDeg, 6) << ","
+          << (std::isnan(tracked_relative) ? "" : Fmt(tracked_relative / kRadPerDeg, 6)) << ","
+          << Fmt(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << "," << Fmt(e, 6);
       targets_csv.Row(row.str());
       ++target_rows;
     }
@@ -432,7 +433,7 @@ void Run(const FootageFlags& f) {
             continue;
           char text[64];
           std::snprintf(text, sizeof(text), "  E %.2f  %+.0f deg", evaluation_of[t.target_id].first,
-                        evaluation_of[t.target_id].second / kDeg);
+                        evaluation_of[t.target_id].second / kRadPerDeg);
           label += text;
         }
         cv::putText(canvas, label,

@@ -16,7 +16,7 @@
 #include "render_command.h"
 #include "schedule_command.h"
 #include "simulate_command.h"
-#include "vantage/src/error.h"
+#include "vantage/core/error.h"
 
 int main(int argc, char** argv) {
   // Every command is single-threaded by design (one camera's pipeline per step; batch runs use

@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
-#include "vantage/src/error.h"
-#include "vantage/src/placement.h"
-#include "vantage/src/plot.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/error.h"
+#include "vantage/placement/placement.h"
+#include "vantage/report/plot.h"
+#include "vantage/io/scenario_io.h"
 
 namespace vantage::cli {
 
@@ -71,7 +71,7 @@ nlohmann::json MaximumJson(const LocalMaximum& m) {
 
 void PrintText(const Placement& placement, const std::vector<Pose2>& targets) {
   std::printf("optimal camera position: x = %.4f m, y = %.4f m, aim = %.4f rad (%.1f deg)\n",
-              placement.p_WC.x(), placement.p_WC.y(), placement.aim, placement.aim * 180.0 / M_PI);
+              placement.p_WC.x(), placement.p_WC.y(), placement.aim, placement.aim / kRadPerDeg);
   std::printf("evaluation E = %.4f for %zu target%s (%s)\n", placement.value, targets.size(),
               targets.size() == 1 ? "" : "s",
               placement.closed_form ? "closed form, eq. 4" : "global search, eq. 4 and 5");

@@ -12,9 +12,9 @@
 #include "cli_util.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
-#include "vantage/src/error.h"
-#include "vantage/src/plot.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/error.h"
+#include "vantage/report/plot.h"
+#include "vantage/io/scenario_io.h"
 
 namespace vantage::cli {
 namespace {

@@ -21,9 +21,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "vantage/src/error.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/scheduler.h"
+#include "vantage/core/error.h"
+#include "vantage/core/geometry.h"
+#include "vantage/schedule/scheduler.h"
 
 namespace vantage::cli {
 namespace {

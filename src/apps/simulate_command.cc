@@ -17,8 +17,8 @@
 
 #include "cli_util.h"
 #include "simulation.h"
-#include "vantage/src/error.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/error.h"
+#include "vantage/io/scenario_io.h"
 
 namespace vantage::cli {
 namespace {

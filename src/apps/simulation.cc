@@ -16,20 +16,22 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
-#include "simulation_video.h"
+#include "vantage/report/simulation_video.h"
 #include "vantage/servo/navigation.h"
 #include "vantage/servo/servo.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
-#include "vantage/src/calibration.h"
-#include "vantage/src/camera.h"
-#include "vantage/src/error.h"
-#include "vantage/src/evaluation.h"
-#include "vantage/src/frames.h"
-#include "vantage/src/metrics.h"
-#include "vantage/src/placement.h"
-#include "vantage/src/plot.h"
-#include "vantage/src/tag_bundle.h"
+#include "vantage/core/camera.h"
+#include "vantage/core/camera.h"
+#include "vantage/core/error.h"
+#include "vantage/loop/adapters.h"
+#include "vantage/core/numbers.h"
+#include "vantage/placement/evaluation.h"
+#include "vantage/core/frames.h"
+#include "vantage/schedule/metrics.h"
+#include "vantage/placement/placement.h"
+#include "vantage/report/plot.h"
+#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/observe.h"
 #include "vantage/vision/target_pose.h"
@@ -38,7 +40,6 @@
 namespace vantage::cli {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
 // Robots are discs of this radius for contacts and the navigation layer (servo's default).
 constexpr double kRobotRadius = 0.3;
 // Region-of-interest detection of tracking cameras: a full-frame pass every so many frames, and
@@ -98,15 +99,6 @@ bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, con
   if (d.norm() < 1e-6) return false;
   if (std::abs(WrapAngle(std::atan2(d.y(), d.x()) - view)) > 0.5 * fov) return false;
   return HasLineOfSight(region, p_WC, p_WG);
-}
-
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double rank = p * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(std::floor(rank));
-  const size_t hi = std::min(v.size() - 1, lo + 1);
-  return v[lo] + (rank - lo) * (v[hi] - v[lo]);
 }
 
 }  // namespace
@@ -316,11 +308,11 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
     std::map<int, Pose2> estimate_of;
     std::map<int, Vector2> velocity_of;
     if (options.oracle) {
-      estimates = sim::TrueTargetEstimates(state.world);
+      estimates = loop::TrueTargetEstimates(state.world);
     } else {
       state.tracker = vision::UpdateTracker(state.tracker, measurements, tracker_config).state;
       const auto tracked = vision::TrackedTargets(state.tracker, t, tracker_config);
-      estimates = vision::SchedulerEstimates(tracked);
+      estimates = loop::SchedulerEstimates(tracked);
       for (const vision::TrackedTarget& tt : tracked) {
         const bool known = !tt.lost;
         const bool was = target_known.count(tt.target_id) && target_known[tt.target_id];
@@ -353,7 +345,7 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
       }
       Decision decision;
       if (!placeable.empty()) {
-        const ScheduleResult result = Schedule(sim::SchedulerRobots(scenario, state.world),
+        const ScheduleResult result = Schedule(loop::SchedulerRobots(scenario, state.world),
                                                placeable, scenario.region, scheduler, state.memory);
         decision = result.decision;
         state.memory = result.memory;
@@ -744,8 +736,9 @@ SimulationResult RunSimulation(const Scenario& input_scenario, const SimulationO
   result.collisions = collisions;
   double sum = 0.0;
   for (double e : facing_errors) sum += e;
-  result.facing_error_mean_deg = facing_errors.empty() ? 0.0 : sum / facing_errors.size() / kDeg;
-  result.facing_error_p95_deg = Percentile(facing_errors, 0.95) / kDeg;
+  result.facing_error_mean_deg = facing_errors.empty() ? 0.0 : sum / facing_errors.size() / kRadPerDeg;
+  result.facing_error_p95_deg =
+      facing_errors.empty() ? 0.0 : Percentile(facing_errors, 0.95) / kRadPerDeg;
   result.frames_rendered = frames_rendered;
   result.wall_time = wall;
   result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "vantage/src/scenario.h"
-#include "vantage/src/scheduler.h"
+#include "vantage/model/scenario.h"
+#include "vantage/schedule/scheduler.h"
 
 namespace vantage::cli {
 

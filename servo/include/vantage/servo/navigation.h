@@ -32,8 +32,8 @@
 
 #include <vector>
 
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::servo {
 

@@ -48,9 +48,9 @@
 #include <Eigen/Geometry>
 
 #include "vantage/servo/navigation.h"
-#include "vantage/src/camera.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/camera.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::servo {
 

@@ -11,9 +11,9 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/src/frames.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/frames.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::sim {
 

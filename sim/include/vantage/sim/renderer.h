@@ -11,8 +11,8 @@
 #include <opencv2/core.hpp>
 
 #include "vantage/sim/render_scene.h"
-#include "vantage/src/camera.h"
-#include "vantage/src/scenario.h"
+#include "vantage/core/camera.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::sim {
 

@@ -16,9 +16,8 @@
 #include <Eigen/Geometry>
 
 #include "vantage/sim/render_scene.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
-#include "vantage/src/scheduler.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::sim {
 
@@ -146,13 +145,5 @@ WorldState WorldAt(const Scenario& scenario, double t);
 /// What the renderer draws: the region with its walls (Scenario::wall_height), and every target
 /// with its body and tags at its pose.
 RenderScene MakeRenderScene(const Scenario& scenario, const WorldState& state);
-
-/// The true target states as the scheduler's estimates: id, planar X_WG, velocity.
-std::vector<TargetEstimate> TrueTargetEstimates(const WorldState& state);
-
-/// The robots as the scheduler sees them: id, pose = base position with the camera's view
-/// direction (base heading + pan, wrapped), max_speed, charge and energy model.
-/// @throws InputError when the state does not belong to the scenario.
-std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const WorldState& state);
 
 }  // namespace vantage::sim

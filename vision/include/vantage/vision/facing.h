@@ -8,10 +8,10 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/src/evaluation.h"
-#include "vantage/src/frames.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/scenario.h"
+#include "vantage/placement/evaluation.h"
+#include "vantage/core/frames.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
 
 namespace vantage::vision {
 

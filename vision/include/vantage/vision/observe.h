@@ -11,8 +11,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "vantage/src/calibration.h"
-#include "vantage/src/tag_bundle.h"
+#include "vantage/core/camera.h"
+#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/pose.h"
 #include "vantage/vision/target_pose.h"

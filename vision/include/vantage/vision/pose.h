@@ -20,8 +20,8 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/src/calibration.h"
-#include "vantage/src/frames.h"
+#include "vantage/core/camera.h"
+#include "vantage/core/frames.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {

@@ -16,9 +16,9 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/src/calibration.h"
-#include "vantage/src/geometry.h"
-#include "vantage/src/tag_bundle.h"
+#include "vantage/core/camera.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/detector.h"
 
 namespace vantage::vision {

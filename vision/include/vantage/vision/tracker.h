@@ -19,8 +19,7 @@
 
 #include <Eigen/Core>
 
-#include "vantage/src/geometry.h"
-#include "vantage/src/scheduler.h"
+#include "vantage/core/geometry.h"
 #include "vantage/vision/target_pose.h"
 
 namespace vantage::vision {
@@ -139,8 +138,5 @@ struct TrackedTarget {
 /// @throws InputError as PredictTrack.
 std::vector<TrackedTarget> TrackedTargets(const TrackerState& state, double time,
                                           const TrackerConfig& config);
-
-/// The scheduler's inputs (id, pose, velocity) for the tracked targets that are not lost.
-std::vector<TargetEstimate> SchedulerEstimates(const std::vector<TrackedTarget>& targets);
 
 }  // namespace vantage::vision

@@ -1,0 +1,59 @@
+#pragma once
+
+/// @file
+/// Pinhole camera intrinsics shared by every module. Image convention (docs/notation.md): x right,
+/// y down, z forward in the camera frame C; pixel (0, 0) is the centre of the top-left pixel, so
+/// the image spans u in [-0.5, width - 0.5] and v in [-0.5, height - 0.5].
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace vantage {
+
+/// Pinhole intrinsics (no distortion; the vision module adds distortion on top).
+struct CameraIntrinsics {
+  int width = 640;    ///< image width (px)
+  int height = 480;   ///< image height (px)
+  double fx = 600.0;  ///< focal length along u (px)
+  double fy = 600.0;  ///< focal length along v (px)
+  double cx = 319.5;  ///< principal point u (px), pixel-centre convention
+  double cy = 239.5;  ///< principal point v (px), pixel-centre convention
+};
+
+/// Throws InputError unless width, height > 0, fx, fy > 0 and the principal point is finite and
+/// inside the image. `name` (e.g. "camera") starts the message.
+/// @throws InputError naming the field and its value.
+void ValidateIntrinsics(const CameraIntrinsics& intrinsics, const char* name);
+
+/// The horizontal field of view (rad) symmetric about the optical axis that the image covers:
+/// 2 * min(atan((cx + 0.5) / fx), atan((width - 0.5 - cx) / fx)). With the principal point at the
+/// image centre this is 2 * atan(width / (2 fx)).
+double HorizontalFov(const CameraIntrinsics& intrinsics);
+
+/// A calibrated camera: pinhole intrinsics and OpenCV's distortion coefficients. Plain value.
+struct CameraModel {
+  /// Image size (px), focal lengths (px) and principal point (px, pixel-centre convention).
+  CameraIntrinsics intrinsics;
+  /// OpenCV's distortion coefficients, in OpenCV's order: k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4
+  /// [tx ty]]]] (dimensionless). Empty, 4, 5, 8, 12 or 14 values; empty means no distortion.
+  std::vector<double> distortion;
+};
+
+/// Throws unless `camera.intrinsics` is valid (ValidateIntrinsics) and `camera.distortion` has 0,
+/// 4, 5, 8, 12 or 14 finite values. `name` (e.g. "camera") starts the message.
+/// @throws InputError naming the field and its value.
+void ValidateCameraModel(const CameraModel& camera, const std::string& name);
+
+/// A distortion-free model from pinhole intrinsics, e.g. a scenario's `camera` (which the
+/// renderer draws exactly, without distortion).
+/// @throws InputError as ValidateIntrinsics (names "camera").
+CameraModel CameraModelFromIntrinsics(const CameraIntrinsics& intrinsics);
+
+/// Projects a point p_C (m) given in the camera frame C (x right, y down, z forward) to pixels
+/// (px, pixel-centre convention) through the pinhole and the distortion (OpenCV's projectPoints).
+/// @throws InputError unless p_C is finite with z > 0, or as ValidateCameraModel.
+Eigen::Vector2d Project(const CameraModel& camera, const Eigen::Vector3d& p_C);
+
+}  // namespace vantage

@@ -1,0 +1,464 @@
+#include "vantage/io/calibration_io.h"
+
+#include <cerrno>
+#include <cmath>
+#include <filesystem>
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <utility>
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+#include <yaml-cpp/yaml.h>
+#include <opencv2/calib3d.hpp>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+namespace {
+
+// "<source>:<line>: <field>: <problem>", the format of scenario errors (docs/scenario.md).
+[[noreturn]] void Fail(const std::string& source, int line, const std::string& field,
+                       const std::string& problem) {
+  std::ostringstream message;
+  message << source;
+  if (line > 0) message << ":" << line;
+  message << ": " << field << ": " << problem;
+  throw InputError(message.str());
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  VANTAGE_THROW_UNLESS(in.good(), "cannot open camera file " << path);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  VANTAGE_THROW_UNLESS(!in.bad(), "cannot read camera file " << path);
+  return contents.str();
+}
+
+// Numbers in messages: as written in the file where that matters (10 significant digits).
+std::string Format(double value) {
+  std::ostringstream out;
+  out << std::setprecision(10) << value;
+  return out.str();
+}
+
+std::string Trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+// Whole-string conversions: "640px" or "" are errors, not 640 or 0.
+bool ToDouble(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  *value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno == 0 && std::isfinite(*value);
+}
+
+bool ToInt(const std::string& text, int* value) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (end != text.c_str() + text.size() || errno != 0 || v < INT32_MIN || v > INT32_MAX) {
+    return false;
+  }
+  *value = static_cast<int>(v);
+  return true;
+}
+
+// Checks shared by both file formats, with the file's own field names.
+void CheckPinhole(const CameraModel& m, const std::string& source, int line,
+                  const std::string& prefix, const char* fx, const char* fy, const char* cx,
+                  const char* cy) {
+  const CameraIntrinsics& k = m.intrinsics;
+  auto positive = [&](double v, const char* name) {
+    if (!(v > 0.0)) Fail(source, line, prefix + name, "is " + Format(v) + ", not > 0");
+  };
+  positive(k.fx, fx);
+  positive(k.fy, fy);
+  if (!(k.cx > -0.5 && k.cx < k.width - 0.5)) {
+    Fail(source, line, prefix + cx,
+         "is " + Format(k.cx) + " px, outside the image width " + std::to_string(k.width) +
+             " (-0.5 < " + cx + " < width - 0.5)");
+  }
+  if (!(k.cy > -0.5 && k.cy < k.height - 0.5)) {
+    Fail(source, line, prefix + cy,
+         "is " + Format(k.cy) + " px, outside the image height " + std::to_string(k.height) +
+             " (-0.5 < " + cy + " < height - 0.5)");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// ViSP XML, read with libxml2 (DOM, line numbers, no network access, no entity substitution).
+
+struct XmlDocFree {
+  void operator()(xmlDoc* doc) const { xmlFreeDoc(doc); }
+};
+struct XmlParserFree {
+  void operator()(xmlParserCtxt* ctxt) const { xmlFreeParserCtxt(ctxt); }
+};
+
+std::string Name(const xmlNode* node) { return reinterpret_cast<const char*>(node->name); }
+
+int Line(const xmlNode* node) { return static_cast<int>(xmlGetLineNo(node)); }
+
+std::string Text(const xmlNode* node) {
+  xmlChar* content = xmlNodeGetContent(node);
+  std::string text = content == nullptr ? "" : reinterpret_cast<const char*>(content);
+  xmlFree(content);
+  return Trim(text);
+}
+
+std::vector<const xmlNode*> ChildElements(const xmlNode* node) {
+  std::vector<const xmlNode*> children;
+  for (const xmlNode* c = node->children; c != nullptr; c = c->next) {
+    if (c->type == XML_ELEMENT_NODE) children.push_back(c);
+  }
+  return children;
+}
+
+// The element children of `parent` by name, for the fields read; each may appear once.
+std::map<std::string, const xmlNode*> Fields(const xmlNode* parent, const std::string& path,
+                                             const std::vector<std::string>& known, bool strict,
+                                             const std::string& source) {
+  std::map<std::string, const xmlNode*> fields;
+  for (const xmlNode* child : ChildElements(parent)) {
+    const std::string name = Name(child);
+    bool is_known = false;
+    for (const std::string& k : known) is_known = is_known || k == name;
+    if (!is_known) {
+      if (strict) Fail(source, Line(child), path + "/" + name, "unknown element");
+      continue;
+    }
+    if (fields.count(name) != 0) {
+      Fail(source, Line(child), path + "/" + name,
+           "appears again (first on line " + std::to_string(Line(fields[name])) + ")");
+    }
+    fields[name] = child;
+  }
+  return fields;
+}
+
+const xmlNode* Require(const std::map<std::string, const xmlNode*>& fields, const std::string& name,
+                       const xmlNode* parent, const std::string& path, const std::string& source) {
+  auto it = fields.find(name);
+  if (it == fields.end()) Fail(source, Line(parent), path + "/" + name, "missing");
+  return it->second;
+}
+
+double XmlDouble(const xmlNode* node, const std::string& path, const std::string& source) {
+  double value = 0.0;
+  const std::string text = Text(node);
+  if (!ToDouble(text, &value)) Fail(source, Line(node), path, "\"" + text + "\" is not a number");
+  return value;
+}
+
+int XmlPositiveInt(const xmlNode* node, const std::string& path, const std::string& source) {
+  int value = 0;
+  const std::string text = Text(node);
+  if (!ToInt(text, &value) || value <= 0) {
+    Fail(source, Line(node), path, "\"" + text + "\" is not a positive integer");
+  }
+  return value;
+}
+
+constexpr const char* kWithout = "perspectiveProjWithoutDistortion";
+constexpr const char* kWith = "perspectiveProjWithDistortion";
+
+}  // namespace
+
+CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& source,
+                               const std::string& camera_name, VispProjection projection) {
+  xmlInitParser();
+  std::unique_ptr<xmlParserCtxt, XmlParserFree> ctxt(xmlNewParserCtxt());
+  VANTAGE_DEMAND(ctxt != nullptr);
+  // NONET: never fetch a DTD; NOERROR/NOWARNING: report through the exception, not stderr.
+  std::unique_ptr<xmlDoc, XmlDocFree> doc(xmlCtxtReadMemory(
+      ctxt.get(), xml_text.data(), static_cast<int>(xml_text.size()), source.c_str(), nullptr,
+      XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING));
+  if (doc == nullptr) {
+    const xmlError* error = xmlCtxtGetLastError(ctxt.get());
+    std::string what = error != nullptr && error->message != nullptr ? error->message : "";
+    Fail(source, error != nullptr ? error->line : 0, "(document)", "malformed XML: " + Trim(what));
+  }
+  const xmlNode* root = xmlDocGetRootElement(doc.get());
+  if (root == nullptr || Name(root) != "root") {
+    Fail(source, root != nullptr ? Line(root) : 0, root != nullptr ? Name(root) : "(document)",
+         "the top element must be <root> (vpXmlParserCamera's format)");
+  }
+
+  // The camera: the one with the requested name, or the only one.
+  std::vector<const xmlNode*> cameras;
+  std::string names;
+  for (const xmlNode* child : ChildElements(root)) {
+    if (Name(child) != "camera") continue;
+    std::string name;
+    for (const xmlNode* field : ChildElements(child)) {
+      if (Name(field) == "name") name = Text(field);
+    }
+    names += (names.empty() ? "\"" : ", \"") + name + "\"";
+    if (camera_name.empty() || name == camera_name) cameras.push_back(child);
+  }
+  if (cameras.empty()) {
+    Fail(source, Line(root), "root/camera",
+         camera_name.empty() ? std::string("no <camera> element")
+                             : "no camera named \"" + camera_name + "\" (cameras: " + names + ")");
+  }
+  if (cameras.size() > 1) {
+    Fail(source, Line(cameras[1]), "root/camera",
+         std::to_string(cameras.size()) + " cameras" +
+             (camera_name.empty() ? std::string(" (") + names + "); name the one to load"
+                                  : " named \"" + camera_name + "\""));
+  }
+  const xmlNode* camera = cameras[0];
+  const std::string camera_path = "root/camera";
+
+  // name, sizes and models are read; the subsampling and full sizes are ViSP's record of how the
+  // image relates to the sensor, while px..v0 already describe image_width x image_height.
+  auto fields =
+      Fields(camera, camera_path,
+             {"name", "image_width", "image_height", "subsampling_width", "subsampling_height",
+              "full_width", "full_height", "additional_information"},
+             /*strict=*/false, source);
+  CameraModel model;
+  model.intrinsics.width =
+      XmlPositiveInt(Require(fields, "image_width", camera, camera_path, source),
+                     camera_path + "/image_width", source);
+  model.intrinsics.height =
+      XmlPositiveInt(Require(fields, "image_height", camera, camera_path, source),
+                     camera_path + "/image_height", source);
+
+  const xmlNode* with = nullptr;
+  const xmlNode* without = nullptr;
+  bool has_kannala_brandt = false;
+  for (const xmlNode* child : ChildElements(camera)) {
+    if (Name(child) != "model") continue;
+    const std::string path = camera_path + "/model";
+    auto model_fields = Fields(child, path, {"type"}, /*strict=*/false, source);
+    const std::string type = Text(Require(model_fields, "type", child, path, source));
+    const xmlNode** slot = nullptr;
+    if (type == kWithout) {
+      slot = &without;
+    } else if (type == kWith) {
+      slot = &with;
+    } else if (type == "ProjWithKannalaBrandtDistortion") {
+      // Only rejected when it would be chosen: a file may hold it beside a perspective model.
+      has_kannala_brandt = true;
+      continue;
+    } else {
+      Fail(source, Line(model_fields["type"]), path + "/type",
+           "\"" + type + "\" is not " + kWithout + ", " + kWith +
+               " or ProjWithKannalaBrandtDistortion");
+    }
+    if (*slot != nullptr) {
+      Fail(source, Line(child), path,
+           "a second " + type + " model (first on line " + std::to_string(Line(*slot)) + ")");
+    }
+    *slot = child;
+  }
+
+  const bool use_with = projection == VispProjection::kWithDistortion ||
+                        (projection == VispProjection::kPreferDistortion && with != nullptr);
+  const xmlNode* chosen = use_with ? with : without;
+  if (chosen == nullptr) {
+    Fail(source, Line(camera), camera_path + "/model",
+         std::string("no ") +
+             (projection == VispProjection::kPreferDistortion
+                  ? std::string(kWith) + " or " + kWithout
+                  : std::string(use_with ? kWith : kWithout)) +
+             " model" +
+             (has_kannala_brandt
+                  ? " (Kannala-Brandt fisheye models are not supported: OpenCV's pinhole "
+                    "distortion cannot represent them)"
+                  : ""));
+  }
+
+  const std::string path = camera_path + "/model[" + (use_with ? kWith : kWithout) + "]";
+  std::vector<std::string> names_needed = {"type", "px", "py", "u0", "v0"};
+  if (use_with) {
+    names_needed.push_back("kud");
+    names_needed.push_back("kdu");
+  }
+  // Strict like ViSP's read_camera_model: exactly these fields.
+  auto values = Fields(chosen, path, names_needed, /*strict=*/true, source);
+  auto number = [&](const char* name) {
+    return XmlDouble(Require(values, name, chosen, path, source), path + "/" + name, source);
+  };
+  model.intrinsics.fx = number("px");
+  model.intrinsics.fy = number("py");
+  model.intrinsics.cx = number("u0");
+  model.intrinsics.cy = number("v0");
+  if (use_with) {
+    // ViSP's forward model u = u0 + px x (1 + kud r^2) is OpenCV's with k1 = kud; kdu (ViSP's
+    // fitted inverse) is checked but OpenCV inverts the forward model itself.
+    const double kud = number("kud");
+    number("kdu");
+    model.distortion = {kud, 0.0, 0.0, 0.0};
+  }
+  CheckPinhole(model, source, Line(chosen), path + "/", "px", "py", "u0", "v0");
+  ValidateCameraModel(model, source);
+  return model;
+}
+
+CameraModel LoadVispCameraXml(const std::string& path, const std::string& camera_name,
+                              VispProjection projection) {
+  return ParseVispCameraXml(ReadFile(path), path, camera_name, projection);
+}
+
+// ---------------------------------------------------------------------------------------------
+// ROS / OpenCV YAML, read with yaml-cpp.
+
+namespace {
+
+int YamlLine(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+YAML::Node RequireKey(const YAML::Node& map, const std::string& key, const std::string& path,
+                      const std::string& source) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined() || node.IsNull()) {
+    Fail(source, YamlLine(map), path.empty() ? key : path + "." + key, "missing");
+  }
+  return node;
+}
+
+double YamlDouble(const YAML::Node& node, const std::string& path, const std::string& source) {
+  double value = 0.0;
+  if (!node.IsScalar() || !ToDouble(Trim(node.Scalar()), &value)) {
+    Fail(source, YamlLine(node), path, "is not a number");
+  }
+  return value;
+}
+
+int YamlPositiveInt(const YAML::Node& node, const std::string& path, const std::string& source) {
+  int value = 0;
+  if (!node.IsScalar() || !ToInt(Trim(node.Scalar()), &value) || value <= 0) {
+    Fail(source, YamlLine(node), path, "is not a positive integer");
+  }
+  return value;
+}
+
+// {rows, cols, [dt,] data} as both ROS and cv::FileStorage ("!!opencv-matrix") write it.
+std::vector<double> YamlMatrix(const YAML::Node& node, const std::string& key,
+                               const std::string& source, int* rows, int* cols) {
+  if (!node.IsMap()) Fail(source, YamlLine(node), key, "is not a mapping {rows, cols, data}");
+  *rows = YamlPositiveInt(RequireKey(node, "rows", key, source), key + ".rows", source);
+  *cols = YamlPositiveInt(RequireKey(node, "cols", key, source), key + ".cols", source);
+  const YAML::Node dt = node["dt"];
+  if (dt.IsDefined() && !(dt.IsScalar() && (dt.Scalar() == "d" || dt.Scalar() == "f"))) {
+    Fail(source, YamlLine(dt), key + ".dt", "is not \"d\" or \"f\" (real numbers)");
+  }
+  const YAML::Node data = RequireKey(node, "data", key, source);
+  if (!data.IsSequence()) Fail(source, YamlLine(data), key + ".data", "is not a sequence");
+  if (static_cast<long>(data.size()) != static_cast<long>(*rows) * *cols) {
+    Fail(source, YamlLine(data), key + ".data",
+         "has " + std::to_string(data.size()) + " values for rows " + std::to_string(*rows) +
+             " x cols " + std::to_string(*cols));
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    values.push_back(YamlDouble(data[i], key + ".data[" + std::to_string(i) + "]", source));
+  }
+  return values;
+}
+
+}  // namespace
+
+CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& source) {
+  // cv::FileStorage starts its files with "%YAML:1.0", which is not a YAML directive; blanking
+  // that line (not removing it) keeps yaml-cpp's line numbers right.
+  std::string text = yaml_text;
+  if (text.rfind("%YAML:", 0) == 0) text.replace(0, text.find('\n'), "#");
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Fail(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(document)", "malformed YAML: " + e.msg);
+  }
+  if (!root.IsMap()) Fail(source, YamlLine(root), "(document)", "is not a mapping");
+
+  CameraModel model;
+  CameraIntrinsics& k = model.intrinsics;
+  k.width = YamlPositiveInt(RequireKey(root, "image_width", "", source), "image_width", source);
+  k.height = YamlPositiveInt(RequireKey(root, "image_height", "", source), "image_height", source);
+
+  const YAML::Node matrix_node = RequireKey(root, "camera_matrix", "", source);
+  int rows = 0, cols = 0;
+  const std::vector<double> K = YamlMatrix(matrix_node, "camera_matrix", source, &rows, &cols);
+  if (rows != 3 || cols != 3) {
+    Fail(source, YamlLine(matrix_node), "camera_matrix",
+         "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not 3x3");
+  }
+  // CameraIntrinsics has no skew; a calibration with skew cannot be represented exactly.
+  const struct {
+    int index;
+    double value;
+  } fixed[] = {{1, 0.0}, {3, 0.0}, {6, 0.0}, {7, 0.0}, {8, 1.0}};
+  for (const auto& f : fixed) {
+    if (K[f.index] != f.value) {
+      Fail(source, YamlLine(matrix_node["data"]),
+           "camera_matrix.data[" + std::to_string(f.index) + "]",
+           "is " + Format(K[f.index]) + ", not " + Format(f.value) +
+               " (a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] without skew)");
+    }
+  }
+  k.fx = K[0];
+  k.cx = K[2];
+  k.fy = K[4];
+  k.cy = K[5];
+
+  std::string distortion_model;
+  const YAML::Node model_node = root["distortion_model"];
+  if (model_node.IsDefined() && !model_node.IsNull()) {
+    distortion_model = model_node.IsScalar() ? model_node.Scalar() : "";
+    if (distortion_model != "plumb_bob" && distortion_model != "rational_polynomial") {
+      Fail(source, YamlLine(model_node), "distortion_model",
+           "\"" + distortion_model +
+               "\" is not plumb_bob or rational_polynomial (OpenCV's pinhole distortion; the "
+               "fisheye \"equidistant\" model is not supported)");
+    }
+  }
+  const YAML::Node distortion_node = root["distortion_coefficients"];
+  if (distortion_node.IsDefined() && !distortion_node.IsNull()) {
+    model.distortion = YamlMatrix(distortion_node, "distortion_coefficients", source, &rows, &cols);
+    if (rows != 1 && cols != 1) {
+      Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+           "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not a vector");
+    }
+    const std::size_t n = model.distortion.size();
+    if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
+      Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+           "has " + std::to_string(n) +
+               " values, not 4, 5, 8, 12 or 14 (OpenCV's k1 k2 p1 p2 "
+               "[k3 [k4 k5 k6 [s1..s4 [tx ty]]]])");
+    }
+    if (distortion_model == "plumb_bob" && n > 5) {
+      Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+           "has " + std::to_string(n) + " values for plumb_bob (k1 k2 p1 p2 k3)");
+    }
+  }
+  CheckPinhole(model, source, YamlLine(matrix_node), "camera_matrix.", "fx", "fy", "cx", "cy");
+  ValidateCameraModel(model, source);
+  return model;
+}
+
+CameraModel LoadCameraYaml(const std::string& path) {
+  return ParseCameraYaml(ReadFile(path), path);
+}
+
+CameraModel LoadCalibration(const std::string& path) {
+  const bool xml = std::filesystem::path(path).extension() == ".xml";
+  return xml ? LoadVispCameraXml(path) : LoadCameraYaml(path);
+}
+
+}  // namespace vantage

@@ -1,0 +1,101 @@
+#include "vantage/io/output_files.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+namespace {
+
+std::string TempPath(const std::string& path) {
+  const std::filesystem::path p(path);
+  // Same folder (so the rename stays on one file system), same extension (imwrite needs it).
+  return (p.parent_path() /
+          ("." + p.stem().string() + ".tmp" + std::to_string(::getpid()) + p.extension().string()))
+      .string();
+}
+
+void RenameInto(const std::string& temp, const std::string& path) {
+  if (std::rename(temp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    std::remove(temp.c_str());
+    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': " << std::strerror(error));
+  }
+}
+}  // namespace
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string temp = TempPath(path);
+  std::FILE* file = std::fopen(temp.c_str(), "wb");
+  VANTAGE_THROW_UNLESS(file != nullptr, "cannot write '" << path << "': " << std::strerror(errno));
+  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  const bool closed = std::fclose(file) == 0;
+  if (!written || !closed) {
+    std::remove(temp.c_str());
+    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "' (disk full?)");
+  }
+  RenameInto(temp, path);
+}
+
+void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
+  const std::string temp = TempPath(path);
+  bool written = false;
+  try {
+    written = cv::imwrite(temp, image);
+  } catch (const cv::Exception& e) {
+    std::remove(temp.c_str());
+    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': " << e.what());
+  }
+  if (!written) std::remove(temp.c_str());
+  VANTAGE_THROW_UNLESS(written, "cannot write '" << path << "'");
+  RenameInto(temp, path);
+}
+
+void MakeOutputDir(const std::string& dir, const std::string& flag) {
+  VANTAGE_THROW_UNLESS(!dir.empty(), flag << " is empty");
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  VANTAGE_THROW_UNLESS(std::filesystem::is_directory(dir),
+                       flag << " '" << dir << "' is not a folder that can be made"
+                            << (error ? ": " + error.message() : std::string()));
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::string& header) : path_(path) {
+  file_ = std::fopen(path.c_str(), "w");
+  VANTAGE_THROW_UNLESS(file_ != nullptr, "cannot write '" << path << "': " << std::strerror(errno));
+  Row(header);
+}
+
+CsvWriter::~CsvWriter() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+CsvWriter::CsvWriter(CsvWriter&& other) noexcept
+    : path_(std::move(other.path_)), file_(other.file_) {
+  other.file_ = nullptr;
+}
+
+CsvWriter& CsvWriter::operator=(CsvWriter&& other) noexcept {
+  if (this != &other) {
+    if (file_ != nullptr) std::fclose(file_);
+    path_ = std::move(other.path_);
+    file_ = other.file_;
+    other.file_ = nullptr;
+  }
+  return *this;
+}
+
+void CsvWriter::Row(const std::string& line) {
+  VANTAGE_THROW_UNLESS(file_ != nullptr, "CSV '" << path_ << "' is closed");
+  const bool ok = std::fputs(line.c_str(), file_) >= 0 && std::fputc('\n', file_) != EOF &&
+                  std::fflush(file_) == 0;
+  VANTAGE_THROW_UNLESS(ok, "cannot write '" << path_ << "' (disk full?)");
+}
+
+}  // namespace vantage

@@ -1,0 +1,810 @@
+#include "vantage/io/scenario_io.h"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "vantage/io/calibration_io.h"
+#include "vantage/core/error.h"
+#include "yaml_reading.h"
+
+namespace vantage {
+namespace {
+
+using namespace detail;  // NOLINT: the shared YAML readers
+
+// How far an entrance's end may lie from the boundary (m).
+constexpr double kOnBoundaryTolerance = 1e-6;
+
+std::optional<Polygon> ReadPolygon(const YAML::Node& node, const std::string& path,
+                                   Problems& problems) {
+  if (!node.IsSequence()) {
+    problems.Add(node, path, "expected a list of [x, y] vertices");
+    return std::nullopt;
+  }
+  Polygon polygon;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node vertex = node[i];
+    const std::string where = Index(path, i);
+    try {
+      if (!vertex.IsSequence() || vertex.size() != 2) throw YAML::Exception(vertex.Mark(), "");
+      polygon.vertices.emplace_back(vertex[0].as<double>(), vertex[1].as<double>());
+    } catch (const YAML::Exception&) {
+      problems.Add(vertex, where, "expected [x, y] in metres, got " + YAML::Dump(vertex));
+      return std::nullopt;
+    }
+  }
+  try {
+    ValidatePolygon(polygon, path);
+  } catch (const InputError& e) {
+    problems.Add(node, path, e.what());
+    return std::nullopt;
+  }
+  return polygon;
+}
+
+double DistanceToSegment(const Vector2& p, const Vector2& a, const Vector2& b) {
+  const Vector2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// The boundary edge (index from 0) nearest to `p`, and its distance (m).
+std::pair<size_t, double> NearestEdge(const Polygon& polygon, const Vector2& p) {
+  const auto& v = polygon.vertices;
+  std::pair<size_t, double> best{0, INFINITY};
+  for (size_t i = 0; i < v.size(); ++i) {
+    const double d = DistanceToSegment(p, v[i], v[(i + 1) % v.size()]);
+    if (d < best.second) best = {i, d};
+  }
+  return best;
+}
+
+// The largest s in [0, 1] such that clear(a, a + s (b - a)) holds, by bisection; `clear` must be
+// monotone (a clear segment's prefixes are clear). 1 when the whole segment is clear.
+double ClearFraction(const Vector2& a, const Vector2& b,
+                     const std::function<bool(const Vector2&, const Vector2&)>& clear) {
+  if (clear(a, b)) return 1.0;
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (clear(a, a + mid * (b - a)) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+// What the later sections need from the earlier ones.
+struct Context {
+  Scenario& scenario;
+  Problems& problems;
+  bool region_ok = false;                   // the boundary and every obstacle parsed
+  std::vector<size_t> obstacle_yaml_index;  // region.obstacles[k] of each parsed obstacle
+  bool duration_ok = true;                  // parameters.duration parsed
+};
+
+std::string ObstacleName(const Context& context, int k) {
+  return Index("region.obstacles", context.obstacle_yaml_index[k]);
+}
+
+// Empty when a robot or target may stand at `p`; otherwise why not.
+std::string WhyNotFree(const Context& context, const Vector2& p) {
+  const Region& region = context.scenario.region;
+  if (!Contains(region.boundary, p)) return Format(p) + " lies outside region.boundary";
+  const int k = ObstacleAt(region, p);
+  if (k >= 0) return Format(p) + " lies in " + ObstacleName(context, k) + " or on its edge";
+  return "";
+}
+
+void ReadEntrances(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsSequence()) {
+    problems.Add(node, "region.entrances", "expected a list of [[x, y], [x, y]] segments");
+    return;
+  }
+  const Polygon& boundary = context.scenario.region.boundary;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node entry = node[i];
+    const std::string path = Index("region.entrances", i);
+    if (!entry.IsSequence() || entry.size() != 2) {
+      problems.Add(entry, path, "expected [[x, y], [x, y]] in metres, got " + YAML::Dump(entry));
+      continue;
+    }
+    const auto a = ReadPoint(entry[0], Index(path, 0), problems);
+    const auto b = ReadPoint(entry[1], Index(path, 1), problems);
+    if (!a || !b) continue;
+    if ((*a - *b).norm() <= kOnBoundaryTolerance) {
+      problems.Add(entry, path, "has zero length");
+      continue;
+    }
+    if (boundary.vertices.empty()) {  // the boundary's problem is reported already
+      context.scenario.entrances.emplace_back(*a, *b);
+      continue;
+    }
+    const auto [edge_a, distance_a] = NearestEdge(boundary, *a);
+    const auto [edge_b, distance_b] = NearestEdge(boundary, *b);
+    bool ok = true;
+    for (const auto& [end, distance] : {std::pair{0, distance_a}, std::pair{1, distance_b}}) {
+      if (distance > kOnBoundaryTolerance) {
+        problems.Add(entry[end], Index(path, end),
+                     Format(end == 0 ? *a : *b) + " is " + Format(distance) +
+                         " m from region.boundary; an entrance lies on it (within 1e-06 m)");
+        ok = false;
+      }
+    }
+    if (!ok) continue;
+    // Both ends on one edge: the segment runs along the wall (not across the room or a corner).
+    const auto& v = boundary.vertices;
+    const size_t n = v.size();
+    auto on_edge = [&](const Vector2& p, size_t e) {
+      return DistanceToSegment(p, v[e], v[(e + 1) % n]) <= kOnBoundaryTolerance;
+    };
+    if (!on_edge(*b, edge_a) && !on_edge(*a, edge_b)) {
+      problems.Add(entry, path,
+                   "its ends lie on different edges of region.boundary; an entrance runs along "
+                   "one edge");
+      continue;
+    }
+    context.scenario.entrances.emplace_back(*a, *b);
+  }
+}
+
+void ReadRegion(const YAML::Node& node, Context& context) {
+  Scenario& scenario = context.scenario;
+  Problems& problems = context.problems;
+  if (!CheckKeys(node, "region", {"boundary", "obstacles", "wall_height", "entrances"}, problems)) {
+    return;
+  }
+  bool ok = true;  // the boundary is good and obstacles, if any, are a list
+  if (!node["boundary"].IsDefined()) {
+    problems.Add(node, "region.boundary", "missing");
+    ok = false;
+  } else if (auto boundary = ReadPolygon(node["boundary"], "region.boundary", problems)) {
+    scenario.region.boundary = *boundary;
+    scenario.region.boundary_convex = IsConvex(*boundary);
+  } else {
+    ok = false;
+  }
+  ReadNumber(node, "region", "wall_height", scenario.wall_height, problems, Positive);
+  const YAML::Node obstacles = node["obstacles"];
+  // An absent key gives an invalid node, on which only IsDefined() may be called.
+  const bool obstacle_list = obstacles.IsDefined() && obstacles.IsSequence();
+  if (obstacles.IsDefined() && !obstacle_list) {
+    problems.Add(obstacles, "region.obstacles", "expected a list");
+    ok = false;
+  }
+  for (size_t i = 0; obstacle_list && i < obstacles.size(); ++i) {
+    const YAML::Node entry = obstacles[i];
+    const std::string path = Index("region.obstacles", i);
+    if (!CheckKeys(entry, path, {"polygon", "height"}, problems)) continue;
+    double height = 1.0;
+    ReadNumber(entry, path, "height", height, problems, Positive);
+    if (!entry["polygon"].IsDefined()) {
+      problems.Add(entry, path + ".polygon", "missing");
+      continue;
+    }
+    auto polygon = ReadPolygon(entry["polygon"], path + ".polygon", problems);
+    if (!polygon) continue;
+    bool inside = scenario.region.boundary.vertices.empty();
+    if (!inside) {
+      inside = true;
+      for (const Vector2& p : polygon->vertices) inside &= Contains(scenario.region.boundary, p);
+    }
+    if (!inside) {
+      problems.Add(entry["polygon"], path + ".polygon", "a vertex lies outside region.boundary");
+      continue;
+    }
+    if (!scenario.region.boundary.vertices.empty()) {
+      // An edge between two inside vertices can still leave a non-convex boundary.
+      Region probe;
+      probe.boundary = scenario.region.boundary;
+      probe.obstacles.push_back(MakeObstacle(*polygon, height, path));
+      try {
+        ValidateRegion(probe);
+      } catch (const InputError&) {
+        problems.Add(entry["polygon"], path + ".polygon", "an edge passes outside region.boundary");
+        continue;
+      }
+    }
+    scenario.region.obstacles.push_back(
+        MakeObstacle(std::move(*polygon), height, "obstacle " + std::to_string(i + 1)));
+    context.obstacle_yaml_index.push_back(i);
+  }
+  const size_t expected = obstacle_list ? obstacles.size() : 0;
+  context.region_ok = ok && scenario.region.obstacles.size() == expected;
+  if (node["entrances"].IsDefined()) ReadEntrances(node["entrances"], context);
+}
+
+// A calibration file named relative to the scenario file, unless absolute.
+std::string ResolveBeside(const std::string& source, const std::string& path) {
+  const std::filesystem::path p(path);
+  if (p.is_absolute()) return path;
+  return (std::filesystem::path(source).parent_path() / p).string();
+}
+
+void ReadCalibration(const YAML::Node& node, Scenario& scenario, Problems& problems) {
+  for (const char* key : {"width", "height", "fx", "fy", "cx", "cy"}) {
+    if (node[key].IsDefined()) {
+      problems.Add(node[key], std::string("camera.") + key,
+                   "give either camera.calibration or the intrinsics, not both");
+    }
+  }
+  std::string path;
+  try {
+    path = node["calibration"].as<std::string>();
+  } catch (const YAML::Exception&) {
+    problems.Add(node["calibration"], "camera.calibration", "expected a file path");
+    return;
+  }
+  const std::string resolved = ResolveBeside(problems.source(), path);
+  try {
+    const CameraModel model = LoadCalibration(resolved);
+    scenario.camera = model.intrinsics;
+    scenario.camera_distortion = model.distortion;
+  } catch (const InputError& e) {
+    problems.Add(node["calibration"], "camera.calibration", e.what());
+  }
+}
+
+void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) {
+  if (!CheckKeys(node, "camera",
+                 {"width", "height", "fx", "fy", "cx", "cy", "frame_rate", "released_frame_rate",
+                  "calibration"},
+                 problems)) {
+    return;
+  }
+  ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems, Positive);
+  if (ReadNumber(node, "camera", "released_frame_rate", scenario.released_frame_rate, problems,
+                 NonNegative) &&
+      scenario.released_frame_rate > scenario.frame_rate) {
+    problems.Add(node["released_frame_rate"], "camera.released_frame_rate",
+                 "must be <= camera.frame_rate = " + Format(scenario.frame_rate) + ", got " +
+                     Format(scenario.released_frame_rate));
+  }
+  if (node["calibration"].IsDefined()) {
+    ReadCalibration(node, scenario, problems);
+    return;
+  }
+  CameraIntrinsics camera;
+  for (const char* key : {"width", "height", "fx", "fy"}) {
+    if (!node[key].IsDefined()) problems.Add(node, std::string("camera.") + key, "missing");
+  }
+  ReadInt(node, "camera", "width", camera.width, problems);
+  ReadInt(node, "camera", "height", camera.height, problems);
+  ReadNumber(node, "camera", "fx", camera.fx, problems, Positive);
+  ReadNumber(node, "camera", "fy", camera.fy, problems, Positive);
+  // Without cx, cy the principal point is the image centre (pixel-centre convention).
+  camera.cx = 0.5 * (camera.width - 1);
+  camera.cy = 0.5 * (camera.height - 1);
+  ReadNumber(node, "camera", "cx", camera.cx, problems);
+  ReadNumber(node, "camera", "cy", camera.cy, problems);
+  try {
+    ValidateIntrinsics(camera, "camera");
+  } catch (const InputError& e) {
+    problems.Add(node, "camera", e.what());
+    return;
+  }
+  scenario.camera = camera;
+}
+
+void ReadParameters(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  if (!CheckKeys(
+          node, "parameters",
+          {"d_opt", "sigma", "view_angle", "threshold", "period", "rate", "duration", "seed"},
+          problems)) {
+    return;
+  }
+  ScenarioParameters& p = context.scenario.parameters;
+  ReadNumber(node, "parameters", "d_opt", p.evaluation.d_opt, problems, Positive);
+  ReadNumber(node, "parameters", "sigma", p.evaluation.sigma, problems, Positive);
+  ReadNumber(node, "parameters", "view_angle", p.evaluation.view_angle, problems);
+  ReadNumber(node, "parameters", "threshold", p.threshold, problems,
+             [](double v) { return v >= 0.0 && v <= 1.0 ? "" : "must be in [0, 1]"; });
+  ReadNumber(node, "parameters", "period", p.period, problems, Positive);
+  ReadNumber(node, "parameters", "rate", p.rate, problems, Positive);
+  if (node["duration"].IsDefined()) {
+    context.duration_ok =
+        ReadNumber(node, "parameters", "duration", p.duration, problems, Positive);
+  }
+  long long seed = 0;
+  if (ReadInteger(node, "parameters", "seed", 0, UINT32_MAX, seed, problems)) {
+    p.seed = static_cast<std::uint32_t>(seed);
+  }
+}
+
+void ReadDegradations(const YAML::Node& node, Scenario& scenario, Problems& problems) {
+  const std::string path = "degradations";
+  if (!CheckKeys(node, path, {"noise_sigma", "defocus_sigma_px", "exposure_time", "gain"},
+                 problems)) {
+    return;
+  }
+  Degradations& d = scenario.degradations;
+  ReadNumber(node, path, "noise_sigma", d.noise_sigma, problems, NonNegative);
+  ReadNumber(node, path, "defocus_sigma_px", d.defocus_sigma_px, problems, NonNegative);
+  const double frame_period = 1.0 / scenario.frame_rate;
+  ReadNumber(node, path, "exposure_time", d.exposure_time, problems, [frame_period](double v) {
+    if (v < 0.0) return std::string("must be >= 0");
+    if (v > frame_period) {
+      return "must be <= 1 / camera.frame_rate = " + Format(frame_period) + " s";
+    }
+    return std::string();
+  });
+  ReadNumber(node, path, "gain", d.gain, problems, Positive);
+}
+
+void ReadBody(const YAML::Node& node, const std::string& path, TargetBody& body,
+              Problems& problems) {
+  if (!CheckKeys(node, path, {"shape", "length", "width", "height"}, problems)) return;
+  if (auto shape = ReadChoice(node, path, "shape", {"box", "cylinder"}, problems)) {
+    body.shape = *shape == "box" ? BodyShape::kBox : BodyShape::kCylinder;
+  }
+  ReadNumber(node, path, "length", body.length, problems, Positive);
+  ReadNumber(node, path, "width", body.width, problems, Positive);
+  ReadNumber(node, path, "height", body.height, problems, Positive);
+  if (body.shape == BodyShape::kCylinder && node["length"].IsDefined()) {
+    problems.Add(node["length"], Join(path, "length"),
+                 "not used by a cylinder (its diameter is width)");
+  }
+}
+
+const char* FaceName(Face face) {
+  switch (face) {
+    case Face::kFront:
+      return "front";
+    case Face::kBack:
+      return "back";
+    case Face::kLeft:
+      return "left";
+    case Face::kRight:
+      return "right";
+  }
+  return "?";
+}
+
+// Which tag ids are taken, per family, and by which key.
+using TagOwners = std::map<std::pair<std::string, int>, std::string>;
+
+void ReadTags(const YAML::Node& node, const std::string& path, TargetBody& body, TagOwners& owners,
+              Problems& problems) {
+  if (!CheckKeys(node, path, {"family", "size", "height", "front", "back", "left", "right"},
+                 problems)) {
+    return;
+  }
+  const TagFamilyInfo* family = FindTagFamily(body.family);
+  if (node["family"].IsDefined()) {
+    std::vector<std::string> names;
+    for (const TagFamilyInfo& f : kTagFamilies) names.push_back(f.name);
+    const auto name = ReadChoice(node, path, "family", names, problems);
+    family = name ? FindTagFamily(*name) : nullptr;
+    if (name) body.family = *name;
+  }
+  double size = 0.2;
+  double center_height = 1.2;
+  const bool size_ok =
+      !node["size"].IsDefined() || ReadNumber(node, path, "size", size, problems, Positive);
+  const bool height_ok = !node["height"].IsDefined() ||
+                         ReadNumber(node, path, "height", center_height, problems, Positive);
+  Require(node, path, "front", problems);
+  body.tags.clear();
+  std::vector<Face> faces;  // the faces given a tag, valid id or not
+  for (Face face : {Face::kFront, Face::kBack, Face::kLeft, Face::kRight}) {
+    const std::string key = FaceName(face);
+    if (node[key].IsDefined()) faces.push_back(face);
+    long long id = 0;
+    if (!ReadInteger(node, path, key, 0, INT_MAX, id, problems)) continue;
+    if (family && id >= family->codes) {
+      problems.Add(node[key], Join(path, key),
+                   "must be <= " + std::to_string(family->codes - 1) + " (" + family->name +
+                       " has " + std::to_string(family->codes) + " tags), got " +
+                       std::to_string(id));
+      continue;
+    }
+    const auto owner =
+        owners.emplace(std::pair{body.family, static_cast<int>(id)}, Join(path, key));
+    if (!owner.second) {
+      problems.Add(
+          node[key], Join(path, key),
+          body.family + " id " + std::to_string(id) + " is already used by " + owner.first->second);
+      continue;
+    }
+    TagSpec tag;
+    tag.id = static_cast<int>(id);
+    tag.face = face;
+    tag.size = size;
+    tag.center_height = center_height;
+    body.tags.push_back(tag);
+  }
+  if (!family || !size_ok || !height_ok) return;
+  // The printed tag, white border included, must fit on its face and within the body's height.
+  const double extent = size * family->total_width / family->width_at_border;
+  const std::string printed = "a " + Format(size) + " m " + body.family + " tag is " +
+                              Format(extent) + " m wide with its white border";
+  const YAML::Node size_node = node["size"].IsDefined() ? node["size"] : node;
+  for (Face face : faces) {
+    const bool across_width =
+        body.shape == BodyShape::kCylinder || face == Face::kFront || face == Face::kBack;
+    const double face_width = across_width ? body.width : body.length;
+    if (extent > face_width + 1e-12) {
+      problems.Add(
+          size_node, Join(path, "size"),
+          printed + ", wider than the " + Format(face_width) + " m " + FaceName(face) + " face");
+    }
+  }
+  const double bottom = center_height - 0.5 * extent;
+  const double top = center_height + 0.5 * extent;
+  if (!faces.empty() && (bottom < -1e-12 || top > body.height + 1e-12)) {
+    problems.Add(node["height"].IsDefined() ? node["height"] : node, Join(path, "height"),
+                 printed + ", so centred at " + Format(center_height) + " m it spans " +
+                     Format(bottom) + " to " + Format(top) + " m, outside the body (0 to " +
+                     Format(body.height) + " m)");
+  }
+}
+
+// Checks that a constant-velocity target stays clear of obstacles over the scenario's duration and
+// leaves the region only through an entrance.
+void CheckStraightPath(const YAML::Node& node, const std::string& path, const Vector2& start,
+                       const Vector2& velocity, const Context& context) {
+  const Scenario& scenario = context.scenario;
+  const double duration = scenario.parameters.duration;
+  const Vector2 end = start + duration * velocity;
+  if ((end - start).norm() <= 0.0) return;
+  // The first obstacle met, and where.
+  double s_obstacle = 1.0;
+  int hit = -1;
+  for (size_t k = 0; k < scenario.region.obstacles.size(); ++k) {
+    const Polygon& polygon = scenario.region.obstacles[k].polygon;
+    const double s = ClearFraction(start, end, [&](const Vector2& a, const Vector2& b) {
+      return !SegmentMeetsPolygon(a, b, polygon);
+    });
+    if (s < 1.0 && (hit < 0 || s < s_obstacle)) {
+      s_obstacle = s;
+      hit = static_cast<int>(k);
+    }
+  }
+  Region walls;
+  walls.boundary = scenario.region.boundary;
+  walls.boundary_convex = scenario.region.boundary_convex;
+  const double s_wall = ClearFraction(start, end, [&](const Vector2& a, const Vector2& b) {
+    return Contains(walls.boundary, b) && HasLineOfSight(walls, a, b);
+  });
+  auto at = [&](double s) {
+    return "at t = " + Format(s * duration) + " s, " + Format(start + s * (end - start));
+  };
+  if (hit >= 0 && s_obstacle <= s_wall) {
+    context.problems.Add(node, path,
+                         "the target meets " + ObstacleName(context, hit) + " " + at(s_obstacle) +
+                             " (before parameters.duration = " + Format(duration) + " s)");
+    return;
+  }
+  if (s_wall >= 1.0) return;
+  const Vector2 exit = start + s_wall * (end - start);
+  for (const auto& [a, b] : scenario.entrances) {
+    if (DistanceToSegment(exit, a, b) <= kOnBoundaryTolerance) return;  // it leaves by a door
+  }
+  context.problems.Add(
+      node, path,
+      "the target leaves region.boundary " + at(s_wall) +
+          ", not through an entrance (before parameters.duration = " + Format(duration) + " s)");
+}
+
+void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectorySpec& trajectory,
+                    Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsMap()) {
+    problems.Add(node, path, "expected a mapping");
+    return;
+  }
+  const std::map<std::string, std::set<std::string>> keys = {
+      {"constant_velocity", {"type", "start", "velocity"}},
+      {"waypoints", {"type", "start", "points", "speed", "speeds"}},
+      {"random", {"type", "start", "speed", "heading", "manoeuvre_index"}},
+  };
+  std::optional<std::string> type;
+  if (Require(node, path, "type", problems)) {
+    type = ReadChoice(node, path, "type", {"constant_velocity", "waypoints", "random"}, problems);
+  }
+  std::set<std::string> allowed;
+  if (type) {
+    allowed = keys.at(*type);
+  } else {  // report only keys no model knows
+    for (const auto& entry : keys) allowed.insert(entry.second.begin(), entry.second.end());
+  }
+  CheckKeys(node, path, allowed, problems);
+  bool start_free = false;
+  if (Require(node, path, "start", problems)) {
+    if (auto start = ReadPoint(node["start"], Join(path, "start"), problems)) {
+      trajectory.start = *start;
+      const std::string why = context.region_ok ? WhyNotFree(context, *start) : "";
+      if (!why.empty()) problems.Add(node["start"], Join(path, "start"), why);
+      start_free = context.region_ok && why.empty();
+    }
+  }
+  if (!type) return;
+  if (*type == "constant_velocity") {
+    trajectory.kind = TrajectoryKind::kConstantVelocity;
+    if (!Require(node, path, "velocity", problems)) return;
+    const auto velocity =
+        ReadPoint(node["velocity"], Join(path, "velocity"), problems, "[vx, vy] in m/s");
+    if (!velocity) return;
+    trajectory.velocity = *velocity;
+    if (start_free && context.duration_ok) {
+      CheckStraightPath(node["velocity"], Join(path, "velocity"), trajectory.start, *velocity,
+                        context);
+    }
+  } else if (*type == "waypoints") {
+    trajectory.kind = TrajectoryKind::kWaypoints;
+    if (Require(node, path, "points", problems)) {
+      const YAML::Node points = node["points"];
+      const std::string points_path = Join(path, "points");
+      if (!points.IsSequence() || points.size() == 0) {
+        problems.Add(points, points_path, "expected a non-empty list of [x, y] points");
+      } else {
+        bool all_read = true;
+        for (size_t k = 0; k < points.size(); ++k) {
+          const auto p = ReadPoint(points[k], Index(points_path, k), problems);
+          if (!p) {
+            all_read = false;
+            continue;
+          }
+          trajectory.waypoints.push_back(*p);
+          const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
+          if (!why.empty()) {
+            problems.Add(points[k], Index(points_path, k), why);
+            all_read = false;
+          }
+        }
+        // Every leg must be clear; a leg of zero length has no direction.
+        for (size_t k = 0; all_read && start_free && k < trajectory.waypoints.size(); ++k) {
+          const Vector2 from = k == 0 ? trajectory.start : trajectory.waypoints[k - 1];
+          const Vector2& to = trajectory.waypoints[k];
+          if ((to - from).norm() <= 0.0) {
+            problems.Add(points[k], Index(points_path, k),
+                         Format(to) + " repeats the previous point (a leg of zero length)");
+          } else if (!HasLineOfSight(context.scenario.region, from, to)) {
+            problems.Add(points[k], Index(points_path, k),
+                         "the leg from " + Format(from) + " to " + Format(to) +
+                             " meets an obstacle or leaves the region");
+          }
+        }
+      }
+    }
+    const bool has_speed = node["speed"].IsDefined();
+    const bool has_speeds = node["speeds"].IsDefined();
+    if (has_speed && has_speeds) {
+      problems.Add(node["speeds"], Join(path, "speeds"), "give speed or speeds, not both");
+    } else if (!has_speed && !has_speeds) {
+      problems.Add(node, Join(path, "speed"), "missing (give speed, or speeds: one per leg)");
+    } else if (has_speed) {
+      double speed = 0.0;
+      if (ReadNumber(node, path, "speed", speed, problems, Positive)) {
+        trajectory.speeds = {speed};
+      }
+    } else {
+      const YAML::Node speeds = node["speeds"];
+      const std::string speeds_path = Join(path, "speeds");
+      if (!speeds.IsSequence()) {
+        problems.Add(speeds, speeds_path, "expected a list of speeds (m/s), one per leg");
+      } else {
+        for (size_t k = 0; k < speeds.size(); ++k) {
+          double v = 0.0;
+          try {
+            v = speeds[k].as<double>();
+          } catch (const YAML::Exception&) {
+            problems.Add(speeds[k], Index(speeds_path, k),
+                         "expected a number, got '" + YAML::Dump(speeds[k]) + "'");
+            continue;
+          }
+          if (!std::isfinite(v) || v <= 0.0) {
+            problems.Add(speeds[k], Index(speeds_path, k),
+                         "must be finite and > 0, got " + YAML::Dump(speeds[k]));
+            continue;
+          }
+          trajectory.speeds.push_back(v);
+        }
+        const YAML::Node points = node["points"];
+        if (points.IsDefined() && points.IsSequence() && speeds.size() != points.size()) {
+          problems.Add(speeds, speeds_path,
+                       "has " + std::to_string(speeds.size()) + " speeds for " +
+                           std::to_string(points.size()) + " legs (one per leg, or use speed)");
+        }
+      }
+    }
+  } else {
+    trajectory.kind = TrajectoryKind::kRandom;
+    if (Require(node, path, "speed", problems)) {
+      ReadNumber(node, path, "speed", trajectory.speed, problems, Positive);
+    }
+    ReadNumber(node, path, "heading", trajectory.heading, problems);
+    ReadNumber(node, path, "manoeuvre_index", trajectory.manoeuvre_index, problems, NonNegative);
+  }
+}
+
+void ReadTargets(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsSequence()) {
+    problems.Add(node, "targets", "expected a list");
+    return;
+  }
+  std::map<int, std::string> ids;
+  TagOwners tag_owners;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node entry = node[i];
+    const std::string path = Index("targets", i);
+    if (!CheckKeys(entry, path, {"id", "body", "tags", "trajectory", "facing"}, problems)) {
+      continue;
+    }
+    TargetSpec target;
+    if (Require(entry, path, "id", problems) && ReadId(entry, path, "id", target.id, problems)) {
+      const auto owner = ids.emplace(target.id, path);
+      if (!owner.second) {
+        problems.Add(entry["id"], Join(path, "id"),
+                     "duplicate target id " + std::to_string(target.id) + " (also " +
+                         owner.first->second + ")");
+      }
+    }
+    if (entry["body"].IsDefined())
+      ReadBody(entry["body"], Join(path, "body"), target.body, problems);
+    if (Require(entry, path, "tags", problems)) {
+      ReadTags(entry["tags"], Join(path, "tags"), target.body, tag_owners, problems);
+    }
+    if (Require(entry, path, "trajectory", problems)) {
+      ReadTrajectory(entry["trajectory"], Join(path, "trajectory"), target.trajectory, context);
+    }
+    double facing = 0.0;
+    if (ReadNumber(entry, path, "facing", facing, problems)) target.trajectory.facing = facing;
+    context.scenario.targets.push_back(std::move(target));
+  }
+}
+
+void ReadPan(const YAML::Node& node, const std::string& path, RobotSpec& robot,
+             Problems& problems) {
+  if (!CheckKeys(node, path, {"start", "min", "max", "max_rate"}, problems)) return;
+  ReadNumber(node, path, "min", robot.pan_min, problems);
+  ReadNumber(node, path, "max", robot.pan_max, problems);
+  ReadNumber(node, path, "max_rate", robot.pan_max_rate, problems, Positive);
+  if (robot.pan_max <= robot.pan_min) {
+    problems.Add(node["max"].IsDefined() ? node["max"] : node, Join(path, "max"),
+                 "must be > pan.min = " + Format(robot.pan_min) + ", got " + Format(robot.pan_max));
+    return;
+  }
+  const double lo = robot.pan_min;
+  const double hi = robot.pan_max;
+  ReadNumber(node, path, "start", robot.pan_start, problems, [lo, hi](double v) {
+    return v >= lo && v <= hi
+               ? std::string()
+               : "must be in [pan.min, pan.max] = [" + Format(lo) + ", " + Format(hi) + "]";
+  });
+  if (!node["start"].IsDefined() && (robot.pan_start < lo || robot.pan_start > hi)) {
+    problems.Add(node, Join(path, "start"),
+                 "the default 0 is outside [pan.min, pan.max] = [" + Format(lo) + ", " +
+                     Format(hi) + "]; give start");
+  }
+}
+
+void ReadBattery(const YAML::Node& node, const std::string& path, RobotSpec& robot,
+                 Problems& problems) {
+  if (!CheckKeys(node, path,
+                 {"capacity", "charge", "per_metre", "per_radian", "idle_power", "camera_power"},
+                 problems)) {
+    return;
+  }
+  EnergyModel& energy = robot.energy;
+  ReadNumber(node, path, "capacity", energy.capacity, problems, Positive);
+  ReadNumber(node, path, "per_metre", energy.per_metre, problems, NonNegative);
+  ReadNumber(node, path, "per_radian", energy.per_radian, problems, NonNegative);
+  ReadNumber(node, path, "idle_power", energy.idle_power, problems, NonNegative);
+  ReadNumber(node, path, "camera_power", energy.camera_power, problems, NonNegative);
+  const double capacity = energy.capacity;
+  ReadNumber(node, path, "charge", robot.charge, problems, [capacity](double v) {
+    return v >= 0.0 && v <= capacity
+               ? std::string()
+               : "must be in [0, battery.capacity] = [0, " + Format(capacity) + "]";
+  });
+}
+
+void ReadRobots(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsSequence()) {
+    problems.Add(node, "robots", "expected a list");
+    return;
+  }
+  std::map<int, std::string> ids;
+  for (size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node entry = node[i];
+    const std::string path = Index("robots", i);
+    if (!CheckKeys(entry, path,
+                   {"id", "start", "kinematics", "max_speed", "max_acceleration", "max_turn_rate",
+                    "mount_height", "pan", "battery"},
+                   problems)) {
+      continue;
+    }
+    RobotSpec robot;
+    if (Require(entry, path, "id", problems) && ReadId(entry, path, "id", robot.id, problems)) {
+      const auto owner = ids.emplace(robot.id, path);
+      if (!owner.second) {
+        problems.Add(entry["id"], Join(path, "id"),
+                     "duplicate robot id " + std::to_string(robot.id) + " (also " +
+                         owner.first->second + ")");
+      }
+    }
+    if (Require(entry, path, "start", problems)) {
+      if (auto start = ReadTuple(entry["start"], Join(path, "start"), 3,
+                                 "[x, y, theta] (m, m, rad)", problems)) {
+        robot.start = {(*start)[0], (*start)[1], (*start)[2]};
+        const std::string why =
+            context.region_ok ? WhyNotFree(context, robot.start.position()) : "";
+        if (!why.empty()) problems.Add(entry["start"], Join(path, "start"), why);
+      }
+    }
+    if (auto kinematics =
+            ReadChoice(entry, path, "kinematics", {"holonomic", "unicycle"}, problems)) {
+      robot.kinematics =
+          *kinematics == "holonomic" ? Kinematics::kHolonomic : Kinematics::kUnicycle;
+    }
+    ReadNumber(entry, path, "max_speed", robot.max_speed, problems, Positive);
+    ReadNumber(entry, path, "max_acceleration", robot.max_acceleration, problems, Positive);
+    ReadNumber(entry, path, "max_turn_rate", robot.max_turn_rate, problems, Positive);
+    ReadNumber(entry, path, "mount_height", robot.mount_height, problems, Positive);
+    if (entry["pan"].IsDefined()) ReadPan(entry["pan"], Join(path, "pan"), robot, problems);
+    if (entry["battery"].IsDefined()) {
+      ReadBattery(entry["battery"], Join(path, "battery"), robot, problems);
+    }
+    context.scenario.robots.push_back(std::move(robot));
+  }
+}
+
+}  // namespace
+
+Scenario ParseScenario(const std::string& yaml_text, const std::string& source) {
+  Problems problems(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
+  }
+  Scenario scenario;
+  scenario.source = source;
+  if (!CheckKeys(root, "", {"region", "camera", "parameters", "degradations", "targets", "robots"},
+                 problems)) {
+    problems.ThrowIfAny();
+  }
+  Context context{scenario, problems, false, {}, true};
+  if (root["region"].IsDefined()) {
+    ReadRegion(root["region"], context);
+  } else {
+    problems.Add(root, "region", "missing");
+  }
+  if (root["camera"].IsDefined()) ReadCamera(root["camera"], scenario, problems);
+  if (root["parameters"].IsDefined()) ReadParameters(root["parameters"], context);
+  if (root["degradations"].IsDefined()) {
+    ReadDegradations(root["degradations"], scenario, problems);
+  }
+  if (root["targets"].IsDefined()) ReadTargets(root["targets"], context);
+  if (root["robots"].IsDefined()) ReadRobots(root["robots"], context);
+  problems.ThrowIfAny();
+  return scenario;
+}
+
+Scenario LoadScenario(const std::string& path) {
+  std::ifstream file(path);
+  VANTAGE_THROW_UNLESS(file.good(), "scenario file '" << path << "' cannot be read");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return ParseScenario(text.str(), path);
+}
+
+}  // namespace vantage

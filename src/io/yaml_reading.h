@@ -1,0 +1,261 @@
+#pragma once
+
+// Strict YAML reading shared by the core's file formats (scenarios, tag bundles): every problem
+// collected with file:line:key so a user fixes a file in one pass. Internal to the core.
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "vantage/core/error.h"
+#include "vantage/core/geometry.h"
+
+namespace vantage::detail {
+
+// libapriltag's families: the number of codes, and the widths (in cells) of the black border and
+// of the whole printed tag with its white border, from apriltag_family_t.
+struct TagFamilyInfo {
+  const char* name;
+  int codes;
+  int width_at_border;
+  int total_width;
+};
+inline constexpr TagFamilyInfo kTagFamilies[] = {
+    {"tag36h11", 587, 8, 10},
+    {"tag25h9", 35, 7, 9},
+    {"tag16h5", 30, 6, 8},
+    {"tagCircle21h7", 38, 5, 9},
+    {"tagCircle49h12", 65535, 5, 11},
+    {"tagStandard41h12", 2115, 5, 9},
+    {"tagStandard52h13", 48714, 6, 10},
+    {"tagCustom48h12", 42211, 6, 10},
+};
+
+inline const TagFamilyInfo* FindTagFamily(const std::string& name) {
+  for (const TagFamilyInfo& family : kTagFamilies) {
+    if (name == family.name) return &family;
+  }
+  return nullptr;
+}
+
+inline std::string Format(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
+
+inline std::string Format(const Vector2& p) {
+  return "(" + Format(p.x()) + ", " + Format(p.y()) + ")";
+}
+
+// Collects every problem with its line so a user fixes a file in one pass.
+class Problems {
+ public:
+  explicit Problems(std::string source) : source_(std::move(source)) {}
+
+  void Add(const YAML::Node& node, const std::string& key, const std::string& what) {
+    std::ostringstream line;
+    line << source_;
+    if (node.IsDefined() && node.Mark().line >= 0) line << ":" << node.Mark().line + 1;
+    line << ": " << (key.empty() ? "(document)" : key) << ": " << what;
+    lines_.push_back(line.str());
+  }
+
+  void ThrowIfAny() const {
+    if (lines_.empty()) return;
+    std::ostringstream message;
+    message << lines_.size() << (lines_.size() == 1 ? " problem" : " problems") << " in "
+            << source_;
+    for (const std::string& line : lines_) message << "\n  " << line;
+    throw InputError(message.str());
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<std::string> lines_;
+};
+
+// Reports keys of `map` not in `allowed`; returns false when `map` is not a map.
+inline bool CheckKeys(const YAML::Node& map, const std::string& path,
+                      const std::set<std::string>& allowed, Problems& problems) {
+  if (!map.IsMap()) {
+    problems.Add(map, path, "expected a mapping");
+    return false;
+  }
+  std::set<std::string> seen;
+  for (const auto& entry : map) {
+    std::string key;
+    try {
+      key = entry.first.as<std::string>();
+    } catch (const YAML::Exception&) {  // a list or mapping used as a key
+      problems.Add(entry.first, path,
+                   "expected a plain key, got '" + YAML::Dump(entry.first) + "'");
+      continue;
+    }
+    // yaml-cpp keeps duplicate keys and lookups see only the first: reject them.
+    if (!seen.insert(key).second) {
+      problems.Add(entry.first, path.empty() ? key : path + "." + key, "duplicate key");
+      continue;
+    }
+    if (!allowed.count(key)) {
+      std::string known;
+      for (const std::string& k : allowed) known += (known.empty() ? "" : ", ") + k;
+      problems.Add(entry.first, path.empty() ? key : path + "." + key,
+                   "unknown key (known: " + known + ")");
+    }
+  }
+  return true;
+}
+
+inline std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+inline std::string Index(const std::string& path, size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+// Reports map[key] as missing (at the enclosing mapping's line) unless present; returns whether
+// it is present.
+inline bool Require(const YAML::Node& map, const std::string& path, const std::string& key,
+                    Problems& problems) {
+  if (map[key].IsDefined()) return true;
+  problems.Add(map, Join(path, key), "missing");
+  return false;
+}
+
+// Reads map[key] as a finite double into `out` when present; `check` names a range problem.
+// Returns whether a valid value was read.
+inline bool ReadNumber(const YAML::Node& map, const std::string& path, const std::string& key,
+                       double& out, Problems& problems,
+                       const std::function<std::string(double)>& check = nullptr) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined()) return false;
+  double value = 0.0;
+  try {
+    value = node.as<double>();
+  } catch (const YAML::Exception&) {
+    problems.Add(node, Join(path, key), "expected a number, got '" + YAML::Dump(node) + "'");
+    return false;
+  }
+  if (!std::isfinite(value)) {
+    problems.Add(node, Join(path, key), "must be finite, got " + YAML::Dump(node));
+    return false;
+  }
+  if (check) {
+    const std::string problem = check(value);
+    if (!problem.empty()) {
+      problems.Add(node, Join(path, key), problem + ", got " + YAML::Dump(node));
+      return false;
+    }
+  }
+  out = value;
+  return true;
+}
+
+inline void ReadInt(const YAML::Node& map, const std::string& path, const std::string& key,
+                    int& out, Problems& problems) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined()) return;
+  try {
+    out = node.as<int>();
+  } catch (const YAML::Exception&) {
+    problems.Add(node, Join(path, key), "expected an integer, got '" + YAML::Dump(node) + "'");
+    return;
+  }
+  if (out <= 0) problems.Add(node, Join(path, key), "must be > 0, got " + YAML::Dump(node));
+}
+
+// Reads map[key] as an integer in [min, max] into `out` when present; returns whether it did.
+inline bool ReadInteger(const YAML::Node& map, const std::string& path, const std::string& key,
+                        long long min, long long max, long long& out, Problems& problems) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined()) return false;
+  long long value = 0;
+  try {
+    value = node.as<long long>();
+  } catch (const YAML::Exception&) {
+    problems.Add(node, Join(path, key), "expected an integer, got '" + YAML::Dump(node) + "'");
+    return false;
+  }
+  if (value < min || value > max) {
+    const std::string range =
+        value < min ? "must be >= " + std::to_string(min) : "must be <= " + std::to_string(max);
+    problems.Add(node, Join(path, key), range + ", got " + YAML::Dump(node));
+    return false;
+  }
+  out = value;
+  return true;
+}
+
+// Reads map[key] as an int id (any int) into `out` when present; returns whether it did.
+inline bool ReadId(const YAML::Node& map, const std::string& path, const std::string& key, int& out,
+                   Problems& problems) {
+  long long value = 0;
+  if (!ReadInteger(map, path, key, INT_MIN, INT_MAX, value, problems)) return false;
+  out = static_cast<int>(value);
+  return true;
+}
+
+// Reads map[key] as one of `choices` when present; returns it, or nothing.
+inline std::optional<std::string> ReadChoice(const YAML::Node& map, const std::string& path,
+                                             const std::string& key,
+                                             const std::vector<std::string>& choices,
+                                             Problems& problems) {
+  const YAML::Node node = map[key];
+  if (!node.IsDefined()) return std::nullopt;
+  std::string list;
+  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
+  if (node.IsScalar()) {
+    const std::string value = node.Scalar();
+    if (std::find(choices.begin(), choices.end(), value) != choices.end()) return value;
+  }
+  problems.Add(node, Join(path, key),
+               "expected one of " + list + ", got '" + YAML::Dump(node) + "'");
+  return std::nullopt;
+}
+
+inline std::string Positive(double v) { return v > 0.0 ? "" : "must be > 0"; }
+inline std::string NonNegative(double v) { return v >= 0.0 ? "" : "must be >= 0"; }
+
+// Reads a list of `n` finite numbers; `what` describes it ("[x, y] in metres").
+inline std::optional<std::vector<double>> ReadTuple(const YAML::Node& node, const std::string& path,
+                                                    size_t n, const std::string& what,
+                                                    Problems& problems) {
+  std::vector<double> values;
+  try {
+    if (!node.IsSequence() || node.size() != n) throw YAML::Exception(node.Mark(), "");
+    for (size_t i = 0; i < n; ++i) values.push_back(node[i].as<double>());
+  } catch (const YAML::Exception&) {
+    problems.Add(node, path, "expected " + what + ", got " + YAML::Dump(node));
+    return std::nullopt;
+  }
+  for (double v : values) {
+    if (!std::isfinite(v)) {
+      problems.Add(node, path, "must be finite, got " + YAML::Dump(node));
+      return std::nullopt;
+    }
+  }
+  return values;
+}
+
+inline std::optional<Vector2> ReadPoint(const YAML::Node& node, const std::string& path,
+                                        Problems& problems,
+                                        const std::string& what = "[x, y] in metres") {
+  const auto values = ReadTuple(node, path, 2, what, problems);
+  if (!values) return std::nullopt;
+  return Vector2((*values)[0], (*values)[1]);
+}
+
+}  // namespace vantage::detail

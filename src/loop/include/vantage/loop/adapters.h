@@ -1,0 +1,29 @@
+#pragma once
+
+/// @file
+/// The loop's conversions between modules that never see each other: the simulator's world and
+/// the vision tracker's tracks into the scheduler's inputs.
+
+#include <vector>
+
+#include "vantage/model/scenario.h"
+#include "vantage/schedule/scheduler.h"
+#include "vantage/sim/world.h"
+#include "vantage/vision/tracker.h"
+
+namespace vantage::loop {
+
+/// The true target states as the scheduler's estimates: id, planar X_WG (m, rad), velocity (m/s).
+/// What `--oracle` runs decide from.
+std::vector<TargetEstimate> TrueTargetEstimates(const sim::WorldState& state);
+
+/// The robots as the scheduler sees them: id, pose = base position with the camera's view
+/// direction (base heading + pan, wrapped; m, rad), max_speed (m/s), charge (J) and energy
+/// model.
+/// @throws InputError when the state does not belong to the scenario.
+std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const sim::WorldState& state);
+
+/// The scheduler's inputs (id, pose, velocity) for the tracked targets that are not lost.
+std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::TrackedTarget>& targets);
+
+}  // namespace vantage::loop

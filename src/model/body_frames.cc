@@ -1,0 +1,68 @@
+#include "vantage/model/body_frames.h"
+
+#include <cmath>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+namespace {
+
+// The tag's face stands this far (m) outside the body, so depth testing never lets the body
+// win; 1 mm is 50 depth-buffer steps at 10 m with the renderer's 5 cm near plane.
+constexpr double kTagStandOff = 0.001;
+
+// Distance (m) from G's z axis to the face's plane.
+double FaceDistance(const TargetBody& body, Face face) {
+  if (body.shape == BodyShape::kCylinder) return 0.5 * body.width;
+  return (face == Face::kFront || face == Face::kBack) ? 0.5 * body.length : 0.5 * body.width;
+}
+
+}  // namespace
+
+double FaceDirection(Face face) {
+  switch (face) {
+    case Face::kFront:
+      return 0.0;
+    case Face::kLeft:
+      return 0.5 * M_PI;
+    case Face::kBack:
+      return M_PI;
+    case Face::kRight:
+      return -0.5 * M_PI;
+  }
+  VANTAGE_DEMAND(false);
+  return 0.0;
+}
+
+Eigen::Isometry3d TagPoseInTarget(const TargetBody& body, const TagSpec& tag) {
+  const double angle = FaceDirection(tag.face);
+  const Eigen::Vector3d outward(std::cos(angle), std::sin(angle), 0.0);
+  const Eigen::Vector3d z_T = -outward;        // into the body
+  const Eigen::Vector3d y_T(0.0, 0.0, -1.0);   // down
+  const Eigen::Vector3d x_T = y_T.cross(z_T);  // right, for a viewer facing the tag
+  Eigen::Isometry3d X_GT = Eigen::Isometry3d::Identity();
+  X_GT.linear().col(0) = x_T;
+  X_GT.linear().col(1) = y_T;
+  X_GT.linear().col(2) = z_T;
+  X_GT.translation() = (FaceDistance(body, tag.face) + kTagStandOff) * outward +
+                       tag.center_height * Eigen::Vector3d::UnitZ();
+  return X_GT;
+}
+
+
+bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
+                    Eigen::Isometry3d& X_GT) {
+  const Eigen::Vector3d z_T = -n_G.normalized();
+  Eigen::Vector3d y_T = -Eigen::Vector3d::UnitZ();
+  y_T -= y_T.dot(z_T) * z_T;
+  if (y_T.norm() < 1e-6) return false;
+  y_T.normalize();
+  X_GT = Eigen::Isometry3d::Identity();
+  X_GT.linear().col(0) = y_T.cross(z_T);
+  X_GT.linear().col(1) = y_T;
+  X_GT.linear().col(2) = z_T;
+  X_GT.translation() = p_G;
+  return true;
+}
+
+}  // namespace vantage

@@ -1,0 +1,27 @@
+#pragma once
+
+/// @file
+/// Where the tags stand on a target's body (frames: docs/notation.md; G target, T tag).
+
+#include <Eigen/Geometry>
+
+#include "vantage/model/scenario.h"
+
+namespace vantage {
+
+/// The direction (rad, counter-clockwise from G's x) of a face's outward normal: front 0, left
+/// pi/2, back pi, right -pi/2.
+double FaceDirection(Face face);
+
+/// X_GT: the pose of a tag in its target's frame, libapriltag's tag frame (z into the tag, so
+/// z_T points into the body; x_T to the right as seen by a viewer facing the tag; y_T down).
+/// The tag's face lies a hair (1 mm) outside the body so it is never hidden by the body itself.
+Eigen::Isometry3d TagPoseInTarget(const TargetBody& body, const TagSpec& tag);
+
+/// X_GT for an upright tag centred at p_G (m) whose outward normal is n_G: its y axis points as
+/// close to down (-z_G) as the tag's plane allows. Returns false (and leaves X_GT unchanged) when
+/// the normal is (nearly) vertical, where an upright tag is undefined.
+bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
+                    Eigen::Isometry3d& X_GT);
+
+}  // namespace vantage

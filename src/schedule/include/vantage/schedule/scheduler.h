@@ -1,0 +1,161 @@
+#pragma once
+
+/// @file
+/// The camera scheduler (issue 3): every dT it decides how many cameras observe which targets,
+/// which robot goes where, and which robots are released. Plain 2-D states in, a Decision out;
+/// no rendering, so the simulator, footage tools and a distributed team all reuse it.
+///
+/// Two policies:
+/// - `paper`: section IV.B of Navarro-Serment, Dolan and Khosla, faithfully. Start with one camera
+///   for all targets; while no single global maximum exists or its value is below the threshold,
+///   add a camera, splitting the targets into groups, until every group has a unique optimum at or
+///   above the threshold (or every target has its own camera: an imperfect view beats none).
+///   Each optimal position gets its closest robot (Euclidean); on a conflict the next closest.
+///   Robots not assigned are released and stop.
+/// - `balanced` (ours): the same groups, assigned by minimum total cost (Hungarian method) where
+///   the cost counts the evaluation lost while travelling, a battery term that grows as the
+///   robot's charge falls (so robots low on battery are spared and the work spreads over the
+///   team), and a handoff margin (hysteresis); goals aim where the targets will be when the robot
+///   arrives.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "vantage/model/energy.h"
+#include "vantage/placement/evaluation.h"
+#include "vantage/core/geometry.h"
+#include "vantage/placement/placement.h"
+
+namespace vantage {
+
+/// The scheduling policy.
+enum class Policy { kPaper, kBalanced };
+
+/// "paper" or "balanced".
+const char* PolicyName(Policy policy);
+
+/// Parses "paper" or "balanced".
+/// @throws InputError naming the text otherwise.
+Policy ParsePolicy(const std::string& text);
+
+/// A camera robot as the scheduler sees it. Its camera is at its 2-D position (the pan head turns
+/// the view independently of the base, as the paper assumes).
+struct RobotState {
+  int id = 0;              ///< unique robot id
+  Pose2 pose;              ///< base position (m) and camera view direction (rad) in W
+  double max_speed = 0.5;  ///< speed limit of the base (m/s). > 0.
+  double charge = 2000.0;  ///< energy left in the battery (J); <= 0 means empty
+  EnergyModel energy;      ///< how it draws energy
+};
+
+/// A target as estimated (step 1 of the algorithm).
+struct TargetEstimate {
+  int id = 0;                  ///< unique target id
+  Pose2 pose;                  ///< X_WG: position (m) and facing phi (rad)
+  Vector2 velocity{0.0, 0.0};  ///< estimated velocity in W (m/s)
+};
+
+/// Scheduler configuration. Plain value; check with Validate().
+struct SchedulerConfig {
+  Policy policy = Policy::kPaper;  ///< which policy decides
+  EvaluationParams evaluation;     ///< d_opt, sigma, view angle, field of view
+  /// Evaluation below which a group is split over more cameras, in [0, 1]. The paper uses 0.5.
+  /// Higher: better views, more cameras.
+  double threshold = 0.5;
+  PlacementOptions placement;  ///< search options of eq. (4)
+  /// Up to this many targets the split into groups is an exact search over all set partitions
+  /// (Bell(6) = 203 partitions); beyond, a greedy merging heuristic (GroupTargets). 1..10.
+  int exact_partition_limit = 6;
+  /// The scheduling period dT (s) > 0; the balanced policy's cost counts travel time against it.
+  double period = 1.0;
+  /// balanced: the cost a robot that does not already observe a group pays to take it over (in
+  /// units of lost evaluation). Larger: fewer handoffs, slower to react. >= 0.
+  double handoff_margin = 0.15;
+  /// balanced: weight of the battery term, capacity / charge - 1 + trip energy / charge, in
+  /// periods of lost view: at 8 a robot at half charge yields to a full one that arrives up to
+  /// eight periods later. Larger spreads the work more evenly at the price of longer trips; 0
+  /// ignores batteries. The default was chosen with bench/policy_comparison (docs/benchmarks.md).
+  /// >= 0.
+  double battery_weight = 8.0;
+  /// balanced: the longest look-ahead (s) when predicting where targets will be on arrival. >= 0;
+  /// 0 turns prediction off.
+  double max_prediction = 4.0;
+};
+
+/// @throws InputError naming the field and its value when a field is out of range.
+void Validate(const SchedulerConfig& config);
+
+/// What the scheduler remembers between steps: who observed whom. Plain value.
+struct SchedulerMemory {
+  std::map<int, int> observer_of_target;  ///< target id -> robot id of the last decision
+};
+
+/// One camera's job.
+struct Assignment {
+  int robot_id = 0;              ///< the robot that observes
+  std::vector<int> target_ids;   ///< the group it observes (ascending ids)
+  Pose2 goal;                    ///< where to go (m) and the view direction there (rad)
+  double predicted_value = 0.0;  ///< E_combined at the goal for the group as predicted, [0, 1]
+  bool unique = true;            ///< whether the group's optimum is a single global maximum
+  double distance = 0.0;         ///< straight-line distance from the robot to the goal (m)
+  bool handoff = false;          ///< true when some target of the group changes observer
+};
+
+/// The decision of one step.
+struct Decision {
+  std::vector<Assignment> assignments;       ///< one per observed group
+  std::vector<int> released;                 ///< robots not assigned: they stop (ascending ids)
+  std::vector<int> depleted;                 ///< robots left out for an empty battery
+  std::vector<std::vector<int>> unobserved;  ///< groups no robot was left for (target ids)
+  std::vector<std::string> warnings;         ///< human-readable notes (more groups than robots)
+  int camera_count = 0;                      ///< number of groups the targets were split into
+};
+
+/// The result of one step: the decision and the memory for the next step.
+struct ScheduleResult {
+  Decision decision;
+  SchedulerMemory memory;
+};
+
+/// A group of targets that one camera observes, with its optimal placement.
+struct TargetGroup {
+  std::vector<int> members;  ///< indices into the target list (ascending)
+  Placement placement;       ///< eq. (4)/(5) for those targets
+};
+
+/// How GroupTargets splits targets.
+enum class GroupingMethod {
+  kAuto,    ///< exact up to exact_partition_limit targets, greedy beyond
+  kExact,   ///< exact search over all set partitions (at most 10 targets)
+  kGreedy,  ///< greedy merging
+};
+
+/// Step 2 of the algorithm: the fewest groups such that every group's optimum is unique and at
+/// least `threshold`, or every target alone. Among the partitions with that many groups, the one
+/// with the highest summed evaluation of its targets.
+/// - Exact: set partitions by increasing number of blocks (restricted growth strings); each
+///   block's placement is computed once. Exponential: Bell(K) partitions.
+/// - Greedy: if all targets fit one camera, one group; otherwise start from singletons and merge,
+///   best merged value first, the pair of groups whose union still qualifies; pairs are screened
+///   by distance (two targets farther apart than 2 (d_opt + sigma sqrt(-2 ln threshold)) cannot
+///   share a camera at the threshold). O(K^2) placements.
+/// @throws InputError as OptimalPlacement, or for kExact with more than 10 targets.
+std::vector<TargetGroup> GroupTargets(const std::vector<Pose2>& targets,
+                                      const EvaluationParams& params, const Region& region,
+                                      double threshold, const PlacementOptions& options,
+                                      GroupingMethod method, int exact_partition_limit = 6);
+
+/// One scheduling step (steps 2-4 of section IV.B, and the balanced policy).
+/// @throws InputError for duplicate ids, non-finite states, a speed <= 0, an invalid config, or a
+/// target outside the region or inside an obstacle (naming the robot or target id).
+ScheduleResult Schedule(const std::vector<RobotState>& robots,
+                        const std::vector<TargetEstimate>& targets, const Region& region,
+                        const SchedulerConfig& config, const SchedulerMemory& memory = {});
+
+/// Minimum-cost assignment of rows to columns (Kuhn-Munkres, in the shortest augmenting path
+/// form of Jonker and Volgenant, 1987), for a rows x cols cost matrix (row-major) with
+/// rows <= cols. Returns the column of each row. O(rows^2 cols).
+std::vector<int> MinCostAssignment(const std::vector<double>& cost, int rows, int cols);
+
+}  // namespace vantage

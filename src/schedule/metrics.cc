@@ -1,0 +1,85 @@
+#include "vantage/schedule/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+MetricsTotals MakeTotals(int targets, int robots, double threshold) {
+  MetricsTotals t;
+  t.threshold = threshold;
+  t.value_integral.assign(targets, 0.0);
+  t.time_above.assign(targets, 0.0);
+  t.time_unobserved.assign(targets, 0.0);
+  t.distance.assign(robots, 0.0);
+  t.energy.assign(robots, 0.0);
+  return t;
+}
+
+MetricsTotals Accumulate(MetricsTotals totals, const MetricsSample& s) {
+  VANTAGE_THROW_UNLESS(std::isfinite(s.dt) && s.dt > 0.0, "metrics sample dt is " << s.dt);
+  VANTAGE_THROW_UNLESS(s.target_value.size() == totals.value_integral.size() &&
+                           s.target_observed.size() == totals.value_integral.size(),
+                       "metrics sample has " << s.target_value.size() << " targets, expected "
+                                             << totals.value_integral.size());
+  VANTAGE_THROW_UNLESS(s.robot_distance.size() == totals.distance.size() &&
+                           s.robot_energy.size() == totals.distance.size(),
+                       "metrics sample has " << s.robot_distance.size() << " robots, expected "
+                                             << totals.distance.size());
+  totals.duration += s.dt;
+  for (size_t k = 0; k < s.target_value.size(); ++k) {
+    totals.value_integral[k] += s.target_value[k] * s.dt;
+    if (s.target_value[k] >= totals.threshold) totals.time_above[k] += s.dt;
+    if (!s.target_observed[k]) totals.time_unobserved[k] += s.dt;
+  }
+  for (size_t r = 0; r < s.robot_distance.size(); ++r) {
+    totals.distance[r] += s.robot_distance[r];
+    totals.energy[r] += s.robot_energy[r];
+  }
+  totals.handoffs += s.handoffs;
+  return totals;
+}
+
+double Gini(const std::vector<double>& values) {
+  // Mean absolute difference over twice the mean, from the sorted values.
+  if (values.empty()) return 0.0;
+  std::vector<double> v = values;
+  std::sort(v.begin(), v.end());
+  const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+  if (sum <= 0.0) return 0.0;
+  const double n = static_cast<double>(v.size());
+  double weighted = 0.0;
+  for (size_t i = 0; i < v.size(); ++i) weighted += (2.0 * (i + 1) - n - 1.0) * v[i];
+  return weighted / (n * sum);
+}
+
+MetricsSummary Summarize(const MetricsTotals& t) {
+  MetricsSummary s;
+  s.duration = t.duration;
+  s.distance = t.distance;
+  s.energy = t.energy;
+  s.time_unobserved = t.time_unobserved;
+  s.handoffs = t.handoffs;
+  const double scale = t.duration > 0.0 ? 1.0 / t.duration : 0.0;
+  for (size_t k = 0; k < t.value_integral.size(); ++k) {
+    s.target_mean.push_back(t.value_integral[k] * scale);
+    s.fraction_above.push_back(t.time_above[k] * scale);
+  }
+  if (!s.target_mean.empty()) {
+    s.mean_evaluation = std::accumulate(s.target_mean.begin(), s.target_mean.end(), 0.0) /
+                        static_cast<double>(s.target_mean.size());
+  }
+  s.total_distance = std::accumulate(t.distance.begin(), t.distance.end(), 0.0);
+  s.total_energy = std::accumulate(t.energy.begin(), t.energy.end(), 0.0);
+  if (!t.energy.empty() && s.total_energy > 0.0) {
+    const double mean = s.total_energy / static_cast<double>(t.energy.size());
+    s.energy_max_over_mean = *std::max_element(t.energy.begin(), t.energy.end()) / mean;
+  }
+  s.energy_gini = Gini(t.energy);
+  return s;
+}
+
+}  // namespace vantage

@@ -1,0 +1,568 @@
+#include "vantage/schedule/scheduler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+const char* PolicyName(Policy policy) { return policy == Policy::kPaper ? "paper" : "balanced"; }
+
+Policy ParsePolicy(const std::string& text) {
+  if (text == "paper") return Policy::kPaper;
+  if (text == "balanced") return Policy::kBalanced;
+  VANTAGE_THROW_UNLESS(false, "policy is '" << text << "', expected 'paper' or 'balanced'");
+  return Policy::kPaper;
+}
+
+void Validate(const SchedulerConfig& c) {
+  Validate(c.evaluation);
+  Validate(c.placement);
+  VANTAGE_THROW_UNLESS(c.threshold >= 0.0 && c.threshold <= 1.0, "threshold is " << c.threshold);
+  VANTAGE_THROW_UNLESS(c.exact_partition_limit >= 1 && c.exact_partition_limit <= 10,
+                       "exact_partition_limit is " << c.exact_partition_limit);
+  VANTAGE_THROW_UNLESS(std::isfinite(c.period) && c.period > 0.0, "period is " << c.period << " s");
+  VANTAGE_THROW_UNLESS(std::isfinite(c.handoff_margin) && c.handoff_margin >= 0.0,
+                       "handoff_margin is " << c.handoff_margin);
+  VANTAGE_THROW_UNLESS(std::isfinite(c.battery_weight) && c.battery_weight >= 0.0,
+                       "battery_weight is " << c.battery_weight);
+  VANTAGE_THROW_UNLESS(std::isfinite(c.max_prediction) && c.max_prediction >= 0.0,
+                       "max_prediction is " << c.max_prediction << " s");
+}
+
+namespace {
+
+// Placements of groups, computed once per group (a group is its sorted member indices).
+class PlacementCache {
+ public:
+  PlacementCache(const std::vector<Pose2>& targets, const EvaluationParams& params,
+                 const Region& region, double threshold, const PlacementOptions& options)
+      : targets_(targets),
+        params_(params),
+        region_(region),
+        threshold_(threshold),
+        options_(options) {
+    // Only "is it at or above the threshold?" matters for groups of two or more.
+    floor_options_ = options;
+    floor_options_.value_floor = threshold;
+  }
+
+  const Placement& Get(const std::vector<int>& members) {
+    auto it = cache_.find(members);
+    if (it != cache_.end()) return it->second;
+    std::vector<Pose2> group;
+    for (int m : members) group.push_back(targets_[m]);
+    const PlacementOptions& options = members.size() > 1 ? floor_options_ : options_;
+    return cache_.emplace(members, OptimalPlacement(group, params_, region_, options))
+        .first->second;
+  }
+
+  // A group qualifies for a camera of its own when its optimum is unique and good enough.
+  bool Qualifies(const std::vector<int>& members) {
+    const Placement& p = Get(members);
+    return p.unique && p.value >= threshold_;
+  }
+
+  // The summed evaluation of the members, each seen alone from the group's optimum (within the
+  // region and the group's field of view).
+  double Score(const std::vector<int>& members) {
+    const Placement& p = Get(members);
+    if (members.size() == 1) return p.value;
+    double sum = 0.0;
+    for (int m : members) sum += EvaluateInRegion(p.p_WC, {targets_[m]}, params_, region_);
+    return p.value > 0.0 ? sum : 0.0;
+  }
+
+ private:
+  const std::vector<Pose2>& targets_;
+  const EvaluationParams& params_;
+  const Region& region_;
+  double threshold_;
+  PlacementOptions options_;
+  PlacementOptions floor_options_;
+  std::map<std::vector<int>, Placement> cache_;
+};
+
+std::vector<TargetGroup> MakeGroups(const std::vector<std::vector<int>>& blocks,
+                                    PlacementCache& cache) {
+  std::vector<TargetGroup> groups;
+  for (const auto& block : blocks) groups.push_back({block, cache.Get(block)});
+  return groups;
+}
+
+std::vector<std::vector<int>> Singletons(int count) {
+  std::vector<std::vector<int>> blocks;
+  for (int k = 0; k < count; ++k) blocks.push_back({k});
+  return blocks;
+}
+
+// Exact: partitions as restricted growth strings a[0] = 0, a[i] <= 1 + max(a[0..i-1]), visited by
+// increasing number of blocks.
+std::vector<TargetGroup> GroupExact(int count, PlacementCache& cache) {
+  for (int blocks = 1; blocks < count; ++blocks) {
+    double best_score = -1.0;
+    std::vector<std::vector<int>> best;
+    std::vector<int> a(count, 0);
+    std::function<void(int, int)> visit = [&](int i, int used) {
+      if (count - i < blocks - used) return;  // too few elements left to open enough blocks
+      if (i == count) {
+        if (used != blocks) return;
+        std::vector<std::vector<int>> partition(blocks);
+        for (int k = 0; k < count; ++k) partition[a[k]].push_back(k);
+        double score = 0.0;
+        for (const auto& block : partition) {
+          if (!cache.Qualifies(block)) return;
+          score += cache.Score(block);
+        }
+        if (score > best_score) {
+          best_score = score;
+          best = partition;
+        }
+        return;
+      }
+      for (int b = 0; b <= std::min(used, blocks - 1); ++b) {
+        a[i] = b;
+        visit(i + 1, std::max(used, b + 1));
+      }
+    };
+    a[0] = 0;
+    visit(1, 1);
+    if (!best.empty()) return MakeGroups(best, cache);
+  }
+  return MakeGroups(Singletons(count), cache);
+}
+
+std::vector<int> Union(const std::vector<int>& a, const std::vector<int>& b) {
+  std::vector<int> u;
+  std::merge(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(u));
+  return u;
+}
+
+std::vector<TargetGroup> GroupGreedy(const std::vector<Pose2>& targets,
+                                     const EvaluationParams& params, double threshold,
+                                     PlacementCache& cache) {
+  const int count = static_cast<int>(targets.size());
+  std::vector<int> all(count);
+  std::iota(all.begin(), all.end(), 0);
+  if (count == 1 || cache.Qualifies(all)) return MakeGroups({all}, cache);
+
+  // Two targets can share a camera at the threshold only if some point has E_dist >= threshold
+  // for both, i.e. both within d_opt + sigma sqrt(-2 ln threshold).
+  const double reach = threshold > 0.0
+                           ? params.d_opt + params.sigma * std::sqrt(-2.0 * std::log(threshold))
+                           : std::numeric_limits<double>::infinity();
+  auto close = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    for (int i : a) {
+      for (int j : b) {
+        if ((targets[i].position() - targets[j].position()).norm() > 2.0 * reach) return false;
+      }
+    }
+    return true;
+  };
+
+  std::vector<std::vector<int>> groups = Singletons(count);
+  for (;;) {
+    double best_value = -1.0;
+    size_t best_a = 0;
+    size_t best_b = 0;
+    for (size_t a = 0; a < groups.size(); ++a) {
+      for (size_t b = a + 1; b < groups.size(); ++b) {
+        if (!close(groups[a], groups[b])) continue;
+        const std::vector<int> merged = Union(groups[a], groups[b]);
+        if (!cache.Qualifies(merged)) continue;
+        const double value = cache.Get(merged).value;
+        if (value > best_value) {
+          best_value = value;
+          best_a = a;
+          best_b = b;
+        }
+      }
+    }
+    if (best_value < 0.0) break;
+    groups[best_a] = Union(groups[best_a], groups[best_b]);
+    groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(best_b));
+  }
+  // A singleton whose own optimum is ambiguous or weak still keeps its camera.
+  return MakeGroups(groups, cache);
+}
+
+void CheckFinite(const Pose2& pose, const char* what, int id) {
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta),
+      what << " " << id << " pose is (" << pose.x << ", " << pose.y << ", " << pose.theta << ")");
+}
+
+void ValidateStates(const std::vector<RobotState>& robots,
+                    const std::vector<TargetEstimate>& targets, const Region& region) {
+  std::set<int> ids;
+  for (const RobotState& r : robots) {
+    VANTAGE_THROW_UNLESS(ids.insert(r.id).second, "robot id " << r.id << " appears twice");
+    CheckFinite(r.pose, "robot", r.id);
+    VANTAGE_THROW_UNLESS(std::isfinite(r.max_speed) && r.max_speed > 0.0,
+                         "robot " << r.id << " max_speed is " << r.max_speed << " m/s");
+    VANTAGE_THROW_UNLESS(std::isfinite(r.charge), "robot " << r.id << " charge is " << r.charge);
+    Validate(r.energy, "robot " + std::to_string(r.id));
+  }
+  ids.clear();
+  for (const TargetEstimate& t : targets) {
+    VANTAGE_THROW_UNLESS(ids.insert(t.id).second, "target id " << t.id << " appears twice");
+    CheckFinite(t.pose, "target", t.id);
+    VANTAGE_THROW_UNLESS(t.velocity.allFinite(), "target " << t.id << " velocity is ("
+                                                           << t.velocity.x() << ", "
+                                                           << t.velocity.y() << ")");
+    VANTAGE_THROW_UNLESS(IsFree(region, t.pose.position()),
+                         "target " << t.id << " at (" << t.pose.x << ", " << t.pose.y
+                                   << ") is outside the region or inside an obstacle");
+  }
+}
+
+// Paper, step 3: the closest robot to each optimal position; on a conflict the robot keeps the
+// position it is closest to and the other position takes its next closest robot. Taking
+// (robot, position) pairs by increasing distance does exactly that.
+std::vector<int> AssignClosest(const std::vector<RobotState>& robots,
+                               const std::vector<Vector2>& goals) {
+  struct Pair {
+    double distance;
+    int robot;
+    int goal;
+  };
+  std::vector<Pair> pairs;
+  for (size_t g = 0; g < goals.size(); ++g) {
+    for (size_t r = 0; r < robots.size(); ++r) {
+      pairs.push_back({(robots[r].pose.position() - goals[g]).norm(), static_cast<int>(r),
+                       static_cast<int>(g)});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
+    return a.distance != b.distance ? a.distance < b.distance
+                                    : std::tie(a.goal, a.robot) < std::tie(b.goal, b.robot);
+  });
+  std::vector<int> robot_of_goal(goals.size(), -1);
+  std::vector<bool> robot_used(robots.size(), false);
+  for (const Pair& p : pairs) {
+    if (robot_of_goal[p.goal] >= 0 || robot_used[p.robot]) continue;
+    robot_of_goal[p.goal] = p.robot;
+    robot_used[p.robot] = true;
+  }
+  return robot_of_goal;
+}
+
+// The robot that observed most of the group's targets last step, or -1.
+int Incumbent(const std::vector<int>& target_ids, const SchedulerMemory& memory) {
+  std::map<int, int> votes;
+  for (int id : target_ids) {
+    auto it = memory.observer_of_target.find(id);
+    if (it != memory.observer_of_target.end()) ++votes[it->second];
+  }
+  int best = -1;
+  int best_votes = 0;
+  for (const auto& [robot, n] : votes) {
+    if (n > best_votes) {
+      best = robot;
+      best_votes = n;
+    }
+  }
+  return best;
+}
+
+// Balanced, step 3: the cost of robot r taking group g, in periods of lost full view.
+// - The view is poor while the robot travels: the group's value times the travel time.
+// - A robot low on charge pays capacity / charge - 1 (0 when full, 1 at half charge, 9 at a
+//   tenth), plus the trip's share of what it has left, so the work moves to fuller robots.
+// - A robot that does not already observe the group pays the handoff margin.
+// Energy (J) a robot needs to drive straight to `goal` with its camera on.
+double TripEnergy(const RobotState& robot, const Vector2& goal) {
+  const double distance = (robot.pose.position() - goal).norm();
+  return EnergyDrawn(robot.energy, distance, 0.0, distance / robot.max_speed, /*camera_on=*/true);
+}
+
+// A robot that cannot reach the goal ranks after every robot that can, nearest first; the
+// battery term is capped below that tier.
+constexpr double kUnreachableCost = 1e12;
+constexpr double kMaxBatteryTerm = 1e6;
+
+double BalancedCost(const RobotState& robot, const Vector2& goal, double group_value,
+                    bool incumbent, const SchedulerConfig& config) {
+  const double distance = (robot.pose.position() - goal).norm();
+  const double travel_time = distance / robot.max_speed;
+  const double trip_energy = TripEnergy(robot, goal);
+  if (trip_energy >= robot.charge) return kUnreachableCost + distance;
+  const double lost_view = group_value * travel_time / config.period;
+  const double battery = std::min(
+      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
+  return lost_view + config.battery_weight * battery + (incumbent ? 0.0 : config.handoff_margin);
+}
+
+std::vector<Pose2> Predict(const std::vector<TargetEstimate>& targets,
+                           const std::vector<int>& members, double horizon, const Region& region) {
+  std::vector<Pose2> poses;
+  for (int m : members) {
+    Pose2 p = targets[m].pose;
+    const Vector2 ahead = p.position() + horizon * targets[m].velocity;
+    // A prediction that leaves the region or walks into an obstacle is not used.
+    if (IsFree(region, ahead)) {
+      p.x = ahead.x();
+      p.y = ahead.y();
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// Balanced: a group whose shared view will have fallen below the threshold (or lost its single
+// maximum) by the time the nearest robot gets there is split now, on the predicted poses.
+std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
+                                         const std::vector<TargetEstimate>& targets,
+                                         const std::vector<RobotState>& robots,
+                                         const Region& region, const SchedulerConfig& config) {
+  std::vector<TargetGroup> out;
+  PlacementOptions floor_options = config.placement;
+  floor_options.value_floor = config.threshold;
+  for (const TargetGroup& g : groups) {
+    if (g.members.size() < 2) {
+      out.push_back(g);
+      continue;
+    }
+    double arrival = config.max_prediction;
+    for (const RobotState& r : robots) {
+      arrival = std::min(arrival, (r.pose.position() - g.placement.p_WC).norm() / r.max_speed);
+    }
+    const std::vector<Pose2> predicted = Predict(targets, g.members, arrival, region);
+    const Placement later = OptimalPlacement(predicted, config.evaluation, region, floor_options);
+    if (later.unique && later.value >= config.threshold) {
+      out.push_back(g);
+      continue;
+    }
+    for (const TargetGroup& sub :
+         GroupTargets(predicted, config.evaluation, region, config.threshold, config.placement,
+                      GroupingMethod::kAuto, config.exact_partition_limit)) {
+      TargetGroup now;
+      std::vector<Pose2> current;
+      for (int m : sub.members) {
+        now.members.push_back(g.members[m]);
+        current.push_back(targets[g.members[m]].pose);
+      }
+      now.placement = OptimalPlacement(current, config.evaluation, region, config.placement);
+      out.push_back(now);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<TargetGroup> GroupTargets(const std::vector<Pose2>& targets,
+                                      const EvaluationParams& params, const Region& region,
+                                      double threshold, const PlacementOptions& options,
+                                      GroupingMethod method, int exact_partition_limit) {
+  ValidatePlacementInput(targets, params, region, options);
+  VANTAGE_THROW_UNLESS(method != GroupingMethod::kExact || targets.size() <= 10,
+                       "exact grouping of " << targets.size() << " targets (at most 10)");
+  PlacementCache cache(targets, params, region, threshold, options);
+  const bool exact = method == GroupingMethod::kExact ||
+                     (method == GroupingMethod::kAuto &&
+                      static_cast<int>(targets.size()) <= exact_partition_limit);
+  if (exact) return GroupExact(static_cast<int>(targets.size()), cache);
+  return GroupGreedy(targets, params, threshold, cache);
+}
+
+std::vector<int> MinCostAssignment(const std::vector<double>& cost, int rows, int cols) {
+  VANTAGE_DEMAND(rows <= cols && static_cast<int>(cost.size()) == rows * cols);
+  // Potentials u (rows), v (cols); way[] records the augmenting path. Indices from 1, column 0 is
+  // the virtual start.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> u(rows + 1, 0.0);
+  std::vector<double> v(cols + 1, 0.0);
+  std::vector<int> row_of(cols + 1, 0);
+  std::vector<int> way(cols + 1, 0);
+  for (int i = 1; i <= rows; ++i) {
+    row_of[0] = i;
+    int j0 = 0;
+    std::vector<double> min_v(cols + 1, inf);
+    std::vector<bool> used(cols + 1, false);
+    do {
+      used[j0] = true;
+      const int i0 = row_of[j0];
+      double delta = inf;
+      int j1 = 0;
+      for (int j = 1; j <= cols; ++j) {
+        if (used[j]) continue;
+        const double reduced = cost[(i0 - 1) * cols + (j - 1)] - u[i0] - v[j];
+        if (reduced < min_v[j]) {
+          min_v[j] = reduced;
+          way[j] = j0;
+        }
+        if (min_v[j] < delta) {
+          delta = min_v[j];
+          j1 = j;
+        }
+      }
+      for (int j = 0; j <= cols; ++j) {
+        if (used[j]) {
+          u[row_of[j]] += delta;
+          v[j] -= delta;
+        } else {
+          min_v[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (row_of[j0] != 0);
+    do {
+      const int j1 = way[j0];
+      row_of[j0] = row_of[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  std::vector<int> col_of_row(rows, -1);
+  for (int j = 1; j <= cols; ++j) {
+    if (row_of[j] > 0) col_of_row[row_of[j] - 1] = j - 1;
+  }
+  return col_of_row;
+}
+
+ScheduleResult Schedule(const std::vector<RobotState>& robots,
+                        const std::vector<TargetEstimate>& targets, const Region& region,
+                        const SchedulerConfig& config, const SchedulerMemory& memory) {
+  Validate(config);
+  ValidateRegion(region);
+  ValidateStates(robots, targets, region);
+  ScheduleResult result;
+  Decision& decision = result.decision;
+
+  std::vector<RobotState> available;
+  for (const RobotState& r : robots) {
+    if (r.charge > 0.0) {
+      available.push_back(r);
+    } else {
+      decision.depleted.push_back(r.id);
+    }
+  }
+  if (targets.empty()) {
+    for (const RobotState& r : available) decision.released.push_back(r.id);
+    std::sort(decision.released.begin(), decision.released.end());
+    return result;
+  }
+
+  // Step 2: groups and their optimal positions.
+  std::vector<Pose2> poses;
+  for (const TargetEstimate& t : targets) poses.push_back(t.pose);
+  std::vector<TargetGroup> groups =
+      GroupTargets(poses, config.evaluation, region, config.threshold, config.placement,
+                   GroupingMethod::kAuto, config.exact_partition_limit);
+  if (config.policy == Policy::kBalanced && config.max_prediction > 0.0 && !available.empty()) {
+    groups = SplitForArrival(groups, targets, available, region, config);
+  }
+  decision.camera_count = static_cast<int>(groups.size());
+  std::vector<std::vector<int>> group_ids;
+  std::vector<Vector2> goals;
+  for (const TargetGroup& g : groups) {
+    std::vector<int> ids;
+    for (int m : g.members) ids.push_back(targets[m].id);
+    std::sort(ids.begin(), ids.end());
+    group_ids.push_back(ids);
+    goals.push_back(g.placement.p_WC);
+  }
+
+  // Step 3: which robot observes which group.
+  std::vector<int> robot_of_group(groups.size(), -1);
+  if (config.policy == Policy::kPaper) {
+    robot_of_group = AssignClosest(available, goals);
+  } else if (!available.empty()) {
+    // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
+    // robots left idle, or of a large cost for groups that get no robot.
+    const int n_groups = static_cast<int>(groups.size());
+    const int n_robots = static_cast<int>(available.size());
+    const int rows = std::min(n_groups, n_robots);
+    const bool groups_are_rows = n_groups <= n_robots;
+    const int cols = std::max(n_groups, n_robots);
+    std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
+    for (int g = 0; g < n_groups; ++g) {
+      const int incumbent = Incumbent(group_ids[g], memory);
+      for (int r = 0; r < n_robots; ++r) {
+        const double c = BalancedCost(available[r], goals[g], groups[g].placement.value,
+                                      available[r].id == incumbent, config);
+        if (groups_are_rows) {
+          cost[static_cast<size_t>(g) * cols + r] = c;
+        } else {
+          cost[static_cast<size_t>(r) * cols + g] = c;
+        }
+      }
+    }
+    const std::vector<int> match = MinCostAssignment(cost, rows, cols);
+    for (int i = 0; i < rows; ++i) {
+      if (groups_are_rows) {
+        robot_of_group[i] = match[i];
+      } else {
+        robot_of_group[match[i]] = i;
+      }
+    }
+  }
+
+  std::vector<bool> robot_assigned(available.size(), false);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const int r = robot_of_group[g];
+    if (r < 0) {
+      decision.unobserved.push_back(group_ids[g]);
+      continue;
+    }
+    robot_assigned[r] = true;
+    const RobotState& robot = available[r];
+    Assignment a;
+    a.robot_id = robot.id;
+    a.target_ids = group_ids[g];
+    Placement placement = groups[g].placement;
+    if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
+      // Aim where the group will be when the robot arrives, the arrival time taken from the
+      // current goal. Skipped when the group would move less than the search resolution.
+      const double horizon = std::min(
+          config.max_prediction, (robot.pose.position() - placement.p_WC).norm() / robot.max_speed);
+      double drift = 0.0;
+      for (int m : groups[g].members) drift = std::max(drift, horizon * targets[m].velocity.norm());
+      if (drift > config.placement.resolution_sigma * config.evaluation.sigma) {
+        // The current optimum moved by the group's mean drift is a good first guess.
+        Vector2 drift_mean(0.0, 0.0);
+        for (int m : groups[g].members) drift_mean += horizon * targets[m].velocity;
+        PlacementOptions options = config.placement;
+        options.seeds.push_back(placement.p_WC + drift_mean / groups[g].members.size());
+        placement = OptimalPlacement(Predict(targets, groups[g].members, horizon, region),
+                                     config.evaluation, region, options);
+      }
+    }
+    a.goal = {placement.p_WC.x(), placement.p_WC.y(), placement.aim};
+    a.predicted_value = placement.value;
+    a.unique = placement.unique;
+    a.distance = (robot.pose.position() - placement.p_WC).norm();
+    for (int id : a.target_ids) {
+      auto it = memory.observer_of_target.find(id);
+      if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
+      result.memory.observer_of_target[id] = robot.id;
+    }
+    if (TripEnergy(robot, placement.p_WC) >= robot.charge) {
+      std::ostringstream warning;
+      warning << "robot " << robot.id << " has " << robot.charge << " J but needs about "
+              << TripEnergy(robot, placement.p_WC) << " J to reach its goal";
+      decision.warnings.push_back(warning.str());
+    }
+    decision.assignments.push_back(a);
+  }
+  for (size_t r = 0; r < available.size(); ++r) {
+    if (!robot_assigned[r]) decision.released.push_back(available[r].id);
+  }
+  std::sort(decision.released.begin(), decision.released.end());
+  std::sort(decision.depleted.begin(), decision.depleted.end());
+  if (!decision.unobserved.empty()) {
+    std::ostringstream warning;
+    warning << groups.size() << " camera groups but " << available.size()
+            << " robots with charge: " << decision.unobserved.size() << " group(s) left unobserved";
+    decision.warnings.push_back(warning.str());
+  }
+  return result;
+}
+
+}  // namespace vantage

@@ -1,0 +1,60 @@
+#include "vantage/schedule/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+namespace {
+
+TEST(GiniTest, KnownValues) {
+  EXPECT_DOUBLE_EQ(Gini({}), 0.0);
+  EXPECT_DOUBLE_EQ(Gini({0.0, 0.0}), 0.0);
+  EXPECT_DOUBLE_EQ(Gini({3.0, 3.0, 3.0}), 0.0);
+  EXPECT_DOUBLE_EQ(Gini({0.0, 0.0, 0.0, 8.0}), 0.75);  // one holds all: (n - 1) / n
+  EXPECT_NEAR(Gini({1.0, 2.0, 3.0}), 2.0 / 9.0, 1e-15);
+}
+
+TEST(MetricsTest, AccumulatesTheObjectiveAndTheEnergySpread) {
+  MetricsTotals totals = MakeTotals(2, 2, 0.5);
+  MetricsSample a;
+  a.dt = 1.0;
+  a.target_value = {1.0, 0.2};
+  a.target_observed = {true, true};
+  a.robot_distance = {2.0, 0.0};
+  a.robot_energy = {30.0, 10.0};
+  a.handoffs = 1;
+  MetricsSample b = a;
+  b.dt = 3.0;
+  b.target_value = {0.6, 0.0};
+  b.target_observed = {true, false};
+  b.robot_energy = {0.0, 0.0};
+  b.handoffs = 0;
+  totals = Accumulate(Accumulate(totals, a), b);
+  const MetricsSummary s = Summarize(totals);
+  EXPECT_DOUBLE_EQ(s.duration, 4.0);
+  EXPECT_NEAR(s.target_mean[0], (1.0 + 1.8) / 4.0, 1e-15);
+  EXPECT_NEAR(s.target_mean[1], 0.2 / 4.0, 1e-15);
+  EXPECT_NEAR(s.mean_evaluation, (0.7 + 0.05) / 2.0, 1e-15);
+  EXPECT_DOUBLE_EQ(s.fraction_above[0], 1.0);
+  EXPECT_DOUBLE_EQ(s.fraction_above[1], 0.0);
+  EXPECT_DOUBLE_EQ(s.time_unobserved[1], 3.0);
+  EXPECT_DOUBLE_EQ(s.total_distance, 4.0);
+  EXPECT_DOUBLE_EQ(s.total_energy, 40.0);
+  EXPECT_DOUBLE_EQ(s.energy_max_over_mean, 1.5);
+  EXPECT_DOUBLE_EQ(s.energy_gini, 0.25);
+  EXPECT_EQ(s.handoffs, 1);
+}
+
+TEST(MetricsTest, RejectsMismatchedSamples) {
+  MetricsSample s;
+  s.dt = 1.0;
+  s.target_value = {1.0};
+  s.target_observed = {true};
+  EXPECT_THROW(Accumulate(MakeTotals(2, 0, 0.5), s), InputError);
+  s.dt = 0.0;
+  EXPECT_THROW(Accumulate(MakeTotals(1, 0, 0.5), s), InputError);
+}
+
+}  // namespace
+}  // namespace vantage

@@ -1,0 +1,427 @@
+#include "vantage/schedule/scheduler.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "vantage/core/error.h"
+#include "vantage/schedule/kinematic.h"
+
+namespace vantage {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+TargetEstimate Walker(int id, double x, double y, double heading, double speed) {
+  TargetEstimate t;
+  t.id = id;
+  t.pose = {x, y, heading};
+  t.velocity = speed * UnitVector(heading);
+  return t;
+}
+
+RobotState Robot(int id, double x, double y, double max_speed = 0.6) {
+  RobotState r;
+  r.id = id;
+  r.pose = {x, y, 0.0};
+  r.max_speed = max_speed;
+  return r;
+}
+
+const Assignment* JobOf(const Decision& d, int robot_id) {
+  for (const Assignment& a : d.assignments) {
+    if (a.robot_id == robot_id) return &a;
+  }
+  return nullptr;
+}
+
+std::string ErrorOf(const std::vector<RobotState>& robots,
+                    const std::vector<TargetEstimate>& targets) {
+  try {
+    Schedule(robots, targets, MakeBoxRegion(-10, -10, 10, 10), {});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The paper's Figs. 4 and 5: two objects at constant, different speeds converge; two cameras.
+KinematicScene Fig5Scene() {
+  KinematicScene s;
+  s.region = MakeBoxRegion(-8, -4, 8, 12);
+  s.targets = {Walker(1, -4.0, 0.0, 1.0, 0.5), Walker(2, 2.0, 0.0, 1.9, 0.25)};
+  s.robots = {Robot(1, 1.5, 2.5), Robot(2, -3.5, 2.0)};
+  s.dt = 0.05;
+  s.duration = 10.0;
+  s.scheduler.period = 0.25;
+  return s;
+}
+
+// The paper's Figs. 6 and 7: two objects walk a hallway left to right at different speeds past
+// eight cameras.
+KinematicScene HallwayScene() {
+  KinematicScene s;
+  s.region = MakeBoxRegion(-8, -2, 10, 4);
+  s.targets = {Walker(1, -6.0, 0.0, 0.0, 0.6), Walker(2, -5.5, 0.3, 0.0, 0.3)};
+  for (int i = 0; i < 8; ++i) {
+    RobotState r = Robot(i + 1, -6.0 + 2.0 * i, 3.0);
+    r.pose.theta = -M_PI / 2;
+    s.robots.push_back(r);
+  }
+  s.dt = 0.05;
+  s.duration = 10.0;
+  s.scheduler.period = 0.25;
+  return s;
+}
+
+// The first scheduling time at which the camera count differs from the initial one.
+double FirstCountChange(const KinematicRun& run, int* before, int* after) {
+  *before = -1;
+  for (const KinematicRecord& r : run.records) {
+    if (!r.scheduled) continue;
+    if (*before < 0) *before = r.decision.camera_count;
+    if (r.decision.camera_count != *before) {
+      *after = r.decision.camera_count;
+      return r.time - 0.05;
+    }
+  }
+  return -1.0;
+}
+
+TEST(ScheduleTest, ConflictGivesTheSecondPositionToTheNextClosestRobot) {
+  // Two far-apart targets, one camera each. Robot 1 is closest to both optimal positions but
+  // nearer the first; robot 2 is next closest to the second; robot 3 is far away.
+  const std::vector<TargetEstimate> targets = {Walker(1, -3.0, 0.0, M_PI / 2, 0.0),
+                                               Walker(2, 4.0, 0.0, M_PI / 2, 0.0)};
+  const std::vector<RobotState> robots = {Robot(1, -1.0, 2.0), Robot(2, -5.0, 2.5),
+                                          Robot(3, 9.0, -9.0)};
+  const Decision d = Schedule(robots, targets, MakeBoxRegion(-10, -10, 10, 10), {}).decision;
+  ASSERT_EQ(d.camera_count, 2);
+  ASSERT_NE(JobOf(d, 1), nullptr);
+  ASSERT_NE(JobOf(d, 2), nullptr);
+  EXPECT_THAT(JobOf(d, 1)->target_ids, ElementsAre(1));  // nearer: (-3, 2) at 2 m
+  EXPECT_THAT(JobOf(d, 2)->target_ids, ElementsAre(2));  // robot 2 is 9.0 m from (4, 2)...
+  EXPECT_THAT(d.released, ElementsAre(3));               // ...robot 3 is 12.1 m away
+  EXPECT_NEAR(JobOf(d, 1)->goal.x, -3.0, 1e-9);
+  EXPECT_NEAR(JobOf(d, 1)->goal.y, 2.0, 1e-9);
+  EXPECT_NEAR(JobOf(d, 1)->goal.theta, -M_PI / 2, 1e-9);
+}
+
+TEST(ScheduleTest, Fig5CameraCountFallsWhenOneCameraCanSeeBoth) {
+  const KinematicRun run = RunKinematic(Fig5Scene());
+  // At first camera 1 observes object 2 and camera 2 observes object 1.
+  const Decision& first = run.records.front().decision;
+  ASSERT_EQ(first.camera_count, 2);
+  EXPECT_THAT(JobOf(first, 1)->target_ids, ElementsAre(2));
+  EXPECT_THAT(JobOf(first, 2)->target_ids, ElementsAre(1));
+  int before = 0;
+  int after = 0;
+  const double t = FirstCountChange(run, &before, &after);
+  EXPECT_EQ(before, 2);
+  EXPECT_EQ(after, 1);
+  // The paper reports about 5 s; the joint optimum reaches 0.5 between 5 and 6 s here.
+  EXPECT_GT(t, 4.5);
+  EXPECT_LT(t, 6.0);
+  // Then camera 1, the closest to the joint optimum, observes both; camera 2 is released.
+  const Decision& last = run.records.back().decision.assignments.empty()
+                             ? run.records[run.records.size() - 5].decision
+                             : run.records.back().decision;
+  ASSERT_EQ(last.assignments.size(), 1u);
+  EXPECT_EQ(last.assignments[0].robot_id, 1);
+  EXPECT_THAT(last.assignments[0].target_ids, ElementsAre(1, 2));
+  EXPECT_THAT(last.released, ElementsAre(2));
+  EXPECT_GE(last.assignments[0].predicted_value, 0.5);
+}
+
+TEST(ScheduleTest, ReleasedRobotsStop) {
+  const KinematicScene scene = Fig5Scene();
+  const KinematicRun run = RunKinematic(scene);
+  int before = 0;
+  int after = 0;
+  const double t_release = FirstCountChange(run, &before, &after);
+  ASSERT_GT(t_release, 0.0);
+  double moved_after = 0.0;
+  double moved_before = 0.0;
+  for (const KinematicRecord& r : run.records) {
+    (r.time > t_release + 0.01 ? moved_after : moved_before) += r.sample.robot_distance[1];
+  }
+  EXPECT_GT(moved_before, 0.5);
+  EXPECT_EQ(moved_after, 0.0);
+}
+
+TEST(ScheduleTest, HallwayCameraCountRisesWhenTheObjectsDrawApart) {
+  const KinematicRun run = RunKinematic(HallwayScene());
+  const Decision& first = run.records.front().decision;
+  ASSERT_EQ(first.camera_count, 1);
+  EXPECT_THAT(first.assignments[0].target_ids, ElementsAre(1, 2));
+  int before = 0;
+  int after = 0;
+  const double t = FirstCountChange(run, &before, &after);
+  EXPECT_EQ(after, 2);
+  EXPECT_GT(t, 4.0);
+  EXPECT_LT(t, 6.0);
+  // The camera that observed both keeps the slower object; another is called in for the faster.
+  const int first_robot = first.assignments[0].robot_id;
+  const Decision& later = run.records.back().decision.assignments.empty()
+                              ? run.records[run.records.size() - 5].decision
+                              : run.records.back().decision;
+  ASSERT_EQ(later.assignments.size(), 2u);
+  ASSERT_NE(JobOf(later, first_robot), nullptr);
+  EXPECT_THAT(JobOf(later, first_robot)->target_ids, ElementsAre(2));
+}
+
+TEST(ScheduleTest, ExhaustedBatteryDropsOutAndItsTargetIsReassigned) {
+  KinematicScene s;
+  s.region = MakeBoxRegion(-8, -8, 8, 8);
+  s.targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.2)};
+  RobotState weak = Robot(1, 0.5, 2.0);
+  weak.charge = 10.0;  // J: a few seconds of driving
+  s.robots = {weak, Robot(2, 4.0, 2.0)};
+  s.duration = 8.0;
+  s.scheduler.period = 0.5;
+  const KinematicRun run = RunKinematic(s);  // paper: the closest robot goes until it is empty
+  EXPECT_EQ(run.records.front().decision.assignments.at(0).robot_id, 1);
+  const Decision& last = run.records[run.records.size() - 10].decision;
+  EXPECT_THAT(last.depleted, ElementsAre(1));
+  ASSERT_EQ(last.assignments.size(), 1u);
+  EXPECT_EQ(last.assignments[0].robot_id, 2);
+  EXPECT_TRUE(std::any_of(run.records.begin(), run.records.end(), [](const KinematicRecord& r) {
+    return r.scheduled && !r.decision.assignments.empty() && r.decision.assignments[0].handoff;
+  }));
+  EXPECT_LE(run.summary.energy[0], 10.0 + 1.5);  // its charge, and at most one step beyond
+
+  // Balanced: the same hand-over, decided in one step from the empty battery.
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  RobotState empty = Robot(1, 0.0, 2.0);
+  empty.charge = 0.0;
+  SchedulerMemory memory;
+  memory.observer_of_target[1] = 1;
+  const Decision d =
+      Schedule({empty, Robot(2, 4.0, 2.0)}, s.targets, s.region, config, memory).decision;
+  EXPECT_THAT(d.depleted, ElementsAre(1));
+  ASSERT_EQ(d.assignments.size(), 1u);
+  EXPECT_EQ(d.assignments[0].robot_id, 2);
+  EXPECT_TRUE(d.assignments[0].handoff);
+}
+
+TEST(ScheduleTest, HysteresisKeepsTheObserverWhenAnotherIsBarelyCloser) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0)};
+  // The goal is (0, 2); robot 2 is 1 cm closer than robot 1, which observed the target last.
+  const std::vector<RobotState> robots = {Robot(1, 1.0, 2.0), Robot(2, -0.99, 2.0)};
+  SchedulerMemory memory;
+  memory.observer_of_target[1] = 1;
+  SchedulerConfig config;
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  config.policy = Policy::kPaper;
+  const Decision paper = Schedule(robots, targets, region, config, memory).decision;
+  EXPECT_EQ(paper.assignments.at(0).robot_id, 2);
+  EXPECT_TRUE(paper.assignments.at(0).handoff);
+  config.policy = Policy::kBalanced;
+  const ScheduleResult balanced = Schedule(robots, targets, region, config, memory);
+  EXPECT_EQ(balanced.decision.assignments.at(0).robot_id, 1);
+  EXPECT_FALSE(balanced.decision.assignments.at(0).handoff);
+  // Swap roles: the margin protects whoever holds the target, so there is no ping-pong.
+  memory.observer_of_target[1] = 2;
+  const std::vector<RobotState> swapped = {Robot(1, 0.99, 2.0), Robot(2, -1.0, 2.0)};
+  EXPECT_EQ(Schedule(swapped, targets, region, config, memory).decision.assignments.at(0).robot_id,
+            2);
+  // A large gain still hands off.
+  const std::vector<RobotState> far = {Robot(1, 4.0, -4.0), Robot(2, 0.2, 2.0)};
+  memory.observer_of_target[1] = 1;
+  EXPECT_EQ(Schedule(far, targets, region, config, memory).decision.assignments.at(0).robot_id, 2);
+}
+
+TEST(ScheduleTest, BalancedSparesARobotLowOnCharge) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0)};
+  RobotState low = Robot(1, 1.0, 2.0);
+  low.charge = 60.0;  // J: the 1 m trip would take a third of it
+  const std::vector<RobotState> robots = {low, Robot(2, -1.5, 2.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  SchedulerConfig config;
+  EXPECT_EQ(Schedule(robots, targets, region, config).decision.assignments.at(0).robot_id, 1);
+  config.policy = Policy::kBalanced;
+  EXPECT_EQ(Schedule(robots, targets, region, config).decision.assignments.at(0).robot_id, 2);
+}
+
+TEST(ScheduleTest, BalancedAimsWhereTheTargetWillBe) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, 0.0, 0.5)};  // walks +x
+  const std::vector<RobotState> robots = {Robot(1, 2.0, 3.0, 0.5)};
+  const Region region = MakeBoxRegion(-10, -10, 10, 10);
+  SchedulerConfig config;
+  const Assignment paper = Schedule(robots, targets, region, config).decision.assignments.at(0);
+  EXPECT_NEAR(paper.goal.x, 2.0, 1e-9);
+  config.policy = Policy::kBalanced;
+  const Assignment ahead = Schedule(robots, targets, region, config).decision.assignments.at(0);
+  // About 3 m away at 0.5 m/s: the target is about 1.5 m further on when the robot arrives.
+  EXPECT_GT(ahead.goal.x, 3.0);
+  EXPECT_LT(ahead.goal.x, 4.5);
+  EXPECT_NEAR(ahead.goal.y, 0.0, 1e-9);
+}
+
+TEST(ScheduleTest, BalancedRanksUnreachableRobotsLastAndWarnsWhenOnlyTheyRemain) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  RobotState nearly_empty = Robot(1, 0.0, 2.0);  // on the goal: no trip, almost no charge
+  nearly_empty.charge = 0.0005;
+  RobotState short_of_charge = Robot(2, 0.5, 2.0);  // 0.5 m away, needs about 11 J
+  short_of_charge.charge = 1.0;
+  const Decision d = Schedule({nearly_empty, short_of_charge}, targets, region, config).decision;
+  EXPECT_EQ(d.assignments.at(0).robot_id, 1);
+  // Alone and unable to get there: still assigned (an imperfect view beats none), with a warning.
+  const Decision alone = Schedule({short_of_charge}, targets, region, config).decision;
+  ASSERT_EQ(alone.assignments.size(), 1u);
+  ASSERT_EQ(alone.warnings.size(), 1u);
+  EXPECT_THAT(alone.warnings[0], HasSubstr("robot 2 has 1 J but needs about"));
+}
+
+TEST(ScheduleTest, BalancedSplitsAGroupThatWillDrawApartBeforeTheCameraArrives) {
+  KinematicScene hallway = HallwayScene();
+  SchedulerConfig config;
+  const std::vector<TargetEstimate>& targets = hallway.targets;
+  const Decision paper = Schedule(hallway.robots, targets, hallway.region, config).decision;
+  EXPECT_EQ(paper.camera_count, 1);
+  config.policy = Policy::kBalanced;
+  config.max_prediction = 8.0;
+  const Decision balanced = Schedule(hallway.robots, targets, hallway.region, config).decision;
+  EXPECT_EQ(balanced.camera_count, 2);
+  for (const Assignment& a : balanced.assignments) EXPECT_GE(a.predicted_value, 0.5);
+}
+
+TEST(ScheduleTest, MoreGroupsThanRobotsAssignsWhatItCanAndWarns) {
+  const std::vector<TargetEstimate> targets = {Walker(1, -8.0, 0.0, M_PI / 2, 0.0),
+                                               Walker(2, 0.0, 0.0, M_PI / 2, 0.0),
+                                               Walker(3, 8.0, 0.0, M_PI / 2, 0.0)};
+  const std::vector<RobotState> robots = {Robot(1, -7.0, 2.0), Robot(2, 7.0, 2.0)};
+  for (Policy policy : {Policy::kPaper, Policy::kBalanced}) {
+    SchedulerConfig config;
+    config.policy = policy;
+    const Decision d = Schedule(robots, targets, MakeBoxRegion(-10, -10, 10, 10), config).decision;
+    EXPECT_EQ(d.camera_count, 3);
+    ASSERT_EQ(d.assignments.size(), 2u);
+    EXPECT_THAT(JobOf(d, 1)->target_ids, ElementsAre(1));
+    EXPECT_THAT(JobOf(d, 2)->target_ids, ElementsAre(3));
+    EXPECT_THAT(d.unobserved, ElementsAre(ElementsAre(2)));
+    ASSERT_EQ(d.warnings.size(), 1u);
+    EXPECT_THAT(d.warnings[0], HasSubstr("3 camera groups but 2 robots"));
+  }
+}
+
+TEST(ScheduleTest, NoTargetsReleasesEveryone) {
+  const Decision d =
+      Schedule({Robot(2, 0, 0), Robot(1, 1, 1)}, {}, MakeBoxRegion(-5, -5, 5, 5), {}).decision;
+  EXPECT_THAT(d.released, ElementsAre(1, 2));
+  EXPECT_TRUE(d.assignments.empty());
+}
+
+TEST(ScheduleTest, RejectsBadStates) {
+  const TargetEstimate target = Walker(1, 0.0, 0.0, 0.0, 0.0);
+  RobotState nan_robot = Robot(4, 0.0, 0.0);
+  nan_robot.pose.y = std::nan("");
+  EXPECT_THAT(ErrorOf({nan_robot}, {target}), HasSubstr("robot 4 pose is (0, nan, 0)"));
+  TargetEstimate nan_target = target;
+  nan_target.pose.theta = std::nan("");
+  EXPECT_THAT(ErrorOf({Robot(1, 0, 0)}, {nan_target}), HasSubstr("target 1 pose is (0, 0, nan)"));
+  TargetEstimate nan_velocity = target;
+  nan_velocity.velocity.x() = INFINITY;
+  EXPECT_THAT(ErrorOf({Robot(1, 0, 0)}, {nan_velocity}), HasSubstr("target 1 velocity is (inf"));
+  EXPECT_THAT(ErrorOf({Robot(1, 0, 0), Robot(1, 1, 1)}, {target}),
+              HasSubstr("robot id 1 appears twice"));
+  EXPECT_THAT(ErrorOf({Robot(1, 0, 0, 0.0)}, {target}), HasSubstr("robot 1 max_speed is 0"));
+  EXPECT_THAT(ErrorOf({Robot(1, 0, 0)}, {Walker(1, 20.0, 0.0, 0.0, 0.0)}),
+              HasSubstr("target 1 at (20, 0) is outside the region"));
+  EXPECT_THROW(ParsePolicy("greedy"), InputError);
+}
+
+// Random scenes of a few targets in loose clusters: the greedy heuristic must find as few cameras
+// as the exact search.
+TEST(GroupTargetsTest, GreedyAgreesWithExactWhereBothRun) {
+  std::mt19937 rng(1213);
+  std::uniform_real_distribution<double> centre(-6.0, 6.0);
+  std::uniform_real_distribution<double> jitter(-0.6, 0.6);
+  std::uniform_real_distribution<double> heading(-0.4, 0.4);
+  std::uniform_int_distribution<int> count(2, 6);
+  const Region region = MakeBoxRegion(-10, -10, 10, 10);
+  int agreed = 0;
+  const int kScenes = 40;
+  for (int scene = 0; scene < kScenes; ++scene) {
+    const int n = count(rng);
+    const int clusters = 1 + scene % 3;
+    std::vector<Vector2> centres;
+    std::vector<double> facing;
+    for (int c = 0; c < clusters; ++c) {
+      centres.emplace_back(centre(rng), centre(rng));
+      facing.push_back(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng));
+    }
+    std::vector<Pose2> targets;
+    for (int k = 0; k < n; ++k) {
+      const int c = k % clusters;
+      targets.push_back(
+          {centres[c].x() + jitter(rng), centres[c].y() + jitter(rng), facing[c] + heading(rng)});
+    }
+    const auto exact = GroupTargets(targets, {}, region, 0.5, {}, GroupingMethod::kExact);
+    const auto greedy = GroupTargets(targets, {}, region, 0.5, {}, GroupingMethod::kGreedy);
+    agreed += exact.size() == greedy.size();
+    // Both cover every target exactly once.
+    for (const auto* grouping : {&exact, &greedy}) {
+      std::vector<int> all;
+      for (const TargetGroup& g : *grouping)
+        all.insert(all.end(), g.members.begin(), g.members.end());
+      std::sort(all.begin(), all.end());
+      std::vector<int> expected(n);
+      std::iota(expected.begin(), expected.end(), 0);
+      EXPECT_EQ(all, expected);
+    }
+  }
+  EXPECT_EQ(agreed, kScenes);
+}
+
+TEST(GroupTargetsTest, EveryMultiTargetGroupIsUniqueAndAboveThreshold) {
+  const std::vector<Pose2> targets = {
+      {0.0, 0.0, 1.5}, {0.4, 0.2, 1.6}, {5.0, 5.0, -2.0}, {5.5, 5.3, -1.9}, {-6.0, 4.0, 0.0}};
+  for (GroupingMethod method : {GroupingMethod::kExact, GroupingMethod::kGreedy}) {
+    const auto groups = GroupTargets(targets, {}, MakeBoxRegion(-10, -10, 10, 10), 0.5, {}, method);
+    EXPECT_EQ(groups.size(), 3u);
+    for (const TargetGroup& g : groups) {
+      if (g.members.size() < 2) continue;
+      EXPECT_TRUE(g.placement.unique);
+      EXPECT_GE(g.placement.value, 0.5);
+    }
+  }
+}
+
+TEST(MinCostAssignmentTest, MatchesBruteForceOnRandomMatrices) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 1 + trial % 4;
+    const int cols = rows + trial % 3;
+    std::vector<double> cost(rows * cols);
+    for (double& c : cost) c = value(rng);
+    const std::vector<int> match = MinCostAssignment(cost, rows, cols);
+    double total = 0.0;
+    for (int i = 0; i < rows; ++i) total += cost[i * cols + match[i]];
+    std::vector<int> perm(cols);
+    std::iota(perm.begin(), perm.end(), 0);
+    double best = INFINITY;
+    do {
+      double t = 0.0;
+      for (int i = 0; i < rows; ++i) t += cost[i * cols + perm[i]];
+      best = std::min(best, t);
+    } while (std::next_permutation(perm.begin(), perm.end()));
+    ASSERT_NEAR(total, best, 1e-9) << "trial " << trial;
+    std::vector<int> sorted = match;
+    std::sort(sorted.begin(), sorted.end());
+    EXPECT_EQ(std::adjacent_find(sorted.begin(), sorted.end()), sorted.end());
+  }
+}
+
+}  // namespace
+}  // namespace vantage

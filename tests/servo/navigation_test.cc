@@ -1,0 +1,263 @@
+// Tests of the navigation safety layer (servo/navigation.h) and of ServoStep driving through it:
+// clearance geometry, the visibility-graph path around a box, braking before a wall, and zero
+// collisions over seeded random scenes of boxes and other robots. Robots are stepped by a small
+// kinematic integrator written here with the simulator's semantics (no dependency on sim).
+
+#include "vantage/servo/navigation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "support/servo_integrator.h"
+
+#include "support/input_error.h"
+#include "vantage/servo/servo.h"
+#include "vantage/core/geometry.h"
+#include "vantage/model/scenario.h"
+
+namespace vantage::servo {
+namespace {
+
+using ::testing::HasSubstr;
+
+Obstacle Box(double x0, double y0, double x1, double y1) {
+  return MakeObstacle(Polygon{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}, 1.0, "box");
+}
+
+Region Room(std::vector<Obstacle> obstacles) {
+  return MakeRegion(Polygon{{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}}, std::move(obstacles));
+}
+
+RobotSpec Spec(Kinematics kinematics) {
+  RobotSpec spec;
+  spec.kinematics = kinematics;
+  spec.max_speed = 0.6;
+  spec.max_acceleration = 1.0;
+  spec.max_turn_rate = 2.0;
+  return spec;
+}
+
+using servo_test::Integrate;
+using servo_test::Robot;
+
+TEST(Clearance, PointsAndSegments) {
+  const Region region = Room({Box(1, -1, 2, 1)});
+  EXPECT_NEAR(PointClearance(region, {0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(PointClearance(region, {4.5, 0}), 0.5, 1e-12);
+  EXPECT_EQ(PointClearance(region, {1.5, 0}), 0.0);          // inside the box
+  EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);            // outside the room
+  EXPECT_EQ(SegmentClearance(region, {0, 0}, {3, 0}), 0.0);  // crosses the box
+  EXPECT_NEAR(SegmentClearance(region, {0, 2}, {3, 2}), 1.0, 1e-12);
+  EXPECT_NEAR(StoppingDistance(0.6, 1.0, 0.1), 0.06 + 0.18, 1e-12);
+}
+
+TEST(PlanPath, GoesAroundABoxKeepingClearance) {
+  const Region region = Room({Box(-0.5, -1.5, 0.5, 1.5)});
+  const double clearance = 0.45;
+  const std::vector<Vector2> path = PlanPath(region, {-3, 0.2}, {3, -0.2}, clearance);
+  ASSERT_GE(path.size(), 3u);  // two corners of the box, then the goal
+  EXPECT_EQ(path.back(), Vector2(3, -0.2));
+  Vector2 from(-3, 0.2);
+  double length = 0.0;
+  for (const Vector2& p : path) {
+    EXPECT_GE(SegmentClearance(region, from, p), 0.999 * clearance);
+    length += (p - from).norm();
+    from = p;
+  }
+  EXPECT_LT(length, 8.5);  // around the short side, not the room
+  EXPECT_EQ(PlanPath(region, {-3, 0}, {-3.5, 0}, clearance).size(), 1u);  // straight
+  EXPECT_TRUE(PlanPath(region, {-3, 0}, {0, 0}, clearance).empty());      // goal inside the box
+}
+
+TEST(SafetyFilter, BrakesBeforeAWall) {
+  for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
+    const Region region = Room({});
+    const RobotSpec spec = Spec(kinematics);
+    const NavigationConfig config;
+    Robot r;
+    r.base = {2.0, 0.0, 0.0};
+    double closest = 10.0;
+    const double dt = 0.05;
+    for (int k = 0; k < 200; ++k) {  // pushing at full speed into the wall at x = 5
+      SafeCommand safe =
+          kinematics == Kinematics::kHolonomic
+              ? SafeHolonomic(region, {}, config, spec, r.base.position(), r.velocity_W, {0.6, 0.0},
+                              dt)
+              : SafeUnicycle(region, {}, config, spec, r.base, r.forward_speed, 0.6, 0.0, dt);
+      ServoCommand c;
+      c.velocity_W = safe.velocity_W;
+      c.forward_speed = safe.forward_speed;
+      c.turn_rate = safe.turn_rate;
+      Integrate(r, spec, c, dt);
+      closest = std::min(closest, 5.0 - r.base.x);
+    }
+    EXPECT_GE(closest, config.robot_radius);
+    EXPECT_LT(closest, config.robot_radius + config.clearance_margin + 0.05);  // not timid
+  }
+}
+
+// The collision count of a run: steps at which a robot's disc overlaps an obstacle, a wall or
+// another robot's disc.
+struct SceneResult {
+  int collisions = 0;
+  int reached = 0;
+  int robots = 0;
+};
+
+SceneResult RunScene(std::mt19937& rng, Kinematics kinematics, int robot_count, double duration) {
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  std::uniform_real_distribution<double> size(0.4, 1.5);
+  std::vector<Obstacle> boxes;
+  for (int i = 0; i < 4; ++i) {
+    const double x = u(rng), y = u(rng);
+    boxes.push_back(Box(x, y, std::min(x + size(rng), 4.8), std::min(y + size(rng), 4.8)));
+  }
+  const Region region = Room(boxes);
+  ServoConfig config;
+  const double r = config.navigation.robot_radius;
+  const double need = r + config.navigation.clearance_margin;
+  auto free_point = [&](const std::vector<Vector2>& taken) {
+    for (;;) {
+      const Vector2 p(u(rng), u(rng));
+      bool ok = PointClearance(region, p) > need;
+      for (const Vector2& q : taken) ok = ok && (p - q).norm() > 2.0 * need;
+      if (ok) return p;
+    }
+  };
+  std::vector<Robot> robots(robot_count);
+  std::vector<Vector2> goals;
+  std::vector<Vector2> taken;
+  std::vector<ControllerState> states(robot_count);
+  for (Robot& robot : robots) {
+    const Vector2 p = free_point(taken);
+    taken.push_back(p);
+    robot.base = {p.x(), p.y(), std::atan2(-p.y(), -p.x())};
+  }
+  std::vector<Vector2> goal_taken;
+  for (int i = 0; i < robot_count; ++i) {
+    goals.push_back(free_point(goal_taken));
+    goal_taken.push_back(goals.back());
+  }
+
+  const RobotSpec spec = Spec(kinematics);
+  const double dt = 0.05;
+  SceneResult result;
+  result.robots = robot_count;
+  for (int k = 0; k * dt < duration; ++k) {
+    std::vector<ServoCommand> commands(robot_count);
+    for (int i = 0; i < robot_count; ++i) {
+      ServoInput in;
+      in.base = robots[i].base;
+      in.velocity_W = robots[i].velocity_W;
+      in.forward_speed = robots[i].forward_speed;
+      in.goal.camera_goal = {goals[i].x(), goals[i].y(), 0.0};
+      for (int j = 0; j < robot_count; ++j) {
+        if (j != i) in.others.push_back({robots[j].base.position(), r, robots[j].velocity_W, 1.0});
+      }
+      const ServoOutput out = ServoStep(config, spec, region, states[i], in, dt);
+      states[i] = out.next;
+      commands[i] = out.command;
+    }
+    for (int i = 0; i < robot_count; ++i) Integrate(robots[i], spec, commands[i], dt);
+    for (int i = 0; i < robot_count; ++i) {
+      const Vector2 p = robots[i].base.position();
+      if (PointClearance(region, p) < r - 1e-9) {
+        ++result.collisions;
+        ADD_FAILURE() << "robot " << i << " hits an obstacle or wall at (" << p.x() << ", " << p.y()
+                      << "), clearance " << PointClearance(region, p) << " at t " << k * dt;
+      }
+      for (int j = i + 1; j < robot_count; ++j) {
+        const double d = (robots[j].base.position() - p).norm();
+        if (d < 2.0 * r - 1e-9) {
+          ++result.collisions;
+          ADD_FAILURE() << "robots " << i << " and " << j << " collide, distance " << d << " at t "
+                        << k * dt;
+        }
+      }
+    }
+  }
+  for (int i = 0; i < robot_count; ++i) {
+    if ((robots[i].base.position() - goals[i]).norm() < 0.1) ++result.reached;
+  }
+  return result;
+}
+
+TEST(Navigation, ZeroCollisionsInSeededRandomScenes) {
+  std::mt19937 rng(2024);
+  for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
+    int collisions = 0, reached = 0, robots = 0;
+    for (int scene = 0; scene < 12; ++scene) {
+      const SceneResult s = RunScene(rng, kinematics, 3, 30.0);
+      collisions += s.collisions;
+      reached += s.reached;
+      robots += s.robots;
+    }
+    EXPECT_EQ(collisions, 0) << "kinematics " << static_cast<int>(kinematics);
+    // Every robot gets to its goal within 10 cm in 30 s (36 of 36 for both kinematics when
+    // written): no robot stays stuck behind a box or face to face with another.
+    EXPECT_EQ(reached, robots) << "kinematics " << static_cast<int>(kinematics) << ": " << reached
+                               << " of " << robots;
+    RecordProperty(kinematics == Kinematics::kHolonomic ? "holonomic_reached" : "unicycle_reached",
+                   std::to_string(reached) + " of " + std::to_string(robots));
+  }
+}
+
+TEST(Navigation, PassesABoxBetweenTheRobotAndItsGoal) {
+  const Region region = Room({Box(-0.5, -1.5, 0.5, 1.5)});
+  for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
+    const RobotSpec spec = Spec(kinematics);
+    const ServoConfig config;
+    Robot robot;
+    robot.base = {-3.0, 0.0, 0.0};
+    ControllerState state;
+    const double dt = 0.05;
+    double arrived = -1.0;
+    double closest = 10.0;
+    for (int k = 0; k * dt < 30.0 && arrived < 0.0; ++k) {
+      ServoInput in;
+      in.base = robot.base;
+      in.velocity_W = robot.velocity_W;
+      in.forward_speed = robot.forward_speed;
+      in.goal.camera_goal = {3.0, 0.0, 0.0};
+      const ServoOutput out = ServoStep(config, spec, region, state, in, dt);
+      state = out.next;
+      Integrate(robot, spec, out.command, dt);
+      closest = std::min(closest, PointClearance(region, robot.base.position()));
+      if ((robot.base.position() - Vector2(3.0, 0.0)).norm() < 0.05) arrived = (k + 1) * dt;
+    }
+    RecordProperty(kinematics == Kinematics::kHolonomic ? "holonomic_arrival" : "unicycle_arrival",
+                   std::to_string(arrived));
+    EXPECT_GT(arrived, 0.0) << "kinematics " << static_cast<int>(kinematics);
+    EXPECT_LT(arrived, 20.0) << "kinematics " << static_cast<int>(kinematics);
+    EXPECT_GE(closest, config.navigation.robot_radius);
+  }
+}
+
+TEST(NavigationConfigCheck, BadValuesAreNamed) {
+  NavigationConfig bad;
+  bad.samples = 2;
+  EXPECT_THAT(test::InputErrorOf([&] { Validate(bad); }), HasSubstr("navigation samples is 2"));
+  bad = {};
+  bad.clearance_margin = -0.1;
+  EXPECT_THAT(test::InputErrorOf([&] { Validate(bad); }),
+              HasSubstr("navigation clearance_margin is -0.1 m"));
+  EXPECT_THAT(
+      test::InputErrorOf([] {
+        SafeHolonomic(Room({}), {}, {}, Spec(Kinematics::kHolonomic), {0, 0}, {0, 0}, {0, 0}, -1.0);
+      }),
+      HasSubstr("navigation dt is -1 s"));
+  EXPECT_THAT(test::InputErrorOf([] {
+                SafeHolonomic(Room({}), {{{1, 1}, -0.3, {0, 0}, 1.0}}, {},
+                              Spec(Kinematics::kHolonomic), {0, 0}, {0, 0}, {0, 0}, 0.1);
+              }),
+              HasSubstr("other robot 0 is not a finite disc (radius -0.3 m)"));
+}
+
+}  // namespace
+}  // namespace vantage::servo

@@ -1,0 +1,162 @@
+// Sub-pixel corner refinement (vision/corner_refine.h) against the renderer's exact geometry:
+// tags rendered at 1-4 m and -60..60 degrees, the refined corners against the projected
+// corners, beside libapriltag's own; and the cases where refinement must decline.
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
+#include "vantage/core/frames.h"
+#include "vantage/model/body_frames.h"
+#include "vantage/vision/corner_refine.h"
+#include "vantage/vision/detector.h"
+
+namespace vantage::vision {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kTagHeight = 1.2;
+
+struct RenderedTag {
+  cv::Mat image;
+  std::array<Eigen::Vector2d, 4> corners_px;  // exact projection
+};
+
+// A 0.2 m front tag seen by a level camera `distance` m away, `yaw` rad off its normal, aimed a
+// little off-centre so the tag does not sit on the image's centre pixel.
+RenderedTag Render(double distance, double yaw, sim::Renderer& renderer) {
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-10.0, -10.0, 10.0, 10.0);
+  sim::RenderTarget target;
+  target.id = 1;
+  target.X_WG = TargetPose(Pose2{0.0, 0.0, 0.37});
+  target.body.tags.push_back(TagSpec{5, Face::kFront, 0.2, kTagHeight});
+  scene.targets.push_back(target);
+  const Eigen::Isometry3d X_WT = target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
+  const Eigen::Vector3d p_WT = X_WT.translation();
+  const Vector2 p_WC = p_WT.head<2>() + distance * UnitVector(0.37 + yaw);
+  const double heading = std::atan2(p_WT.y() - p_WC.y(), p_WT.x() - p_WC.x()) + 0.013;
+  const Eigen::Isometry3d X_WC =
+      CameraPose(Pose2{p_WC.x(), p_WC.y(), heading}, 0.0, kTagHeight + 0.03);
+  RenderedTag out;
+  out.image = renderer.Render(scene, X_WC);
+  const auto corners_T = TagCornersInTag(0.2);
+  const CameraIntrinsics& k = renderer.intrinsics();
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d p_C = X_WC.inverse() * X_WT * corners_T[c];
+    out.corners_px[c] = {k.fx * p_C.x() / p_C.z() + k.cx, k.fy * p_C.y() / p_C.z() + k.cy};
+  }
+  return out;
+}
+
+TEST(CornerRefineTest, RenderedCornersWithinAFewHundredthsOfAPixel) {
+  sim::Renderer renderer{CameraIntrinsics{}};
+  DetectorConfig raw_config;
+  raw_config.subpixel_corners = false;
+  const TagDetector raw(raw_config);
+  const TagDetector refined;
+  double max_raw = 0.0, max_refined = 0.0, sum_raw = 0.0, sum_refined = 0.0;
+  int n = 0;
+  for (double distance : {1.0, 2.0, 3.0, 4.0}) {
+    for (double yaw_deg : {-60.0, -30.0, 0.0, 10.0, 45.0, 60.0}) {
+      SCOPED_TRACE(testing::Message() << distance << " m, " << yaw_deg << " deg");
+      const RenderedTag tag = Render(distance, yaw_deg * kDeg, renderer);
+      const auto a = raw.Detect(tag.image);
+      const auto b = refined.Detect(tag.image);
+      ASSERT_EQ(a.size(), 1u);
+      ASSERT_EQ(b.size(), 1u);
+      for (int c = 0; c < 4; ++c) {
+        const double e_raw = (a[0].corners_px[c] - tag.corners_px[c]).norm();
+        const double e_refined = (b[0].corners_px[c] - tag.corners_px[c]).norm();
+        if (std::cos(yaw_deg * kDeg) / distance < 0.13) {
+          // Cells of 1.9 px across the long edges: refinement declines (min_cell_px).
+          EXPECT_EQ(e_refined, e_raw) << "corner " << c;
+        } else {
+          EXPECT_LT(e_refined, 0.08) << "corner " << c;
+        }
+        max_raw = std::max(max_raw, e_raw);
+        max_refined = std::max(max_refined, e_refined);
+        sum_raw += e_raw;
+        sum_refined += e_refined;
+        ++n;
+      }
+      // The centre is where the refined diagonals cross.
+      const auto& p = tag.corners_px;
+      const Eigen::Vector2d d1 = p[2] - p[0], d2 = p[3] - p[1];
+      Eigen::Matrix2d m;
+      m << d1.x(), -d2.x(), d1.y(), -d2.y();
+      const Eigen::Vector2d st = m.inverse() * (p[1] - p[0]);
+      if (std::cos(yaw_deg * kDeg) / distance >= 0.13) {
+        EXPECT_LT((b[0].center_px - (p[0] + st(0) * d1)).norm(), 0.08);
+      }
+    }
+  }
+  EXPECT_LT(sum_refined / n, 0.03);
+  EXPECT_LT(sum_refined, 0.5 * sum_raw);  // at least twice as accurate as libapriltag's
+  std::cout << "[ measured ] rendered corners over " << n << ": libapriltag max " << max_raw
+            << " px, mean " << sum_raw / n << " px; refined max " << max_refined << " px, mean "
+            << sum_refined / n << " px\n";
+}
+
+TEST(CornerRefineTest, DeclinesTinyTagsAndFlatImages) {
+  const cv::Mat flat(100, 100, CV_8UC1, cv::Scalar(128));
+  const std::array<Eigen::Vector2d, 4> square = {Eigen::Vector2d(20, 80), Eigen::Vector2d(80, 80),
+                                                 Eigen::Vector2d(80, 20), Eigen::Vector2d(20, 20)};
+  EXPECT_FALSE(RefineTagCorners(flat, square).has_value());  // no edges at all
+  cv::Mat dark = flat.clone();
+  const std::array<Eigen::Vector2d, 4> tiny = {Eigen::Vector2d(40, 50), Eigen::Vector2d(50, 50),
+                                               Eigen::Vector2d(50, 40), Eigen::Vector2d(40, 40)};
+  EXPECT_FALSE(RefineTagCorners(dark, tiny).has_value());  // 10 px: cells of 1.25 px
+  EXPECT_FALSE(RefineTagCorners(cv::Mat(), square).has_value());
+  EXPECT_FALSE(RefineTagCorners(cv::Mat(100, 100, CV_8UC3), square).has_value());
+}
+
+// A dark square on white, anti-aliased by 4x4 supersampling: exact corners are known.
+TEST(CornerRefineTest, SupersampledSquareGivesItsCorners) {
+  constexpr int kScale = 4;
+  cv::Mat big(200 * kScale, 200 * kScale, CV_8UC1, cv::Scalar(230));
+  // Corners at (50.3, 149.6), (150.1, 149.6), (150.1, 50.2), (50.3, 50.2) in pixel-centre
+  // coordinates: pixel u covers [u - 0.5, u + 0.5].
+  const double x0 = 50.3, x1 = 150.1, y0 = 50.2, y1 = 149.6;
+  const auto to_big = [](double u) { return static_cast<int>(std::lround((u + 0.5) * kScale)); };
+  cv::rectangle(big, cv::Point(to_big(x0), to_big(y0)), cv::Point(to_big(x1) - 1, to_big(y1) - 1),
+                cv::Scalar(25), cv::FILLED);
+  cv::Mat small;
+  cv::resize(big, small, cv::Size(200, 200), 0, 0, cv::INTER_AREA);
+  // The supersampled edges sit on the quarter-pixel grid nearest the requested ones.
+  const auto snapped = [](double u) {
+    return std::lround((u + 0.5) * kScale) / double(kScale) - 0.5;
+  };
+  const std::array<Eigen::Vector2d, 4> truth = {
+      Eigen::Vector2d(snapped(x0), snapped(y1)), Eigen::Vector2d(snapped(x1), snapped(y1)),
+      Eigen::Vector2d(snapped(x1), snapped(y0)), Eigen::Vector2d(snapped(x0), snapped(y0))};
+  std::array<Eigen::Vector2d, 4> rough = truth;
+  const double jitter[4][2] = {{0.4, -0.3}, {-0.35, 0.2}, {0.3, 0.4}, {-0.2, -0.45}};
+  for (int c = 0; c < 4; ++c) rough[c] += Eigen::Vector2d(jitter[c][0], jitter[c][1]);
+  const auto refined = RefineTagCorners(small, rough);
+  ASSERT_TRUE(refined.has_value());
+  for (int c = 0; c < 4; ++c) EXPECT_LT(((*refined)[c] - truth[c]).norm(), 0.03) << c;
+}
+
+TEST(CornerRefineTest, KeepsCornersThatWouldMoveTooFar) {
+  cv::Mat image(200, 200, CV_8UC1, cv::Scalar(230));
+  cv::rectangle(image, cv::Point(50, 50), cv::Point(149, 149), cv::Scalar(25), cv::FILLED);
+  // Corners 2 px inside the true square: the fit finds the edges 2 px away and declines.
+  const std::array<Eigen::Vector2d, 4> off = {Eigen::Vector2d(52, 147), Eigen::Vector2d(147, 147),
+                                              Eigen::Vector2d(147, 52), Eigen::Vector2d(52, 52)};
+  EXPECT_FALSE(RefineTagCorners(image, off).has_value());
+  CornerRefineConfig loose;
+  loose.max_shift_px = 4.0;
+  const auto refined = RefineTagCorners(image, off, loose);
+  ASSERT_TRUE(refined.has_value());
+  EXPECT_LT(((*refined)[0] - Eigen::Vector2d(49.5, 149.5)).norm(), 0.05);
+}
+
+}  // namespace
+}  // namespace vantage::vision
