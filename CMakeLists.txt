@@ -38,3 +38,28 @@ add_subdirectory(tests)
 if(VANTAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# The bundled data, found by the CLI beside its binary: <prefix>/bin/vantage reads
+# <prefix>/share/vantage/ (vantage::cli::DataDir). The build tree has the same layout, with
+# build/bin/vantage and build/share/vantage/ holding links to the source folders.
+set(VANTAGE_DATA_FOLDERS scenarios bundles placement schedule)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/vantage)
+foreach(folder IN LISTS VANTAGE_DATA_FOLDERS)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data/${folder} ${CMAKE_BINARY_DIR}/share/vantage/${folder}
+       COPY_ON_ERROR SYMBOLIC)
+  install(DIRECTORY data/${folder} DESTINATION ${CMAKE_INSTALL_DATADIR}/vantage)
+endforeach()
+
+# find_package(vantage) for other projects: the module libraries (installed by vantage_module)
+# as vantage::<module>, and the dependencies their link interfaces name (cmake/vantageConfig.cmake.in).
+include(CMakePackageConfigHelpers)
+set(VANTAGE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
+install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${VANTAGE_CMAKE_DIR})
+configure_package_config_file(cmake/vantageConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+                              INSTALL_DESTINATION ${VANTAGE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+                                 COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vantageConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/vantageConfigVersion.cmake
+        DESTINATION ${VANTAGE_CMAKE_DIR})

@@ -11,6 +11,6 @@ add_executable(vision_bench vision_bench.cc)
 target_link_libraries(vision_bench PRIVATE vantage::sim vantage::vision benchmark::benchmark
                                            vantage_options)
 add_executable(simulate_bench simulate_bench.cc)
-target_link_libraries(simulate_bench PRIVATE vantage_cli benchmark::benchmark nlohmann_json::nlohmann_json
+target_link_libraries(simulate_bench PRIVATE vantage::report vantage::io benchmark::benchmark nlohmann_json::nlohmann_json
                                              vantage_options)
 target_compile_definitions(simulate_bench PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,4 +1,4 @@
-// The closed loop's speed (issue 6): simulated seconds per wall second of `vantage simulate` on
+// The closed loop's speed: simulated seconds per wall second of `vantage simulate` on
 // the bundled hallway (8 robots, 640x480 at 30 Hz per active camera, released cameras at 5 Hz),
 // from images and with the oracle, and the per-step cost split (render, vision, tracker,
 // scheduler, servo, world, outputs) from the run's summary.json. Single thread.
@@ -12,8 +12,8 @@
 #include <benchmark/benchmark.h>
 #include <nlohmann/json.hpp>
 
-#include "simulation.h"
 #include "vantage/io/scenario_io.h"
+#include "vantage/report/run_report.h"
 
 namespace {
 
@@ -22,10 +22,10 @@ constexpr double kSimulated = 6.0;  // s per run: through the hallway's 1 -> 2 c
 void Run(benchmark::State& state, bool oracle, bool roi) {
   const vantage::Scenario scenario = vantage::LoadScenario(
       std::string(VANTAGE_SOURCE_DIR) + "/data/scenarios/paper_fig6_hallway.yaml");
-  vantage::cli::SimulationOptions options;
+  vantage::report::SimulationOptions options;
   options.out = (std::filesystem::temp_directory_path() / "vantage_simulate_bench").string();
-  options.oracle = oracle;
-  options.no_roi = !roi;
+  options.loop.oracle = oracle;
+  options.loop.no_roi = !roi;
   options.video = false;
   options.plots = false;
   options.progress = false;
@@ -33,7 +33,7 @@ void Run(benchmark::State& state, bool oracle, bool roi) {
   double realtime = 0.0;
   nlohmann::json cost;
   for (auto _ : state) {
-    const vantage::cli::SimulationResult r = vantage::cli::RunSimulation(scenario, options);
+    const vantage::report::SimulationResult r = vantage::report::Simulate(scenario, options);
     realtime = r.realtime_factor;
     std::ifstream in(options.out + "/summary.json");
     cost = nlohmann::json::parse(in)["step_cost_s"];

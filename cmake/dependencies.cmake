@@ -21,6 +21,10 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_library(APRILTAG_UTILS_LIB apriltag-utils REQUIRED)  # image_u8_* live here, not in apriltag.pc
+# As a target, so the installed package names it, not this machine's path to it
+# (cmake/vantageConfig.cmake.in finds it again).
+add_library(apriltag::utils UNKNOWN IMPORTED)
+set_target_properties(apriltag::utils PROPERTIES IMPORTED_LOCATION ${APRILTAG_UTILS_LIB})
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d videoio)
 

@@ -5,4 +5,4 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$("$root/scripts/setup.sh" release)"
 mkdir -p "$root/out"
-exec "$build/src/apps/vantage" simulate --out "$root/out/simulate" "$@"
+exec "$build/bin/vantage" simulate --out "$root/out/simulate" "$@"

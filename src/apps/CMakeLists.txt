@@ -8,7 +8,6 @@ add_library(vantage_cli STATIC
   render_command.cc
   schedule_command.cc
   simulate_command.cc
-  simulation.cc
 )
 target_include_directories(vantage_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_cli
@@ -16,7 +15,11 @@ target_link_libraries(vantage_cli
          vantage::report vantage::loop vantage::sim vantage::vision vantage::servo CLI11::CLI11
          opencv_core vantage_options
   PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
-target_compile_definitions(vantage_cli PRIVATE VANTAGE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
+# build/bin/vantage, so that it finds the bundled data in build/share/vantage/ as an installed
+# <prefix>/bin/vantage finds <prefix>/share/vantage/ (DataDir in cli_util.h).
 add_executable(vantage main.cc)
 target_link_libraries(vantage PRIVATE vantage_cli vantage_options)
+target_compile_definitions(vantage PRIVATE VANTAGE_VERSION="${PROJECT_VERSION}")
+set_target_properties(vantage PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+install(TARGETS vantage RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,10 +10,26 @@
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <system_error>
 
 #include "vantage/core/error.h"
 
 namespace vantage::cli {
+
+std::string DataDir() {
+  std::error_code error;
+  // The real path: a symbolic link to the binary (say /usr/local/bin/vantage -> /opt/...) still
+  // finds the data of the prefix the binary belongs to.
+  const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe", error);
+  VANTAGE_THROW_UNLESS(!error, "the bundled data cannot be found: /proc/self/exe cannot be read ("
+                                   << error.message() << ")");
+  const std::filesystem::path dir = exe.parent_path().parent_path() / "share" / "vantage";
+  VANTAGE_THROW_UNLESS(std::filesystem::is_directory(dir, error),
+                       "the bundled data folder "
+                           << dir.string() << " is missing (../share/vantage from the binary "
+                           << exe.string() << ")");
+  return dir.string();
+}
 
 std::vector<std::string> JoinNegativeValues(int argc, char** argv,
                                             const std::vector<std::string>& value_flags) {
@@ -59,38 +75,6 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
   return values;
 }
 
-namespace {
-
-double Now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-}  // namespace
-
-Progress::Progress(std::string what, long total, bool enabled)
-    : what_(std::move(what)), total_(std::max(1L, total)), terminal_(enabled && ::isatty(2) == 1) {}
-
-void Progress::Update(long done, const std::string& note) {
-  if (!terminal_) return;
-  const double now = Now();
-  if (done < total_ && last_draw_ >= 0.0 && now - last_draw_ < 0.1) return;
-  last_draw_ = now;
-  constexpr int kWidth = 30;
-  const double fraction = std::clamp(static_cast<double>(done) / total_, 0.0, 1.0);
-  const int filled = static_cast<int>(std::lround(fraction * kWidth));
-  std::fprintf(stderr, "\r%s [%s%s] %3d%% %ld/%ld %s\033[K", what_.c_str(),
-               std::string(filled, '#').c_str(), std::string(kWidth - filled, '.').c_str(),
-               static_cast<int>(std::lround(100.0 * fraction)), done, total_, note.c_str());
-  std::fflush(stderr);
-  drawn_ = true;
-}
-
-void Progress::Finish() {
-  if (drawn_) std::fputc('\n', stderr);
-  drawn_ = false;
-}
-
-Progress::~Progress() { Finish(); }
 
 
 }  // namespace vantage::cli

@@ -2,6 +2,7 @@
 // 3 an internal error, 1 anything else.
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
   app.name("vantage");
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("vantage ") + VANTAGE_VERSION);
   vantage::cli::AddPlacementCommand(app);
   vantage::cli::AddScheduleCommand(app);
   vantage::cli::AddRenderCommand(app);
@@ -48,6 +50,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const vantage::InputError& e) {
     std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    // The failed C++ condition is for developers, not on a user's terminal.
+    const char* debug = std::getenv("VANTAGE_DEBUG");
+    if (debug != nullptr && std::string(debug) == "1" && !e.detail().empty()) {
+      std::fprintf(stderr, "vantage: debug: %s\n", e.detail().c_str());
+    }
     return 2;
   } catch (const vantage::InvariantError& e) {
     std::fprintf(stderr, "vantage: %s\n", e.what());

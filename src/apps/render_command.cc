@@ -36,7 +36,7 @@ size_t RobotIndex(const Scenario& scenario, int id) {
   std::string ids;
   for (const RobotSpec& r : scenario.robots)
     ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
-  VANTAGE_THROW_UNLESS(false, "--robot " << id << ": " << scenario.source << " has no robot " << id
+  VANTAGE_THROW("--robot " << id << ": " << scenario.source << " has no robot " << id
                                          << " (robots: " << (ids.empty() ? "none" : ids) << ")");
   return 0;
 }

@@ -13,15 +13,17 @@
 #include <thread>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "cli_util.h"
-#include "simulation.h"
 #include "vantage/core/error.h"
+#include "vantage/io/batch_io.h"
 #include "vantage/io/scenario_io.h"
+#include "vantage/report/run_report.h"
 
 namespace vantage::cli {
 namespace {
+
+using report::SimulationOptions;
+using report::SimulationResult;
 
 struct SimulateFlags {
   std::string scenario;
@@ -40,7 +42,7 @@ struct SimulateFlags {
 
 // The bundled default: the paper's hallway (Fig. 6).
 std::string DefaultScenario() {
-  return std::string(VANTAGE_DATA_DIR) + "/scenarios/paper_fig6_hallway.yaml";
+  return DataDir() + "/scenarios/paper_fig6_hallway.yaml";
 }
 
 void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
@@ -58,78 +60,6 @@ void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
       r.frames_rendered, r.mean_evaluation, 100.0 * r.fraction_above, r.handoffs, r.total_distance,
       r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, o.out.c_str(),
       files.c_str());
-}
-
-// One run of a batch file.
-struct BatchRun {
-  std::string scenario;
-  Policy policy = Policy::kPaper;
-  bool oracle = false;
-  long long seed = -1;
-  double duration = -1.0;
-};
-
-// Batch files (docs/simulate.md): runs: [{scenario, policy, seed, seeds, oracle, duration}],
-// paths relative to the file; `seeds: [a, b]` expands to one run per seed.
-std::vector<BatchRun> LoadBatch(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    VANTAGE_THROW_UNLESS(false, "--batch '" << path << "' cannot be read");
-  } catch (const YAML::ParserException& e) {
-    VANTAGE_THROW_UNLESS(false, path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg);
-  }
-  VANTAGE_THROW_UNLESS(root.IsMap() && root["runs"].IsSequence() && root["runs"].size() > 0,
-                       path << ": expected a mapping with a non-empty list 'runs'");
-  const std::filesystem::path base = std::filesystem::path(path).parent_path();
-  std::vector<BatchRun> runs;
-  for (size_t i = 0; i < root["runs"].size(); ++i) {
-    const YAML::Node n = root["runs"][i];
-    const std::string where =
-        path + ":" + std::to_string(n.Mark().line + 1) + ": runs[" + std::to_string(i) + "]";
-    VANTAGE_THROW_UNLESS(n.IsMap(), where << ": expected a mapping");
-    for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
-      VANTAGE_THROW_UNLESS(key == "scenario" || key == "policy" || key == "seed" ||
-                               key == "seeds" || key == "oracle" || key == "duration",
-                           where << "." << key
-                                 << ": unknown key (known: duration, oracle, policy, scenario, "
-                                    "seed, seeds)");
-    }
-    BatchRun run;
-    VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
-    try {
-      const std::filesystem::path s = n["scenario"].as<std::string>();
-      run.scenario = s.is_absolute() ? s.string() : (base / s).string();
-      if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
-      if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
-      if (n["duration"].IsDefined()) {
-        run.duration = n["duration"].as<double>();
-        VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,
-                             "duration is " << run.duration << " s, expected > 0");
-      }
-      if (n["seed"].IsDefined()) {
-        run.seed = n["seed"].as<long long>();
-        VANTAGE_THROW_UNLESS(run.seed >= 0, "seed is " << run.seed << ", expected >= 0");
-      }
-      if (n["seeds"].IsDefined()) {
-        for (const auto& seed : n["seeds"]) {
-          BatchRun copy = run;
-          copy.seed = seed.as<long long>();
-          VANTAGE_THROW_UNLESS(copy.seed >= 0, "seeds: " << copy.seed << " is negative");
-          runs.push_back(copy);
-        }
-        continue;
-      }
-    } catch (const YAML::Exception& e) {
-      VANTAGE_THROW_UNLESS(false, where << ": " << e.msg);
-    } catch (const InputError& e) {
-      VANTAGE_THROW_UNLESS(false, where << ": " << e.what());
-    }
-    runs.push_back(run);
-  }
-  return runs;
 }
 
 void RunBatch(const SimulateFlags& f) {
@@ -152,14 +82,14 @@ void RunBatch(const SimulateFlags& f) {
       try {
         SimulationOptions o;
         o.out = f.out + "/run_" + std::to_string(i);
-        o.policy = runs[i].policy;
-        o.oracle = runs[i].oracle;
+        o.loop.policy = runs[i].policy;
+        o.loop.oracle = runs[i].oracle;
         o.seed = runs[i].seed;
         o.duration = runs[i].duration;
         o.video = !f.no_video;
         o.plots = !f.no_plots;
         o.progress = false;
-        const SimulationResult r = RunSimulation(scenarios[i], o);
+        const SimulationResult r = report::Simulate(scenarios[i], o);
         char row[1024];
         std::snprintf(row, sizeof(row),
                       "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f", i,
@@ -203,15 +133,15 @@ void Run(const SimulateFlags& f) {
   const Scenario scenario = LoadScenario(f.scenario.empty() ? DefaultScenario() : f.scenario);
   SimulationOptions o;
   o.out = f.out;
-  o.policy = ParsePolicy(f.policy);
-  o.oracle = f.oracle;
+  o.loop.policy = ParsePolicy(f.policy);
+  o.loop.oracle = f.oracle;
   o.video = !f.no_video;
   o.plots = !f.no_plots;
   o.duration = f.duration;
   o.seed = f.seed;
   o.snapshot = f.snapshot;
-  o.no_roi = f.no_roi;
-  PrintResult(RunSimulation(scenario, o), o);
+  o.loop.no_roi = f.no_roi;
+  PrintResult(report::Simulate(scenario, o), o);
 }
 
 }  // namespace

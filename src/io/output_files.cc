@@ -25,7 +25,7 @@ void RenameInto(const std::string& temp, const std::string& path) {
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
     const int error = errno;
     std::remove(temp.c_str());
-    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': " << std::strerror(error));
+    VANTAGE_THROW("cannot write '" << path << "': " << std::strerror(error));
   }
 }
 }  // namespace
@@ -38,7 +38,7 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   const bool closed = std::fclose(file) == 0;
   if (!written || !closed) {
     std::remove(temp.c_str());
-    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "' (disk full?)");
+    VANTAGE_THROW("cannot write '" << path << "' (disk full?)");
   }
   RenameInto(temp, path);
 }
@@ -50,7 +50,7 @@ void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
     written = cv::imwrite(temp, image);
   } catch (const cv::Exception& e) {
     std::remove(temp.c_str());
-    VANTAGE_THROW_UNLESS(false, "cannot write '" << path << "': " << e.what());
+    VANTAGE_THROW("cannot write '" << path << "': " << e.what());
   }
   if (!written) std::remove(temp.c_str());
   VANTAGE_THROW_UNLESS(written, "cannot write '" << path << "'");

@@ -13,7 +13,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/numbers.h"
 
-namespace vantage::cli {
+namespace vantage::report {
 namespace {
 
 // Sub-pixel bits for OpenCV's drawing calls: coordinates are passed times 16.
@@ -470,4 +470,4 @@ void VideoSink::Discard() noexcept {
   std::filesystem::remove(temp_path_, error);
 }
 
-}  // namespace vantage::cli
+}  // namespace vantage::report

@@ -17,7 +17,7 @@ const char* PolicyName(Policy policy) { return policy == Policy::kPaper ? "paper
 Policy ParsePolicy(const std::string& text) {
   if (text == "paper") return Policy::kPaper;
   if (text == "balanced") return Policy::kBalanced;
-  VANTAGE_THROW_UNLESS(false, "policy is '" << text << "', expected 'paper' or 'balanced'");
+  VANTAGE_THROW("policy is '" << text << "', expected 'paper' or 'balanced'");
   return Policy::kPaper;
 }
 

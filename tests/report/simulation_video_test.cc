@@ -22,7 +22,7 @@
 #include "support/input_error.h"
 #include "vantage/core/geometry.h"
 
-namespace vantage::cli {
+namespace vantage::report {
 namespace {
 
 using ::testing::HasSubstr;
@@ -365,4 +365,4 @@ TEST(SimulationVideoExample, HallwayFrameAndTiming) {
 }
 
 }  // namespace
-}  // namespace vantage::cli
+}  // namespace vantage::report

@@ -1,3 +1,3 @@
 # vantage::apriltag: libapriltag's tag families by name (header-only).
 vantage_module(apriltag HEADER_ONLY
-  PUBLIC PkgConfig::APRILTAG ${APRILTAG_UTILS_LIB})
+  PUBLIC PkgConfig::APRILTAG apriltag::utils)

@@ -16,7 +16,7 @@
 
 #include "vantage/core/geometry.h"
 
-namespace vantage::cli {
+namespace vantage::report {
 
 /// A camera robot as the top-down view draws it.
 struct CanvasRobot {
@@ -130,4 +130,4 @@ class VideoSink {
   bool finished_ = false;
 };
 
-}  // namespace vantage::cli
+}  // namespace vantage::report

@@ -1,0 +1,73 @@
+#include "vantage/io/batch_io.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include "vantage/core/error.h"
+
+namespace vantage {
+
+std::vector<BatchRun> LoadBatch(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    VANTAGE_THROW("--batch '" << path << "' cannot be read");
+  } catch (const YAML::ParserException& e) {
+    VANTAGE_THROW(path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg);
+  }
+  VANTAGE_THROW_UNLESS(root.IsMap() && root["runs"].IsSequence() && root["runs"].size() > 0,
+                       path << ": expected a mapping with a non-empty list 'runs'");
+  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  std::vector<BatchRun> runs;
+  for (size_t i = 0; i < root["runs"].size(); ++i) {
+    const YAML::Node n = root["runs"][i];
+    const std::string where =
+        path + ":" + std::to_string(n.Mark().line + 1) + ": runs[" + std::to_string(i) + "]";
+    VANTAGE_THROW_UNLESS(n.IsMap(), where << ": expected a mapping");
+    for (const auto& kv : n) {
+      const std::string key = kv.first.as<std::string>();
+      VANTAGE_THROW_UNLESS(key == "scenario" || key == "policy" || key == "seed" ||
+                               key == "seeds" || key == "oracle" || key == "duration",
+                           where << "." << key
+                                 << ": unknown key (known: duration, oracle, policy, scenario, "
+                                    "seed, seeds)");
+    }
+    BatchRun run;
+    VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
+    try {
+      const std::filesystem::path s = n["scenario"].as<std::string>();
+      run.scenario = s.is_absolute() ? s.string() : (base / s).string();
+      if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
+      if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
+      if (n["duration"].IsDefined()) {
+        run.duration = n["duration"].as<double>();
+        VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,
+                             "duration is " << run.duration << " s, expected > 0");
+      }
+      if (n["seed"].IsDefined()) {
+        run.seed = n["seed"].as<long long>();
+        VANTAGE_THROW_UNLESS(run.seed >= 0, "seed is " << run.seed << ", expected >= 0");
+      }
+      if (n["seeds"].IsDefined()) {
+        for (const auto& seed : n["seeds"]) {
+          BatchRun copy = run;
+          copy.seed = seed.as<long long>();
+          VANTAGE_THROW_UNLESS(copy.seed >= 0, "seeds: " << copy.seed << " is negative");
+          runs.push_back(copy);
+        }
+        continue;
+      }
+    } catch (const YAML::Exception& e) {
+      VANTAGE_THROW(where << ": " << e.msg);
+    } catch (const InputError& e) {
+      VANTAGE_THROW(where << ": " << e.what());
+    }
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+}  // namespace vantage

@@ -1,0 +1,136 @@
+// The act stage: servo inputs from the estimates and each camera's own view, robot commands.
+
+#include "vantage/core/error.h"
+#include "vantage/loop/stages.h"
+
+namespace vantage::loop {
+namespace {
+
+// The other robots as moving discs for robot i's navigation layer.
+std::vector<servo::DiscObstacle> OtherRobots(const LoopSetup& setup, const LoopState& state,
+                                             size_t i) {
+  std::vector<servo::DiscObstacle> others;
+  for (size_t j = 0; j < state.world.robots.size(); ++j) {
+    if (j == i) continue;
+    servo::DiscObstacle other;
+    other.position = state.world.robots[j].base.position();
+    other.radius = setup.config.robot_radius;
+    other.velocity = state.world.robots[j].velocity_W;
+    other.max_acceleration = setup.scenario.robots[j].max_acceleration;
+    others.push_back(other);
+  }
+  return others;
+}
+
+// The goal of a robot tracking `job`: the scheduler's camera goal, the group's estimates, and
+// the aim point at their centroid (the goal's position when none is estimated).
+servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
+                              const std::vector<TargetEstimate>& estimates) {
+  servo::ServoGoal goal;
+  goal.camera_goal = job.goal;
+  Vector2 centroid = Vector2::Zero();
+  int n = 0;
+  for (int id : job.target_ids) {
+    for (const TargetEstimate& e : estimates) {
+      if (e.id != id) continue;
+      goal.targets.push_back(servo::GoalTarget{id, e.pose, e.velocity});
+      centroid += e.pose.position();
+      ++n;
+    }
+  }
+  goal.aim_W = n > 0 ? Vector2(centroid / n) : job.goal.position();
+  goal.aim_height = job.target_ids.empty() ? 1.0 : setup.aim_height.at(job.target_ids[0]);
+  return goal;
+}
+
+}  // namespace
+
+std::optional<servo::VisualMeasurement> GroupMeasurement(const LoopSetup& setup,
+                                                         const std::vector<int>& group,
+                                                         const CameraFrame& frame) {
+  if (!frame.captured) return std::nullopt;
+  Vector2 sum = Vector2::Zero();
+  int seen = 0;
+  double depth = 0.0;
+  std::optional<Eigen::Isometry3d> X_CG;
+  int seen_id = 0;
+  for (int id : group) {
+    std::optional<Eigen::Isometry3d> pose;
+    for (const auto& [target_id, X] : frame.seen) {
+      if (target_id == id) pose = X;
+    }
+    if (!pose) continue;
+    const Eigen::Vector3d p_C = *pose * Eigen::Vector3d(0.0, 0.0, setup.aim_height.at(id));
+    if (p_C.z() <= 0.05) continue;
+    sum += Vector2(p_C.x() / p_C.z(), p_C.y() / p_C.z());
+    depth += p_C.z();
+    if (!X_CG) {
+      X_CG = *pose;
+      seen_id = id;
+    }
+    ++seen;
+  }
+  if (seen == 0) return std::nullopt;
+  servo::VisualMeasurement m;
+  m.target_id = seen_id;
+  m.center = sum / seen;
+  m.depth = depth / seen;
+  if (seen_id == group[0]) m.X_CG = X_CG;
+  return m;
+}
+
+sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& command) {
+  sim::RobotCommand rc;
+  rc.robot_id = robot_id;
+  rc.velocity_W = command.velocity_W;
+  rc.forward_speed = command.forward_speed;
+  rc.turn_rate = command.turn_rate;
+  rc.pan_rate = command.pan_rate;
+  rc.camera_on = command.camera_on;
+  return rc;
+}
+
+ActOutput Act(const LoopSetup& setup, const LoopState& state,
+              const std::vector<TargetEstimate>& estimates, const std::vector<CameraFrame>& frames,
+              const std::vector<Eigen::Isometry3d>& X_WC) {
+  const size_t n = setup.scenario.robots.size();
+  VANTAGE_THROW_UNLESS(frames.size() == n && X_WC.size() == n,
+                       "act: " << frames.size() << " frames and " << X_WC.size()
+                               << " camera poses for " << n << " robots");
+  ActOutput out;
+  out.servo = state.servo;
+  out.command = state.command;
+  for (size_t i = 0; i < n; ++i) {
+    const RobotSpec& spec = setup.scenario.robots[i];
+    const sim::RobotWorldState& r = state.world.robots[i];
+    servo::ServoInput in;
+    in.base = r.base;
+    in.pan = r.pan;
+    in.velocity_W = r.velocity_W;
+    in.forward_speed = r.forward_speed;
+    in.others = OtherRobots(setup, state, i);
+    const Assignment* job = state.decided ? AssignmentOf(state.decision, spec.id) : nullptr;
+    if (r.charge <= 0.0 || !state.decided) {
+      in.mode = servo::ServoMode::kIdle;  // empty, or surveying until the first decision
+    } else if (!job) {
+      in.mode = servo::ServoMode::kReleased;
+    } else {
+      in.mode = servo::ServoMode::kTrack;
+      in.goal = TrackingGoal(setup, *job, estimates);
+      in.measurement = GroupMeasurement(setup, job->target_ids, frames[i]);
+    }
+    const servo::ServoOutput step = servo::ServoStep(setup.servo, spec, setup.scenario.region,
+                                                     state.servo[i], in, setup.dt);
+    out.servo[i] = step.next;
+    servo::ServoCommand command = step.command;
+    if (!state.decided && r.charge > 0.0) {  // survey before the first decision
+      command.camera_on = true;
+      command.frame_rate = setup.scenario.frame_rate;
+    }
+    out.command[i] = command;
+    out.robot_commands.push_back(ToRobotCommand(spec.id, command));
+  }
+  return out;
+}
+
+}  // namespace vantage::loop

@@ -1,0 +1,209 @@
+#pragma once
+
+/// @file
+/// The closed loop of vantage as a library. A run is a fixed `LoopSetup` (the scenario and what
+/// follows from it), a `LoopState` value, and `Step`, which takes the state and returns the next
+/// one with a `StepRecord` of what happened. A step is a sequence of named stages with typed
+/// inputs and outputs (vantage/loop/stages.h):
+///
+///   sense     render every camera due this step and detect its tags (or, as an oracle, read
+///             which targets each camera sees from the truth)
+///   estimate  fuse the cameras' measurements in the tracker (or take the true states)
+///   decide    run the scheduler every period dT; the events are the diff of two decisions
+///   act       servo inputs from the estimates and the camera's own view; robot commands
+///   world     the simulator steps
+///   measure   what the step achieved, against the truth: each camera's E, contacts, errors
+///
+/// Recorders (vantage/report/run_report.h) consume the records; nothing here writes a file.
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "vantage/core/camera.h"
+#include "vantage/model/scenario.h"
+#include "vantage/model/tag_bundle.h"
+#include "vantage/schedule/metrics.h"
+#include "vantage/schedule/scheduler.h"
+#include "vantage/servo/servo.h"
+#include "vantage/sim/renderer.h"
+#include "vantage/sim/world.h"
+#include "vantage/vision/observe.h"
+#include "vantage/vision/tracker.h"
+
+namespace vantage::loop {
+
+/// How to run the loop. Plain value; the defaults are `vantage simulate`'s.
+struct LoopConfig {
+  Policy policy = Policy::kPaper;  ///< scheduling policy
+  /// Ground-truth target estimates and views instead of vision (for comparison); nothing is
+  /// rendered except frames a recorder asks for. Faster, and blind to every vision error.
+  bool oracle = false;
+  /// Detect in whole frames only (no search regions around the tracker's predictions): slower
+  /// (7.3 against 5.8 ms of vision per step in the hallway), finds new tags in every frame.
+  bool no_roi = false;
+  /// Robots are discs of this radius (m) for contacts and the navigation layer. Larger keeps
+  /// robots further apart and blocks narrow passages.
+  double robot_radius = 0.3;
+  /// A tracking camera searches its regions of interest, with a full-frame pass every so many
+  /// frames (>= 1): fewer finds tags the regions miss later, more costs detection time.
+  int full_frame_every = 10;
+  /// The predicted tag boxes are grown by this margin (px): a target walking 1 m/s 2 m away
+  /// moves ~10 px a frame at fx = 600. Smaller is faster and loses fast targets.
+  double roi_margin_px = 40.0;
+};
+
+/// What a run keeps fixed: the scenario and everything derived from it once. Plain value.
+struct LoopSetup {
+  Scenario scenario;                  ///< with the run's duration and seed applied
+  LoopConfig config;                  ///< as given
+  CameraModel camera;                 ///< every robot's camera (intrinsics and distortion)
+  double fov = 0.0;                   ///< horizontal field of view (rad)
+  double dt = 0.0;                    ///< step (s), 1 / parameters.rate
+  int steps = 0;                      ///< steps in the run
+  SchedulerConfig scheduler;          ///< policy, evaluation with the camera's fov, dT
+  servo::ServoConfig servo;           ///< frame rates and robot radius from the scenario
+  vision::TrackerConfig tracker;      ///< defaults
+  std::vector<TagBundle> bundles;     ///< one per target
+  std::vector<std::string> families;  ///< tag families of the bundles, sorted, unique
+  std::map<int, double> aim_height;   ///< target id -> height of its aim point (m)
+};
+
+/// The setup of `scenario` run with `config`; `duration` (s) and `seed` replace the scenario's
+/// when >= 0.
+/// @throws InputError for a scenario the loop cannot run (no camera section, no robots) or a
+/// duration that is not > 0, naming the value.
+LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, double duration = -1.0,
+                        long long seed = -1);
+
+/// The loop's state between steps. Plain value.
+struct LoopState {
+  int step = 0;                                ///< steps taken
+  sim::WorldState world;                       ///< the simulated world (robots and targets)
+  vision::TrackerState tracker;                ///< the multi-camera tracker
+  SchedulerMemory memory;                      ///< the scheduler's hysteresis
+  Decision decision;                           ///< the latest decision (empty before the first)
+  bool decided = false;                        ///< whether a decision was made yet
+  double next_schedule = 0.0;                  ///< time of the next decision (s)
+  std::vector<servo::ControllerState> servo;   ///< per robot, scenario order
+  std::vector<servo::ServoCommand> command;    ///< the last command per robot
+  std::vector<long> frames;                    ///< frames captured per robot
+  std::vector<int> since_full;                 ///< region-of-interest frames since a full one
+  std::vector<bool> missed;                    ///< a group target was missed in the last frame
+  std::map<int, int> observer;                 ///< target id -> robot id in the latest decision
+  std::map<int, bool> target_known;            ///< target id -> tracked and not lost
+  std::map<int, Pose2> predicted;              ///< estimates predicted to this step (m, rad)
+  std::vector<bool> blocked;                   ///< robot stopped by an obstacle last step
+};
+
+/// The state at t = 0: the world at its start, every camera surveying at the full frame rate
+/// with the pan still until the first decision.
+LoopState StartLoop(const LoopSetup& setup);
+
+/// Something the run did that a person wants in a log. Plain value.
+struct LoopEvent {
+  double time = 0.0;         ///< s
+  std::string kind;          ///< assign, release, handoff, camera_count, target_found, ...
+  int robot_id = 0;          ///< the robot concerned, 0 for none
+  std::vector<int> targets;  ///< the targets concerned
+  std::string detail;        ///< human-readable particulars
+};
+
+/// What one camera did in a step. Plain value.
+struct CameraFrame {
+  bool captured = false;                 ///< the camera was due and took a frame
+  vision::FrameObservation observation;  ///< what vision found (empty for the oracle)
+  /// The targets the camera sees, with X_CG (m): vision's best hypothesis per observed target,
+  /// or the truth for those in the field of view and line of sight (oracle).
+  std::vector<std::pair<int, Eigen::Isometry3d>> seen;
+  cv::Mat image;  ///< the rendered frame, kept only when the step asked for images
+};
+
+/// How much each stage cost in a step (s of wall time).
+struct StageCost {
+  double render = 0.0, vision = 0.0, tracker = 0.0, scheduler = 0.0, servo = 0.0, world = 0.0;
+};
+
+/// One robot's part of a step record. Plain value.
+struct RobotRecord {
+  bool assigned = false;  ///< it has targets in the decision
+  double e_true = 0.0;    ///< E of its group from the true poses (when assigned)
+  double e_est = 0.0;     ///< E of its group from the estimates (when assigned)
+};
+
+/// Everything a recorder needs of one step. Plain value.
+struct StepRecord {
+  int step = 0;                           ///< index of the step (0 first)
+  double time_before = 0.0;               ///< the step's start (s)
+  double time = 0.0;                      ///< the step's end, the world's new time (s)
+  sim::WorldState world;                  ///< the world at `time`
+  sim::GroundTruth truth_before;          ///< the truth at time_before
+  sim::GroundTruth truth;                 ///< the truth at `time`
+  Decision decision;                      ///< in force after this step's decide stage
+  bool decided_now = false;               ///< the scheduler ran this step
+  double schedule_time = 0.0;             ///< the time of the latest decision (s)
+  std::vector<TargetEstimate> estimates;  ///< the estimates the step decided and acted on
+  std::vector<servo::ServoCommand> command;  ///< per robot
+  std::vector<CameraFrame> frames;           ///< per robot
+  std::vector<RobotRecord> robots;           ///< per robot
+  MetricsSample sample;                      ///< E per target (best camera), distances, energy
+  std::vector<LoopEvent> events;             ///< in the order they happened
+  std::vector<double> facing_errors;         ///< |estimate - truth| of facing (rad), vision only
+  long frames_rendered = 0;                  ///< this step
+  long frames_processed = 0;                 ///< this step
+  StageCost cost;                            ///< this step
+};
+
+/// What a caller asks of one step beyond the loop itself.
+struct StepRequest {
+  /// Render (even as an oracle) and keep every captured camera image in the record, e.g. for a
+  /// video frame.
+  bool keep_images = false;
+};
+
+/// Objects with buffers and contexts that a step uses but that are not state: the renderer and
+/// the tag detectors. Owned by the caller, one per run (not thread-safe).
+class Perception {
+ public:
+  /// Detectors for every family of the setup; a renderer when `render` (an oracle run that keeps
+  /// no images needs none).
+  /// @throws InputError when OSMesa cannot be loaded.
+  Perception(const LoopSetup& setup, bool render);
+  ~Perception();
+  Perception(Perception&&) noexcept;
+  Perception& operator=(Perception&&) noexcept;
+
+  /// The renderer; throws InputError when this Perception was made without one.
+  sim::Renderer& renderer();
+  /// The full-resolution detector of `family` (tracking cameras).
+  const vision::TagDetector& detector(const std::string& family) const;
+  /// The decimated detector of `family` (released cameras only have to notice targets).
+  const vision::TagDetector& survey_detector(const std::string& family) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The next state and what happened.
+struct StepResult {
+  LoopState next;     ///< the state after the step
+  StepRecord record;  ///< the step's record
+};
+
+/// One step of the loop: sense, estimate, decide, act, world, measure.
+/// @throws InputError as the stages (e.g. an unreadable scenario state).
+StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                const StepRequest& request = {});
+
+/// Whether the loop has run all the setup's steps.
+inline bool Finished(const LoopSetup& setup, const LoopState& state) {
+  return state.step >= setup.steps;
+}
+
+}  // namespace vantage::loop

@@ -1,0 +1,146 @@
+#pragma once
+
+/// @file
+/// The stages of one loop step (vantage/loop/loop.h), each a function of typed inputs to a typed
+/// output, so each can be tested and replaced alone. `Step` calls them in this order.
+
+#include <map>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "vantage/loop/loop.h"
+
+namespace vantage::loop {
+
+// ---- sense -----------------------------------------------------------------------------------
+
+/// The one place that decides what each camera captures: whether camera i is due at `step`
+/// (its commanded frame rate, staggered by robot so released cameras do not all capture in the
+/// same step; never with the camera off or the battery empty).
+std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state);
+
+/// Inputs of the sense stage.
+struct SenseInput {
+  /// X_WC of each robot's camera (m), scenario order: where perception believes each camera is.
+  /// The simulator's truth today; an estimated pose can replace it.
+  std::vector<Eigen::Isometry3d> X_WC;
+  std::vector<bool> due;     ///< CamerasDue
+  bool keep_images = false;  ///< render and keep the images of captured cameras
+  /// The truth, for oracle views only (InView from the true poses); ignored otherwise.
+  const sim::GroundTruth* oracle_truth = nullptr;
+};
+
+/// What the cameras said.
+struct SenseOutput {
+  std::vector<CameraFrame> frames;                     ///< per robot
+  std::vector<vision::TargetMeasurement> measurements;  ///< for the tracker, every camera
+  std::vector<int> since_full;                         ///< next LoopState::since_full
+  std::vector<bool> missed;                            ///< next LoopState::missed
+  long frames_rendered = 0;                            ///< images rendered
+  long frames_processed = 0;                           ///< images through vision
+  double render_s = 0.0, vision_s = 0.0;               ///< wall time (s)
+};
+
+/// Renders the due cameras (when vision needs them or images are kept) and runs vision on them:
+/// tracking cameras search regions around the predicted targets (with a full-frame pass every
+/// LoopConfig::full_frame_every frames and after a miss), released ones a decimated full frame.
+/// @throws InputError as the renderer or the detector.
+SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                  const SenseInput& input);
+
+/// Whether a target at p_WG (m) is in the camera's horizontal field of view `fov` (rad) and line
+/// of sight, for a camera at X_WC.
+bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG);
+
+// ---- estimate --------------------------------------------------------------------------------
+
+/// What the tracker (or the oracle) makes of the measurements.
+struct EstimateOutput {
+  vision::TrackerState tracker;           ///< next tracker state
+  std::vector<TargetEstimate> estimates;  ///< the targets known at the step's start
+  std::map<int, bool> target_known;       ///< next LoopState::target_known
+  std::map<int, Pose2> predicted;         ///< the estimates predicted one step ahead
+  std::vector<LoopEvent> events;          ///< target_found, target_lost
+};
+
+/// Fuses `measurements` in the tracker at the state's time (or takes the true target states
+/// from `state.world` as an oracle) and predicts the estimates to the next step for the search
+/// regions.
+EstimateOutput Estimate(const LoopSetup& setup, const LoopState& state,
+                        const std::vector<vision::TargetMeasurement>& measurements);
+
+// ---- decide ----------------------------------------------------------------------------------
+
+/// The scheduler's part of a step.
+struct DecideOutput {
+  bool decided_now = false;       ///< the period came round
+  Decision decision;              ///< in force after the stage
+  SchedulerMemory memory;         ///< next memory
+  double next_schedule = 0.0;     ///< next decision time (s)
+  std::map<int, int> observer;    ///< target id -> robot id
+  std::vector<LoopEvent> events;  ///< the diff against the previous decision
+  int handoffs = 0;               ///< targets that changed robots
+};
+
+/// Every period dT: the scheduler on the estimates it can place (inside the region, clear of
+/// obstacles), or every robot released when there are none.
+DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
+                    const std::vector<TargetEstimate>& estimates);
+
+/// The events that going from `before` (nullptr: no decision yet) to `after` implies at `time`
+/// (s): camera_count, assign, handoff (against `observer_before`), release, in that order.
+std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const Decision& after,
+                                      const std::map<int, int>& observer_before);
+
+/// The assignment of `robot_id` in `decision`, or nullptr.
+const Assignment* AssignmentOf(const Decision& decision, int robot_id);
+
+// ---- act -------------------------------------------------------------------------------------
+
+/// The servo's part of a step.
+struct ActOutput {
+  std::vector<servo::ControllerState> servo;    ///< next controller states
+  std::vector<servo::ServoCommand> command;     ///< per robot
+  std::vector<sim::RobotCommand> robot_commands;  ///< what the world executes
+};
+
+/// One servo step per robot: idle before the first decision or with an empty battery, released
+/// without targets, tracking its group otherwise, aimed from the estimates and measured in its
+/// own camera's view (`frames`, with the camera poses X_WC (m)).
+/// @throws InputError as servo::ServoStep.
+ActOutput Act(const LoopSetup& setup, const LoopState& state,
+              const std::vector<TargetEstimate>& estimates, const std::vector<CameraFrame>& frames,
+              const std::vector<Eigen::Isometry3d>& X_WC);
+
+/// The image measurement of a robot's group: the mean normalised image point and depth of the
+/// group's targets that its camera sees, with the pose of the first seen one; none when it sees
+/// none of them.
+std::optional<servo::VisualMeasurement> GroupMeasurement(const LoopSetup& setup,
+                                                         const std::vector<int>& group,
+                                                         const CameraFrame& frame);
+
+/// The robot commands the world executes for the servo commands.
+sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& command);
+
+// ---- measure ---------------------------------------------------------------------------------
+
+/// What the step achieved, against the truth.
+struct MeasureOutput {
+  MetricsSample sample;               ///< per target E (best camera) and observed, per robot
+  std::vector<RobotRecord> robots;    ///< per robot
+  std::vector<bool> blocked;          ///< next LoopState::blocked
+  std::vector<LoopEvent> events;      ///< blocked, contact
+  std::vector<double> facing_errors;  ///< vision only (rad)
+};
+
+/// Compares the world before and after the step and the estimates with the truth: each camera's
+/// E of its group (true and estimated), each target's best E, robots stopped by obstacles or
+/// touching each other, and the facing error of every estimate.
+MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
+                      const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
+                      const Decision& decision, const std::vector<TargetEstimate>& estimates,
+                      const std::vector<sim::RobotCommand>& commands, int handoffs);
+
+}  // namespace vantage::loop

@@ -1,0 +1,202 @@
+#include "vantage/loop/loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <utility>
+
+#include "vantage/core/error.h"
+#include "vantage/loop/stages.h"
+#include "vantage/sim/renderer.h"
+
+namespace vantage::loop {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, double duration,
+                        long long seed) {
+  LoopSetup setup;
+  setup.scenario = scenario;
+  setup.config = config;
+  ScenarioParameters& parameters = setup.scenario.parameters;
+  if (duration >= 0.0) {
+    VANTAGE_THROW_UNLESS(std::isfinite(duration) && duration > 0.0,
+                         "--duration is " << duration << " s, expected > 0");
+    parameters.duration = duration;
+  }
+  if (seed >= 0) parameters.seed = static_cast<std::uint32_t>(seed);
+  VANTAGE_THROW_UNLESS(scenario.camera.has_value(),
+                       scenario.source << " has no camera section; simulate renders the cameras");
+  VANTAGE_THROW_UNLESS(!scenario.robots.empty(), scenario.source << " has no robots");
+  VANTAGE_THROW_UNLESS(config.full_frame_every >= 1,
+                       "full_frame_every is " << config.full_frame_every << ", expected >= 1");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.roi_margin_px) && config.roi_margin_px >= 0.0,
+                       "roi_margin_px is " << config.roi_margin_px << " px, expected >= 0");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
+                       "robot_radius is " << config.robot_radius << " m, expected > 0");
+
+  setup.camera = CameraModel{*scenario.camera, scenario.camera_distortion};
+  setup.fov = HorizontalFov(*scenario.camera);
+  setup.dt = 1.0 / parameters.rate;
+  setup.steps = static_cast<int>(std::ceil(parameters.duration * parameters.rate - 1e-9));
+
+  setup.scheduler.policy = config.policy;
+  setup.scheduler.evaluation = parameters.evaluation;
+  setup.scheduler.evaluation.fov = setup.fov;
+  setup.scheduler.threshold = parameters.threshold;
+  setup.scheduler.period = parameters.period;
+  Validate(setup.scheduler);
+  setup.servo.tracking_frame_rate = scenario.frame_rate;
+  setup.servo.released_frame_rate = scenario.released_frame_rate;
+  setup.servo.navigation.robot_radius = config.robot_radius;
+  servo::Validate(setup.servo);
+
+  setup.bundles = BundlesFromScenario(setup.scenario);
+  std::set<std::string> families;
+  for (const TagBundle& b : setup.bundles) families.insert(b.family);
+  setup.families.assign(families.begin(), families.end());
+  // The height of each target's aim point: its first tag's centre.
+  for (const TargetSpec& t : scenario.targets) {
+    setup.aim_height[t.id] = t.body.tags.empty() ? 1.0 : t.body.tags[0].center_height;
+  }
+  return setup;
+}
+
+LoopState StartLoop(const LoopSetup& setup) {
+  const size_t n = setup.scenario.robots.size();
+  LoopState state;
+  state.world = sim::StartWorld(setup.scenario);
+  state.servo.resize(n);
+  state.command.resize(n);
+  state.frames.assign(n, 0);
+  state.since_full.assign(n, 0);
+  state.missed.assign(n, true);
+  state.blocked.assign(n, false);
+  // Before the first decision every camera surveys at the full frame rate, pan still.
+  for (servo::ServoCommand& c : state.command) {
+    c.camera_on = true;
+    c.frame_rate = setup.scenario.frame_rate;
+  }
+  return state;
+}
+
+struct Perception::Impl {
+  std::unique_ptr<sim::Renderer> renderer;
+  std::map<std::string, vision::TagDetector> detectors, survey_detectors;
+};
+
+Perception::Perception(const LoopSetup& setup, bool render) : impl_(std::make_unique<Impl>()) {
+  for (const std::string& family : setup.families) {
+    vision::DetectorConfig c;
+    c.family = family;
+    impl_->detectors.emplace(family, vision::TagDetector(c));
+    c.decimate = 2.0;
+    impl_->survey_detectors.emplace(family, vision::TagDetector(c));
+  }
+  if (render) impl_->renderer = std::make_unique<sim::Renderer>(setup.camera.intrinsics);
+}
+
+Perception::~Perception() = default;
+Perception::Perception(Perception&&) noexcept = default;
+Perception& Perception::operator=(Perception&&) noexcept = default;
+
+sim::Renderer& Perception::renderer() {
+  VANTAGE_THROW_UNLESS(impl_->renderer != nullptr,
+                       "this run was set up without a renderer (an oracle run keeping no images)");
+  return *impl_->renderer;
+}
+
+const vision::TagDetector& Perception::detector(const std::string& family) const {
+  const auto it = impl_->detectors.find(family);
+  VANTAGE_THROW_UNLESS(it != impl_->detectors.end(), "no detector for tag family " << family);
+  return it->second;
+}
+
+const vision::TagDetector& Perception::survey_detector(const std::string& family) const {
+  const auto it = impl_->survey_detectors.find(family);
+  VANTAGE_THROW_UNLESS(it != impl_->survey_detectors.end(),
+                       "no detector for tag family " << family);
+  return it->second;
+}
+
+StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                const StepRequest& request) {
+  StepResult result;
+  LoopState& next = result.next;
+  StepRecord& record = result.record;
+  next = state;
+  record.step = state.step;
+  record.time_before = state.world.time;
+  record.truth_before = sim::MakeGroundTruth(setup.scenario, state.world);
+
+  SenseInput sense_in;
+  for (const sim::RobotTruth& r : record.truth_before.robots) sense_in.X_WC.push_back(r.X_WC);
+  sense_in.due = CamerasDue(setup, state);
+  sense_in.keep_images = request.keep_images;
+  sense_in.oracle_truth = &record.truth_before;
+  SenseOutput sensed = Sense(setup, perception, state, sense_in);
+  for (size_t i = 0; i < sense_in.due.size(); ++i) next.frames[i] += sense_in.due[i] ? 1 : 0;
+  next.since_full = sensed.since_full;
+  next.missed = sensed.missed;
+
+  auto t0 = Clock::now();
+  EstimateOutput estimated = Estimate(setup, state, sensed.measurements);
+  next.tracker = std::move(estimated.tracker);
+  next.target_known = std::move(estimated.target_known);
+  next.predicted = std::move(estimated.predicted);
+  record.cost.tracker = Seconds(Clock::now() - t0);
+
+  t0 = Clock::now();
+  DecideOutput decided = Decide(setup, state, estimated.estimates);
+  next.decision = decided.decision;
+  next.decided = state.decided || decided.decided_now;
+  next.memory = std::move(decided.memory);
+  next.next_schedule = decided.next_schedule;
+  next.observer = std::move(decided.observer);
+  record.cost.scheduler = Seconds(Clock::now() - t0);
+
+  t0 = Clock::now();
+  ActOutput acted = Act(setup, next, estimated.estimates, sensed.frames, sense_in.X_WC);
+  next.servo = std::move(acted.servo);
+  next.command = acted.command;
+  record.cost.servo = Seconds(Clock::now() - t0);
+
+  t0 = Clock::now();
+  auto [world, truth] = sim::StepWorld(state.world, setup.scenario, acted.robot_commands, setup.dt);
+  next.world = std::move(world);
+  record.cost.world = Seconds(Clock::now() - t0);
+
+  MeasureOutput measured =
+      Measure(setup, state, next.world, record.truth_before, truth, next.decision,
+              estimated.estimates, acted.robot_commands, decided.handoffs);
+  next.blocked = measured.blocked;
+  next.step = state.step + 1;
+
+  record.time = next.world.time;
+  record.world = next.world;
+  record.truth = std::move(truth);
+  record.decision = next.decision;
+  record.decided_now = decided.decided_now;
+  record.schedule_time = next.next_schedule - setup.scenario.parameters.period;
+  record.estimates = std::move(estimated.estimates);
+  record.command = std::move(acted.command);
+  record.frames = std::move(sensed.frames);
+  record.robots = std::move(measured.robots);
+  record.sample = std::move(measured.sample);
+  for (auto* events : {&estimated.events, &decided.events, &measured.events}) {
+    for (LoopEvent& e : *events) record.events.push_back(std::move(e));
+  }
+  record.facing_errors = std::move(measured.facing_errors);
+  record.frames_rendered = sensed.frames_rendered;
+  record.frames_processed = sensed.frames_processed;
+  record.cost.render = sensed.render_s;
+  record.cost.vision = sensed.vision_s;
+  return result;
+}
+
+}  // namespace vantage::loop

@@ -1,0 +1,116 @@
+// The measure stage: what a step achieved, against the truth.
+
+#include <cmath>
+
+#include "vantage/core/error.h"
+#include "vantage/loop/stages.h"
+#include "vantage/placement/evaluation.h"
+
+namespace vantage::loop {
+namespace {
+
+// Robot i stopped at an obstacle (asked to move, stood still) or came into contact with a robot
+// it was clear of before: the events, and whether it is blocked now.
+bool ContactEvents(const LoopSetup& setup, const sim::WorldState& before,
+                   const sim::WorldState& after, const std::vector<sim::RobotCommand>& commands,
+                   double distance, bool was_blocked, size_t i, std::vector<LoopEvent>& events) {
+  const double asked = commands[i].velocity_W.norm() + std::abs(commands[i].forward_speed);
+  const bool blocked = asked > 0.05 && distance < 1e-9 && after.robots[i].charge > 0.0;
+  const int id = setup.scenario.robots[i].id;
+  if (blocked && !was_blocked) {
+    events.push_back(LoopEvent{after.time, "blocked", id, {}, "stopped at an obstacle or wall"});
+  }
+  const double contact = 2.0 * setup.config.robot_radius;
+  for (size_t j = 0; j < i; ++j) {
+    const double d = (after.robots[i].base.position() - after.robots[j].base.position()).norm();
+    const double d_before =
+        (before.robots[i].base.position() - before.robots[j].base.position()).norm();
+    if (d < contact && d_before >= contact) {
+      events.push_back(LoopEvent{after.time, "contact", id, {},
+                                 "robot " + std::to_string(setup.scenario.robots[j].id)});
+    }
+  }
+  return blocked;
+}
+
+const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
+  const Pose2* pose = nullptr;
+  for (const TargetEstimate& e : estimates) {
+    if (e.id == id) pose = &e.pose;
+  }
+  return pose;
+}
+
+// E of robot i's group (true and estimated) from its camera at the step's end; each target's
+// best E and whether it is observed go into the sample.
+RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,
+                            const Eigen::Isometry3d& X_WC, const sim::GroundTruth& truth,
+                            const std::vector<TargetEstimate>& estimates, MetricsSample& sample) {
+  const Vector2 p_WC = X_WC.translation().head<2>();
+  const EvaluationParams& evaluation = setup.scheduler.evaluation;
+  RobotRecord record;
+  record.assigned = true;
+  record.e_true = 1.0;
+  record.e_est = 1.0;
+  for (int id : job.target_ids) {
+    for (size_t k = 0; k < truth.targets.size(); ++k) {
+      if (truth.targets[k].id != id) continue;
+      const Pose2& pose = truth.targets[k].pose;
+      const bool in_view = InView(setup.scenario.region, X_WC, setup.fov, pose.position());
+      const double e = in_view ? ETotal(p_WC, pose, evaluation) : 0.0;
+      record.e_true *= e;
+      if (in_view) sample.target_observed[k] = true;
+      sample.target_value[k] = std::max(sample.target_value[k], e);
+    }
+    const Pose2* estimate = EstimateOf(estimates, id);
+    record.e_est *= estimate == nullptr ? 0.0 : ETotal(p_WC, *estimate, evaluation);
+  }
+  return record;
+}
+
+}  // namespace
+
+MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
+                      const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
+                      const Decision& decision, const std::vector<TargetEstimate>& estimates,
+                      const std::vector<sim::RobotCommand>& commands, int handoffs) {
+  const sim::WorldState& before = state.world;
+  const size_t n_robots = after.robots.size();
+  const size_t n_targets = truth_after.targets.size();
+  VANTAGE_THROW_UNLESS(commands.size() == n_robots && before.robots.size() == n_robots,
+                       "measure: " << commands.size() << " commands for " << n_robots
+                                   << " robots");
+  MeasureOutput out;
+  MetricsSample& sample = out.sample;
+  sample.dt = setup.dt;
+  sample.target_value.assign(n_targets, 0.0);
+  sample.target_observed.assign(n_targets, false);
+  sample.handoffs = handoffs;
+  out.robots.resize(n_robots);
+  out.blocked.assign(n_robots, false);
+  for (size_t i = 0; i < n_robots; ++i) {
+    sample.robot_distance.push_back(after.robots[i].distance - before.robots[i].distance);
+    sample.robot_energy.push_back(after.robots[i].energy - before.robots[i].energy);
+    out.blocked[i] = ContactEvents(setup, before, after, commands, sample.robot_distance.back(),
+                                   state.blocked[i], i, out.events);
+    const Assignment* job = AssignmentOf(decision, setup.scenario.robots[i].id);
+    if (job == nullptr) continue;
+    out.robots[i] = GroupEvaluation(setup, *job, truth_after.robots[i].X_WC, truth_after,
+                                    estimates, sample);
+  }
+  if (!setup.config.oracle) {
+    // The estimate is of the step's start: compare with the truth then.
+    for (const sim::TargetTruth& tt : truth_after.targets) {
+      const Pose2* estimate = EstimateOf(estimates, tt.id);
+      if (estimate == nullptr) continue;
+      for (const sim::TargetTruth& old : truth_before.targets) {
+        if (old.id == tt.id) {
+          out.facing_errors.push_back(std::abs(WrapAngle(estimate->theta - old.pose.theta)));
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace vantage::loop

@@ -1,0 +1,163 @@
+// The sense stage: which cameras capture, rendering, and vision on each frame.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+
+#include "vantage/core/error.h"
+#include "vantage/core/frames.h"
+#include "vantage/loop/stages.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
+
+namespace vantage::loop {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// The scenario's degradations for a frame, seeded per run, robot and step. Motion blur needs the
+// image motion, which the loop does not compute, so exposure is left out.
+cv::Mat DegradeFrame(const Scenario& scenario, cv::Mat image, size_t robot, int step) {
+  const Degradations& d = scenario.degradations;
+  if (d.noise_sigma <= 0.0 && d.defocus_sigma_px <= 0.0 && d.gain == 1.0) return image;
+  Degradations without_blur = d;
+  without_blur.exposure_time = 0.0;
+  return sim::Degrade(image, without_blur, Eigen::Vector2d::Zero(),
+                      scenario.parameters.seed * 7919u + static_cast<unsigned>(robot) * 104729u +
+                          static_cast<unsigned>(step));
+}
+
+// A tracking camera's regions: the predicted tag boxes of every target, when it is not time for
+// a full-frame pass; nullopt searches the whole frame.
+std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup,
+                                                     const LoopState& state, size_t i,
+                                                     const Eigen::Isometry3d& X_WC) {
+  if (setup.config.no_roi || state.missed[i] ||
+      state.since_full[i] + 1 >= setup.config.full_frame_every) {
+    return std::nullopt;
+  }
+  vision::SearchRegions rois;
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  for (const TagBundle& b : setup.bundles) {
+    const auto e = state.predicted.find(b.target_id);
+    if (e == state.predicted.end()) continue;
+    const cv::Rect r = vision::PredictedRegion(b, X_CW * TargetPose(e->second), setup.camera,
+                                               setup.config.roi_margin_px);
+    if (!r.empty()) rois.push_back(r);
+  }
+  if (rois.empty()) return std::nullopt;
+  return rois;
+}
+
+// Vision on one camera's frame: every family's detector, the targets as measurements for the
+// tracker, and whether a target of the camera's group was missed.
+void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                   size_t i, const Eigen::Isometry3d& X_WC, const cv::Mat& image,
+                   CameraFrame& frame, SenseOutput& out) {
+  const int robot_id = setup.scenario.robots[i].id;
+  const Assignment* job = state.decided ? AssignmentOf(state.decision, robot_id) : nullptr;
+  const std::optional<vision::SearchRegions> regions =
+      job ? TrackingRegions(setup, state, i, X_WC) : std::nullopt;
+  out.since_full[i] = regions ? state.since_full[i] + 1 : 0;
+  for (const std::string& family : setup.families) {
+    // A released camera only has to notice targets: a decimated search is enough.
+    const vision::TagDetector& detector =
+        job ? perception.detector(family) : perception.survey_detector(family);
+    vision::FrameObservation seen =
+        vision::ObserveFrame(detector, image, setup.bundles, 0.0, setup.camera, {}, regions);
+    for (auto& tag : seen.tags) frame.observation.tags.push_back(std::move(tag));
+    for (auto& target : seen.targets) {
+      out.measurements.push_back(
+          vision::MeasurementFromObservation(target, X_WC, state.world.time, robot_id));
+      frame.observation.targets.push_back(std::move(target));
+    }
+  }
+  for (const vision::TargetObservation& o : frame.observation.targets) {
+    if (!o.hypotheses.empty()) frame.seen.emplace_back(o.target_id, o.hypotheses[0].X_CG);
+  }
+  if (job) {
+    bool missed = false;
+    for (int id : job->target_ids) {
+      bool seen = false;
+      for (const auto& o : frame.observation.targets) seen = seen || o.target_id == id;
+      missed = missed || !seen;
+    }
+    out.missed[i] = missed;
+  }
+}
+
+// The oracle's view: every target in the camera's field of view and line of sight.
+void OracleView(const LoopSetup& setup, const sim::GroundTruth& truth,
+                const Eigen::Isometry3d& X_WC, CameraFrame& frame) {
+  for (const sim::TargetTruth& tt : truth.targets) {
+    if (InView(setup.scenario.region, X_WC, setup.fov, tt.pose.position())) {
+      frame.seen.emplace_back(tt.id, X_WC.inverse() * tt.X_WG);
+    }
+  }
+}
+
+}  // namespace
+
+bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG) {
+  const Vector2 p_WC = X_WC.translation().head<2>();
+  const Eigen::Vector3d z = X_WC.linear().col(2);
+  const double view = std::atan2(z.y(), z.x());
+  const Vector2 d = p_WG - p_WC;
+  if (d.norm() < 1e-6) return false;
+  if (std::abs(WrapAngle(std::atan2(d.y(), d.x()) - view)) > 0.5 * fov) return false;
+  return HasLineOfSight(region, p_WC, p_WG);
+}
+
+std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state) {
+  std::vector<bool> due(state.command.size(), false);
+  for (size_t i = 0; i < state.command.size(); ++i) {
+    const servo::ServoCommand& c = state.command[i];
+    if (!c.camera_on || c.frame_rate <= 0.0 || state.world.robots[i].charge <= 0.0) continue;
+    const int every = std::max(
+        1, static_cast<int>(std::lround(setup.scenario.parameters.rate / c.frame_rate)));
+    due[i] = (state.step + static_cast<int>(i)) % every == 0;
+  }
+  return due;
+}
+
+SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                  const SenseInput& input) {
+  const size_t n = setup.scenario.robots.size();
+  VANTAGE_THROW_UNLESS(input.X_WC.size() == n && input.due.size() == n,
+                       "sense: " << input.X_WC.size() << " camera poses and " << input.due.size()
+                                 << " due flags for " << n << " robots");
+  SenseOutput out;
+  out.frames.resize(n);
+  out.since_full = state.since_full;
+  out.missed = state.missed;
+  const bool oracle = setup.config.oracle;
+  std::optional<sim::RenderScene> scene;  // made on the first frame rendered this step
+  for (size_t i = 0; i < n; ++i) {
+    if (!input.due[i]) continue;
+    CameraFrame& frame = out.frames[i];
+    frame.captured = true;
+    if (oracle) {
+      VANTAGE_THROW_UNLESS(input.oracle_truth != nullptr, "sense: an oracle run needs the truth");
+      OracleView(setup, *input.oracle_truth, input.X_WC[i], frame);
+      if (!input.keep_images) continue;
+    }
+    const auto r0 = Clock::now();
+    if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
+    const cv::Mat image = DegradeFrame(
+        setup.scenario, perception.renderer().Render(*scene, input.X_WC[i]), i, state.step);
+    ++out.frames_rendered;
+    const auto r1 = Clock::now();
+    out.render_s += Seconds(r1 - r0);
+    if (!oracle) {
+      ObserveCamera(setup, perception, state, i, input.X_WC[i], image, frame, out);
+      ++out.frames_processed;
+      out.vision_s += Seconds(Clock::now() - r1);
+    }
+    if (input.keep_images) frame.image = image;
+  }
+  return out;
+}
+
+}  // namespace vantage::loop

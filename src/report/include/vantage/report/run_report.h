@@ -1,0 +1,87 @@
+#pragma once
+
+/// @file
+/// The report of a closed-loop run (vantage/loop/loop.h): a recorder that consumes the step
+/// records and writes timeline.csv and events.csv row by row (so an interrupted run keeps every
+/// finished step), the video, and at the end the figures and summary.json; and `Simulate`, the
+/// one call behind `vantage simulate`. Formats: docs/simulate.md.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "vantage/loop/loop.h"
+#include "vantage/schedule/metrics.h"
+
+namespace vantage::report {
+
+/// How to run and report one simulation. Plain value.
+struct SimulationOptions {
+  std::string out;           ///< output folder (created)
+  loop::LoopConfig loop;     ///< policy, oracle, search regions
+  bool video = true;         ///< write simulation.mp4 (top-down view beside the cameras)
+  bool plots = true;         ///< write topdown.png and evaluation.png
+  bool progress = true;      ///< a progress bar on stderr when it is a terminal
+  double duration = -1.0;    ///< simulated time (s); < 0 keeps the scenario's
+  long long seed = -1;       ///< < 0 keeps the scenario's
+  double video_fps = 10.0;   ///< video frames per simulated second (Hz), in (0, rate]
+  /// Also write the video frame at this simulated time (s) as snapshot.png; < 0 writes none.
+  double snapshot = -1.0;
+};
+
+/// The headline numbers of a run, for batch tables. Plain value.
+struct SimulationResult {
+  std::string scenario;                ///< the scenario's source
+  std::string policy;                  ///< paper or balanced
+  bool oracle = false;                 ///< ground-truth estimates
+  unsigned seed = 0;                   ///< the run's seed
+  double duration = 0.0;               ///< simulated s
+  double mean_evaluation = 0.0;        ///< [0, 1]
+  double fraction_above = 0.0;  ///< mean over targets of the time fraction with E >= threshold
+  double total_distance = 0.0;  ///< m
+  double total_energy = 0.0;    ///< J
+  int handoffs = 0;             ///< targets that changed camera
+  int collisions = 0;           ///< robot-robot contacts plus robots stopped by an obstacle
+  double facing_error_mean_deg = 0.0;  ///< image estimate vs truth, over tracked target-steps
+  double facing_error_p95_deg = 0.0;   ///< the 95th percentile of the same
+  long frames_rendered = 0;            ///< camera images rendered
+  double wall_time = 0.0;              ///< s
+  double realtime_factor = 0.0;        ///< simulated s / wall s
+};
+
+/// Consumes a run's step records and writes its report into an output folder. Not copyable (it
+/// holds open files); one per run.
+class RunRecorder {
+ public:
+  /// Creates `options.out` and opens timeline.csv, events.csv and (with options.video) the video.
+  /// @throws InputError naming the path when the folder or a file cannot be written, or a video
+  /// frame rate outside (0, rate].
+  RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  /// Whether the step with index `step` needs the camera images (a video or snapshot frame).
+  bool WantsImages(int step) const;
+  /// Writes the step's timeline row and events, and its video frame when due.
+  /// @throws InputError when a file cannot be written.
+  void Record(const loop::StepRecord& record);
+  /// Finishes the video, writes the figures and summary.json (with the final `state`'s frame
+  /// counts) and returns the headline numbers.
+  /// @throws InputError when a file cannot be written.
+  SimulationResult Finish(const loop::LoopState& state);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs `scenario` through the closed loop with `options` and reports it into options.out:
+/// timeline.csv, events.csv, summary.json, the figures and the video.
+/// @throws InputError for a scenario the loop cannot run, options out of range, or outputs that
+/// cannot be written.
+SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options);
+
+}  // namespace vantage::report

@@ -1,0 +1,417 @@
+#include "vantage/report/run_report.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "vantage/core/error.h"
+#include "vantage/core/numbers.h"
+#include "vantage/io/output_files.h"
+#include "vantage/loop/stages.h"
+#include "vantage/placement/placement.h"
+#include "vantage/report/plot.h"
+#include "vantage/report/progress.h"
+#include "vantage/report/simulation_video.h"
+
+namespace vantage::report {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::string Join(const std::vector<int>& ids, const char* separator = " ") {
+  std::string out;
+  for (int id : ids) out += (out.empty() ? "" : separator) + std::to_string(id);
+  return out;
+}
+
+std::string TimelineHeader(const Scenario& scenario) {
+  std::string header = "time_s";
+  for (const RobotSpec& r : scenario.robots) {
+    const std::string p = "r" + std::to_string(r.id) + "_";
+    header += "," + p + "x," + p + "y," + p + "theta," + p + "pan," + p + "targets," + p +
+              "e_true," + p + "e_est," + p + "charge_j," + p + "camera_hz";
+  }
+  for (const TargetSpec& t : scenario.targets) {
+    const std::string p = "t" + std::to_string(t.id) + "_";
+    header += "," + p + "x," + p + "y," + p + "phi," + p + "est_x," + p + "est_y," + p +
+              "est_phi," + p + "e_true";
+  }
+  return header;
+}
+
+const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
+  const Pose2* pose = nullptr;
+  for (const TargetEstimate& e : estimates) {
+    if (e.id == id) pose = &e.pose;
+  }
+  return pose;
+}
+
+std::string TimelineRow(const loop::StepRecord& r) {
+  std::ostringstream row;
+  row << FormatNumber(r.time, 8);
+  for (size_t i = 0; i < r.world.robots.size(); ++i) {
+    const sim::RobotWorldState& robot = r.world.robots[i];
+    const Assignment* job = loop::AssignmentOf(r.decision, robot.id);
+    const servo::ServoCommand& c = r.command[i];
+    row << "," << FormatNumber(robot.base.x, 7) << "," << FormatNumber(robot.base.y, 7) << ","
+        << FormatNumber(robot.base.theta, 7) << "," << FormatNumber(robot.pan, 7) << ","
+        << (job ? Join(job->target_ids) : "") << ","
+        << (job ? FormatNumber(r.robots[i].e_true, 5) : "") << ","
+        << (job ? FormatNumber(r.robots[i].e_est, 5) : "") << ","
+        << FormatNumber(robot.charge, 7) << ","
+        << FormatNumber(c.camera_on ? c.frame_rate : 0.0, 4);
+  }
+  for (size_t k = 0; k < r.truth.targets.size(); ++k) {
+    const sim::TargetTruth& tt = r.truth.targets[k];
+    row << "," << FormatNumber(tt.pose.x, 7) << "," << FormatNumber(tt.pose.y, 7) << ","
+        << FormatNumber(tt.pose.theta, 7);
+    if (const Pose2* est = EstimateOf(r.estimates, tt.id)) {
+      row << "," << FormatNumber(est->x, 7) << "," << FormatNumber(est->y, 7) << ","
+          << FormatNumber(est->theta, 7);
+    } else {
+      row << ",,,";
+    }
+    row << "," << FormatNumber(r.sample.target_value[k], 5);
+  }
+  return row.str();
+}
+
+std::string EventRow(const loop::LoopEvent& e) {
+  return FormatNumber(e.time, 6) + "," + e.kind + "," +
+         (e.robot_id > 0 ? std::to_string(e.robot_id) : "") + "," + Join(e.targets) + "," +
+         e.detail;
+}
+
+// `file` in `dir`, which is created first (the --out folder).
+std::string InMadeFolder(const std::string& dir, const std::string& file) {
+  MakeOutputDir(dir, "--out");
+  return dir + "/" + file;
+}
+
+std::string RunTitle(const loop::LoopSetup& setup) {
+  return PolicyName(setup.config.policy) + std::string(setup.config.oracle ? ", oracle" : "");
+}
+
+}  // namespace
+
+struct RunRecorder::Impl {
+  loop::LoopSetup setup;
+  SimulationOptions options;
+  CsvWriter timeline;
+  CsvWriter events;
+  std::optional<VideoSink> video;
+  int video_every = 1;
+  int snapshot_step = -1;
+  Clock::time_point start = Clock::now();
+  MetricsTotals totals;
+  loop::StageCost cost;
+  double output_s = 0.0;
+  long frames_rendered = 0, frames_processed = 0;
+  int collisions = 0;
+  std::vector<double> facing_errors;
+  std::vector<std::vector<Vector2>> robot_paths, target_paths;
+  std::vector<Vector2> optimum_path;
+  std::vector<std::vector<Vector2>> robot_evaluation, target_evaluation;  // (t, E)
+  std::vector<double> handoff_times;
+  std::vector<std::pair<int, Pose2>> sampled_targets;  // (id, pose) every 3 s
+
+  Impl(const loop::LoopSetup& s, const SimulationOptions& o)
+      : setup(s),
+        options(o),
+        timeline(InMadeFolder(o.out, "timeline.csv"), TimelineHeader(s.scenario)),
+        events(o.out + "/events.csv", "time_s,event,robot,targets,detail") {}
+
+  void Accumulate(const loop::StepRecord& r);
+  void VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot);
+  void WriteMap(const std::string& name) const;
+  void WriteEvaluation(const std::string& name) const;
+  nlohmann::json Summary(const MetricsSummary& summary, const SimulationResult& result,
+                         const loop::LoopState& state) const;
+};
+
+RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options) {
+  const double rate = setup.scenario.parameters.rate;
+  VANTAGE_THROW_UNLESS(options.video_fps > 0.0 && options.video_fps <= rate,
+                       "video frame rate is " << options.video_fps << " Hz, expected in (0, "
+                                              << rate << "]");
+  impl_ = std::make_unique<Impl>(setup, options);
+  Impl& m = *impl_;
+  if (options.video) m.video.emplace(options.out + "/simulation.mp4", options.video_fps);
+  m.video_every = std::max(1, static_cast<int>(std::lround(rate / options.video_fps)));
+  if (options.snapshot >= 0.0) m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
+  const size_t n_robots = setup.scenario.robots.size(), n_targets = setup.scenario.targets.size();
+  m.totals = MakeTotals(static_cast<int>(n_targets), static_cast<int>(n_robots),
+                        setup.scenario.parameters.threshold);
+  m.robot_paths.resize(n_robots);
+  m.robot_evaluation.resize(n_robots);
+  m.target_paths.resize(n_targets);
+  m.target_evaluation.resize(n_targets);
+}
+
+RunRecorder::~RunRecorder() = default;
+
+bool RunRecorder::WantsImages(int step) const {
+  return (impl_->options.video && step % impl_->video_every == 0) || step == impl_->snapshot_step;
+}
+
+void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
+  totals = vantage::Accumulate(totals, r.sample);
+  cost.render += r.cost.render;
+  cost.vision += r.cost.vision;
+  cost.tracker += r.cost.tracker;
+  cost.scheduler += r.cost.scheduler;
+  cost.servo += r.cost.servo;
+  cost.world += r.cost.world;
+  frames_rendered += r.frames_rendered;
+  frames_processed += r.frames_processed;
+  facing_errors.insert(facing_errors.end(), r.facing_errors.begin(), r.facing_errors.end());
+  for (const loop::LoopEvent& e : r.events) {
+    if (e.kind == "blocked" || e.kind == "contact") ++collisions;
+    if (e.kind == "handoff") handoff_times.push_back(e.time);
+  }
+  const double dt = setup.dt;
+  // The single-camera optimum of all targets at each decision, for the top-down figure.
+  if (options.plots && r.time_before >= r.schedule_time - 1e-9 &&
+      r.time_before < r.schedule_time + 0.5 * dt && !r.truth_before.targets.empty()) {
+    std::vector<Pose2> poses;
+    for (const sim::TargetTruth& tt : r.truth_before.targets) poses.push_back(tt.pose);
+    const PlacementOptions po = setup.scheduler.placement;
+    optimum_path.push_back(
+        OptimalPlacement(poses, setup.scheduler.evaluation, setup.scenario.region, po).p_WC);
+  }
+  for (size_t i = 0; i < r.world.robots.size(); ++i) {
+    robot_paths[i].push_back(r.world.robots[i].base.position());
+    if (r.robots[i].assigned) robot_evaluation[i].emplace_back(r.time, r.robots[i].e_true);
+  }
+  const int every = static_cast<int>(std::max(1.0, std::round(setup.scenario.parameters.rate * 3.0)));
+  for (size_t k = 0; k < r.truth.targets.size(); ++k) {
+    const sim::TargetTruth& tt = r.truth.targets[k];
+    target_paths[k].push_back(tt.pose.position());
+    target_evaluation[k].emplace_back(r.time, r.sample.target_value[k]);
+    if (r.step % every == 0) sampled_targets.emplace_back(tt.id, tt.pose);
+  }
+}
+
+void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot) {
+  CanvasScene canvas;
+  canvas.region = setup.scenario.region;
+  canvas.time = r.time;
+  canvas.title = std::filesystem::path(setup.scenario.source).filename().string() + ", " +
+                 PolicyName(setup.config.policy) + (setup.config.oracle ? ", oracle" : ", vision");
+  std::vector<std::pair<std::string, cv::Mat>> images;
+  for (size_t i = 0; i < r.world.robots.size(); ++i) {
+    const sim::RobotWorldState& robot = r.world.robots[i];
+    const Assignment* job = loop::AssignmentOf(r.decision, robot.id);
+    CanvasRobot cr;
+    cr.id = robot.id;
+    cr.position = robot.base.position();
+    cr.view_direction = WrapAngle(robot.base.theta + robot.pan);
+    cr.fov = setup.fov;
+    cr.active = job != nullptr;
+    if (job) cr.target_ids = job->target_ids;
+    canvas.robots.push_back(cr);
+    if (job && !r.frames[i].image.empty()) {
+      images.emplace_back("R" + std::to_string(robot.id) + " -> T" + Join(job->target_ids, " T"),
+                          r.frames[i].image);
+    }
+  }
+  for (const sim::TargetTruth& tt : r.truth.targets) {
+    CanvasTarget ct;
+    ct.id = tt.id;
+    ct.truth = tt.pose;
+    if (const Pose2* est = EstimateOf(r.estimates, tt.id)) ct.estimate = *est;
+    canvas.targets.push_back(ct);
+  }
+  canvas.robot_paths = robot_paths;
+  canvas.target_paths = target_paths;
+  const cv::Mat composed = ComposeVideoFrame(DrawTopDown(canvas, 720, 480), images, 480);
+  if (video_step) video->Write(composed);
+  if (snapshot) WriteImageAtomically(options.out + "/snapshot.png", composed);
+}
+
+void RunRecorder::Record(const loop::StepRecord& record) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  for (const loop::LoopEvent& e : record.events) m.events.Row(EventRow(e));
+  m.Accumulate(record);
+  m.timeline.Row(TimelineRow(record));
+  const bool video_step = m.options.video && record.step % m.video_every == 0;
+  const bool snapshot = record.step == m.snapshot_step;
+  if (video_step || snapshot) m.VideoFrame(record, video_step, snapshot);
+  m.output_s += Seconds(Clock::now() - t0);
+}
+
+void RunRecorder::Impl::WriteMap(const std::string& name) const {
+  const Scenario& scenario = setup.scenario;
+  MapFigure map;
+  map.region = scenario.region;
+  map.title = name + ", " + RunTitle(setup) + ": targets every 3 s";
+  // Wide regions get a short page, so the map fills it.
+  const Box2 box = BoundingBox(scenario.region.boundary);
+  map.height_px =
+      static_cast<int>(std::clamp(1000.0 * box.height() / box.width() + 260.0, 420.0, 900.0));
+  for (const auto& [id, p] : sampled_targets) map.targets.push_back(MapTarget{id, p});
+  for (size_t i = 0; i < scenario.robots.size(); ++i) {
+    map.robots.push_back(
+        MapRobot{scenario.robots[i].id, scenario.robots[i].start.position(), 0.0, 0.0, false});
+    map.paths.push_back(MapPath{MapPath::Kind::kRobot, robot_paths[i]});
+  }
+  for (const auto& path : target_paths) map.paths.push_back(MapPath{MapPath::Kind::kTarget, path});
+  map.paths.push_back(MapPath{MapPath::Kind::kOptimum, optimum_path});
+  WriteMapPng(map, options.out + "/topdown.png");
+}
+
+void RunRecorder::Impl::WriteEvaluation(const std::string& name) const {
+  const Scenario& scenario = setup.scenario;
+  LineFigure figure;
+  figure.title = name + ": evaluation over time (" + PolicyName(setup.config.policy) +
+                 (setup.config.oracle ? ", oracle)" : ", from images)");
+  figure.width_px = 1100;
+  figure.height_px = 800;
+  LinePanel cameras;
+  cameras.title = "each camera's evaluation of its group (true poses)";
+  cameras.x_label = "time [s]";
+  cameras.y_label = "E";
+  cameras.y_range = std::pair{0.0, 1.05};
+  cameras.x_range = std::pair{0.0, scenario.parameters.duration};
+  cameras.horizontal_lines.push_back({scenario.parameters.threshold, "threshold"});
+  for (double h : handoff_times) cameras.vertical_marks.push_back({h, "handoff"});
+  for (size_t i = 0; i < scenario.robots.size(); ++i) {
+    if (robot_evaluation[i].empty()) continue;
+    PlotSeries s;
+    s.label = "camera " + std::to_string(scenario.robots[i].id);
+    s.colour = static_cast<int>(i);
+    s.points = robot_evaluation[i];  // gaps (released periods) split the line
+    cameras.series.push_back(s);
+  }
+  LinePanel targets_panel = cameras;
+  targets_panel.title = "each target's evaluation by its best camera";
+  targets_panel.series.clear();
+  targets_panel.vertical_marks.clear();
+  for (size_t k = 0; k < scenario.targets.size(); ++k) {
+    PlotSeries s;
+    s.label = "object " + std::to_string(scenario.targets[k].id);
+    s.colour = static_cast<int>(k);
+    s.points = target_evaluation[k];
+    targets_panel.series.push_back(s);
+  }
+  figure.panels = {cameras, targets_panel};
+  WriteLineFigurePng(figure, options.out + "/evaluation.png");
+}
+
+nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
+                                          const SimulationResult& result,
+                                          const loop::LoopState& state) const {
+  const Scenario& scenario = setup.scenario;
+  nlohmann::json j;
+  j["scenario"] = scenario.source;
+  j["policy"] = result.policy;
+  j["oracle"] = result.oracle;
+  j["seed"] = scenario.parameters.seed;
+  j["duration_s"] = summary.duration;
+  j["mean_evaluation"] = summary.mean_evaluation;
+  nlohmann::json per_target = nlohmann::json::array();
+  for (size_t k = 0; k < scenario.targets.size(); ++k) {
+    per_target.push_back({{"id", scenario.targets[k].id},
+                          {"mean_evaluation", summary.target_mean[k]},
+                          {"time_above_threshold_s", totals.time_above[k]},
+                          {"fraction_above_threshold", summary.fraction_above[k]},
+                          {"time_unobserved_s", summary.time_unobserved[k]}});
+  }
+  j["targets"] = per_target;
+  nlohmann::json per_robot = nlohmann::json::array();
+  for (size_t i = 0; i < scenario.robots.size(); ++i) {
+    per_robot.push_back({{"id", scenario.robots[i].id},
+                         {"distance", summary.distance[i]},
+                         {"energy", summary.energy[i]},
+                         {"frames", state.frames[i]}});
+  }
+  j["robots"] = per_robot;
+  j["handoffs"] = summary.handoffs;
+  j["collisions"] = collisions;
+  j["total_distance"] = summary.total_distance;
+  j["total_energy"] = summary.total_energy;
+  j["energy_gini"] = summary.energy_gini;
+  j["facing_error_deg"] = {{"mean", result.facing_error_mean_deg},
+                           {"p95", result.facing_error_p95_deg},
+                           {"samples", facing_errors.size()}};
+  j["frames_rendered"] = frames_rendered;
+  j["frames_processed"] = frames_processed;
+  j["wall_time_s"] = result.wall_time;
+  j["realtime_factor"] = result.realtime_factor;
+  j["step_cost_s"] = {{"render", cost.render},   {"vision", cost.vision},
+                      {"tracker", cost.tracker}, {"scheduler", cost.scheduler},
+                      {"servo", cost.servo},     {"world", cost.world},
+                      {"outputs", output_s}};
+  return j;
+}
+
+SimulationResult RunRecorder::Finish(const loop::LoopState& state) {
+  Impl& m = *impl_;
+  if (m.video) m.video->Finish();
+  const Scenario& scenario = m.setup.scenario;
+  const MetricsSummary summary = Summarize(m.totals);
+  const std::string name = std::filesystem::path(scenario.source).stem().string();
+  if (m.options.plots) {
+    m.WriteMap(name);
+    m.WriteEvaluation(name);
+  }
+  const double wall = Seconds(Clock::now() - m.start);
+  SimulationResult result;
+  result.scenario = scenario.source;
+  result.policy = PolicyName(m.setup.config.policy);
+  result.oracle = m.setup.config.oracle;
+  result.seed = scenario.parameters.seed;
+  result.duration = summary.duration;
+  result.mean_evaluation = summary.mean_evaluation;
+  double above = 0.0;
+  for (double f : summary.fraction_above) above += f;
+  result.fraction_above =
+      summary.fraction_above.empty() ? 0.0 : above / summary.fraction_above.size();
+  result.total_distance = summary.total_distance;
+  result.total_energy = summary.total_energy;
+  result.handoffs = summary.handoffs;
+  result.collisions = m.collisions;
+  double sum = 0.0;
+  for (double e : m.facing_errors) sum += e;
+  const bool none = m.facing_errors.empty();
+  result.facing_error_mean_deg = none ? 0.0 : sum / m.facing_errors.size() / kRadPerDeg;
+  result.facing_error_p95_deg = none ? 0.0 : Percentile(m.facing_errors, 0.95) / kRadPerDeg;
+  result.frames_rendered = m.frames_rendered;
+  result.wall_time = wall;
+  result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;
+  WriteFileAtomically(m.options.out + "/summary.json",
+                      m.Summary(summary, result, state).dump(2) + "\n");
+  return result;
+}
+
+SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options) {
+  const loop::LoopSetup setup =
+      loop::MakeLoopSetup(scenario, options.loop, options.duration, options.seed);
+  RunRecorder recorder(setup, options);
+  const bool render = !setup.config.oracle || options.video || options.snapshot >= 0.0;
+  loop::Perception perception(setup, render);
+  loop::LoopState state = loop::StartLoop(setup);
+  Progress progress("simulate", setup.steps, options.progress);
+  while (!loop::Finished(setup, state)) {
+    loop::StepRequest request;
+    request.keep_images = recorder.WantsImages(state.step);
+    loop::StepResult step = loop::Step(setup, perception, state, request);
+    recorder.Record(step.record);
+    state = std::move(step.next);
+    char note[64];
+    std::snprintf(note, sizeof(note), "t = %.1f s", state.world.time);
+    progress.Update(state.step, note);
+  }
+  progress.Finish();
+  return recorder.Finish(state);
+}
+
+}  // namespace vantage::report
