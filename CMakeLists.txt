@@ -51,7 +51,8 @@ foreach(folder IN LISTS VANTAGE_DATA_FOLDERS)
 endforeach()
 
 # find_package(vantage) for other projects: the module libraries (installed by vantage_module)
-# as vantage::<module>, and the dependencies their link interfaces name (cmake/vantageConfig.cmake.in).
+# as vantage::<module>, and the dependencies their link interfaces name
+# (cmake/vantageConfig.cmake.in). scripts/check_install.sh checks the installed package.
 include(CMakePackageConfigHelpers)
 set(VANTAGE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/vantage)
 install(EXPORT vantageTargets NAMESPACE vantage:: DESTINATION ${VANTAGE_CMAKE_DIR})

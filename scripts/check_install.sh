@@ -40,7 +40,10 @@ install_and_move() {
   cmake --install "$build" --prefix "$tmp/prefix" || return 1
   mv "$tmp/prefix" "$tmp/moved" || return 1
   local files=("$tmp"/moved/lib*/cmake/vantage/*.cmake)
-  [ -f "${files[0]}" ] || { echo "no vantage CMake files under $tmp/moved/lib*/cmake/vantage"; return 1; }
+  if [ ! -f "${files[0]}" ]; then
+    echo "no vantage CMake files under $tmp/moved/lib*/cmake/vantage"
+    return 1
+  fi
   if grep -nF -e "$root" -e "$build" -e "$tmp/prefix" "${files[@]}"; then
     echo "the installed CMake files above refer to the source tree, build tree or install prefix"
     return 1

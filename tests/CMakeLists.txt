@@ -64,6 +64,8 @@ vantage_test(servo servo_test LIBS vantage::servo)
 vantage_test(servo navigation_test LIBS vantage::servo)
 
 vantage_test(loop adapters_test LIBS vantage::loop vantage::io)
+vantage_test(loop stages_test LIBS vantage::loop vantage::io)
+vantage_test(loop golden_test LIBS vantage::report vantage::io TIMEOUT 600)
 
 vantage_test(apps cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps schedule_cli_test LIBS vantage::core nlohmann_json::nlohmann_json)

@@ -138,7 +138,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   for (const sim::RobotTruth& r : record.truth_before.robots) sense_in.X_WC.push_back(r.X_WC);
   sense_in.due = CamerasDue(setup, state);
   sense_in.keep_images = request.keep_images;
-  sense_in.oracle_truth = &record.truth_before;
+  sense_in.truth = &record.truth_before;
   SenseOutput sensed = Sense(setup, perception, state, sense_in);
   for (size_t i = 0; i < sense_in.due.size(); ++i) next.frames[i] += sense_in.due[i] ? 1 : 0;
   next.since_full = sensed.since_full;

@@ -125,6 +125,8 @@ std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state) {
 SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopState& state,
                   const SenseInput& input) {
   const size_t n = setup.scenario.robots.size();
+  VANTAGE_THROW_UNLESS(input.truth != nullptr && input.truth->robots.size() == n,
+                       "sense: the truth of the world is missing or of another scenario");
   VANTAGE_THROW_UNLESS(input.X_WC.size() == n && input.due.size() == n,
                        "sense: " << input.X_WC.size() << " camera poses and " << input.due.size()
                                  << " due flags for " << n << " robots");
@@ -138,15 +140,15 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
     if (!input.due[i]) continue;
     CameraFrame& frame = out.frames[i];
     frame.captured = true;
+    const Eigen::Isometry3d& X_WC_true = input.truth->robots[i].X_WC;
     if (oracle) {
-      VANTAGE_THROW_UNLESS(input.oracle_truth != nullptr, "sense: an oracle run needs the truth");
-      OracleView(setup, *input.oracle_truth, input.X_WC[i], frame);
+      OracleView(setup, *input.truth, X_WC_true, frame);
       if (!input.keep_images) continue;
     }
     const auto r0 = Clock::now();
     if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
     const cv::Mat image = DegradeFrame(
-        setup.scenario, perception.renderer().Render(*scene, input.X_WC[i]), i, state.step);
+        setup.scenario, perception.renderer().Render(*scene, X_WC_true), i, state.step);
     ++out.frames_rendered;
     const auto r1 = Clock::now();
     out.render_s += Seconds(r1 - r0);

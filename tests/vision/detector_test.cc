@@ -63,8 +63,8 @@ cv::Mat ReadPhoto() { return cv::imread(kDataDir + "/AprilTag.png", cv::IMREAD_U
 TEST(DetectorTest, RealPhotoFindsTheTwelveTagsAtViSPsCorners) {
   const std::string image_path = kDataDir + "/AprilTag.png";
   const std::string corners_path = kDataDir + "/ground_truth_detection.txt";
-  if (!std::ifstream(image_path).good()) GTEST_SKIP() << "missing " << image_path;
-  if (!std::ifstream(corners_path).good()) GTEST_SKIP() << "missing " << corners_path;
+  ASSERT_TRUE(std::ifstream(image_path).good()) << "missing " << image_path;
+  ASSERT_TRUE(std::ifstream(corners_path).good()) << "missing " << corners_path;
   const cv::Mat image = ReadPhoto();
   ASSERT_EQ(image.type(), CV_8UC1);
   const auto reference = ReadReferenceCorners(corners_path);
@@ -104,7 +104,7 @@ TEST(DetectorTest, RealPhotoFindsTheTwelveTagsAtViSPsCorners) {
 
 TEST(DetectorTest, RealPhotoWithDecimationAndThreads) {
   const std::string image_path = kDataDir + "/AprilTag.png";
-  if (!std::ifstream(image_path).good()) GTEST_SKIP() << "missing " << image_path;
+  ASSERT_TRUE(std::ifstream(image_path).good()) << "missing " << image_path;
   const cv::Mat image = ReadPhoto();
   const auto full = TagDetector().Detect(image);
 

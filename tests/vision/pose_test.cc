@@ -320,8 +320,8 @@ Eigen::Vector3d ThetaU(const Eigen::Matrix3d& R) {
 TEST(PoseTest, RealPhotoPosesMatchViSPsReference) {
   const std::string image_path = kDataDir + "/AprilTag.png";
   const std::string poses_path = kDataDir + "/ground_truth_pose.txt";
-  if (!std::ifstream(image_path).good()) GTEST_SKIP() << "missing " << image_path;
-  if (!std::ifstream(poses_path).good()) GTEST_SKIP() << "missing " << poses_path;
+  ASSERT_TRUE(std::ifstream(image_path).good()) << "missing " << image_path;
+  ASSERT_TRUE(std::ifstream(poses_path).good()) << "missing " << poses_path;
   const auto reference = ReadReferencePoses(poses_path);
   ASSERT_EQ(reference.size(), 12u);
   // The README's camera (no distortion) and tag size.

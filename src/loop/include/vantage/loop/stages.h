@@ -23,13 +23,15 @@ std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state);
 
 /// Inputs of the sense stage.
 struct SenseInput {
-  /// X_WC of each robot's camera (m), scenario order: where perception believes each camera is.
-  /// The simulator's truth today; an estimated pose can replace it.
+  /// X_WC of each robot's camera (m), scenario order, as perception believes it: what the
+  /// measurements are put into the world with and the search regions are predicted from. The
+  /// simulator's truth today; an estimated pose can replace it.
   std::vector<Eigen::Isometry3d> X_WC;
   std::vector<bool> due;     ///< CamerasDue
   bool keep_images = false;  ///< render and keep the images of captured cameras
-  /// The truth, for oracle views only (InView from the true poses); ignored otherwise.
-  const sim::GroundTruth* oracle_truth = nullptr;
+  /// The simulator's truth at the step's start: the cameras render from its poses, and the
+  /// oracle sees its targets. Required.
+  const sim::GroundTruth* truth = nullptr;
 };
 
 /// What the cameras said.

@@ -1,0 +1,259 @@
+// The loop's stages one at a time, without the binary: which cameras capture, what perception
+// makes of a frame with the camera pose it is given, the decision diff, the servo measurement,
+// and the step as a pure function of its state.
+
+#include "vantage/loop/stages.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "vantage/core/error.h"
+#include "vantage/io/scenario_io.h"
+#include "vantage/loop/loop.h"
+
+namespace vantage::loop {
+namespace {
+
+LoopSetup Hallway(bool oracle) {
+  LoopConfig config;
+  config.oracle = oracle;
+  return MakeLoopSetup(
+      LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml"), config);
+}
+
+TEST(StagesTest, CamerasAreDueAtTheirRateStaggeredByRobot) {
+  const LoopSetup setup = Hallway(true);  // 30 Hz steps
+  LoopState state = StartLoop(setup);
+  for (servo::ServoCommand& c : state.command) c.frame_rate = 5.0;  // every 6th step
+  state.command[0].frame_rate = 30.0;
+  state.command[2].camera_on = false;
+  state.world.robots[3].charge = 0.0;
+  std::vector<int> captures(state.command.size(), 0);
+  for (int step = 0; step < 12; ++step) {
+    state.step = step;
+    const std::vector<bool> due = CamerasDue(setup, state);
+    for (size_t i = 0; i < due.size(); ++i) captures[i] += due[i] ? 1 : 0;
+    // Robot 2 (index 1) captures when (step + 1) % 6 == 0: released cameras do not all capture
+    // in the same step.
+    EXPECT_EQ(due[1], (step + 1) % 6 == 0) << "step " << step;
+  }
+  EXPECT_EQ(captures[0], 12);  // 30 Hz
+  EXPECT_EQ(captures[1], 2);   // 5 Hz over 0.4 s
+  EXPECT_EQ(captures[2], 0);   // camera off
+  EXPECT_EQ(captures[3], 0);   // battery empty
+}
+
+Assignment Job(int robot, std::vector<int> targets) {
+  Assignment a;
+  a.robot_id = robot;
+  a.target_ids = std::move(targets);
+  a.goal = Pose2{1.0, 2.0, -1.0};
+  a.predicted_value = 0.75;
+  return a;
+}
+
+TEST(StagesTest, DecisionEventsAreTheDiffOfTwoDecisions) {
+  Decision first;
+  first.camera_count = 1;
+  first.assignments = {Job(2, {1, 2})};
+  first.released = {1, 3};
+  const std::vector<LoopEvent> start = DecisionEvents(0.0, nullptr, first, {});
+  ASSERT_EQ(start.size(), 4u);
+  EXPECT_EQ(start[0].kind, "camera_count");
+  EXPECT_EQ(start[0].detail, "0 -> 1");
+  EXPECT_EQ(start[1].kind, "assign");
+  EXPECT_EQ(start[1].robot_id, 2);
+  EXPECT_EQ(start[1].targets, (std::vector<int>{1, 2}));
+  EXPECT_EQ(start[1].detail, "goal 1 2 predicted E 0.75");
+  EXPECT_EQ(start[2].kind, "release");
+  EXPECT_EQ(start[2].robot_id, 1);
+  EXPECT_EQ(start[3].robot_id, 3);
+
+  // Robot 4 is called in for target 1: a handoff from robot 2; robots 1 and 3 stay released.
+  Decision second;
+  second.camera_count = 2;
+  second.assignments = {Job(2, {2}), Job(4, {1})};
+  second.released = {1, 3};
+  const std::vector<LoopEvent> split = DecisionEvents(5.0, &first, second, {{1, 2}, {2, 2}});
+  ASSERT_EQ(split.size(), 4u);
+  EXPECT_EQ(split[0].detail, "1 -> 2");
+  EXPECT_EQ(split[1].kind, "assign");
+  EXPECT_EQ(split[1].targets, std::vector<int>{2});
+  EXPECT_EQ(split[2].robot_id, 4);
+  EXPECT_EQ(split[3].kind, "handoff");
+  EXPECT_EQ(split[3].robot_id, 4);
+  EXPECT_EQ(split[3].targets, std::vector<int>{1});
+  EXPECT_EQ(split[3].detail, "from robot 2");
+  EXPECT_EQ(split[3].time, 5.0);
+
+  EXPECT_TRUE(DecisionEvents(6.0, &second, second, {{1, 4}, {2, 2}}).empty());
+}
+
+TEST(StagesTest, TheSchedulerRunsOncePerPeriod) {
+  const LoopSetup setup = Hallway(true);
+  LoopState state = StartLoop(setup);
+  const std::vector<TargetEstimate> estimates = Estimate(setup, state, {}).estimates;
+  ASSERT_EQ(estimates.size(), 2u);
+  const DecideOutput first = Decide(setup, state, estimates);
+  EXPECT_TRUE(first.decided_now);
+  EXPECT_EQ(first.next_schedule, setup.scenario.parameters.period);
+  EXPECT_GE(first.decision.camera_count, 1);
+  EXPECT_FALSE(first.events.empty());
+
+  state.decision = first.decision;
+  state.decided = true;
+  state.next_schedule = first.next_schedule;
+  state.world.time = 0.5 * setup.scenario.parameters.period;
+  const DecideOutput between = Decide(setup, state, estimates);
+  EXPECT_FALSE(between.decided_now);
+  EXPECT_TRUE(between.events.empty());
+  EXPECT_EQ(between.decision.camera_count, first.decision.camera_count);
+}
+
+// X_CG of a target standing `depth` m in front of the camera, facing it, with its floor point
+// `below` m under the optical centre and `right` m to the right.
+Eigen::Isometry3d Facing(double right, double below, double depth) {
+  Eigen::Isometry3d X_CG = Eigen::Isometry3d::Identity();
+  X_CG.linear().col(0) = Eigen::Vector3d(0, 0, -1);  // G's facing points at the camera
+  X_CG.linear().col(1) = Eigen::Vector3d(1, 0, 0);
+  X_CG.linear().col(2) = Eigen::Vector3d(0, -1, 0);  // G's up is the image's up
+  X_CG.translation() = Eigen::Vector3d(right, below, depth);
+  return X_CG;
+}
+
+TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
+  const LoopSetup setup = Hallway(false);
+  const double h1 = setup.aim_height.at(1), h2 = setup.aim_height.at(2);
+  CameraFrame frame;
+  frame.captured = true;
+  frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}, {1, Facing(0.5, 0.5, 3.0)}};
+  const auto m = GroupMeasurement(setup, {1, 2}, frame);
+  ASSERT_TRUE(m.has_value());
+  const Vector2 c1(0.5 / 3.0, (0.5 - h1) / 3.0), c2(-0.5 / 2.0, (0.5 - h2) / 2.0);
+  EXPECT_NEAR((m->center - 0.5 * (c1 + c2)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(m->depth, 2.5, 1e-12);
+  EXPECT_EQ(m->target_id, 1);  // the group's first target seen
+  ASSERT_TRUE(m->X_CG.has_value());
+  EXPECT_TRUE(m->X_CG->isApprox(Facing(0.5, 0.5, 3.0)));
+
+  // Only the second target seen: no pose for the servo's base (it is not the group's first).
+  frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}};
+  const auto second = GroupMeasurement(setup, {1, 2}, frame);
+  ASSERT_TRUE(second.has_value());
+  EXPECT_EQ(second->target_id, 2);
+  EXPECT_FALSE(second->X_CG.has_value());
+  // Behind the camera, or a frame not captured: no measurement.
+  frame.seen = {{1, Facing(0.0, 0.5, -1.0)}};
+  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame).has_value());
+  frame.seen = {{1, Facing(0.5, 0.5, 3.0)}};
+  frame.captured = false;
+  EXPECT_FALSE(GroupMeasurement(setup, {1}, frame).has_value());
+}
+
+// Perception puts what it sees into the world with the camera pose it is given, while the
+// simulator renders from the true one: a believed pose 0.5 m off moves every measurement 0.5 m.
+TEST(StagesTest, SensePlacesMeasurementsWithTheGivenCameraPose) {
+  const LoopSetup setup = Hallway(false);
+  Perception perception(setup, /*render=*/true);
+  const LoopState state = StartLoop(setup);
+  const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, state.world);
+  SenseInput input;
+  input.truth = &truth;
+  input.due.assign(setup.scenario.robots.size(), false);
+  input.due[0] = true;  // robot 1, above the objects' start, sees both
+  for (const sim::RobotTruth& r : truth.robots) input.X_WC.push_back(r.X_WC);
+  const SenseOutput seen = Sense(setup, perception, state, input);
+  ASSERT_EQ(seen.measurements.size(), 2u);
+  EXPECT_EQ(seen.frames_rendered, 1);
+  EXPECT_EQ(seen.frames_processed, 1);
+  EXPECT_TRUE(seen.frames[0].captured);
+  EXPECT_FALSE(seen.frames[1].captured);
+  EXPECT_EQ(seen.frames[0].seen.size(), 2u);
+  for (const vision::TargetMeasurement& m : seen.measurements) {
+    const vision::PlanarEstimate& e = m.hypotheses.at(0).estimate;
+    for (const sim::TargetTruth& t : truth.targets) {
+      if (t.id == m.target_id) EXPECT_NEAR((e.X_WG.position() - t.pose.position()).norm(), 0, 0.05);
+    }
+  }
+
+  SenseInput shifted = input;
+  shifted.X_WC[0].pretranslate(Eigen::Vector3d(0.5, 0.0, 0.0));
+  const SenseOutput moved = Sense(setup, perception, state, shifted);
+  ASSERT_EQ(moved.measurements.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    const Pose2& a = seen.measurements[k].hypotheses.at(0).estimate.X_WG;
+    const Pose2& b = moved.measurements[k].hypotheses.at(0).estimate.X_WG;
+    EXPECT_NEAR(b.x - a.x, 0.5, 1e-9);
+    EXPECT_NEAR(b.y - a.y, 0.0, 1e-9);
+  }
+}
+
+TEST(StagesTest, AnOracleSeesWhatIsInViewWithoutRendering) {
+  const LoopSetup setup = Hallway(true);
+  Perception perception(setup, /*render=*/false);
+  const LoopState state = StartLoop(setup);
+  const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, state.world);
+  SenseInput input;
+  input.truth = &truth;
+  input.due.assign(setup.scenario.robots.size(), true);
+  for (const sim::RobotTruth& r : truth.robots) input.X_WC.push_back(r.X_WC);
+  const SenseOutput out = Sense(setup, perception, state, input);
+  EXPECT_EQ(out.frames_rendered, 0);
+  EXPECT_TRUE(out.measurements.empty());
+  for (size_t i = 0; i < out.frames.size(); ++i) {
+    for (const auto& [id, X_CG] : out.frames[i].seen) {
+      const Eigen::Isometry3d X_WG = truth.robots[i].X_WC * X_CG;
+      EXPECT_TRUE(InView(setup.scenario.region, truth.robots[i].X_WC, setup.fov,
+                         X_WG.translation().head<2>()));
+    }
+  }
+  EXPECT_EQ(out.frames[0].seen.size(), 2u);  // robot 1 sees both objects
+  EXPECT_TRUE(out.frames[1].seen.empty());   // robot 2: both beyond its 28 deg half-angle
+  // Asking for images without a renderer names the problem.
+  input.keep_images = true;
+  EXPECT_THROW(Sense(setup, perception, state, input), InputError);
+}
+
+TEST(StagesTest, StepIsAFunctionOfItsState) {
+  const LoopSetup setup = Hallway(true);
+  Perception perception(setup, false);
+  LoopState state = StartLoop(setup);
+  for (int k = 0; k < 40; ++k) state = Step(setup, perception, state).next;
+  EXPECT_EQ(state.step, 40);
+  EXPECT_NEAR(state.world.time, 40 * setup.dt, 1e-9);
+  const StepResult a = Step(setup, perception, state);
+  const StepResult b = Step(setup, perception, state);
+  EXPECT_EQ(a.next.step, 41);
+  ASSERT_EQ(a.record.events.size(), b.record.events.size());
+  for (size_t i = 0; i < a.next.world.robots.size(); ++i) {
+    EXPECT_EQ(a.next.world.robots[i].base.x, b.next.world.robots[i].base.x);
+    EXPECT_EQ(a.next.world.robots[i].pan, b.next.world.robots[i].pan);
+    EXPECT_EQ(a.record.robots[i].e_true, b.record.robots[i].e_true);
+  }
+  EXPECT_EQ(a.record.sample.target_value, b.record.sample.target_value);
+  EXPECT_TRUE(state.decided);  // the first decision was at t = 0
+  EXPECT_EQ(a.record.time_before, state.world.time);
+  EXPECT_NEAR(a.record.time - a.record.time_before, setup.dt, 1e-12);
+}
+
+TEST(StagesTest, SetupRejectsWhatTheLoopCannotRun) {
+  Scenario scenario = LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml");
+  EXPECT_THROW(MakeLoopSetup(scenario, {}, 0.0), InputError);
+  LoopConfig bad;
+  bad.full_frame_every = 0;
+  EXPECT_THROW(MakeLoopSetup(scenario, bad), InputError);
+  scenario.camera.reset();
+  try {
+    MakeLoopSetup(scenario, {});
+    FAIL() << "a scenario without a camera was accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("has no camera section"));
+  }
+}
+
+}  // namespace
+}  // namespace vantage::loop
