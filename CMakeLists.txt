@@ -11,11 +11,15 @@ endif()
 
 option(VANTAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
+option(VANTAGE_WERROR "Treat warnings as errors (the test command and CI turn this on)" OFF)
 
 # Warnings and sanitizers go on an interface target that every vantage target links,
 # so nothing leaks into (or from) the dependencies' flags.
 add_library(vantage_options INTERFACE)
 target_compile_options(vantage_options INTERFACE -Wall -Wextra -Wpedantic)
+if(VANTAGE_WERROR)
+  target_compile_options(vantage_options INTERFACE -Werror)
+endif()
 if(VANTAGE_SANITIZE)
   target_compile_options(vantage_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)

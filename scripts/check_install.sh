@@ -79,13 +79,15 @@ consumer() {
     *) echo "find_package(vantage) found '$found', not the moved prefix"; return 1 ;;
   esac
   cmake --build "$tmp/consumer" -j "$(nproc)" || return 1
-  "$tmp/consumer/vantage_consumer"
+  "$tmp/consumer/vantage_consumer" || return 1
+  # The closed loop through the library, on the installed hallway.
+  "$tmp/consumer/vantage_loop_consumer" "$tmp/moved/share/vantage/scenarios/paper_fig6_hallway.yaml"
 }
 
 check install "cmake --install into a prefix, moved to another folder" install_and_move
 check version "moved bin/vantage --version" version
 check simulate "moved bin/vantage simulate --duration 1 --no-video" simulate
-check consumer "find_package(vantage) from the moved prefix, vantage::placement" consumer
+check consumer "find_package(vantage) from the moved prefix: vantage::placement, vantage::loop" consumer
 
 echo "install: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -12,6 +13,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "cli_util.h"
 #include "vantage/core/error.h"
@@ -43,6 +46,22 @@ struct SimulateFlags {
 // The bundled default: the paper's hallway (Fig. 6).
 std::string DefaultScenario() {
   return DataDir() + "/scenarios/paper_fig6_hallway.yaml";
+}
+
+// A flag's check that names the value and the bound in the project's words (CLI11's own prints
+// the whole range of a double).
+CLI::Validator NumberAtLeast(double bound, bool strict, const std::string& unit) {
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        const bool ok = end != text.c_str() && *end == '\0' && std::isfinite(value) &&
+                        (strict ? value > bound : value >= bound);
+        if (ok) return "";
+        return "is " + text + (unit.empty() ? "" : " " + unit) + ", expected " +
+               (strict ? "> " : ">= ") + FormatNumber(bound);
+      },
+      strict ? "> " + FormatNumber(bound) : ">= " + FormatNumber(bound));
 }
 
 void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
@@ -165,9 +184,9 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");
   cmd->add_flag("--no-plots", flags->no_plots, "Skip the PNG figures");
   cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]")
-      ->check(CLI::PositiveNumber);
+      ->check(NumberAtLeast(0.0, /*strict=*/true, "s"));
   cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NumberAtLeast(0.0, /*strict=*/false, ""));
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
   cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]");

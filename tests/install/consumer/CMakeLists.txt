@@ -12,3 +12,7 @@ find_package(vantage 0.1 REQUIRED)
 
 add_executable(vantage_consumer main.cc)
 target_link_libraries(vantage_consumer PRIVATE vantage::placement)
+
+# The closed loop as a library, from rendered images.
+add_executable(vantage_loop_consumer loop_main.cc)
+target_link_libraries(vantage_loop_consumer PRIVATE vantage::loop vantage::io)
