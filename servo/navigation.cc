@@ -182,10 +182,6 @@ double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b
   return d;
 }
 
-double StoppingDistance(double speed, double deceleration, double dt) {
-  return speed * dt + speed * speed / (2.0 * deceleration);
-}
-
 std::vector<Vector2> PlanPath(const Region& region, const Vector2& start, const Vector2& goal,
                               double clearance) {
   const double c_start = PointClearance(region, start);

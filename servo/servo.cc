@@ -541,17 +541,4 @@ ServoOutput ServoStep(const ServoConfig& config, const RobotSpec& spec, const Re
   return out;
 }
 
-Vector2 NormalizedPoint(const CameraIntrinsics& intrinsics, const Vector2& uv_px) {
-  VANTAGE_THROW_UNLESS(intrinsics.fx > 0.0 && intrinsics.fy > 0.0,
-                       "camera focal lengths are fx " << intrinsics.fx << ", fy "
-                                                      << intrinsics.fy << " px");
-  return {(uv_px.x() - intrinsics.cx) / intrinsics.fx, (uv_px.y() - intrinsics.cy) / intrinsics.fy};
-}
-
-Pose2 FrontalGoal(const Pose2& X_WG, double d_opt) {
-  VANTAGE_THROW_UNLESS(Positive(d_opt), "frontal goal d_opt is " << d_opt << " m");
-  const Vector2 p = X_WG.position() + d_opt * UnitVector(X_WG.theta);
-  return {p.x(), p.y(), WrapAngle(X_WG.theta + M_PI)};
-}
-
 }  // namespace vantage::servo

@@ -75,3 +75,4 @@ vantage_test(apps footage_cli_test LIBS vantage::sim opencv_imgcodecs opencv_img
 vantage_test(apps eval_facing_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 vantage_test(apps simulate_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
 add_subdirectory(architecture)
+vantage_test(io schedule_io_test LIBS vantage::io)

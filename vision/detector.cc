@@ -64,15 +64,6 @@ struct TagDetector::Impl {
   }
 };
 
-const std::vector<std::string>& TagFamilyNames() {
-  static const std::vector<std::string>* names = [] {
-    auto* list = new std::vector<std::string>();
-    for (const AprilTagFamily& f : kAprilTagFamilies) list->push_back(f.name);
-    return list;
-  }();
-  return *names;
-}
-
 TagDetector::TagDetector(const DetectorConfig& config) : impl_(std::make_unique<Impl>()) {
   Validate(config);
   impl_->config = config;

@@ -4,11 +4,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -17,15 +17,15 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
+#include "vantage/core/error.h"
+#include "vantage/core/frames.h"
+#include "vantage/core/numbers.h"
+#include "vantage/core/random.h"
+#include "vantage/model/body_frames.h"
+#include "vantage/model/tag_bundle.h"
+#include "vantage/report/plot.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
-#include "vantage/core/error.h"
-#include "vantage/core/numbers.h"
-#include "vantage/core/frames.h"
-#include "vantage/model/body_frames.h"
-#include "vantage/report/plot.h"
-#include "vantage/core/random.h"
-#include "vantage/model/tag_bundle.h"
 #include "vantage/vision/observe.h"
 #include "vantage/vision/target_pose.h"
 #include "vantage/vision/tracker.h"
@@ -306,39 +306,56 @@ void WritePlot(const std::vector<CellResult>& results, const std::vector<std::st
   WriteLineFigurePng(figure, path);
 }
 
-void Run(const EvalFlags& in) {
-  EvalFlags flags = in;
-  if (flags.quick) {
-    flags.distances = "1,3";
-    flags.angles = "-60,0,60";
-    flags.noises = flags.noises == EvalFlags{}.noises ? "2" : flags.noises;
-    flags.resolutions = "640x480";
-    flags.frames = std::min(flags.frames, 10);
-  }
-  const std::vector<double> distances = ParseList(flags.distances, "--distances");
-  const std::vector<double> angles = ParseList(flags.angles, "--angles");
-  const std::vector<double> noises = ParseList(flags.noises, "--noise");
-  const std::vector<Resolution> resolutions = ParseResolutions(flags.resolutions);
+// --quick: the small sweep, keeping --noise when it was given and at most 10 frames.
+EvalFlags WithQuickSweep(EvalFlags flags) {
+  if (!flags.quick) return flags;
+  flags.distances = "1,3";
+  flags.angles = "-60,0,60";
+  flags.noises = flags.noises == EvalFlags{}.noises ? "2" : flags.noises;
+  flags.resolutions = "640x480";
+  flags.frames = std::min(flags.frames, 10);
+  return flags;
+}
+
+// The sweep's axes as the flags give them (angles in deg); the first noise and resolution are
+// the reference condition.
+struct Sweep {
+  std::vector<double> distances;  // m
+  std::vector<double> angles;     // deg
+  std::vector<double> noises;     // grey levels
+  std::vector<Resolution> resolutions;
+  std::vector<std::string> bodies;  // "single", "bundle"
+};
+
+std::vector<std::string> ParseBodies(const std::string& text) {
   std::vector<std::string> bodies;
-  {
-    std::stringstream in_bodies(flags.bodies);
-    std::string b;
-    while (std::getline(in_bodies, b, ',')) {
-      VANTAGE_THROW_UNLESS(b == "single" || b == "bundle", "--bodies '"
-                                                               << flags.bodies << "': '" << b
-                                                               << "' is not one of single, bundle");
-      bodies.push_back(b);
-    }
-    VANTAGE_THROW_UNLESS(!bodies.empty(), "--bodies is empty");
+  std::stringstream in(text);
+  std::string b;
+  while (std::getline(in, b, ',')) {
+    VANTAGE_THROW_UNLESS(b == "single" || b == "bundle",
+                         "--bodies '" << text << "': '" << b << "' is not one of single, bundle");
+    bodies.push_back(b);
   }
-  for (double d : distances) {
+  VANTAGE_THROW_UNLESS(!bodies.empty(), "--bodies is empty");
+  return bodies;
+}
+
+// Parses the sweep and checks it and the other flags.
+Sweep ParseSweep(const EvalFlags& flags) {
+  Sweep sweep;
+  sweep.distances = ParseList(flags.distances, "--distances");
+  sweep.angles = ParseList(flags.angles, "--angles");
+  sweep.noises = ParseList(flags.noises, "--noise");
+  sweep.resolutions = ParseResolutions(flags.resolutions);
+  sweep.bodies = ParseBodies(flags.bodies);
+  for (double d : sweep.distances) {
     VANTAGE_THROW_UNLESS(d >= 0.3 && d <= 50.0,
                          "--distances: " << d << " m is outside 0.3 .. 50 m");
   }
-  for (double a : angles) {
+  for (double a : sweep.angles) {
     VANTAGE_THROW_UNLESS(std::abs(a) < 90.0, "--angles: " << a << " deg is not in (-90, 90)");
   }
-  for (double n : noises) {
+  for (double n : sweep.noises) {
     VANTAGE_THROW_UNLESS(n >= 0.0 && n <= 100.0, "--noise: " << n << " is outside 0 .. 100");
   }
   VANTAGE_THROW_UNLESS(flags.frames >= 1 && flags.frames <= 10000,
@@ -348,18 +365,21 @@ void Run(const EvalFlags& in) {
   VANTAGE_THROW_UNLESS(
       std::isfinite(flags.tag_size) && flags.tag_size > 0.0 && flags.tag_size <= 0.3 * 0.8,
       "--tag-size is " << flags.tag_size << " m, expected > 0 and <= 0.24 m (the 0.3 m side face)");
-  MakeOutputDir(flags.out, "--out");
+  return sweep;
+}
 
+// Every cell of the sweep, numbered in order: body, resolution, noise, distance, angle.
+std::vector<Cell> MakeCells(const Sweep& sweep) {
   std::vector<Cell> cells;
-  for (const std::string& body : bodies) {
-    for (size_t r = 0; r < resolutions.size(); ++r) {
-      for (size_t n = 0; n < noises.size(); ++n) {
-        for (double d : distances) {
-          for (double a : angles) {
+  for (const std::string& body : sweep.bodies) {
+    for (size_t r = 0; r < sweep.resolutions.size(); ++r) {
+      for (size_t n = 0; n < sweep.noises.size(); ++n) {
+        for (double d : sweep.distances) {
+          for (double a : sweep.angles) {
             Cell c;
             c.body = body;
-            c.resolution = resolutions[r];
-            c.noise = noises[n];
+            c.resolution = sweep.resolutions[r];
+            c.noise = sweep.noises[n];
             c.distance = d;
             c.angle = a * kRadPerDeg;
             c.reference = r == 0 && n == 0;
@@ -370,10 +390,23 @@ void Run(const EvalFlags& in) {
       }
     }
   }
+  return cells;
+}
 
+// The sweep's results, in cell order, and its wall time (s) including facing_cells.csv.
+struct SweepResults {
+  std::vector<CellResult> results;
+  double wall_time = 0.0;
+};
+
+// Runs the cells on --threads workers, writing each cell's row of facing_cells.csv as it
+// finishes (so in completion order).
+SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags) {
   const auto start = std::chrono::steady_clock::now();
   CsvWriter csv(flags.out + "/facing_cells.csv", kCellHeader);
-  std::vector<CellResult> results(cells.size());
+  SweepResults sweep;
+  std::vector<CellResult>& results = sweep.results;
+  results.resize(cells.size());
   std::atomic<size_t> next{0};
   std::atomic<long> done{0};
   std::mutex output;
@@ -401,44 +434,17 @@ void Run(const EvalFlags& in) {
   for (std::thread& t : pool) t.join();
   progress.Finish();
   VANTAGE_THROW_UNLESS(failure.empty(), "eval-facing: " << failure);
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sweep.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sweep;
+}
 
-  // The summary: per body, the reference condition's tracked RMS by distance and angle, and the
-  // goal's verdict.
-  nlohmann::json summary;
-  summary["conditions"] = {
-      {"target",
-       "0.3 m x 0.5 m x 1.7 m box, tags 0.2 m (tag36h11) centred 1.2 m up; bundle adds "
-       "the two 0.3 m side faces"},
-      {"camera",
-       "level at the tag height, aimed at the front tag +-1.5 deg, position jittered "
-       "+-2 cm per frame; fx = 600 px per 640 px of width"},
-      {"reference",
-       {{"width_px", resolutions[0].width},
-        {"height_px", resolutions[0].height},
-        {"noise_sigma", noises[0]}}},
-      {"frames_per_cell", flags.frames},
-      {"frame_rate_hz", kFrameRate},
-      {"tracker_warm_up_frames", kWarmUpFrames},
-      {"seed", flags.seed},
-      {"distances_m", distances},
-      {"angles_deg", angles},
-      {"noise_sigmas", noises},
-  };
-  std::printf(
-      "eval-facing: %zu cells x %d frames in %.1f s; tracked facing RMS (deg), %dx%d, "
-      "noise %g\n",
-      cells.size(), flags.frames, wall, resolutions[0].width, resolutions[0].height, noises[0]);
-  bool goal_met = true;
-  int goal_cells = 0, goal_failed = 0, total_flips = 0;
-  double worst = 0.0;
-  std::string worst_cell;
-  for (const std::string& body : bodies) {
+// Per body, the reference condition's tracked RMS (deg) by distance and angle.
+void PrintTable(const std::vector<CellResult>& results, const Sweep& sweep) {
+  for (const std::string& body : sweep.bodies) {
     std::printf("%-7s  d\\angle", body.c_str());
-    for (double a : angles) std::printf(" %6.0f", a);
+    for (double a : sweep.angles) std::printf(" %6.0f", a);
     std::printf("\n");
-    for (double d : distances) {
+    for (double d : sweep.distances) {
       std::printf("         %5.1f m", d);
       for (const CellResult& r : results) {
         if (!r.cell.reference || r.cell.body != body || r.cell.distance != d) continue;
@@ -452,47 +458,104 @@ void Run(const EvalFlags& in) {
       std::printf("\n");
     }
   }
-  nlohmann::json cells_json = nlohmann::json::array();
+}
+
+// The accuracy goal over the reference cells within its angles and distances.
+struct GoalVerdict {
+  bool met = true;      // no goal cell failed (also true when there is none)
+  int cells = 0;        // goal cells
+  int failed = 0;       // goal cells over kGoalRmsDeg, without a track or with a flip
+  int total_flips = 0;  // over every cell
+  double worst = 0.0;   // the worst goal cell's tracked RMS (deg); infinite without a track
+  std::string worst_cell;
+};
+
+GoalVerdict JudgeGoal(const std::vector<CellResult>& results) {
+  GoalVerdict v;
   for (const CellResult& r : results) {
-    total_flips += r.flips;
+    v.total_flips += r.flips;
     if (!r.cell.reference) continue;
     const double rms = Rms(r.tracked_errors) / kRadPerDeg;
     const bool in_goal = std::abs(r.cell.angle / kRadPerDeg) <= kGoalMaxAngleDeg + 1e-9 &&
                          r.cell.distance <= kGoalMaxDistance + 1e-9;
-    if (in_goal) {
-      ++goal_cells;
-      const bool ok = std::isfinite(rms) && rms <= kGoalRmsDeg && r.flips == 0;
-      if (!ok) {
-        ++goal_failed;
-        goal_met = false;
-      }
-      if (!std::isfinite(rms) || rms > worst) {
-        worst = std::isfinite(rms) ? rms : INFINITY;
-        char text[128];
-        std::snprintf(text, sizeof(text), "%s at %.1f m, %.0f deg", r.cell.body.c_str(),
-                      r.cell.distance, r.cell.angle / kRadPerDeg);
-        worst_cell = text;
-      }
+    if (!in_goal) continue;
+    ++v.cells;
+    const bool ok = std::isfinite(rms) && rms <= kGoalRmsDeg && r.flips == 0;
+    if (!ok) {
+      ++v.failed;
+      v.met = false;
+    }
+    if (!std::isfinite(rms) || rms > v.worst) {
+      v.worst = std::isfinite(rms) ? rms : INFINITY;
+      char text[128];
+      std::snprintf(text, sizeof(text), "%s at %.1f m, %.0f deg", r.cell.body.c_str(),
+                    r.cell.distance, r.cell.angle / kRadPerDeg);
+      v.worst_cell = text;
     }
   }
-  summary["goal"] = {{"statement",
-                      "tracked facing RMS <= 1 deg and no flips for |angle| <= 75 "
-                      "deg, distance <= 3 m, reference condition, each body"},
-                     {"cells", goal_cells},
-                     {"cells_failed", goal_failed},
-                     {"met", goal_met && goal_cells > 0},
-                     {"worst_tracked_rms_deg",
-                      std::isfinite(worst) ? nlohmann::json(worst) : nlohmann::json(nullptr)},
-                     {"worst_cell", worst_cell}};
-  summary["tracked_flips_total"] = total_flips;
-  summary["wall_time_s"] = wall;
-  WriteFileAtomically(flags.out + "/facing_summary.json", summary.dump(2) + "\n");
-  WritePlot(results, bodies, distances, flags.out + "/facing_error.png");
+  return v;
+}
+
+// facing_summary.json: the conditions, the goal's verdict, the flips and the wall time.
+nlohmann::json SummaryJson(const EvalFlags& flags, const Sweep& sweep, const GoalVerdict& goal,
+                           double wall_time) {
+  nlohmann::json summary;
+  summary["conditions"] = {
+      {"target",
+       "0.3 m x 0.5 m x 1.7 m box, tags 0.2 m (tag36h11) centred 1.2 m up; bundle adds "
+       "the two 0.3 m side faces"},
+      {"camera",
+       "level at the tag height, aimed at the front tag +-1.5 deg, position jittered "
+       "+-2 cm per frame; fx = 600 px per 640 px of width"},
+      {"reference",
+       {{"width_px", sweep.resolutions[0].width},
+        {"height_px", sweep.resolutions[0].height},
+        {"noise_sigma", sweep.noises[0]}}},
+      {"frames_per_cell", flags.frames},
+      {"frame_rate_hz", kFrameRate},
+      {"tracker_warm_up_frames", kWarmUpFrames},
+      {"seed", flags.seed},
+      {"distances_m", sweep.distances},
+      {"angles_deg", sweep.angles},
+      {"noise_sigmas", sweep.noises},
+  };
+  summary["goal"] = {
+      {"statement",
+       "tracked facing RMS <= 1 deg and no flips for |angle| <= 75 "
+       "deg, distance <= 3 m, reference condition, each body"},
+      {"cells", goal.cells},
+      {"cells_failed", goal.failed},
+      {"met", goal.met && goal.cells > 0},
+      {"worst_tracked_rms_deg",
+       std::isfinite(goal.worst) ? nlohmann::json(goal.worst) : nlohmann::json(nullptr)},
+      {"worst_cell", goal.worst_cell}};
+  summary["tracked_flips_total"] = goal.total_flips;
+  summary["wall_time_s"] = wall_time;
+  return summary;
+}
+
+void Run(const EvalFlags& in) {
+  const EvalFlags flags = WithQuickSweep(in);
+  const Sweep sweep = ParseSweep(flags);
+  MakeOutputDir(flags.out, "--out");
+  const std::vector<Cell> cells = MakeCells(sweep);
+  const SweepResults run = RunCells(cells, flags);
+
+  std::printf(
+      "eval-facing: %zu cells x %d frames in %.1f s; tracked facing RMS (deg), %dx%d, "
+      "noise %g\n",
+      cells.size(), flags.frames, run.wall_time, sweep.resolutions[0].width,
+      sweep.resolutions[0].height, sweep.noises[0]);
+  PrintTable(run.results, sweep);
+  const GoalVerdict goal = JudgeGoal(run.results);
+  WriteFileAtomically(flags.out + "/facing_summary.json",
+                      SummaryJson(flags, sweep, goal, run.wall_time).dump(2) + "\n");
+  WritePlot(run.results, sweep.bodies, sweep.distances, flags.out + "/facing_error.png");
   std::printf(
       "goal (tracked RMS <= %.0f deg, no flips, |angle| <= %.0f deg, d <= %.0f m): %s "
       "(%d of %d cells fail; worst %.2f deg: %s); flips in all cells: %d\n",
-      kGoalRmsDeg, kGoalMaxAngleDeg, kGoalMaxDistance, goal_met ? "met" : "NOT met", goal_failed,
-      goal_cells, worst, worst_cell.c_str(), total_flips);
+      kGoalRmsDeg, kGoalMaxAngleDeg, kGoalMaxDistance, goal.met ? "met" : "NOT met", goal.failed,
+      goal.cells, goal.worst, goal.worst_cell.c_str(), goal.total_flips);
   std::printf("wrote %s/facing_cells.csv, facing_summary.json, facing_error.png\n",
               flags.out.c_str());
 }

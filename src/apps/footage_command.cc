@@ -11,21 +11,22 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "cli_util.h"
-#include "vantage/io/calibration_io.h"
+#include "vantage/core/camera.h"
 #include "vantage/core/error.h"
 #include "vantage/core/numbers.h"
-#include "vantage/placement/evaluation.h"
 #include "vantage/io/bundle_io.h"
+#include "vantage/io/calibration_io.h"
 #include "vantage/model/tag_bundle.h"
+#include "vantage/placement/evaluation.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/facing.h"
 #include "vantage/vision/observe.h"
@@ -229,31 +230,436 @@ void DrawAxes(cv::Mat& image, const Eigen::Isometry3d& X_CT, double length,
   }
 }
 
-void Run(const FootageFlags& f) {
+// ---- Setting up: the flags checked, the calibration, the detector, the bundles, E.
+
+void CheckFrameFlags(const FootageFlags& f) {
   VANTAGE_THROW_UNLESS(std::isfinite(f.tag_size) && f.tag_size > 0.0,
                        "--tag-size is " << f.tag_size << " m, expected > 0");
   VANTAGE_THROW_UNLESS(f.fps >= 0.0 && std::isfinite(f.fps), "--fps is " << f.fps);
   VANTAGE_THROW_UNLESS(f.full_every >= 1, "--full-every is " << f.full_every << ", expected >= 1");
-  const CameraModel camera = LoadCalibration(f.camera);
-  vision::DetectorConfig detector_config;
-  detector_config.family = f.family;
-  detector_config.decimate = f.decimate;
-  detector_config.threads = f.threads;
-  const vision::TagDetector detector(detector_config);
+}
+
+vision::TagDetector MakeDetector(const FootageFlags& f) {
+  vision::DetectorConfig config;
+  config.family = f.family;
+  config.decimate = f.decimate;
+  config.threads = f.threads;
+  return vision::TagDetector(config);
+}
+
+// The bundles of --bundle in the detector's family; none without --bundle.
+std::vector<TagBundle> LoadFamilyBundles(const FootageFlags& f) {
   std::vector<TagBundle> bundles;
-  if (!f.bundle.empty()) {
-    bundles = LoadTagBundles(f.bundle);
-    bundles.erase(std::remove_if(bundles.begin(), bundles.end(),
-                                 [&](const TagBundle& b) { return b.family != f.family; }),
-                  bundles.end());
-    VANTAGE_THROW_UNLESS(!bundles.empty(), "--bundle '" << f.bundle << "' has no bundle of family "
-                                                        << f.family << " (--family)");
-  }
+  if (f.bundle.empty()) return bundles;
+  bundles = LoadTagBundles(f.bundle);
+  bundles.erase(std::remove_if(bundles.begin(), bundles.end(),
+                               [&](const TagBundle& b) { return b.family != f.family; }),
+                bundles.end());
+  VANTAGE_THROW_UNLESS(!bundles.empty(), "--bundle '" << f.bundle << "' has no bundle of family "
+                                                      << f.family << " (--family)");
+  return bundles;
+}
+
+EvaluationParams EvaluationOf(const FootageFlags& f) {
   EvaluationParams evaluation;
   evaluation.d_opt = f.d_opt;
   evaluation.sigma = f.sigma;
   VANTAGE_THROW_UNLESS(std::isfinite(f.d_opt) && f.d_opt > 0.0, "--d-opt is " << f.d_opt);
   VANTAGE_THROW_UNLESS(std::isfinite(f.sigma) && f.sigma > 0.0, "--sigma is " << f.sigma);
+  return evaluation;
+}
+
+// What every frame goes through, fixed for the whole footage.
+struct FootagePipeline {
+  const FootageFlags& flags;
+  const CameraModel& camera;
+  const vision::TagDetector& detector;
+  const std::vector<TagBundle>& bundles;  // of the detector's family
+  EvaluationParams evaluation;
+  Eigen::Isometry3d X_WC;  // the camera in the footage's world frame (LevelCameraPose)
+  vision::TrackerConfig tracker_config;
+};
+
+// What the pipeline carries from one frame to the next.
+struct FootageState {
+  vision::TrackerState tracker;
+  std::map<int, TagBundle> single_tags;  // targets of tags in no bundle, one per id
+  std::vector<cv::Rect> last_boxes;      // around the last frame's tags (region-of-interest mode)
+  int since_full = 0;                    // frames since the last full-frame search
+};
+
+// What the frames add up to, for the summary.
+struct FootageTally {
+  long frame = -1;  // the last frame read; -1 before the first
+  long processed = 0, skipped = 0, tag_rows = 0, target_rows = 0;
+  double detect_time = 0.0, pipeline_time = 0.0;  // s
+  std::vector<std::string> problems;              // one line per skipped frame
+};
+
+// A frame's number (from 0) and time (s).
+struct FrameStamp {
+  long frame = 0;
+  double time = 0.0;
+};
+
+// ---- One frame
+
+// A frame in grey, or why it cannot be processed (`error` set).
+struct GreyFrame {
+  cv::Mat grey;
+  std::string error;
+};
+
+// `read_error`: the source's problem with the frame, if any.
+GreyFrame ToCheckedGrey(const cv::Mat& image, const std::string& read_error,
+                        const CameraIntrinsics& k) {
+  GreyFrame frame;
+  frame.error = read_error;
+  frame.grey = frame.error.empty() ? ToGrey(image) : cv::Mat();
+  if (frame.error.empty() && frame.grey.empty()) frame.error = "unsupported image type";
+  if (frame.error.empty() && (frame.grey.cols != k.width || frame.grey.rows != k.height)) {
+    frame.error = "image is " + std::to_string(frame.grey.cols) + "x" +
+                  std::to_string(frame.grey.rows) + ", the calibration " + std::to_string(k.width) +
+                  "x" + std::to_string(k.height);
+  }
+  return frame;
+}
+
+// Region-of-interest mode: search near the last detections, with a full pass now and then and
+// whenever the last frame found nothing.
+std::optional<vision::SearchRegions> NextSearchRegions(const FootageFlags& f, FootageState& state) {
+  if (f.roi && !state.last_boxes.empty() && state.since_full + 1 < f.full_every) {
+    ++state.since_full;
+    return state.last_boxes;
+  }
+  state.since_full = 0;
+  return std::nullopt;
+}
+
+// A frame through detection, pose and tracking.
+struct FrameObserved {
+  vision::FrameObservation seen;
+  std::vector<TagBundle> bundles;  // the bundles and the single tags seen so far
+  double detect_time = 0.0;        // s, detection alone
+  double pipeline_time = 0.0;      // s, detection, poses and tracking
+};
+
+FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, const cv::Mat& grey,
+                              double time) {
+  const FootageFlags& f = p.flags;
+  const std::optional<vision::SearchRegions> regions = NextSearchRegions(f, state);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<vision::TagDetection> detections =
+      vision::DetectTags(p.detector, grey, regions);
+  const auto t1 = std::chrono::steady_clock::now();
+  for (const vision::TagDetection& d : detections) {
+    if (!FindBundleOfTag(p.bundles, f.family, d.id) && !state.single_tags.count(d.id)) {
+      state.single_tags.emplace(d.id, SingleTagBundle(d.id, f.tag_size, f.family));
+    }
+  }
+  FrameObserved out;
+  out.bundles = p.bundles;
+  for (const auto& [id, b] : state.single_tags) out.bundles.push_back(b);
+  out.seen = vision::ObserveDetections(detections, f.family, out.bundles, f.tag_size, p.camera);
+  std::vector<vision::TargetMeasurement> measurements;
+  for (const vision::TargetObservation& t : out.seen.targets) {
+    measurements.push_back(vision::MeasurementFromObservation(t, p.X_WC, time, 0));
+  }
+  if (!f.no_track) {
+    state.tracker = vision::UpdateTracker(state.tracker, measurements, p.tracker_config).state;
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+  out.detect_time = std::chrono::duration<double>(t1 - t0).count();
+  out.pipeline_time = std::chrono::duration<double>(t2 - t0).count();
+  return out;
+}
+
+// A row of detections.csv.
+std::string DetectionRow(const FrameStamp& at, const vision::TagObservation& tag) {
+  const vision::TagDetection& d = tag.detection;
+  std::ostringstream row;
+  row << at.frame << "," << Fmt(at.time) << "," << d.id;
+  for (const Eigen::Vector2d& c : d.corners_px) row << "," << Fmt(c.x(), 8) << "," << Fmt(c.y(), 8);
+  if (!tag.poses.empty()) {
+    const Eigen::Isometry3d& X_CT = tag.poses[0].X_CT;
+    row << "," << Fmt(X_CT.translation().x(), 8) << "," << Fmt(X_CT.translation().y(), 8) << ","
+        << Fmt(X_CT.translation().z(), 8) << "," << QuaternionColumns(X_CT.linear()) << ","
+        << Fmt(vision::RelativeYaw(X_CT) / kRadPerDeg, 6) << ","
+        << Fmt(tag.poses[0].reprojection_error_px, 5);
+  } else {
+    row << ",,,,,,,,,";
+  }
+  if (tag.poses.size() >= 2) {
+    row << "," << Fmt(vision::RelativeYaw(tag.poses[1].X_CT) / kRadPerDeg, 6) << ","
+        << Fmt(tag.poses[1].reprojection_error_px, 5);
+  } else {
+    row << ",,";
+  }
+  row << "," << Fmt(d.decision_margin, 5) << "," << d.hamming;
+  return row.str();
+}
+
+// Where to search for a tag in the next frame (region-of-interest mode): its corners' box grown
+// by kRoiGrowth of its size, at least kRoiMinMargin px.
+cv::Rect SearchBoxAround(const vision::TagDetection& d) {
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const Eigen::Vector2d& c : d.corners_px) {
+    u0 = std::min(u0, c.x());
+    v0 = std::min(v0, c.y());
+    u1 = std::max(u1, c.x());
+    v1 = std::max(v1, c.y());
+  }
+  const double margin = std::max(kRoiMinMargin, kRoiGrowth * std::max(u1 - u0, v1 - v0));
+  return cv::Rect(static_cast<int>(u0 - margin), static_cast<int>(v0 - margin),
+                  static_cast<int>(u1 - u0 + 2 * margin), static_cast<int>(v1 - v0 + 2 * margin));
+}
+
+// A target's evaluation E and its relative facing (rad), as the annotation labels it.
+struct TargetFacing {
+  double evaluation = 0.0;
+  double relative = 0.0;
+};
+
+// A row of targets.csv and the target's facing.
+struct TargetReport {
+  std::string row;
+  TargetFacing facing;
+};
+
+TargetReport ReportTarget(const FootagePipeline& p, const FrameStamp& at,
+                          const vision::TargetObservation& t,
+                          const std::vector<vision::TrackedTarget>& tracked,
+                          const std::vector<TagBundle>& bundles) {
+  const vision::TargetPoseHypothesis& h = t.hypotheses[0];
+  const vision::PlanarEstimate planar = vision::PlanarPoseInWorld(p.X_WC, h);
+  // Relative facing: the target's facing against its bearing back toward the camera; 0 when it
+  // faces the camera squarely (the same sense as the tags' yaw_deg).
+  const Vector2 position = planar.X_WG.position();
+  const double to_camera = std::atan2(-position.y(), -position.x());
+  const double relative = WrapAngle(planar.X_WG.theta - to_camera);
+  double tracked_relative = NAN;
+  for (const vision::TrackedTarget& tt : tracked) {
+    if (tt.target_id == t.target_id) {
+      tracked_relative = WrapAngle(tt.pose.theta - std::atan2(-tt.pose.y, -tt.pose.x));
+    }
+  }
+  const double e =
+      vision::EvaluationFromEstimate(Vector2::Zero(), position, planar.X_WG.theta, p.evaluation);
+  std::string name;
+  for (const TagBundle& b : bundles) {
+    if (b.target_id == t.target_id) name = b.name;
+  }
+  std::string tags;
+  for (int id : t.tag_ids) tags += (tags.empty() ? "" : " ") + std::to_string(id);
+  std::ostringstream row;
+  row << at.frame << "," << Fmt(at.time) << "," << t.target_id << ",\"" << name << "\"," << tags
+      << "," << t.hypotheses.size() << "," << Fmt(h.X_CG.translation().x(), 8) << ","
+      << Fmt(h.X_CG.translation().y(), 8) << "," << Fmt(h.X_CG.translation().z(), 8) << ","
+      << QuaternionColumns(h.X_CG.linear()) << "," << Fmt(h.reprojection_error_px, 5) << ","
+      << Fmt(h.X_CG.translation().norm(), 6) << "," << Fmt(relative / kRadPerDeg, 6) << ","
+      << (std::isnan(tracked_relative) ? "" : Fmt(tracked_relative / kRadPerDeg, 6)) << ","
+      << Fmt(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << "," << Fmt(e, 6);
+  return {row.str(), {e, relative}};
+}
+
+// ---- The annotated video
+
+// One tag on the annotated frame: its outline, its axes, its id and its targets' E and facing.
+void DrawTag(cv::Mat& canvas, const vision::TagObservation& tag,
+             const vision::FrameObservation& seen, const std::map<int, TargetFacing>& facing_of,
+             const CameraModel& camera) {
+  std::vector<cv::Point> outline;
+  for (const Eigen::Vector2d& c : tag.detection.corners_px) {
+    outline.emplace_back(static_cast<int>(std::lround(c.x() * 16)),
+                         static_cast<int>(std::lround(c.y() * 16)));
+  }
+  cv::polylines(canvas, outline, true, cv::Scalar(0, 255, 255), 2, cv::LINE_AA, 4);
+  if (!tag.poses.empty()) DrawAxes(canvas, tag.poses[0].X_CT, 0.5 * tag.size, camera);
+  const Eigen::Vector2d c = tag.detection.center_px;
+  std::string label = "id " + std::to_string(tag.detection.id);
+  for (const auto& t : seen.targets) {
+    if (std::find(t.tag_ids.begin(), t.tag_ids.end(), tag.detection.id) == t.tag_ids.end())
+      continue;
+    const TargetFacing& facing = facing_of.at(t.target_id);
+    char text[64];
+    std::snprintf(text, sizeof(text), "  E %.2f  %+.0f deg", facing.evaluation,
+                  facing.relative / kRadPerDeg);
+    label += text;
+  }
+  const cv::Point at(static_cast<int>(c.x()) - 30, static_cast<int>(c.y()) - 8);
+  cv::putText(canvas, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  cv::putText(canvas, label, at, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
+}
+
+// The frame (in colour when it is 8-bit BGR, else its grey) with every tag drawn and stamped.
+cv::Mat AnnotatedFrame(const cv::Mat& image, const cv::Mat& grey,
+                       const vision::FrameObservation& seen,
+                       const std::map<int, TargetFacing>& facing_of, const CameraModel& camera,
+                       const FrameStamp& at) {
+  cv::Mat canvas;
+  if (image.channels() == 3 && image.depth() == CV_8U) {
+    canvas = image.clone();
+  } else {
+    cv::cvtColor(grey, canvas, cv::COLOR_GRAY2BGR);
+  }
+  for (const vision::TagObservation& tag : seen.tags) DrawTag(canvas, tag, seen, facing_of, camera);
+  char stamp[64];
+  std::snprintf(stamp, sizeof(stamp), "frame %ld  t = %.2f s", at.frame, at.time);
+  cv::putText(canvas, stamp, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
+  return canvas;
+}
+
+// The --annotate video: written to a hidden partial file beside it, opened at the first frame
+// (which gives its size) and moved into place by Finish.
+class AnnotationVideo {
+ public:
+  AnnotationVideo(std::string path, double fps) : path_(std::move(path)), fps_(fps) {}
+
+  void Write(const cv::Mat& canvas) {
+    if (!writer_) {
+      const std::filesystem::path p(path_);
+      temp_ = (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string()))
+                  .string();
+      writer_ = std::make_unique<cv::VideoWriter>(temp_, cv::CAP_FFMPEG,
+                                                  cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps_,
+                                                  canvas.size(), true);
+      VANTAGE_THROW_UNLESS(writer_->isOpened(),
+                           "--annotate '" << path_ << "' cannot be written as a video");
+    }
+    writer_->write(canvas);
+  }
+
+  // Closes the video and moves it into place; nothing when no frame was written.
+  void Finish() {
+    if (!writer_) return;
+    writer_->release();
+    writer_.reset();
+    VANTAGE_THROW_UNLESS(std::rename(temp_.c_str(), path_.c_str()) == 0,
+                         "--annotate: cannot move the video into '" << path_ << "'");
+  }
+
+ private:
+  std::string path_;
+  double fps_;
+  std::string temp_;
+  std::unique_ptr<cv::VideoWriter> writer_;
+};
+
+// ---- The frames
+
+// Where a frame's results go.
+struct FootageOutputs {
+  CsvWriter& detections;
+  CsvWriter& targets;
+  AnnotationVideo* video;  // null without --annotate
+};
+
+// A readable frame: observed, tracked, written to the CSVs (and the video), counted.
+void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStamp& at,
+                  const cv::Mat& image, const cv::Mat& grey, FootageOutputs& out,
+                  FootageTally& tally) {
+  const FrameObserved observed = ObserveAndTrack(p, state, grey, at.time);
+  tally.detect_time += observed.detect_time;
+  tally.pipeline_time += observed.pipeline_time;
+  ++tally.processed;
+
+  state.last_boxes.clear();
+  for (const vision::TagObservation& tag : observed.seen.tags) {
+    out.detections.Row(DetectionRow(at, tag));
+    ++tally.tag_rows;
+    state.last_boxes.push_back(SearchBoxAround(tag.detection));
+  }
+  const std::vector<vision::TrackedTarget> tracked =
+      p.flags.no_track ? std::vector<vision::TrackedTarget>{}
+                       : vision::TrackedTargets(state.tracker, at.time, p.tracker_config);
+  std::map<int, TargetFacing> facing_of;
+  for (const vision::TargetObservation& t : observed.seen.targets) {
+    const TargetReport report = ReportTarget(p, at, t, tracked, observed.bundles);
+    facing_of[t.target_id] = report.facing;
+    out.targets.Row(report.row);
+    ++tally.target_rows;
+  }
+  if (out.video) {
+    out.video->Write(AnnotatedFrame(image, grey, observed.seen, facing_of, p.camera, at));
+  }
+}
+
+// Reads and processes every frame (up to --limit); an unreadable frame is reported and skipped.
+FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double fps,
+                           FootageOutputs& out) {
+  const FootageFlags& f = p.flags;
+  FootageState state;
+  FootageTally tally;
+  Progress progress("footage", source.expected() > 0 ? source.expected() : 1);
+  for (;;) {
+    if (f.limit >= 0 && tally.frame + 1 >= f.limit) break;
+    std::string error;
+    const std::optional<cv::Mat> image = source.Next(error);
+    if (!image) break;
+    ++tally.frame;
+    const FrameStamp at{tally.frame, tally.frame / fps};
+    const GreyFrame frame = ToCheckedGrey(*image, error, p.camera.intrinsics);
+    if (!frame.error.empty()) {
+      ++tally.skipped;
+      const std::string line =
+          "frame " + std::to_string(at.frame) + ": " + frame.error + ", skipped";
+      progress.Finish();
+      std::fprintf(stderr, "vantage footage: %s\n", line.c_str());
+      tally.problems.push_back(line);
+      continue;
+    }
+    ProcessFrame(p, state, at, *image, frame.grey, out, tally);
+    char note[64];
+    std::snprintf(note, sizeof(note), "%ld tags", tally.tag_rows);
+    progress.Update(at.frame + 1, note);
+  }
+  progress.Finish();
+  return tally;
+}
+
+// ---- The summary
+
+void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) {
+  const long frames = tally.frame + 1;
+  const double processing_fps =
+      tally.pipeline_time > 0 ? tally.processed / tally.pipeline_time : 0.0;
+  const double ratio = tally.detect_time > 0 ? tally.pipeline_time / tally.detect_time : NAN;
+  nlohmann::json summary = {
+      {"input", f.input},
+      {"frames", frames},
+      {"processed", tally.processed},
+      {"skipped", tally.skipped},
+      {"problems", tally.problems},
+      {"tag_detections", tally.tag_rows},
+      {"target_estimates", tally.target_rows},
+      {"frame_rate_hz", fps},
+      {"roi", f.roi},
+      {"detection_s", tally.detect_time},
+      {"pipeline_s", tally.pipeline_time},
+      {"frames_per_second", processing_fps},
+      {"pipeline_over_detection",
+       std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json(nullptr)},
+  };
+  WriteFileAtomically(f.out + "/summary.json", summary.dump(2) + "\n");
+  std::printf(
+      "footage: %ld frames (%ld processed, %ld skipped), %ld tag detections, %ld target "
+      "estimates; %.1f frames/s through detection + pose + facing (%.3fx bare detection)\n",
+      frames, tally.processed, tally.skipped, tally.tag_rows, tally.target_rows, processing_fps,
+      ratio);
+  std::printf("wrote %s/detections.csv, targets.csv, summary.json%s%s\n", f.out.c_str(),
+              f.annotate.empty() ? "" : ", ", f.annotate.c_str());
+}
+
+void Run(const FootageFlags& f) {
+  CheckFrameFlags(f);
+  const CameraModel camera = LoadCalibration(f.camera);
+  const vision::TagDetector detector = MakeDetector(f);
+  const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
+  const FootagePipeline pipeline{
+      f, camera, detector, bundles, EvaluationOf(f), LevelCameraPose(), vision::TrackerConfig{}};
 
   FrameSource source(f.input);
   const double fps = f.fps > 0.0 ? f.fps : (source.fps() > 0.0 ? source.fps() : 30.0);
@@ -266,237 +672,14 @@ void Run(const FootageFlags& f) {
       f.out + "/targets.csv",
       "frame,time_s,target_id,name,tags,hypotheses,tx,ty,tz,qw,qx,qy,qz,reproj_err_px,"
       "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation");
-  std::unique_ptr<cv::VideoWriter> annotated;
-  std::string annotate_temp;
-  const Eigen::Isometry3d X_WC = LevelCameraPose();
-  vision::TrackerState tracker;
-  const vision::TrackerConfig tracker_config;
-  std::map<int, TagBundle> single_tags;  // targets of tags in no bundle, one per id
+  std::optional<AnnotationVideo> video;
+  if (!f.annotate.empty()) video.emplace(f.annotate, fps);
+  FootageOutputs outputs{detections_csv, targets_csv, video ? &*video : nullptr};
 
-  Progress progress("footage", source.expected() > 0 ? source.expected() : 1);
-  long frame = -1, processed = 0, skipped = 0, tag_rows = 0, target_rows = 0;
-  double detect_time = 0.0, pipeline_time = 0.0;
-  std::vector<std::string> problems;
-  std::optional<vision::SearchRegions> regions;
-  std::vector<cv::Rect> last_boxes;
-  int since_full = 0;
-  for (;;) {
-    if (f.limit >= 0 && frame + 1 >= f.limit) break;
-    std::string error;
-    const std::optional<cv::Mat> image = source.Next(error);
-    if (!image) break;
-    ++frame;
-    const double time = frame / fps;
-    cv::Mat grey = error.empty() ? ToGrey(*image) : cv::Mat();
-    if (error.empty() && grey.empty()) error = "unsupported image type";
-    if (error.empty() &&
-        (grey.cols != camera.intrinsics.width || grey.rows != camera.intrinsics.height)) {
-      error = "image is " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) +
-              ", the calibration " + std::to_string(camera.intrinsics.width) + "x" +
-              std::to_string(camera.intrinsics.height);
-    }
-    if (!error.empty()) {
-      ++skipped;
-      const std::string line = "frame " + std::to_string(frame) + ": " + error + ", skipped";
-      progress.Finish();
-      std::fprintf(stderr, "vantage footage: %s\n", line.c_str());
-      problems.push_back(line);
-      continue;
-    }
-    // Region-of-interest mode: search near the last detections, with a full pass now and then
-    // and whenever the last frame found nothing.
-    regions.reset();
-    if (f.roi && !last_boxes.empty() && since_full + 1 < f.full_every) {
-      regions = last_boxes;
-      ++since_full;
-    } else {
-      since_full = 0;
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<vision::TagDetection> detections =
-        vision::DetectTags(detector, grey, regions);
-    const auto t1 = std::chrono::steady_clock::now();
-    for (const vision::TagDetection& d : detections) {
-      if (!FindBundleOfTag(bundles, f.family, d.id) && !single_tags.count(d.id)) {
-        single_tags.emplace(d.id, SingleTagBundle(d.id, f.tag_size, f.family));
-      }
-    }
-    std::vector<TagBundle> all = bundles;
-    for (const auto& [id, b] : single_tags) all.push_back(b);
-    const vision::FrameObservation seen =
-        vision::ObserveDetections(detections, f.family, all, f.tag_size, camera);
-    std::vector<vision::TargetMeasurement> measurements;
-    for (const vision::TargetObservation& t : seen.targets) {
-      measurements.push_back(vision::MeasurementFromObservation(t, X_WC, time, 0));
-    }
-    if (!f.no_track) tracker = vision::UpdateTracker(tracker, measurements, tracker_config).state;
-    const auto t2 = std::chrono::steady_clock::now();
-    detect_time += std::chrono::duration<double>(t1 - t0).count();
-    pipeline_time += std::chrono::duration<double>(t2 - t0).count();
-    ++processed;
-
-    last_boxes.clear();
-    for (const vision::TagObservation& tag : seen.tags) {
-      const vision::TagDetection& d = tag.detection;
-      std::ostringstream row;
-      row << frame << "," << Fmt(time) << "," << d.id;
-      for (const Eigen::Vector2d& c : d.corners_px)
-        row << "," << Fmt(c.x(), 8) << "," << Fmt(c.y(), 8);
-      if (!tag.poses.empty()) {
-        const Eigen::Isometry3d& X_CT = tag.poses[0].X_CT;
-        row << "," << Fmt(X_CT.translation().x(), 8) << "," << Fmt(X_CT.translation().y(), 8) << ","
-            << Fmt(X_CT.translation().z(), 8) << "," << QuaternionColumns(X_CT.linear()) << ","
-            << Fmt(vision::RelativeYaw(X_CT) / kRadPerDeg, 6) << ","
-            << Fmt(tag.poses[0].reprojection_error_px, 5);
-      } else {
-        row << ",,,,,,,,,";
-      }
-      if (tag.poses.size() >= 2) {
-        row << "," << Fmt(vision::RelativeYaw(tag.poses[1].X_CT) / kRadPerDeg, 6) << ","
-            << Fmt(tag.poses[1].reprojection_error_px, 5);
-      } else {
-        row << ",,";
-      }
-      row << "," << Fmt(d.decision_margin, 5) << "," << d.hamming;
-      detections_csv.Row(row.str());
-      ++tag_rows;
-      double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
-      for (const Eigen::Vector2d& c : d.corners_px) {
-        u0 = std::min(u0, c.x());
-        v0 = std::min(v0, c.y());
-        u1 = std::max(u1, c.x());
-        v1 = std::max(v1, c.y());
-      }
-      const double margin = std::max(kRoiMinMargin, kRoiGrowth * std::max(u1 - u0, v1 - v0));
-      last_boxes.emplace_back(static_cast<int>(u0 - margin), static_cast<int>(v0 - margin),
-                              static_cast<int>(u1 - u0 + 2 * margin),
-                              static_cast<int>(v1 - v0 + 2 * margin));
-    }
-    const std::vector<vision::TrackedTarget> tracked =
-        f.no_track ? std::vector<vision::TrackedTarget>{}
-                   : vision::TrackedTargets(tracker, time, tracker_config);
-    std::map<int, std::pair<double, double>> evaluation_of;  // target -> (E, relative facing)
-    for (const vision::TargetObservation& t : seen.targets) {
-      const vision::TargetPoseHypothesis& h = t.hypotheses[0];
-      const vision::PlanarEstimate planar = vision::PlanarPoseInWorld(X_WC, h);
-      // Relative facing: the target's facing against its bearing back toward the camera; 0 when
-      // it faces the camera squarely (the same sense as the tags' yaw_deg).
-      const Vector2 p = planar.X_WG.position();
-      const double to_camera = std::atan2(-p.y(), -p.x());
-      const double relative = WrapAngle(planar.X_WG.theta - to_camera);
-      double tracked_relative = NAN;
-      for (const vision::TrackedTarget& tt : tracked) {
-        if (tt.target_id == t.target_id) {
-          tracked_relative = WrapAngle(tt.pose.theta - std::atan2(-tt.pose.y, -tt.pose.x));
-        }
-      }
-      const double e =
-          vision::EvaluationFromEstimate(Vector2::Zero(), p, planar.X_WG.theta, evaluation);
-      evaluation_of[t.target_id] = {e, relative};
-      std::string name;
-      for (const TagBundle& b : all) {
-        if (b.target_id == t.target_id) name = b.name;
-      }
-      std::string tags;
-      for (int id : t.tag_ids) tags += (tags.empty() ? "" : " ") + std::to_string(id);
-      std::ostringstream row;
-      row << frame << "," << Fmt(time) << "," << t.target_id << ",\"" << name << "\"," << tags
-          << "," << t.hypotheses.size() << "," << Fmt(h.X_CG.translation().x(), 8) << ","
-          << Fmt(h.X_CG.translation().y(), 8) << "," << Fmt(h.X_CG.translation().z(), 8) << ","
-          << QuaternionColumns(h.X_CG.linear()) << "," << Fmt(h.reprojection_error_px, 5) << ","
-          << Fmt(h.X_CG.translation().norm(), 6) << "," << Fmt(relative / kRadPerDeg, 6) << ","
-          << (std::isnan(tracked_relative) ? "" : Fmt(tracked_relative / kRadPerDeg, 6)) << ","
-          << Fmt(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << "," << Fmt(e, 6);
-      targets_csv.Row(row.str());
-      ++target_rows;
-    }
-
-    if (!f.annotate.empty()) {
-      cv::Mat canvas;
-      if (image->channels() == 3 && image->depth() == CV_8U) {
-        canvas = image->clone();
-      } else {
-        cv::cvtColor(grey, canvas, cv::COLOR_GRAY2BGR);
-      }
-      for (const vision::TagObservation& tag : seen.tags) {
-        std::vector<cv::Point> outline;
-        for (const Eigen::Vector2d& c : tag.detection.corners_px) {
-          outline.emplace_back(static_cast<int>(std::lround(c.x() * 16)),
-                               static_cast<int>(std::lround(c.y() * 16)));
-        }
-        cv::polylines(canvas, outline, true, cv::Scalar(0, 255, 255), 2, cv::LINE_AA, 4);
-        if (!tag.poses.empty()) DrawAxes(canvas, tag.poses[0].X_CT, 0.5 * tag.size, camera);
-        const Eigen::Vector2d c = tag.detection.center_px;
-        std::string label = "id " + std::to_string(tag.detection.id);
-        for (const auto& t : seen.targets) {
-          if (std::find(t.tag_ids.begin(), t.tag_ids.end(), tag.detection.id) == t.tag_ids.end())
-            continue;
-          char text[64];
-          std::snprintf(text, sizeof(text), "  E %.2f  %+.0f deg", evaluation_of[t.target_id].first,
-                        evaluation_of[t.target_id].second / kRadPerDeg);
-          label += text;
-        }
-        cv::putText(canvas, label,
-                    cv::Point(static_cast<int>(c.x()) - 30, static_cast<int>(c.y()) - 8),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-        cv::putText(canvas, label,
-                    cv::Point(static_cast<int>(c.x()) - 30, static_cast<int>(c.y()) - 8),
-                    cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-      }
-      char stamp[64];
-      std::snprintf(stamp, sizeof(stamp), "frame %ld  t = %.2f s", frame, time);
-      cv::putText(canvas, stamp, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.55,
-                  cv::Scalar(0, 255, 0), 1, cv::LINE_AA);
-      if (!annotated) {
-        const std::filesystem::path p(f.annotate);
-        annotate_temp =
-            (p.parent_path() / ("." + p.stem().string() + ".partial" + p.extension().string()))
-                .string();
-        annotated = std::make_unique<cv::VideoWriter>(annotate_temp, cv::CAP_FFMPEG,
-                                                      cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                                                      fps, canvas.size(), true);
-        VANTAGE_THROW_UNLESS(annotated->isOpened(),
-                             "--annotate '" << f.annotate << "' cannot be written as a video");
-      }
-      annotated->write(canvas);
-    }
-    char note[64];
-    std::snprintf(note, sizeof(note), "%ld tags", tag_rows);
-    progress.Update(frame + 1, note);
-  }
-  progress.Finish();
-  if (annotated) {
-    annotated->release();
-    annotated.reset();
-    VANTAGE_THROW_UNLESS(std::rename(annotate_temp.c_str(), f.annotate.c_str()) == 0,
-                         "--annotate: cannot move the video into '" << f.annotate << "'");
-  }
-  VANTAGE_THROW_UNLESS(frame >= 0, "INPUT '" << f.input << "' has no frames");
-  const double processing_fps = pipeline_time > 0 ? processed / pipeline_time : 0.0;
-  const double ratio = detect_time > 0 ? pipeline_time / detect_time : NAN;
-  nlohmann::json summary = {
-      {"input", f.input},
-      {"frames", frame + 1},
-      {"processed", processed},
-      {"skipped", skipped},
-      {"problems", problems},
-      {"tag_detections", tag_rows},
-      {"target_estimates", target_rows},
-      {"frame_rate_hz", fps},
-      {"roi", f.roi},
-      {"detection_s", detect_time},
-      {"pipeline_s", pipeline_time},
-      {"frames_per_second", processing_fps},
-      {"pipeline_over_detection",
-       std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json(nullptr)},
-  };
-  WriteFileAtomically(f.out + "/summary.json", summary.dump(2) + "\n");
-  std::printf(
-      "footage: %ld frames (%ld processed, %ld skipped), %ld tag detections, %ld target "
-      "estimates; %.1f frames/s through detection + pose + facing (%.3fx bare detection)\n",
-      frame + 1, processed, skipped, tag_rows, target_rows, processing_fps, ratio);
-  std::printf("wrote %s/detections.csv, targets.csv, summary.json%s%s\n", f.out.c_str(),
-              f.annotate.empty() ? "" : ", ", f.annotate.c_str());
+  const FootageTally tally = ProcessFrames(pipeline, source, fps, outputs);
+  if (video) video->Finish();
+  VANTAGE_THROW_UNLESS(tally.frame >= 0, "INPUT '" << f.input << "' has no frames");
+  WriteSummary(f, tally, fps);
 }
 
 }  // namespace

@@ -2,20 +2,20 @@
 
 #include <cerrno>
 #include <cmath>
-#include <filesystem>
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <map>
 #include <memory>
 #include <sstream>
-#include <utility>
+#include <string>
+#include <vector>
 
 #include <libxml/parser.h>
 #include <libxml/tree.h>
 #include <yaml-cpp/yaml.h>
-#include <opencv2/calib3d.hpp>
 
 #include "vantage/core/error.h"
 
@@ -175,29 +175,40 @@ int XmlPositiveInt(const xmlNode* node, const std::string& path, const std::stri
 constexpr const char* kWithout = "perspectiveProjWithoutDistortion";
 constexpr const char* kWith = "perspectiveProjWithDistortion";
 
-}  // namespace
+// A parsed ViSP XML document; `root` is its <root> element. The document is freed before the
+// parser context.
+struct XmlDocument {
+  std::unique_ptr<xmlParserCtxt, XmlParserFree> ctxt;
+  std::unique_ptr<xmlDoc, XmlDocFree> doc;
+  const xmlNode* root = nullptr;
+};
 
-CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& source,
-                               const std::string& camera_name, VispProjection projection) {
+XmlDocument ParseVispXml(const std::string& xml_text, const std::string& source) {
   xmlInitParser();
-  std::unique_ptr<xmlParserCtxt, XmlParserFree> ctxt(xmlNewParserCtxt());
-  VANTAGE_DEMAND(ctxt != nullptr);
+  XmlDocument xml;
+  xml.ctxt.reset(xmlNewParserCtxt());
+  VANTAGE_DEMAND(xml.ctxt != nullptr);
   // NONET: never fetch a DTD; NOERROR/NOWARNING: report through the exception, not stderr.
-  std::unique_ptr<xmlDoc, XmlDocFree> doc(xmlCtxtReadMemory(
-      ctxt.get(), xml_text.data(), static_cast<int>(xml_text.size()), source.c_str(), nullptr,
-      XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING));
-  if (doc == nullptr) {
-    const xmlError* error = xmlCtxtGetLastError(ctxt.get());
+  xml.doc.reset(xmlCtxtReadMemory(xml.ctxt.get(), xml_text.data(),
+                                  static_cast<int>(xml_text.size()), source.c_str(), nullptr,
+                                  XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING));
+  if (xml.doc == nullptr) {
+    const xmlError* error = xmlCtxtGetLastError(xml.ctxt.get());
     std::string what = error != nullptr && error->message != nullptr ? error->message : "";
     Fail(source, error != nullptr ? error->line : 0, "(document)", "malformed XML: " + Trim(what));
   }
-  const xmlNode* root = xmlDocGetRootElement(doc.get());
+  const xmlNode* root = xmlDocGetRootElement(xml.doc.get());
   if (root == nullptr || Name(root) != "root") {
     Fail(source, root != nullptr ? Line(root) : 0, root != nullptr ? Name(root) : "(document)",
          "the top element must be <root> (vpXmlParserCamera's format)");
   }
+  xml.root = root;
+  return xml;
+}
 
-  // The camera: the one with the requested name, or the only one.
+// The <camera> with the requested name, or the only one (`camera_name` empty).
+const xmlNode* FindVispCamera(const xmlNode* root, const std::string& camera_name,
+                              const std::string& source) {
   std::vector<const xmlNode*> cameras;
   std::string names;
   for (const xmlNode* child : ChildElements(root)) {
@@ -220,7 +231,109 @@ CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& s
              (camera_name.empty() ? std::string(" (") + names + "); name the one to load"
                                   : " named \"" + camera_name + "\""));
   }
-  const xmlNode* camera = cameras[0];
+  return cameras[0];
+}
+
+// The projection models of a <camera>: at most one of each perspective type.
+struct VispModels {
+  const xmlNode* with = nullptr;     // kWith
+  const xmlNode* without = nullptr;  // kWithout
+  bool has_kannala_brandt = false;   // a fisheye model, which is not supported
+};
+
+VispModels FindVispModels(const xmlNode* camera, const std::string& camera_path,
+                          const std::string& source) {
+  VispModels models;
+  for (const xmlNode* child : ChildElements(camera)) {
+    if (Name(child) != "model") continue;
+    const std::string path = camera_path + "/model";
+    auto model_fields = Fields(child, path, {"type"}, /*strict=*/false, source);
+    const std::string type = Text(Require(model_fields, "type", child, path, source));
+    const xmlNode** slot = nullptr;
+    if (type == kWithout) {
+      slot = &models.without;
+    } else if (type == kWith) {
+      slot = &models.with;
+    } else if (type == "ProjWithKannalaBrandtDistortion") {
+      // Only rejected when it would be chosen: a file may hold it beside a perspective model.
+      models.has_kannala_brandt = true;
+      continue;
+    } else {
+      Fail(source, Line(model_fields["type"]), path + "/type",
+           "\"" + type + "\" is not " + kWithout + ", " + kWith +
+               " or ProjWithKannalaBrandtDistortion");
+    }
+    if (*slot != nullptr) {
+      Fail(source, Line(child), path,
+           "a second " + type + " model (first on line " + std::to_string(Line(*slot)) + ")");
+    }
+    *slot = child;
+  }
+  return models;
+}
+
+// The model `projection` asks for.
+struct ChosenModel {
+  const xmlNode* node = nullptr;
+  bool with_distortion = false;
+};
+
+ChosenModel ChooseVispModel(const VispModels& models, VispProjection projection,
+                            const xmlNode* camera, const std::string& camera_path,
+                            const std::string& source) {
+  const bool use_with = projection == VispProjection::kWithDistortion ||
+                        (projection == VispProjection::kPreferDistortion && models.with != nullptr);
+  const xmlNode* chosen = use_with ? models.with : models.without;
+  if (chosen == nullptr) {
+    Fail(source, Line(camera), camera_path + "/model",
+         std::string("no ") +
+             (projection == VispProjection::kPreferDistortion
+                  ? std::string(kWith) + " or " + kWithout
+                  : std::string(use_with ? kWith : kWithout)) +
+             " model" +
+             (models.has_kannala_brandt
+                  ? " (Kannala-Brandt fisheye models are not supported: OpenCV's pinhole "
+                    "distortion cannot represent them)"
+                  : ""));
+  }
+  return {chosen, use_with};
+}
+
+// px, py, u0, v0 (and kud, kdu with distortion) of the chosen model into `model`, checked.
+void ReadVispProjection(const ChosenModel& chosen, const std::string& camera_path,
+                        const std::string& source, CameraModel& model) {
+  const bool use_with = chosen.with_distortion;
+  const std::string path = camera_path + "/model[" + (use_with ? kWith : kWithout) + "]";
+  std::vector<std::string> names_needed = {"type", "px", "py", "u0", "v0"};
+  if (use_with) {
+    names_needed.push_back("kud");
+    names_needed.push_back("kdu");
+  }
+  // Strict like ViSP's read_camera_model: exactly these fields.
+  auto values = Fields(chosen.node, path, names_needed, /*strict=*/true, source);
+  auto number = [&](const char* name) {
+    return XmlDouble(Require(values, name, chosen.node, path, source), path + "/" + name, source);
+  };
+  model.intrinsics.fx = number("px");
+  model.intrinsics.fy = number("py");
+  model.intrinsics.cx = number("u0");
+  model.intrinsics.cy = number("v0");
+  if (use_with) {
+    // ViSP's forward model u = u0 + px x (1 + kud r^2) is OpenCV's with k1 = kud; kdu (ViSP's
+    // fitted inverse) is checked but OpenCV inverts the forward model itself.
+    const double kud = number("kud");
+    number("kdu");
+    model.distortion = {kud, 0.0, 0.0, 0.0};
+  }
+  CheckPinhole(model, source, Line(chosen.node), path + "/", "px", "py", "u0", "v0");
+}
+
+}  // namespace
+
+CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& source,
+                               const std::string& camera_name, VispProjection projection) {
+  const XmlDocument xml = ParseVispXml(xml_text, source);
+  const xmlNode* camera = FindVispCamera(xml.root, camera_name, source);
   const std::string camera_path = "root/camera";
 
   // name, sizes and models are read; the subsampling and full sizes are ViSP's record of how the
@@ -238,74 +351,9 @@ CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& s
       XmlPositiveInt(Require(fields, "image_height", camera, camera_path, source),
                      camera_path + "/image_height", source);
 
-  const xmlNode* with = nullptr;
-  const xmlNode* without = nullptr;
-  bool has_kannala_brandt = false;
-  for (const xmlNode* child : ChildElements(camera)) {
-    if (Name(child) != "model") continue;
-    const std::string path = camera_path + "/model";
-    auto model_fields = Fields(child, path, {"type"}, /*strict=*/false, source);
-    const std::string type = Text(Require(model_fields, "type", child, path, source));
-    const xmlNode** slot = nullptr;
-    if (type == kWithout) {
-      slot = &without;
-    } else if (type == kWith) {
-      slot = &with;
-    } else if (type == "ProjWithKannalaBrandtDistortion") {
-      // Only rejected when it would be chosen: a file may hold it beside a perspective model.
-      has_kannala_brandt = true;
-      continue;
-    } else {
-      Fail(source, Line(model_fields["type"]), path + "/type",
-           "\"" + type + "\" is not " + kWithout + ", " + kWith +
-               " or ProjWithKannalaBrandtDistortion");
-    }
-    if (*slot != nullptr) {
-      Fail(source, Line(child), path,
-           "a second " + type + " model (first on line " + std::to_string(Line(*slot)) + ")");
-    }
-    *slot = child;
-  }
-
-  const bool use_with = projection == VispProjection::kWithDistortion ||
-                        (projection == VispProjection::kPreferDistortion && with != nullptr);
-  const xmlNode* chosen = use_with ? with : without;
-  if (chosen == nullptr) {
-    Fail(source, Line(camera), camera_path + "/model",
-         std::string("no ") +
-             (projection == VispProjection::kPreferDistortion
-                  ? std::string(kWith) + " or " + kWithout
-                  : std::string(use_with ? kWith : kWithout)) +
-             " model" +
-             (has_kannala_brandt
-                  ? " (Kannala-Brandt fisheye models are not supported: OpenCV's pinhole "
-                    "distortion cannot represent them)"
-                  : ""));
-  }
-
-  const std::string path = camera_path + "/model[" + (use_with ? kWith : kWithout) + "]";
-  std::vector<std::string> names_needed = {"type", "px", "py", "u0", "v0"};
-  if (use_with) {
-    names_needed.push_back("kud");
-    names_needed.push_back("kdu");
-  }
-  // Strict like ViSP's read_camera_model: exactly these fields.
-  auto values = Fields(chosen, path, names_needed, /*strict=*/true, source);
-  auto number = [&](const char* name) {
-    return XmlDouble(Require(values, name, chosen, path, source), path + "/" + name, source);
-  };
-  model.intrinsics.fx = number("px");
-  model.intrinsics.fy = number("py");
-  model.intrinsics.cx = number("u0");
-  model.intrinsics.cy = number("v0");
-  if (use_with) {
-    // ViSP's forward model u = u0 + px x (1 + kud r^2) is OpenCV's with k1 = kud; kdu (ViSP's
-    // fitted inverse) is checked but OpenCV inverts the forward model itself.
-    const double kud = number("kud");
-    number("kdu");
-    model.distortion = {kud, 0.0, 0.0, 0.0};
-  }
-  CheckPinhole(model, source, Line(chosen), path + "/", "px", "py", "u0", "v0");
+  const VispModels models = FindVispModels(camera, camera_path, source);
+  const ChosenModel chosen = ChooseVispModel(models, projection, camera, camera_path, source);
+  ReadVispProjection(chosen, camera_path, source, model);
   ValidateCameraModel(model, source);
   return model;
 }

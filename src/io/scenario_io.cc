@@ -14,8 +14,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "vantage/io/calibration_io.h"
 #include "vantage/core/error.h"
+#include "vantage/io/calibration_io.h"
 #include "yaml_reading.h"
 
 namespace vantage {
@@ -499,13 +499,10 @@ void CheckStraightPath(const YAML::Node& node, const std::string& path, const Ve
           ", not through an entrance (before parameters.duration = " + Format(duration) + " s)");
 }
 
-void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectorySpec& trajectory,
-                    Context& context) {
-  Problems& problems = context.problems;
-  if (!node.IsMap()) {
-    problems.Add(node, path, "expected a mapping");
-    return;
-  }
+// The trajectory's type, when it is given and known; its keys are checked against the type's
+// (or, without a type, against every model's).
+std::optional<std::string> ReadTrajectoryType(const YAML::Node& node, const std::string& path,
+                                              Problems& problems) {
   const std::map<std::string, std::set<std::string>> keys = {
       {"constant_velocity", {"type", "start", "velocity"}},
       {"waypoints", {"type", "start", "points", "speed", "speeds"}},
@@ -522,112 +519,167 @@ void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectoryS
     for (const auto& entry : keys) allowed.insert(entry.second.begin(), entry.second.end());
   }
   CheckKeys(node, path, allowed, problems);
+  return type;
+}
+
+// A trajectory mapping being read: its node, its key path, and whether its start was read and
+// is free (paths are checked against the region only from a free start).
+struct TrajectoryNode {
+  const YAML::Node& node;
+  const std::string& path;
   bool start_free = false;
-  if (Require(node, path, "start", problems)) {
-    if (auto start = ReadPoint(node["start"], Join(path, "start"), problems)) {
-      trajectory.start = *start;
-      const std::string why = context.region_ok ? WhyNotFree(context, *start) : "";
-      if (!why.empty()) problems.Add(node["start"], Join(path, "start"), why);
-      start_free = context.region_ok && why.empty();
+};
+
+// Reads `start` into the trajectory; true when it was read and a target may stand there.
+bool ReadTrajectoryStart(const YAML::Node& node, const std::string& path,
+                         TrajectorySpec& trajectory, Context& context) {
+  Problems& problems = context.problems;
+  if (!Require(node, path, "start", problems)) return false;
+  const auto start = ReadPoint(node["start"], Join(path, "start"), problems);
+  if (!start) return false;
+  trajectory.start = *start;
+  const std::string why = context.region_ok ? WhyNotFree(context, *start) : "";
+  if (!why.empty()) problems.Add(node["start"], Join(path, "start"), why);
+  return context.region_ok && why.empty();
+}
+
+void ReadConstantVelocity(const TrajectoryNode& in, TrajectorySpec& trajectory, Context& context) {
+  Problems& problems = context.problems;
+  trajectory.kind = TrajectoryKind::kConstantVelocity;
+  if (!Require(in.node, in.path, "velocity", problems)) return;
+  const auto velocity =
+      ReadPoint(in.node["velocity"], Join(in.path, "velocity"), problems, "[vx, vy] in m/s");
+  if (!velocity) return;
+  trajectory.velocity = *velocity;
+  if (in.start_free && context.duration_ok) {
+    CheckStraightPath(in.node["velocity"], Join(in.path, "velocity"), trajectory.start, *velocity,
+                      context);
+  }
+}
+
+// `points`: each free, and (from a free start, when all were read) every leg clear and of
+// non-zero length.
+void ReadWaypointPoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Context& context) {
+  Problems& problems = context.problems;
+  const YAML::Node points = in.node["points"];
+  const std::string points_path = Join(in.path, "points");
+  if (!points.IsSequence() || points.size() == 0) {
+    problems.Add(points, points_path, "expected a non-empty list of [x, y] points");
+    return;
+  }
+  bool all_read = true;
+  for (size_t k = 0; k < points.size(); ++k) {
+    const auto p = ReadPoint(points[k], Index(points_path, k), problems);
+    if (!p) {
+      all_read = false;
+      continue;
+    }
+    trajectory.waypoints.push_back(*p);
+    const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
+    if (!why.empty()) {
+      problems.Add(points[k], Index(points_path, k), why);
+      all_read = false;
     }
   }
-  if (!type) return;
-  if (*type == "constant_velocity") {
-    trajectory.kind = TrajectoryKind::kConstantVelocity;
-    if (!Require(node, path, "velocity", problems)) return;
-    const auto velocity =
-        ReadPoint(node["velocity"], Join(path, "velocity"), problems, "[vx, vy] in m/s");
-    if (!velocity) return;
-    trajectory.velocity = *velocity;
-    if (start_free && context.duration_ok) {
-      CheckStraightPath(node["velocity"], Join(path, "velocity"), trajectory.start, *velocity,
-                        context);
+  // Every leg must be clear; a leg of zero length has no direction.
+  for (size_t k = 0; all_read && in.start_free && k < trajectory.waypoints.size(); ++k) {
+    const Vector2 from = k == 0 ? trajectory.start : trajectory.waypoints[k - 1];
+    const Vector2& to = trajectory.waypoints[k];
+    if ((to - from).norm() <= 0.0) {
+      problems.Add(points[k], Index(points_path, k),
+                   Format(to) + " repeats the previous point (a leg of zero length)");
+    } else if (!HasLineOfSight(context.scenario.region, from, to)) {
+      problems.Add(points[k], Index(points_path, k),
+                   "the leg from " + Format(from) + " to " + Format(to) +
+                       " meets an obstacle or leaves the region");
     }
-  } else if (*type == "waypoints") {
-    trajectory.kind = TrajectoryKind::kWaypoints;
-    if (Require(node, path, "points", problems)) {
-      const YAML::Node points = node["points"];
-      const std::string points_path = Join(path, "points");
-      if (!points.IsSequence() || points.size() == 0) {
-        problems.Add(points, points_path, "expected a non-empty list of [x, y] points");
-      } else {
-        bool all_read = true;
-        for (size_t k = 0; k < points.size(); ++k) {
-          const auto p = ReadPoint(points[k], Index(points_path, k), problems);
-          if (!p) {
-            all_read = false;
-            continue;
-          }
-          trajectory.waypoints.push_back(*p);
-          const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
-          if (!why.empty()) {
-            problems.Add(points[k], Index(points_path, k), why);
-            all_read = false;
-          }
-        }
-        // Every leg must be clear; a leg of zero length has no direction.
-        for (size_t k = 0; all_read && start_free && k < trajectory.waypoints.size(); ++k) {
-          const Vector2 from = k == 0 ? trajectory.start : trajectory.waypoints[k - 1];
-          const Vector2& to = trajectory.waypoints[k];
-          if ((to - from).norm() <= 0.0) {
-            problems.Add(points[k], Index(points_path, k),
-                         Format(to) + " repeats the previous point (a leg of zero length)");
-          } else if (!HasLineOfSight(context.scenario.region, from, to)) {
-            problems.Add(points[k], Index(points_path, k),
-                         "the leg from " + Format(from) + " to " + Format(to) +
-                             " meets an obstacle or leaves the region");
-          }
-        }
-      }
+  }
+}
+
+// `speeds`: one positive speed per leg.
+void ReadWaypointSpeedList(const TrajectoryNode& in, TrajectorySpec& trajectory,
+                           Problems& problems) {
+  const YAML::Node speeds = in.node["speeds"];
+  const std::string speeds_path = Join(in.path, "speeds");
+  if (!speeds.IsSequence()) {
+    problems.Add(speeds, speeds_path, "expected a list of speeds (m/s), one per leg");
+    return;
+  }
+  for (size_t k = 0; k < speeds.size(); ++k) {
+    double v = 0.0;
+    try {
+      v = speeds[k].as<double>();
+    } catch (const YAML::Exception&) {
+      problems.Add(speeds[k], Index(speeds_path, k),
+                   "expected a number, got '" + YAML::Dump(speeds[k]) + "'");
+      continue;
     }
-    const bool has_speed = node["speed"].IsDefined();
-    const bool has_speeds = node["speeds"].IsDefined();
-    if (has_speed && has_speeds) {
-      problems.Add(node["speeds"], Join(path, "speeds"), "give speed or speeds, not both");
-    } else if (!has_speed && !has_speeds) {
-      problems.Add(node, Join(path, "speed"), "missing (give speed, or speeds: one per leg)");
-    } else if (has_speed) {
-      double speed = 0.0;
-      if (ReadNumber(node, path, "speed", speed, problems, Positive)) {
-        trajectory.speeds = {speed};
-      }
-    } else {
-      const YAML::Node speeds = node["speeds"];
-      const std::string speeds_path = Join(path, "speeds");
-      if (!speeds.IsSequence()) {
-        problems.Add(speeds, speeds_path, "expected a list of speeds (m/s), one per leg");
-      } else {
-        for (size_t k = 0; k < speeds.size(); ++k) {
-          double v = 0.0;
-          try {
-            v = speeds[k].as<double>();
-          } catch (const YAML::Exception&) {
-            problems.Add(speeds[k], Index(speeds_path, k),
-                         "expected a number, got '" + YAML::Dump(speeds[k]) + "'");
-            continue;
-          }
-          if (!std::isfinite(v) || v <= 0.0) {
-            problems.Add(speeds[k], Index(speeds_path, k),
-                         "must be finite and > 0, got " + YAML::Dump(speeds[k]));
-            continue;
-          }
-          trajectory.speeds.push_back(v);
-        }
-        const YAML::Node points = node["points"];
-        if (points.IsDefined() && points.IsSequence() && speeds.size() != points.size()) {
-          problems.Add(speeds, speeds_path,
-                       "has " + std::to_string(speeds.size()) + " speeds for " +
-                           std::to_string(points.size()) + " legs (one per leg, or use speed)");
-        }
-      }
+    if (!std::isfinite(v) || v <= 0.0) {
+      problems.Add(speeds[k], Index(speeds_path, k),
+                   "must be finite and > 0, got " + YAML::Dump(speeds[k]));
+      continue;
+    }
+    trajectory.speeds.push_back(v);
+  }
+  const YAML::Node points = in.node["points"];
+  if (points.IsDefined() && points.IsSequence() && speeds.size() != points.size()) {
+    problems.Add(speeds, speeds_path,
+                 "has " + std::to_string(speeds.size()) + " speeds for " +
+                     std::to_string(points.size()) + " legs (one per leg, or use speed)");
+  }
+}
+
+// `speed` or `speeds`, exactly one of them.
+void ReadWaypointSpeeds(const TrajectoryNode& in, TrajectorySpec& trajectory, Problems& problems) {
+  const bool has_speed = in.node["speed"].IsDefined();
+  const bool has_speeds = in.node["speeds"].IsDefined();
+  if (has_speed && has_speeds) {
+    problems.Add(in.node["speeds"], Join(in.path, "speeds"), "give speed or speeds, not both");
+  } else if (!has_speed && !has_speeds) {
+    problems.Add(in.node, Join(in.path, "speed"), "missing (give speed, or speeds: one per leg)");
+  } else if (has_speed) {
+    double speed = 0.0;
+    if (ReadNumber(in.node, in.path, "speed", speed, problems, Positive)) {
+      trajectory.speeds = {speed};
     }
   } else {
-    trajectory.kind = TrajectoryKind::kRandom;
-    if (Require(node, path, "speed", problems)) {
-      ReadNumber(node, path, "speed", trajectory.speed, problems, Positive);
-    }
-    ReadNumber(node, path, "heading", trajectory.heading, problems);
-    ReadNumber(node, path, "manoeuvre_index", trajectory.manoeuvre_index, problems, NonNegative);
+    ReadWaypointSpeedList(in, trajectory, problems);
+  }
+}
+
+void ReadWaypoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Context& context) {
+  trajectory.kind = TrajectoryKind::kWaypoints;
+  if (Require(in.node, in.path, "points", context.problems)) {
+    ReadWaypointPoints(in, trajectory, context);
+  }
+  ReadWaypointSpeeds(in, trajectory, context.problems);
+}
+
+void ReadRandomWalk(const TrajectoryNode& in, TrajectorySpec& trajectory, Problems& problems) {
+  trajectory.kind = TrajectoryKind::kRandom;
+  if (Require(in.node, in.path, "speed", problems)) {
+    ReadNumber(in.node, in.path, "speed", trajectory.speed, problems, Positive);
+  }
+  ReadNumber(in.node, in.path, "heading", trajectory.heading, problems);
+  ReadNumber(in.node, in.path, "manoeuvre_index", trajectory.manoeuvre_index, problems,
+             NonNegative);
+}
+
+void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectorySpec& trajectory,
+                    Context& context) {
+  if (!node.IsMap()) {
+    context.problems.Add(node, path, "expected a mapping");
+    return;
+  }
+  const std::optional<std::string> type = ReadTrajectoryType(node, path, context.problems);
+  const TrajectoryNode in{node, path, ReadTrajectoryStart(node, path, trajectory, context)};
+  if (!type) return;
+  if (*type == "constant_velocity") {
+    ReadConstantVelocity(in, trajectory, context);
+  } else if (*type == "waypoints") {
+    ReadWaypoints(in, trajectory, context);
+  } else {
+    ReadRandomWalk(in, trajectory, context.problems);
   }
 }
 

@@ -40,7 +40,7 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
   VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
                        "robot_radius is " << config.robot_radius << " m, expected > 0");
 
-  setup.camera = CameraModel{*scenario.camera, scenario.camera_distortion};
+  setup.camera = CameraModelFromScenario(scenario);
   setup.fov = HorizontalFov(*scenario.camera);
   setup.dt = 1.0 / parameters.rate;
   setup.steps = static_cast<int>(std::ceil(parameters.duration * parameters.rate - 1e-9));

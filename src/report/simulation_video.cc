@@ -135,12 +135,10 @@ cv::Point Rounded(const cv::Point2d& q) {
   return {static_cast<int>(std::lround(q.x)), static_cast<int>(std::lround(q.y))};
 }
 
-}  // namespace
-
-cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
+// The W -> pixel mapping of a scene's boundary on a canvas of that size.
+Mapping CheckedMapping(const Polygon& boundary, int width_px, int height_px) {
   VANTAGE_THROW_UNLESS(width_px >= 64 && width_px <= 8192 && height_px >= 64 && height_px <= 8192,
                        "top-down view size is " << width_px << " x " << height_px << " px");
-  const Polygon& boundary = scene.region.boundary;
   VANTAGE_THROW_UNLESS(boundary.vertices.size() >= 3, "top-down view: the boundary has "
                                                           << boundary.vertices.size()
                                                           << " vertices");
@@ -149,21 +147,24 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
       box.width() > 0.0 && box.height() > 0.0 && std::isfinite(box.width()) &&
           std::isfinite(box.height()),
       "top-down view: the boundary spans " << box.width() << " x " << box.height() << " m");
-  const Mapping map(box, width_px, height_px);
-  const double s = map.scale();
+  return Mapping(box, width_px, height_px);
+}
 
-  cv::Mat canvas(height_px, width_px, CV_8UC3, kOutside);
-  const std::vector<cv::Point> outline = FixedPolygon(boundary, map);
+// The floor inside the boundary and the obstacles on it.
+void DrawFloor(cv::Mat& canvas, const Region& region, const Mapping& map) {
+  const std::vector<cv::Point> outline = FixedPolygon(region.boundary, map);
   cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{outline}, kFloor, cv::LINE_AA, kShift);
-  for (const Obstacle& obstacle : scene.region.obstacles) {
+  for (const Obstacle& obstacle : region.obstacles) {
     if (obstacle.polygon.vertices.size() < 3) continue;
     const std::vector<std::vector<cv::Point>> polygon{FixedPolygon(obstacle.polygon, map)};
     cv::fillPoly(canvas, polygon, kObstacleFill, cv::LINE_AA, kShift);
     cv::polylines(canvas, polygon, true, kObstacleEdge, 1, cv::LINE_AA, kShift);
   }
+}
 
-  // Wedges under everything else, so they tint the floor but never hide a robot or a target.
-  for (const CanvasRobot& robot : scene.robots) {
+// The active robots' field-of-view wedges.
+void DrawWedges(cv::Mat& canvas, const std::vector<CanvasRobot>& robots, const Mapping& map) {
+  for (const CanvasRobot& robot : robots) {
     if (!robot.active || !(robot.fov > 0.0)) continue;
     const double fov = std::min(robot.fov, 2.0 * M_PI);
     const int steps = std::max(2, static_cast<int>(std::ceil(fov / (4.0 * kRadPerDeg))));
@@ -177,20 +178,30 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
     cv::polylines(canvas, std::vector<std::vector<cv::Point>>{wedge}, true, kWedgeEdge, 1,
                   cv::LINE_AA, kShift);
   }
-  cv::polylines(canvas, std::vector<std::vector<cv::Point>>{outline}, true, kWall, 2, cv::LINE_AA,
-                kShift);
+}
 
-  // Sizes in metres as a person or a robot would be, clamped so that they stay visible on a
-  // small canvas and do not swamp a large one.
-  const double dot_px = std::clamp(0.12 * s, 3.0, 9.0);
-  const double arrow_px = std::clamp(0.55 * s, 14.0, 40.0);
-  const double half_px = std::clamp(0.18 * s, 4.0, 12.0);
+// Sizes of the marks (px): in metres as a person or a robot would be, clamped so that they stay
+// visible on a small canvas and do not swamp a large one.
+struct MarkSizes {
+  double dot = 0.0;    // a target's dot radius
+  double arrow = 0.0;  // a facing arrow's length
+  double half = 0.0;   // half a robot square's side
+};
+
+MarkSizes MarkSizesAt(double scale) {
+  return {std::clamp(0.12 * scale, 3.0, 9.0), std::clamp(0.55 * scale, 14.0, 40.0),
+          std::clamp(0.18 * scale, 4.0, 12.0)};
+}
+
+// The robots' paths, each with a hollow square where the robot started, and the targets' paths.
+void DrawPaths(cv::Mat& canvas, const CanvasScene& scene, const Mapping& map,
+               const MarkSizes& size) {
   for (const std::vector<Vector2>& path : scene.robot_paths) {
     const std::vector<std::vector<cv::Point>> line{FixedPath(path, map)};
     if (line[0].size() < 2) continue;
     cv::polylines(canvas, line, false, kRobotPath, 1, cv::LINE_AA, kShift);
     // A hollow square where the robot started, as in the paper's Figs. 4 and 6.
-    const cv::Point corner = Mapping::ToFixed(cv::Point2d(0.6 * half_px, 0.6 * half_px));
+    const cv::Point corner = Mapping::ToFixed(cv::Point2d(0.6 * size.half, 0.6 * size.half));
     cv::rectangle(canvas, line[0].front() - corner, line[0].front() + corner, kRobotPath, 1,
                   cv::LINE_AA, kShift);
   }
@@ -200,7 +211,10 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
       cv::polylines(canvas, line, false, kTargetPath, 1, cv::LINE_AA, kShift);
     }
   }
+}
 
+// A dashed line from each active robot to each target it observes.
+void DrawObservationLines(cv::Mat& canvas, const CanvasScene& scene, const Mapping& map) {
   for (const CanvasRobot& robot : scene.robots) {
     if (!robot.active) continue;
     for (int id : robot.target_ids) {
@@ -210,46 +224,57 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
       }
     }
   }
+}
 
-  for (const CanvasTarget& target : scene.targets) {
+// Each target: the estimate's ring and arrow, then the true dot, arrow and label.
+void DrawTargets(cv::Mat& canvas, const std::vector<CanvasTarget>& targets, const Mapping& map,
+                 const MarkSizes& size) {
+  for (const CanvasTarget& target : targets) {
     if (target.estimate) {
       const cv::Point2d e = map.Pixel(target.estimate->position());
-      const cv::Point2d tip = e + arrow_px * cv::Point2d(std::cos(target.estimate->theta),
-                                                         -std::sin(target.estimate->theta));
+      const cv::Point2d tip = e + size.arrow * cv::Point2d(std::cos(target.estimate->theta),
+                                                           -std::sin(target.estimate->theta));
       cv::arrowedLine(canvas, Mapping::ToFixed(e), Mapping::ToFixed(tip), kEstimate, 2, cv::LINE_AA,
                       kShift, 0.3);
-      cv::circle(canvas, Mapping::ToFixed(e), static_cast<int>((dot_px + 2.0) * kSubPixel),
+      cv::circle(canvas, Mapping::ToFixed(e), static_cast<int>((size.dot + 2.0) * kSubPixel),
                  kEstimate, 2, cv::LINE_AA, kShift);
     }
     const cv::Point2d c = map.Pixel(target.truth.position());
     const cv::Point2d tip =
-        c + arrow_px * cv::Point2d(std::cos(target.truth.theta), -std::sin(target.truth.theta));
+        c + size.arrow * cv::Point2d(std::cos(target.truth.theta), -std::sin(target.truth.theta));
     cv::arrowedLine(canvas, Mapping::ToFixed(c), Mapping::ToFixed(tip), kTarget, 2, cv::LINE_AA,
                     kShift, 0.3);
-    cv::circle(canvas, Mapping::ToFixed(c), static_cast<int>(dot_px * kSubPixel), kTarget,
+    cv::circle(canvas, Mapping::ToFixed(c), static_cast<int>(size.dot * kSubPixel), kTarget,
                cv::FILLED, cv::LINE_AA, kShift);
     Label(canvas, "T" + std::to_string(target.id),
-          Rounded(c + cv::Point2d(dot_px + 3.0, dot_px + 12.0)), 0.45);
+          Rounded(c + cv::Point2d(size.dot + 3.0, size.dot + 12.0)), 0.45);
   }
+}
 
-  for (const CanvasRobot& robot : scene.robots) {
+// Each robot: its square (blue when active, grey when not), its view tick and its label.
+void DrawRobots(cv::Mat& canvas, const std::vector<CanvasRobot>& robots, const Mapping& map,
+                const MarkSizes& size) {
+  for (const CanvasRobot& robot : robots) {
     const cv::Point2d c = map.Pixel(robot.position);
-    const cv::Point2d h(half_px, half_px);
+    const cv::Point2d h(size.half, size.half);
     cv::rectangle(canvas, Mapping::ToFixed(c - h), Mapping::ToFixed(c + h),
                   robot.active ? kRobotActive : kRobotInactive, cv::FILLED, cv::LINE_AA, kShift);
     cv::rectangle(canvas, Mapping::ToFixed(c - h), Mapping::ToFixed(c + h), kRobotEdge, 1,
                   cv::LINE_AA, kShift);
     // A tick along the view direction, so a released robot's camera aim still shows.
     const cv::Point2d aim(std::cos(robot.view_direction), -std::sin(robot.view_direction));
-    cv::line(canvas, Mapping::ToFixed(c), Mapping::ToFixed(c + aim * (half_px * 1.8)), kRobotEdge,
+    cv::line(canvas, Mapping::ToFixed(c), Mapping::ToFixed(c + aim * (size.half * 1.8)), kRobotEdge,
              1, cv::LINE_AA, kShift);
     Label(canvas, "R" + std::to_string(robot.id),
-          Rounded(c + cv::Point2d(half_px + 3.0, -half_px - 3.0)), 0.45);
+          Rounded(c + cv::Point2d(size.half + 3.0, -size.half - 3.0)), 0.45);
   }
+}
 
-  // The time at the top right, the title at the top left cut to the room left beside it.
+// The time at the top right, the title at the top left cut to the room left beside it.
+void DrawHeading(cv::Mat& canvas, const std::string& full_title, double time) {
+  const int width_px = canvas.cols;
   char time_text[48];
-  std::snprintf(time_text, sizeof(time_text), "t = %.2f s", scene.time);
+  std::snprintf(time_text, sizeof(time_text), "t = %.2f s", time);
   int baseline = 0;
   const double font = 0.55;
   const cv::Size time_size =
@@ -257,7 +282,7 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
   const int text_y = 20;
   cv::putText(canvas, time_text, cv::Point(width_px - kTopDownMarginPx - time_size.width, text_y),
               cv::FONT_HERSHEY_SIMPLEX, font, kText, 1, cv::LINE_AA);
-  std::string title = scene.title;
+  std::string title = full_title;
   const int room = width_px - 2 * kTopDownMarginPx - time_size.width - 20;
   while (!title.empty() &&
          cv::getTextSize(title, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline).width > room) {
@@ -268,6 +293,24 @@ cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
     cv::putText(canvas, title, cv::Point(kTopDownMarginPx, text_y), cv::FONT_HERSHEY_SIMPLEX, font,
                 kText, 1, cv::LINE_AA);
   }
+}
+
+}  // namespace
+
+cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
+  const Mapping map = CheckedMapping(scene.region.boundary, width_px, height_px);
+  cv::Mat canvas(height_px, width_px, CV_8UC3, kOutside);
+  DrawFloor(canvas, scene.region, map);
+  // Wedges under everything else, so they tint the floor but never hide a robot or a target.
+  DrawWedges(canvas, scene.robots, map);
+  const std::vector<std::vector<cv::Point>> walls{FixedPolygon(scene.region.boundary, map)};
+  cv::polylines(canvas, walls, true, kWall, 2, cv::LINE_AA, kShift);
+  const MarkSizes size = MarkSizesAt(map.scale());
+  DrawPaths(canvas, scene, map, size);
+  DrawObservationLines(canvas, scene, map);
+  DrawTargets(canvas, scene.targets, map, size);
+  DrawRobots(canvas, scene.robots, map, size);
+  DrawHeading(canvas, scene.title, scene.time);
   return canvas;
 }
 

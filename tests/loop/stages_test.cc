@@ -176,7 +176,8 @@ TEST(StagesTest, SensePlacesMeasurementsWithTheGivenCameraPose) {
   for (const vision::TargetMeasurement& m : seen.measurements) {
     const vision::PlanarEstimate& e = m.hypotheses.at(0).estimate;
     for (const sim::TargetTruth& t : truth.targets) {
-      if (t.id == m.target_id) EXPECT_NEAR((e.X_WG.position() - t.pose.position()).norm(), 0, 0.05);
+      if (t.id != m.target_id) continue;
+      EXPECT_NEAR((e.X_WG.position() - t.pose.position()).norm(), 0.0, 0.05);
     }
   }
 

@@ -54,7 +54,6 @@ TEST(Clearance, PointsAndSegments) {
   EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);            // outside the room
   EXPECT_EQ(SegmentClearance(region, {0, 0}, {3, 0}), 0.0);  // crosses the box
   EXPECT_NEAR(SegmentClearance(region, {0, 2}, {3, 2}), 1.0, 1e-12);
-  EXPECT_NEAR(StoppingDistance(0.6, 1.0, 0.1), 0.06 + 0.18, 1e-12);
 }
 
 TEST(PlanPath, GoesAroundABoxKeepingClearance) {

@@ -59,6 +59,13 @@ ServoInput Input(const Robot& r, ServoMode mode = ServoMode::kTrack) {
   return in;
 }
 
+// The camera goal for a frontal view of a target: d_opt (m) in front of it along its facing phi,
+// looking back at it (the single-target optimum of eq. (4) at view angle 0).
+Pose2 FrontalGoal(const Pose2& X_WG, double d_opt) {
+  const Vector2 p = X_WG.position() + d_opt * UnitVector(X_WG.theta);
+  return {p.x(), p.y(), WrapAngle(X_WG.theta + M_PI)};
+}
+
 ServoGoal GoalFor(const Pose2& camera_goal, int id, const Pose2& X_WG, const Vector2& velocity) {
   ServoGoal goal;
   goal.camera_goal = camera_goal;
@@ -466,22 +473,6 @@ TEST(ServoConfigCheck, BadValuesAreNamed) {
   slow.max_speed = 0.0;
   EXPECT_THAT(test::InputErrorOf([&] { ServoStep({}, slow, kRoom, {}, Input(Robot{}), 0.1); }),
               HasSubstr("max_speed 0"));
-  EXPECT_THAT(test::InputErrorOf([] { FrontalGoal({}, -2.0); }), HasSubstr("d_opt is -2 m"));
-}
-
-TEST(ServoHelpers, NormalizedPointAndFrontalGoal) {
-  CameraIntrinsics k;
-  k.fx = 500.0;
-  k.fy = 400.0;
-  k.cx = 319.5;
-  k.cy = 239.5;
-  const Vector2 x = NormalizedPoint(k, {419.5, 139.5});
-  EXPECT_DOUBLE_EQ(x.x(), 0.2);
-  EXPECT_DOUBLE_EQ(x.y(), -0.25);
-  const Pose2 g = FrontalGoal({1.0, 2.0, 0.5 * M_PI}, 2.0);
-  EXPECT_NEAR(g.x, 1.0, 1e-12);
-  EXPECT_NEAR(g.y, 4.0, 1e-12);
-  EXPECT_NEAR(g.theta, -0.5 * M_PI, 1e-12);
 }
 
 }  // namespace

@@ -214,10 +214,6 @@ TEST(DetectorTest, SyntheticCornersAreExactInThePixelCentreConvention) {
 }
 
 TEST(DetectorTest, EveryFamilyIsSelectableByName) {
-  std::vector<std::string> names;
-  for (const AprilTagFamily& f : kAprilTagFamilies) names.push_back(f.name);
-  EXPECT_EQ(TagFamilyNames(), names);
-
   for (const AprilTagFamily& family : kAprilTagFamilies) {
     SCOPED_TRACE(family.name);
     const TagDetector detector(ConfigFor(family.name));
@@ -244,7 +240,9 @@ TEST(DetectorTest, UnknownFamilyListsTheKnownOnes) {
   config.family = "tag36h12";
   const std::string message = InputErrorOf([&] { TagDetector detector(config); });
   EXPECT_THAT(message, HasSubstr("\"tag36h12\""));
-  for (const std::string& name : TagFamilyNames()) EXPECT_THAT(message, HasSubstr(name));
+  for (const AprilTagFamily& family : kAprilTagFamilies) {
+    EXPECT_THAT(message, HasSubstr(family.name));
+  }
 }
 
 TEST(DetectorTest, OversizedDecodeTableIsRefused) {

@@ -77,11 +77,6 @@ double PointClearance(const Region& region, const Vector2& p);
 /// crosses one, starts or ends outside the boundary or inside an obstacle.
 double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b);
 
-/// Distance (m) a base covers from speed `speed` (m/s, >= 0) when it moves one step `dt` (s) at
-/// that speed and then brakes at `deceleration` (m/s^2) in steps of dt, as the simulator does: an
-/// upper bound, speed * dt + speed^2 / (2 deceleration).
-double StoppingDistance(double speed, double deceleration, double dt);
-
 /// The shortest collision-free polyline from `start` to `goal` keeping `clearance` (m) from every
 /// obstacle and wall (visibility graph, Dijkstra), excluding `start`, ending with `goal`. Just
 /// {goal} when the straight segment is clear; empty when no path is found (the goal or the start

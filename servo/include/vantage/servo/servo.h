@@ -48,7 +48,6 @@
 #include <Eigen/Geometry>
 
 #include "vantage/servo/navigation.h"
-#include "vantage/core/camera.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
 
@@ -155,7 +154,7 @@ struct ServoGoal {
 struct VisualMeasurement {
   int target_id = 0;  ///< which target of the group was seen
   /// The target centre (tag or bundle centre) in normalized image coordinates:
-  /// x = (u - cx) / fx, y = (v - cy) / fy (dimensionless, see NormalizedPoint).
+  /// x = (u - cx) / fx, y = (v - cy) / fy (dimensionless).
   Vector2 center{0.0, 0.0};
   /// Depth Z of the centre along C's z (m); <= 0 when unknown (then taken from X_CG or the
   /// estimates).
@@ -247,13 +246,5 @@ struct ServoOutput {
 /// input, a measurement with a non-finite centre, or a depth/pose behind the camera.
 ServoOutput ServoStep(const ServoConfig& config, const RobotSpec& spec, const Region& region,
                       const ControllerState& state, const ServoInput& input, double dt);
-
-/// Normalized image coordinates ((u - cx) / fx, (v - cy) / fy) of the pixel (u, v) (px, the
-/// pixel-centre convention of docs/notation.md), for VisualMeasurement::center.
-Vector2 NormalizedPoint(const CameraIntrinsics& intrinsics, const Vector2& uv_px);
-
-/// The camera goal for a frontal view of a target: d_opt (m) in front of it along its facing
-/// phi, looking back at it (view direction phi + pi). Planar, in W.
-Pose2 FrontalGoal(const Pose2& X_WG, double d_opt);
 
 }  // namespace vantage::servo

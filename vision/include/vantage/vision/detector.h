@@ -79,9 +79,6 @@ struct TagDetection {
   int hamming = 0;  ///< bit errors corrected to decode it (0 .. DetectorConfig::max_hamming)
 };
 
-/// The names DetectorConfig::family accepts, in the order above.
-const std::vector<std::string>& TagFamilyNames();
-
 /// A libapriltag detector for one family: owns the apriltag_detector_t and the family (freed on
 /// destruction). Movable, not copyable; a moved-from detector can only be destroyed or assigned.
 /// Not thread-safe: libapriltag keeps scratch state in the detector, so use one per thread.

@@ -1,0 +1,535 @@
+#include "vantage/io/schedule_io.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <iostream>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vantage/core/error.h"
+#include "vantage/core/geometry.h"
+#include "vantage/schedule/scheduler.h"
+
+namespace vantage {
+namespace {
+
+using Json = nlohmann::json;
+// The output keeps the documented key order, which is easier to read than nlohmann's sorted one.
+using OrderedJson = nlohmann::ordered_json;
+
+// ---- JSON paths and field errors. Every message starts with the JSON path of the field, so a
+// user finds the problem without counting list entries by hand.
+
+std::string Join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string Index(const std::string& path, size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+[[noreturn]] void Fail(const std::string& path, const std::string& problem) {
+  throw InputError((path.empty() ? "(document)" : path) + ": " + problem);
+}
+
+// A value as it appears in a message: scalars as JSON text (strings quoted, cut when long),
+// containers by kind only, since their text can be arbitrarily long.
+std::string Describe(const Json& value) {
+  if (value.is_object()) return "an object";
+  if (value.is_array()) return "an array";
+  std::string text = value.dump(-1, ' ', /*ensure_ascii=*/true);
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
+// Positions, velocities, angles, d_opt and sigma beyond this magnitude are rejected: JSON has no
+// NaN or infinity, but 1e300 is finite and would overflow squared distances (near 1e154) or drown
+// the search resolution (sigma / 32) in rounding; no floor the robots drive on is 1000 km across.
+constexpr double kMaxCoordinate = 1e6;
+
+// `coordinate`: a length or angle, bounded by kMaxCoordinate.
+double AsNumber(const Json& value, const std::string& path, bool coordinate = false) {
+  if (!value.is_number()) Fail(path, "expected a number, got " + Describe(value));
+  const double number = value.get<double>();
+  if (!std::isfinite(number)) Fail(path, "must be finite, got " + Describe(value));
+  if (coordinate && std::abs(number) > kMaxCoordinate) {
+    Fail(path, "must be within +-1e6, got " + Describe(value));
+  }
+  return number;
+}
+
+int AsInteger(const Json& value, const std::string& path) {
+  if (!value.is_number_integer()) Fail(path, "expected an integer, got " + Describe(value));
+  // nlohmann keeps non-negative integers unsigned; both kinds must fit an int id.
+  const bool fits =
+      value.is_number_unsigned()
+          ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX)
+          : value.get<std::int64_t>() >= INT_MIN && value.get<std::int64_t>() <= INT_MAX;
+  if (!fits) {
+    Fail(path, "must be an integer in [" + std::to_string(INT_MIN) + ", " +
+                   std::to_string(INT_MAX) + "], got " + Describe(value));
+  }
+  return static_cast<int>(value.get<std::int64_t>());
+}
+
+const Json& AsList(const Json& value, const std::string& path) {
+  if (!value.is_array()) Fail(path, "expected a list, got " + Describe(value));
+  return value;
+}
+
+// An object of the state: its JSON path and the keys it may have. Checks on construction that
+// it is an object without unknown keys, as the YAML scenario loader does, so a misspelt optional
+// key is reported instead of silently taking its default.
+class Fields {
+ public:
+  Fields(const Json& value, std::string path, std::initializer_list<const char*> known)
+      : value_(value), path_(std::move(path)) {
+    if (!value.is_object()) Fail(path_, "expected an object, got " + Describe(value));
+    const std::set<std::string> names(known.begin(), known.end());
+    for (auto it = value.begin(); it != value.end(); ++it) {
+      if (names.count(it.key())) continue;
+      std::string list;
+      for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+      Fail(Path(it.key()), "unknown key (known: " + list + ")");
+    }
+  }
+
+  std::string Path(const std::string& key) const { return Join(path_, key); }
+
+  const Json* Find(const char* key) const {
+    const auto it = value_.find(key);
+    return it == value_.end() ? nullptr : &*it;
+  }
+
+  const Json& Get(const char* key) const {
+    const Json* value = Find(key);
+    if (!value) Fail(Path(key), "missing");
+    return *value;
+  }
+
+  // Required fields. A coordinate is a length or angle, bounded by kMaxCoordinate.
+  int Integer(const char* key) const { return AsInteger(Get(key), Path(key)); }
+  double Coordinate(const char* key) const { return AsNumber(Get(key), Path(key), true); }
+
+  // Optional fields: `out` keeps its default when the key is absent.
+  void Number(const char* key, double& out) const {
+    if (const Json* value = Find(key)) out = AsNumber(*value, Path(key));
+  }
+  void Coordinate(const char* key, double& out) const {
+    if (const Json* value = Find(key)) out = AsNumber(*value, Path(key), true);
+  }
+  void Integer(const char* key, int& out) const {
+    if (const Json* value = Find(key)) out = AsInteger(*value, Path(key));
+  }
+
+ private:
+  const Json& value_;
+  std::string path_;
+};
+
+// ---- Reading and parsing the text
+
+std::string ReadText(const std::string& path) {
+  std::ostringstream text;
+  if (path == "-") {
+    text << std::cin.rdbuf();
+    return text.str();
+  }
+  std::error_code ec;
+  VANTAGE_THROW_UNLESS(!std::filesystem::is_directory(path, ec),
+                       "state file '" << path << "' is a directory");
+  std::ifstream file(path, std::ios::binary);
+  VANTAGE_THROW_UNLESS(file.good(),
+                       "state file '" << path << "' cannot be read: " << std::strerror(errno));
+  text << file.rdbuf();
+  VANTAGE_THROW_UNLESS(!file.bad(), "state file '" << path << "' cannot be read");
+  return text.str();
+}
+
+// Follows the parser through the document, so that what it finds while parsing (a repeated key,
+// which nlohmann would silently resolve to the last value, or a number too large for a double)
+// can be reported with its JSON path.
+class PathTracker {
+ public:
+  bool Handle(Json::parse_event_t event, const Json& parsed) {
+    using Event = Json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        frames_.push_back({event == Event::object_start, {}, {}, 0});
+        break;
+      case Event::key:
+        frames_.back().key = parsed.get<std::string>();
+        if (!frames_.back().keys.insert(frames_.back().key).second) Fail(Path(), "repeated key");
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        ElementDone();
+        break;
+      case Event::value:
+        ElementDone();
+        break;
+    }
+    return true;
+  }
+
+  // The path of the value being parsed.
+  std::string Path() const {
+    std::string path;
+    for (const Frame& frame : frames_) {
+      path = frame.object ? Join(path, frame.key) : Index(path, frame.index);
+    }
+    return path;
+  }
+
+ private:
+  struct Frame {
+    bool object = false;
+    std::set<std::string> keys;  // keys seen so far (objects)
+    std::string key;             // the current key (objects)
+    size_t index = 0;            // the current element (arrays)
+  };
+
+  void ElementDone() {
+    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  }
+
+  std::vector<Frame> frames_;
+};
+
+// nlohmann's message reads "[json.exception.parse_error.101] parse error at line 1, column 5:
+// syntax error ..."; keep the line and column and the description, drop the exception id.
+std::string SyntaxDetail(const std::string& what) {
+  const size_t at = what.find(" at line ");
+  const size_t colon = what.find(": ", at == std::string::npos ? 0 : at);
+  if (at == std::string::npos || colon == std::string::npos) return what;
+  return "(" + what.substr(at + 4, colon - at - 4) + "): " + what.substr(colon + 2);
+}
+
+Json ParseJson(const std::string& text) {
+  PathTracker tracker;
+  try {
+    return Json::parse(text, [&tracker](int /*depth*/, Json::parse_event_t event, Json& parsed) {
+      return tracker.Handle(event, parsed);
+    });
+  } catch (const Json::parse_error& e) {
+    throw InputError("JSON syntax error at byte " + std::to_string(e.byte) + " " +
+                     SyntaxDetail(e.what()));
+  } catch (const Json::out_of_range&) {  // nlohmann's number overflow, e.g. 1e400
+    Fail(tracker.Path(), "number out of range (too large for a double)");
+  }
+}
+
+// ---- The state
+
+// The state as the file gives it, before the default region is filled in.
+struct FileState {
+  SchedulerConfig config;
+  std::optional<Region> region;  // none: the default box
+  std::vector<RobotState> robots;
+  std::vector<TargetEstimate> targets;
+  SchedulerMemory memory;
+};
+
+Policy ReadPolicy(const Json& value, const std::string& path) {
+  const std::string expected = std::string("expected \"") + PolicyName(Policy::kPaper) +
+                               "\" or \"" + PolicyName(Policy::kBalanced) + "\", got ";
+  if (!value.is_string()) Fail(path, expected + Describe(value));
+  try {
+    return ParsePolicy(value.get<std::string>());
+  } catch (const InputError&) {
+    Fail(path, expected + Describe(value));
+  }
+}
+
+SchedulerConfig ReadConfig(const Json* value) {
+  SchedulerConfig c;
+  if (value) {
+    const Fields f(*value, "parameters",
+                   {"battery_weight", "d_opt", "exact_partition_limit", "fov", "handoff_margin",
+                    "max_prediction", "period", "policy", "sigma", "threshold", "view_angle"});
+    if (const Json* policy = f.Find("policy")) c.policy = ReadPolicy(*policy, f.Path("policy"));
+    f.Coordinate("d_opt", c.evaluation.d_opt);
+    f.Coordinate("sigma", c.evaluation.sigma);
+    f.Coordinate("view_angle", c.evaluation.view_angle);
+    f.Number("fov", c.evaluation.fov);
+    f.Number("threshold", c.threshold);
+    f.Number("period", c.period);
+    f.Number("handoff_margin", c.handoff_margin);
+    f.Number("battery_weight", c.battery_weight);
+    f.Number("max_prediction", c.max_prediction);
+    f.Integer("exact_partition_limit", c.exact_partition_limit);
+  }
+  // Checked here rather than only in Schedule: the default region is grown by d_opt and sigma.
+  try {
+    Validate(c);
+  } catch (const InputError& e) {
+    Fail("parameters", e.what());
+  }
+  return c;
+}
+
+Vector2 ReadPoint(const Json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 2) Fail(path, "expected [x, y], got " + Describe(value));
+  return {AsNumber(value[0], Index(path, 0), /*coordinate=*/true),
+          AsNumber(value[1], Index(path, 1), /*coordinate=*/true)};
+}
+
+Polygon ReadPolygon(const Json& value, const std::string& path) {
+  if (!value.is_array()) Fail(path, "expected a list of [x, y] vertices, got " + Describe(value));
+  Polygon polygon;
+  for (size_t i = 0; i < value.size(); ++i) {
+    polygon.vertices.push_back(ReadPoint(value[i], Index(path, i)));
+  }
+  ValidatePolygon(polygon, path);
+  return polygon;
+}
+
+std::optional<Region> ReadRegion(const Json* value) {
+  if (!value) return std::nullopt;
+  const Fields f(*value, "region", {"boundary", "obstacles"});
+  Region region;
+  region.boundary = ReadPolygon(f.Get("boundary"), f.Path("boundary"));
+  if (const Json* obstacles = f.Find("obstacles")) {
+    const std::string path = f.Path("obstacles");
+    AsList(*obstacles, path);
+    for (size_t i = 0; i < obstacles->size(); ++i) {
+      const Fields o((*obstacles)[i], Index(path, i), {"height", "polygon"});
+      double height = 1.0;
+      o.Number("height", height);
+      region.obstacles.push_back(
+          MakeObstacle(ReadPolygon(o.Get("polygon"), o.Path("polygon")), height, Index(path, i)));
+    }
+  }
+  return region;
+}
+
+Pose2 ReadPose(const Json& value, const std::string& path, const char* heading,
+               bool heading_required) {
+  const Fields f(value, path, {"x", "y", heading});
+  Pose2 pose;
+  pose.x = f.Coordinate("x");
+  pose.y = f.Coordinate("y");
+  if (heading_required) {
+    pose.theta = f.Coordinate(heading);
+  } else {
+    f.Coordinate(heading, pose.theta);
+  }
+  return pose;
+}
+
+void ReadBattery(const Json& value, const std::string& path, RobotState& robot) {
+  const Fields f(value, path,
+                 {"camera_power", "capacity", "charge", "idle_power", "per_metre", "per_radian"});
+  EnergyModel& energy = robot.energy;
+  f.Number("capacity", energy.capacity);
+  f.Number("per_metre", energy.per_metre);
+  f.Number("per_radian", energy.per_radian);
+  f.Number("idle_power", energy.idle_power);
+  f.Number("camera_power", energy.camera_power);
+  robot.charge = energy.capacity;
+  f.Number("charge", robot.charge);
+  // The library checks the capacity itself; a charge above it is a state that cannot occur.
+  if (energy.capacity > 0.0 && robot.charge > energy.capacity) {
+    std::ostringstream problem;
+    problem << "must be at most the capacity " << energy.capacity << " J, got " << robot.charge;
+    Fail(f.Path("charge"), problem.str());
+  }
+}
+
+RobotState ReadRobot(const Json& value, const std::string& path) {
+  const Fields f(value, path, {"battery", "id", "max_speed", "pose"});
+  RobotState robot;
+  robot.id = f.Integer("id");
+  // The camera pans independently of the base, so its heading does not matter to the scheduler.
+  robot.pose = ReadPose(f.Get("pose"), f.Path("pose"), "theta", /*heading_required=*/false);
+  f.Number("max_speed", robot.max_speed);
+  robot.charge = robot.energy.capacity;
+  if (const Json* battery = f.Find("battery")) ReadBattery(*battery, f.Path("battery"), robot);
+  return robot;
+}
+
+TargetEstimate ReadTarget(const Json& value, const std::string& path) {
+  const Fields f(value, path, {"id", "pose", "velocity"});
+  TargetEstimate target;
+  target.id = f.Integer("id");
+  // A target's facing decides where the camera stands: no silent default for phi.
+  target.pose = ReadPose(f.Get("pose"), f.Path("pose"), "phi", /*heading_required=*/true);
+  if (const Json* velocity = f.Find("velocity")) {
+    const Fields v(*velocity, f.Path("velocity"), {"x", "y"});
+    target.velocity = {v.Coordinate("x"), v.Coordinate("y")};
+  }
+  return target;
+}
+
+// Memory keys are target ids written as JSON object keys; only the canonical decimal form is
+// accepted, so "1" and "01" cannot both name target 1.
+int ReadIdKey(const std::string& key, const std::string& path) {
+  errno = 0;
+  char* end = nullptr;
+  const long id = std::strtol(key.c_str(), &end, 10);
+  if (key.empty() || *end != '\0' || errno == ERANGE || id < INT_MIN || id > INT_MAX ||
+      std::to_string(id) != key) {
+    Fail(path, "expected a target id (a decimal integer) as the key");
+  }
+  return static_cast<int>(id);
+}
+
+SchedulerMemory ReadMemory(const Json* value) {
+  SchedulerMemory memory;
+  if (!value) return memory;
+  const Fields f(*value, "memory", {"observer_of_target"});
+  const Json* observers = f.Find("observer_of_target");
+  if (!observers) return memory;
+  const std::string path = f.Path("observer_of_target");
+  if (!observers->is_object()) Fail(path, "expected an object, got " + Describe(*observers));
+  for (auto it = observers->begin(); it != observers->end(); ++it) {
+    const std::string entry = Join(path, it.key());
+    memory.observer_of_target[ReadIdKey(it.key(), entry)] = AsInteger(it.value(), entry);
+  }
+  return memory;
+}
+
+FileState ReadState(const Json& document) {
+  const Fields f(document, "", {"memory", "parameters", "region", "robots", "targets"});
+  FileState state;
+  state.config = ReadConfig(f.Find("parameters"));
+  state.region = ReadRegion(f.Find("region"));
+  const Json& robots = AsList(f.Get("robots"), "robots");
+  for (size_t i = 0; i < robots.size(); ++i) {
+    state.robots.push_back(ReadRobot(robots[i], Index("robots", i)));
+  }
+  const Json& targets = AsList(f.Get("targets"), "targets");
+  for (size_t i = 0; i < targets.size(); ++i) {
+    state.targets.push_back(ReadTarget(targets[i], Index("targets", i)));
+  }
+  state.memory = ReadMemory(f.Find("memory"));
+  return state;
+}
+
+// Without a region, the box around every robot and target grown by d_opt plus four sigma holds
+// every camera position with a non-negligible evaluation (as `vantage placement` does).
+Region DefaultRegion(const FileState& state) {
+  std::vector<Vector2> points;
+  for (const RobotState& r : state.robots) points.push_back(r.pose.position());
+  for (const TargetEstimate& t : state.targets) points.push_back(t.pose.position());
+  if (points.empty()) points.push_back(Vector2::Zero());
+  Vector2 lo = points.front();
+  Vector2 hi = lo;
+  for (const Vector2& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const EvaluationParams& e = state.config.evaluation;
+  const double margin = e.d_opt + 4.0 * e.sigma;
+  return MakeBoxRegion(lo.x() - margin, lo.y() - margin, hi.x() + margin, hi.y() + margin);
+}
+
+// The scheduler does not look at where robots stand, but a robot outside the floor or inside an
+// obstacle means the state is inconsistent: say so rather than send it through a wall.
+std::vector<std::string> RobotPlacementWarnings(const std::vector<RobotState>& robots,
+                                                const Region& region) {
+  std::vector<std::string> warnings;
+  for (const RobotState& r : robots) {
+    if (IsFree(region, r.pose.position())) continue;
+    const int obstacle = ObstacleAt(region, r.pose.position());
+    std::ostringstream w;
+    w << "robot " << r.id << " at (" << r.pose.x << ", " << r.pose.y << ") is ";
+    if (obstacle >= 0) {
+      w << "inside obstacle " << obstacle + 1;
+    } else {
+      w << "outside the region";
+    }
+    warnings.push_back(w.str());
+  }
+  return warnings;
+}
+
+// ---- The output
+
+OrderedJson AssignmentJson(const Assignment& a) {
+  return {{"robot", a.robot_id},
+          {"targets", a.target_ids},
+          {"goal", {{"x", a.goal.x}, {"y", a.goal.y}, {"aim", a.goal.theta}}},
+          {"predicted_value", a.predicted_value},
+          {"unique", a.unique},
+          {"distance", a.distance},
+          {"handoff", a.handoff}};
+}
+
+OrderedJson MemoryJson(const SchedulerMemory& memory) {
+  OrderedJson observers = OrderedJson::object();
+  for (const auto& [target, robot] : memory.observer_of_target) {
+    observers[std::to_string(target)] = robot;
+  }
+  return {{"observer_of_target", observers}};
+}
+
+OrderedJson ResultJson(const ScheduleResult& result, Policy policy,
+                       const std::vector<std::string>& warnings) {
+  const Decision& d = result.decision;
+  // Every group, observed or not, in a stable order (by smallest target id).
+  std::vector<std::vector<int>> groups = d.unobserved;
+  for (const Assignment& a : d.assignments) groups.push_back(a.target_ids);
+  std::sort(groups.begin(), groups.end());
+  OrderedJson assignments = OrderedJson::array();
+  for (const Assignment& a : d.assignments) assignments.push_back(AssignmentJson(a));
+  OrderedJson out;
+  out["policy"] = PolicyName(policy);
+  out["camera_count"] = d.camera_count;
+  out["groups"] = groups;
+  out["assignments"] = assignments;
+  out["released"] = d.released;
+  out["depleted"] = d.depleted;
+  out["unobserved"] = d.unobserved;
+  out["warnings"] = warnings;
+  out["memory"] = MemoryJson(result.memory);
+  return out;
+}
+
+}  // namespace
+
+ScheduleState ParseScheduleState(const std::string& json_text, const std::string& source) {
+  FileState file;
+  // Every problem of the text names its source first, as the scenario loader does.
+  try {
+    file = ReadState(ParseJson(json_text));
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  ScheduleState state;
+  state.region = file.region ? *file.region : DefaultRegion(file);
+  state.warnings = RobotPlacementWarnings(file.robots, state.region);
+  state.config = file.config;
+  state.robots = std::move(file.robots);
+  state.targets = std::move(file.targets);
+  state.memory = std::move(file.memory);
+  return state;
+}
+
+ScheduleState LoadScheduleState(const std::string& path) {
+  const std::string text = ReadText(path);
+  return ParseScheduleState(text, path == "-" ? "(stdin)" : path);
+}
+
+std::string ScheduleResultToJson(const ScheduleResult& result, Policy policy,
+                                 const std::vector<std::string>& warnings) {
+  return ResultJson(result, policy, warnings).dump();
+}
+
+}  // namespace vantage
