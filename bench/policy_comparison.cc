@@ -56,9 +56,10 @@ int main(int argc, char** argv) {
   const double duration = argc > 2 ? std::atof(argv[2]) : 300.0;
   const double capacity = argc > 3 ? std::atof(argv[3]) : 2000.0;
   const double battery_weight = argc > 4 ? std::atof(argv[4]) : SchedulerConfig{}.battery_weight;
-  std::printf("| seed | robots | targets | mean E paper | mean E balanced | energy paper (J) | "
-              "energy balanced (J) | Gini paper | Gini balanced | max/mean paper | "
-              "max/mean balanced | handoffs paper | handoffs balanced |\n");
+  std::printf(
+      "| seed | robots | targets | mean E paper | mean E balanced | energy paper (J) | "
+      "energy balanced (J) | Gini paper | Gini balanced | max/mean paper | "
+      "max/mean balanced | handoffs paper | handoffs balanced |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   double sum[2][4] = {};
   int wins_eval = 0;
@@ -80,21 +81,24 @@ int main(int argc, char** argv) {
     wins_eval += result[1].mean_evaluation > result[0].mean_evaluation;
     wins_energy += result[1].total_energy <= result[0].total_energy;
     wins_spread += result[1].energy_gini < result[0].energy_gini;
-    std::printf("| %u | %zu | %zu | %.3f | %.3f | %.0f | %.0f | %.3f | %.3f | %.2f | %.2f | %d | %d |\n",
-                seed, scene.robots.size(), scene.targets.size(), result[0].mean_evaluation,
-                result[1].mean_evaluation, result[0].total_energy, result[1].total_energy,
-                result[0].energy_gini, result[1].energy_gini, result[0].energy_max_over_mean,
-                result[1].energy_max_over_mean, result[0].handoffs, result[1].handoffs);
+    std::printf(
+        "| %u | %zu | %zu | %.3f | %.3f | %.0f | %.0f | %.3f | %.3f | %.2f | %.2f | %d | %d |\n",
+        seed, scene.robots.size(), scene.targets.size(), result[0].mean_evaluation,
+        result[1].mean_evaluation, result[0].total_energy, result[1].total_energy,
+        result[0].energy_gini, result[1].energy_gini, result[0].energy_max_over_mean,
+        result[1].energy_max_over_mean, result[0].handoffs, result[1].handoffs);
   }
   const double n = scenarios;
-  std::printf("| **mean** | | | **%.3f** | **%.3f** | **%.0f** | **%.0f** | **%.3f** | **%.3f** | "
-              "**%.2f** | **%.2f** | | |\n",
-              sum[0][0] / n, sum[1][0] / n, sum[0][1] / n, sum[1][1] / n, sum[0][2] / n,
-              sum[1][2] / n, sum[0][3] / n, sum[1][3] / n);
-  std::printf("\nbalanced vs paper over %d scenarios of %.0f s: higher mean E in %d, no more "
-              "energy in %d, lower Gini in %d; mean E ratio %.3f, energy ratio %.3f, Gini ratio "
-              "%.3f\n",
-              scenarios, duration, wins_eval, wins_energy, wins_spread, sum[1][0] / sum[0][0],
-              sum[1][1] / sum[0][1], sum[1][2] / sum[0][2]);
+  std::printf(
+      "| **mean** | | | **%.3f** | **%.3f** | **%.0f** | **%.0f** | **%.3f** | **%.3f** | "
+      "**%.2f** | **%.2f** | | |\n",
+      sum[0][0] / n, sum[1][0] / n, sum[0][1] / n, sum[1][1] / n, sum[0][2] / n, sum[1][2] / n,
+      sum[0][3] / n, sum[1][3] / n);
+  std::printf(
+      "\nbalanced vs paper over %d scenarios of %.0f s: higher mean E in %d, no more "
+      "energy in %d, lower Gini in %d; mean E ratio %.3f, energy ratio %.3f, Gini ratio "
+      "%.3f\n",
+      scenarios, duration, wins_eval, wins_energy, wins_spread, sum[1][0] / sum[0][0],
+      sum[1][1] / sum[0][1], sum[1][2] / sum[0][2]);
   return 0;
 }

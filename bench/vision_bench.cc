@@ -32,11 +32,11 @@
 #include <vector>
 
 #include "bench_scene.h"
-#include "vantage/sim/render_scene.h"
-#include "vantage/sim/renderer.h"
 #include "vantage/core/camera.h"
 #include "vantage/core/frames.h"
 #include "vantage/model/tag_bundle.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 #include "vantage/vision/corner_refine.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/observe.h"

@@ -81,8 +81,8 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
                   double clearance_now, const std::vector<double>& distance_now) {
   Assessment result;
   const Vector2 end = m.p1 + m.direction * m.brake;
-  const double c = std::min(SegmentClearance(region, m.p0, m.p1) - m.bulge,
-                            SegmentClearance(region, m.p1, end));
+  const double c =
+      std::min(SegmentClearance(region, m.p0, m.p1) - m.bulge, SegmentClearance(region, m.p1, end));
   result.clearance = c;
   const double r = config.robot_radius;
   // A robot already inside its radius (placed there) may move, but never closer.
@@ -100,7 +100,7 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
     const DiscObstacle& o = others[i];
     const double sum = r + o.radius;
     const bool overlapping = distance_now[i] < sum;  // placed so: only never closer
-    double worst = kInf;  // smallest distance beyond the requirement (m)
+    double worst = kInf;                             // smallest distance beyond the requirement (m)
     for (int k = 0; k <= samples; ++k) {
       const double t = std::min(horizon, k * dt);
       const double d = (MotionAt(m, t, a, dt) - (o.position + t * o.velocity)).norm();
@@ -129,14 +129,13 @@ void CheckCommon(const std::vector<DiscObstacle>& others, const NavigationConfig
   Validate(config);
   VANTAGE_THROW_UNLESS(std::isfinite(dt) && dt > 0.0, "navigation dt is " << dt << " s");
   for (size_t i = 0; i < others.size(); ++i) {
-    VANTAGE_THROW_UNLESS(others[i].position.allFinite() && others[i].velocity.allFinite() &&
-                             std::isfinite(others[i].radius) && others[i].radius > 0.0,
-                         "other robot " << i << " is not a finite disc (radius "
-                                        << others[i].radius << " m)");
-    VANTAGE_THROW_UNLESS(std::isfinite(others[i].max_acceleration) &&
-                             others[i].max_acceleration >= 0.0,
-                         "other robot " << i << " max_acceleration is "
-                                        << others[i].max_acceleration << " m/s^2");
+    VANTAGE_THROW_UNLESS(
+        others[i].position.allFinite() && others[i].velocity.allFinite() &&
+            std::isfinite(others[i].radius) && others[i].radius > 0.0,
+        "other robot " << i << " is not a finite disc (radius " << others[i].radius << " m)");
+    VANTAGE_THROW_UNLESS(
+        std::isfinite(others[i].max_acceleration) && others[i].max_acceleration >= 0.0,
+        "other robot " << i << " max_acceleration is " << others[i].max_acceleration << " m/s^2");
   }
 }
 
@@ -201,7 +200,8 @@ std::vector<Vector2> PlanPath(const Region& region, const Vector2& start, const 
   std::vector<double> node_clearance{c_start, c_goal};
   auto add_vertices = [&](const Polygon& polygon, bool is_boundary) {
     const size_t n = polygon.vertices.size();
-    const double orientation = (SignedArea(polygon) > 0.0 ? 1.0 : -1.0) * (is_boundary ? -1.0 : 1.0);
+    const double orientation =
+        (SignedArea(polygon) > 0.0 ? 1.0 : -1.0) * (is_boundary ? -1.0 : 1.0);
     for (size_t i = 0; i < n; ++i) {
       const Vector2& prev = polygon.vertices[(i + n - 1) % n];
       const Vector2& v = polygon.vertices[i];
@@ -302,8 +302,7 @@ SafeCommand SafeHolonomic(const Region& region, const std::vector<DiscObstacle>&
     const Assessment assessment =
         Assess(region, others, config, a, dt, m, clearance_now, distance_now);
     if (!assessment.admissible) continue;
-    const double cost =
-        (v - preferred_W).squaredNorm() + config.margin_weight * assessment.penalty;
+    const double cost = (v - preferred_W).squaredNorm() + config.margin_weight * assessment.penalty;
     if (cost < best_cost) {
       best_cost = cost;
       best.velocity_W = v;
@@ -350,8 +349,7 @@ SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& 
   }
 
   const double clearance_now = PointClearance(region, pose.position());
-  const std::vector<double> distance_now =
-      DistancesNow(others, pose.position());
+  const std::vector<double> distance_now = DistancesNow(others, pose.position());
   SafeCommand best;
   double best_cost = kInf;
   // Turn-rate errors cost as much as speed errors 0.2 times their size (m/s per rad/s).
@@ -369,8 +367,8 @@ SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& 
       m.speed = std::abs(v);
       const double heading = pose.theta + w * dt;
       m.v1 = v * UnitVector(heading);
-      m.direction = m.speed > 1e-12 ? Vector2((v > 0.0 ? 1.0 : -1.0) * UnitVector(heading))
-                                    : Vector2::Zero();
+      m.direction =
+          m.speed > 1e-12 ? Vector2((v > 0.0 ? 1.0 : -1.0) * UnitVector(heading)) : Vector2::Zero();
       m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
       m.bulge = m.speed * dt * std::abs(w * dt) / 8.0;  // sagitta of the step's arc
       const Assessment assessment =

@@ -75,10 +75,10 @@ void CheckInput(const ServoInput& in) {
                                             << ") or forward_speed " << in.forward_speed
                                             << " is not finite");
   const Pose2& g = in.goal.camera_goal;
-  VANTAGE_THROW_UNLESS(std::isfinite(g.x) && std::isfinite(g.y) && std::isfinite(g.theta) &&
-                           in.goal.aim_W.allFinite() && std::isfinite(in.goal.aim_height),
-                       "servo goal (" << g.x << ", " << g.y << ", " << g.theta
-                                      << ") or aim point is not finite");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(g.x) && std::isfinite(g.y) && std::isfinite(g.theta) &&
+          in.goal.aim_W.allFinite() && std::isfinite(in.goal.aim_height),
+      "servo goal (" << g.x << ", " << g.y << ", " << g.theta << ") or aim point is not finite");
   for (const GoalTarget& t : in.goal.targets) {
     VANTAGE_THROW_UNLESS(std::isfinite(t.X_WG.x) && std::isfinite(t.X_WG.y) &&
                              std::isfinite(t.X_WG.theta) && t.velocity.allFinite(),
@@ -91,9 +91,9 @@ void CheckInput(const ServoInput& in) {
                                                       << ") or depth " << m.depth
                                                       << " m is not finite");
     if (m.X_CG) {
-      VANTAGE_THROW_UNLESS(m.X_CG->matrix().allFinite() && m.X_CG->translation().z() > 0.0,
-                           "servo measurement X_CG has depth " << m.X_CG->translation().z()
-                                                               << " m");
+      VANTAGE_THROW_UNLESS(
+          m.X_CG->matrix().allFinite() && m.X_CG->translation().z() > 0.0,
+          "servo measurement X_CG has depth " << m.X_CG->translation().z() << " m");
     }
   }
 }
@@ -283,8 +283,8 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
     feedback = speed * (path.front() - p).normalized();
   } else if (distance > config.goal_tolerance) {
     if (seen != nullptr) {
-      feedback = PbvsVelocity(config, spec, goal.pose, *seen, *in.measurement->X_CG, X_WC,
-                              result.gain);
+      feedback =
+          PbvsVelocity(config, spec, goal.pose, *seen, *in.measurement->X_CG, X_WC, result.gain);
       result.pbvs = true;
     } else {
       result.gain = gain(distance);
@@ -298,8 +298,8 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
   desired = GiveWay(config.navigation, spec, p, desired, in.others);
 
   if (spec.kinematics == Kinematics::kHolonomic) {
-    result.safe = SafeHolonomic(region, in.others, config.navigation, spec, p, in.velocity_W,
-                                desired, dt);
+    result.safe =
+        SafeHolonomic(region, in.others, config.navigation, spec, p, in.velocity_W, desired, dt);
     result.command.velocity_W = result.safe.velocity_W;
   } else {
     double v_pref = 0.0;
@@ -313,8 +313,8 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
       } else {
         v_pref = std::max(v_pref, 0.0);
       }
-      w_pref = std::clamp(config.heading_gain * heading_error, -spec.max_turn_rate,
-                          spec.max_turn_rate);
+      w_pref =
+          std::clamp(config.heading_gain * heading_error, -spec.max_turn_rate, spec.max_turn_rate);
     }
     result.safe = SafeUnicycle(region, in.others, config.navigation, spec, in.base,
                                in.forward_speed, v_pref, w_pref, dt);
@@ -362,8 +362,7 @@ double SearchPan(const ServoConfig& config, const RobotSpec& spec, const ServoIn
     state.phase = SearchPhase::kSweep;
     state.sweep_half_width = config.search_half_width;
     state.sweep_center_W = bearing;
-    state.sweep_direction =
-        WrapAngle(bearing - (in.base.theta + in.pan)) >= 0.0 ? 1.0 : -1.0;
+    state.sweep_direction = WrapAngle(bearing - (in.base.theta + in.pan)) >= 0.0 ? 1.0 : -1.0;
   }
   if (!in.goal.targets.empty()) state.sweep_center_W = bearing;
   const double center =
@@ -386,11 +385,10 @@ double SearchPan(const ServoConfig& config, const RobotSpec& spec, const ServoIn
 void Validate(const ServoConfig& c) {
   VANTAGE_THROW_UNLESS(Positive(c.pan_gain_at_zero),
                        "servo pan_gain_at_zero is " << c.pan_gain_at_zero << " 1/s");
-  VANTAGE_THROW_UNLESS(Positive(c.pan_gain_at_infinity) &&
-                           c.pan_gain_at_infinity <= c.pan_gain_at_zero,
-                       "servo pan_gain_at_infinity is " << c.pan_gain_at_infinity
-                                                        << " 1/s with pan_gain_at_zero "
-                                                        << c.pan_gain_at_zero);
+  VANTAGE_THROW_UNLESS(
+      Positive(c.pan_gain_at_infinity) && c.pan_gain_at_infinity <= c.pan_gain_at_zero,
+      "servo pan_gain_at_infinity is " << c.pan_gain_at_infinity << " 1/s with pan_gain_at_zero "
+                                       << c.pan_gain_at_zero);
   VANTAGE_THROW_UNLESS(NonNegative(c.pan_gain_slope),
                        "servo pan_gain_slope is " << c.pan_gain_slope);
   VANTAGE_THROW_UNLESS(Positive(c.default_depth),
@@ -399,11 +397,10 @@ void Validate(const ServoConfig& c) {
                        "servo singular_threshold is " << c.singular_threshold);
   VANTAGE_THROW_UNLESS(Positive(c.base_gain_at_zero),
                        "servo base_gain_at_zero is " << c.base_gain_at_zero << " 1/s");
-  VANTAGE_THROW_UNLESS(Positive(c.base_gain_at_infinity) &&
-                           c.base_gain_at_infinity <= c.base_gain_at_zero,
-                       "servo base_gain_at_infinity is " << c.base_gain_at_infinity
-                                                         << " 1/s with base_gain_at_zero "
-                                                         << c.base_gain_at_zero);
+  VANTAGE_THROW_UNLESS(
+      Positive(c.base_gain_at_infinity) && c.base_gain_at_infinity <= c.base_gain_at_zero,
+      "servo base_gain_at_infinity is " << c.base_gain_at_infinity << " 1/s with base_gain_at_zero "
+                                        << c.base_gain_at_zero);
   VANTAGE_THROW_UNLESS(NonNegative(c.base_gain_slope),
                        "servo base_gain_slope is " << c.base_gain_slope);
   VANTAGE_THROW_UNLESS(Positive(c.braking_fraction) && c.braking_fraction <= 1.0,
@@ -435,14 +432,13 @@ ServoOutput ServoStep(const ServoConfig& config, const RobotSpec& spec, const Re
                       const ControllerState& state, const ServoInput& input, double dt) {
   Validate(config);
   VANTAGE_THROW_UNLESS(std::isfinite(dt) && dt > 0.0, "servo dt is " << dt << " s");
-  VANTAGE_THROW_UNLESS(Positive(spec.max_speed) && Positive(spec.max_acceleration) &&
-                           Positive(spec.max_turn_rate) && Positive(spec.pan_max_rate) &&
-                           spec.pan_min < spec.pan_max,
-                       "servo robot " << spec.id << " has limits max_speed " << spec.max_speed
-                                      << ", max_acceleration " << spec.max_acceleration
-                                      << ", max_turn_rate " << spec.max_turn_rate
-                                      << ", pan_max_rate " << spec.pan_max_rate << ", pan ["
-                                      << spec.pan_min << ", " << spec.pan_max << "]");
+  VANTAGE_THROW_UNLESS(
+      Positive(spec.max_speed) && Positive(spec.max_acceleration) && Positive(spec.max_turn_rate) &&
+          Positive(spec.pan_max_rate) && spec.pan_min < spec.pan_max,
+      "servo robot " << spec.id << " has limits max_speed " << spec.max_speed
+                     << ", max_acceleration " << spec.max_acceleration << ", max_turn_rate "
+                     << spec.max_turn_rate << ", pan_max_rate " << spec.pan_max_rate << ", pan ["
+                     << spec.pan_min << ", " << spec.pan_max << "]");
   CheckInput(input);
 
   ServoOutput out;
@@ -517,10 +513,9 @@ ServoOutput ServoStep(const ServoConfig& config, const RobotSpec& spec, const Re
       diag.image_error = x;
 
       const double bearing = input.base.theta + input.pan - std::atan(x);
-      next.last_bearing_rate =
-          next.has_bearing && next.lost_time == 0.0
-              ? WrapAngle(bearing - next.last_bearing_W) / dt
-              : 0.0;
+      next.last_bearing_rate = next.has_bearing && next.lost_time == 0.0
+                                   ? WrapAngle(bearing - next.last_bearing_W) / dt
+                                   : 0.0;
       next.last_bearing_W = bearing;
       next.has_bearing = true;
       next.lost_time = 0.0;

@@ -3,8 +3,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "vantage/sim/renderer.h"
 #include "vantage/core/error.h"
+#include "vantage/sim/renderer.h"
 
 namespace vantage::sim {
 namespace {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "vantage/model/body_frames.h"
 #include "vantage/core/error.h"
+#include "vantage/model/body_frames.h"
 
 namespace vantage::sim::internal {
 namespace {

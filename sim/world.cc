@@ -6,9 +6,9 @@
 #include <map>
 #include <set>
 
-#include "vantage/model/energy.h"
 #include "vantage/core/error.h"
 #include "vantage/core/random.h"
+#include "vantage/model/energy.h"
 
 namespace vantage::sim {
 namespace {

@@ -5,8 +5,8 @@
 #include <sstream>
 #include <utility>
 
-#include <Eigen/LU>
 #include <apriltag/apriltag.h>
+#include <Eigen/LU>
 
 #include "vantage/apriltag/families.h"
 #include "vantage/core/error.h"

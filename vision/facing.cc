@@ -1,5 +1,5 @@
-#include "vantage/model/body_frames.h"
 #include "vantage/vision/facing.h"
+#include "vantage/model/body_frames.h"
 
 #include <cmath>
 

@@ -75,6 +75,4 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
   return values;
 }
 
-
-
 }  // namespace vantage::cli

@@ -28,6 +28,4 @@ std::vector<std::string> JoinNegativeValues(int argc, char** argv,
 /// @throws InputError naming `flag` and the text when it does not parse.
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& flag);
 
-
-
 }  // namespace vantage::cli

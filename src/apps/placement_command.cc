@@ -12,9 +12,9 @@
 
 #include "cli_util.h"
 #include "vantage/core/error.h"
+#include "vantage/io/scenario_io.h"
 #include "vantage/placement/placement.h"
 #include "vantage/report/plot.h"
-#include "vantage/io/scenario_io.h"
 
 namespace vantage::cli {
 

@@ -10,11 +10,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli_util.h"
+#include "vantage/core/error.h"
+#include "vantage/io/scenario_io.h"
+#include "vantage/report/plot.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
-#include "vantage/core/error.h"
-#include "vantage/report/plot.h"
-#include "vantage/io/scenario_io.h"
 
 namespace vantage::cli {
 namespace {
@@ -37,7 +37,7 @@ size_t RobotIndex(const Scenario& scenario, int id) {
   for (const RobotSpec& r : scenario.robots)
     ids += (ids.empty() ? "" : ", ") + std::to_string(r.id);
   VANTAGE_THROW("--robot " << id << ": " << scenario.source << " has no robot " << id
-                                         << " (robots: " << (ids.empty() ? "none" : ids) << ")");
+                           << " (robots: " << (ids.empty() ? "none" : ids) << ")");
   return 0;
 }
 

@@ -44,9 +44,7 @@ struct SimulateFlags {
 };
 
 // The bundled default: the paper's hallway (Fig. 6).
-std::string DefaultScenario() {
-  return DataDir() + "/scenarios/paper_fig6_hallway.yaml";
-}
+std::string DefaultScenario() { return DataDir() + "/scenarios/paper_fig6_hallway.yaml"; }
 
 // A flag's check that names the value and the bound in the project's words (CLI11's own prints
 // the whole range of a double).

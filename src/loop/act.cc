@@ -119,8 +119,8 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
       in.goal = TrackingGoal(setup, *job, estimates);
       in.measurement = GroupMeasurement(setup, job->target_ids, frames[i]);
     }
-    const servo::ServoOutput step = servo::ServoStep(setup.servo, spec, setup.scenario.region,
-                                                     state.servo[i], in, setup.dt);
+    const servo::ServoOutput step =
+        servo::ServoStep(setup.servo, spec, setup.scenario.region, state.servo[i], in, setup.dt);
     out.servo[i] = step.next;
     servo::ServoCommand command = step.command;
     if (!state.decided && r.charge > 0.0) {  // survey before the first decision

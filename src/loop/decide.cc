@@ -17,7 +17,10 @@ std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const
                                       const std::map<int, int>& observer_before) {
   std::vector<LoopEvent> events;
   if (!before || after.camera_count != before->camera_count) {
-    events.push_back(LoopEvent{time, "camera_count", 0, {},
+    events.push_back(LoopEvent{time,
+                               "camera_count",
+                               0,
+                               {},
                                std::to_string(before ? before->camera_count : 0) + " -> " +
                                    std::to_string(after.camera_count)});
   }
@@ -35,8 +38,8 @@ std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const
   for (const auto& [target, robot] : observer) {
     const auto old = observer_before.find(target);
     if (old != observer_before.end() && old->second != robot) {
-      events.push_back(LoopEvent{time, "handoff", robot, {target},
-                                 "from robot " + std::to_string(old->second)});
+      events.push_back(
+          LoopEvent{time, "handoff", robot, {target}, "from robot " + std::to_string(old->second)});
     }
   }
   for (int id : after.released) {
@@ -65,9 +68,8 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
   }
   Decision decision;
   if (!placeable.empty()) {
-    const ScheduleResult result =
-        Schedule(SchedulerRobots(setup.scenario, state.world), placeable, setup.scenario.region,
-                 setup.scheduler, state.memory);
+    const ScheduleResult result = Schedule(SchedulerRobots(setup.scenario, state.world), placeable,
+                                           setup.scenario.region, setup.scheduler, state.memory);
     decision = result.decision;
     out.memory = result.memory;
   } else {

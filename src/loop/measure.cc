@@ -26,8 +26,8 @@ bool ContactEvents(const LoopSetup& setup, const sim::WorldState& before,
     const double d_before =
         (before.robots[i].base.position() - before.robots[j].base.position()).norm();
     if (d < contact && d_before >= contact) {
-      events.push_back(LoopEvent{after.time, "contact", id, {},
-                                 "robot " + std::to_string(setup.scenario.robots[j].id)});
+      events.push_back(LoopEvent{
+          after.time, "contact", id, {}, "robot " + std::to_string(setup.scenario.robots[j].id)});
     }
   }
   return blocked;
@@ -78,8 +78,7 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
   const size_t n_robots = after.robots.size();
   const size_t n_targets = truth_after.targets.size();
   VANTAGE_THROW_UNLESS(commands.size() == n_robots && before.robots.size() == n_robots,
-                       "measure: " << commands.size() << " commands for " << n_robots
-                                   << " robots");
+                       "measure: " << commands.size() << " commands for " << n_robots << " robots");
   MeasureOutput out;
   MetricsSample& sample = out.sample;
   sample.dt = setup.dt;
@@ -95,8 +94,8 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
                                    state.blocked[i], i, out.events);
     const Assignment* job = AssignmentOf(decision, setup.scenario.robots[i].id);
     if (job == nullptr) continue;
-    out.robots[i] = GroupEvaluation(setup, *job, truth_after.robots[i].X_WC, truth_after,
-                                    estimates, sample);
+    out.robots[i] =
+        GroupEvaluation(setup, *job, truth_after.robots[i].X_WC, truth_after, estimates, sample);
   }
   if (!setup.config.oracle) {
     // The estimate is of the step's start: compare with the truth then.

@@ -31,9 +31,8 @@ cv::Mat DegradeFrame(const Scenario& scenario, cv::Mat image, size_t robot, int 
 
 // A tracking camera's regions: the predicted tag boxes of every target, when it is not time for
 // a full-frame pass; nullopt searches the whole frame.
-std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup,
-                                                     const LoopState& state, size_t i,
-                                                     const Eigen::Isometry3d& X_WC) {
+std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup, const LoopState& state,
+                                                     size_t i, const Eigen::Isometry3d& X_WC) {
   if (setup.config.no_roi || state.missed[i] ||
       state.since_full[i] + 1 >= setup.config.full_frame_every) {
     return std::nullopt;
@@ -53,9 +52,9 @@ std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup,
 
 // Vision on one camera's frame: every family's detector, the targets as measurements for the
 // tracker, and whether a target of the camera's group was missed.
-void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopState& state,
-                   size_t i, const Eigen::Isometry3d& X_WC, const cv::Mat& image,
-                   CameraFrame& frame, SenseOutput& out) {
+void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopState& state, size_t i,
+                   const Eigen::Isometry3d& X_WC, const cv::Mat& image, CameraFrame& frame,
+                   SenseOutput& out) {
   const int robot_id = setup.scenario.robots[i].id;
   const Assignment* job = state.decided ? AssignmentOf(state.decision, robot_id) : nullptr;
   const std::optional<vision::SearchRegions> regions =
@@ -115,8 +114,8 @@ std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state) {
   for (size_t i = 0; i < state.command.size(); ++i) {
     const servo::ServoCommand& c = state.command[i];
     if (!c.camera_on || c.frame_rate <= 0.0 || state.world.robots[i].charge <= 0.0) continue;
-    const int every = std::max(
-        1, static_cast<int>(std::lround(setup.scenario.parameters.rate / c.frame_rate)));
+    const int every =
+        std::max(1, static_cast<int>(std::lround(setup.scenario.parameters.rate / c.frame_rate)));
     due[i] = (state.step + static_cast<int>(i)) % every == 0;
   }
   return due;

@@ -49,7 +49,6 @@ Eigen::Isometry3d TagPoseInTarget(const TargetBody& body, const TagSpec& tag) {
   return X_GT;
 }
 
-
 bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
                     Eigen::Isometry3d& X_GT) {
   const Eigen::Vector3d z_T = -n_G.normalized();

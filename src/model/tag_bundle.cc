@@ -1,7 +1,7 @@
 #include "vantage/model/tag_bundle.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 
 #include "vantage/core/error.h"
 #include "vantage/core/frames.h"

@@ -64,9 +64,8 @@ std::string TimelineRow(const loop::StepRecord& r) {
         << FormatNumber(robot.base.theta, 7) << "," << FormatNumber(robot.pan, 7) << ","
         << (job ? Join(job->target_ids) : "") << ","
         << (job ? FormatNumber(r.robots[i].e_true, 5) : "") << ","
-        << (job ? FormatNumber(r.robots[i].e_est, 5) : "") << ","
-        << FormatNumber(robot.charge, 7) << ","
-        << FormatNumber(c.camera_on ? c.frame_rate : 0.0, 4);
+        << (job ? FormatNumber(r.robots[i].e_est, 5) : "") << "," << FormatNumber(robot.charge, 7)
+        << "," << FormatNumber(c.camera_on ? c.frame_rate : 0.0, 4);
   }
   for (size_t k = 0; k < r.truth.targets.size(); ++k) {
     const sim::TargetTruth& tt = r.truth.targets[k];
@@ -138,14 +137,15 @@ struct RunRecorder::Impl {
 
 RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options) {
   const double rate = setup.scenario.parameters.rate;
-  VANTAGE_THROW_UNLESS(options.video_fps > 0.0 && options.video_fps <= rate,
-                       "video frame rate is " << options.video_fps << " Hz, expected in (0, "
-                                              << rate << "]");
+  VANTAGE_THROW_UNLESS(
+      options.video_fps > 0.0 && options.video_fps <= rate,
+      "video frame rate is " << options.video_fps << " Hz, expected in (0, " << rate << "]");
   impl_ = std::make_unique<Impl>(setup, options);
   Impl& m = *impl_;
   if (options.video) m.video.emplace(options.out + "/simulation.mp4", options.video_fps);
   m.video_every = std::max(1, static_cast<int>(std::lround(rate / options.video_fps)));
-  if (options.snapshot >= 0.0) m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
+  if (options.snapshot >= 0.0)
+    m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
   const size_t n_robots = setup.scenario.robots.size(), n_targets = setup.scenario.targets.size();
   m.totals = MakeTotals(static_cast<int>(n_targets), static_cast<int>(n_robots),
                         setup.scenario.parameters.threshold);
@@ -190,7 +190,8 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
     robot_paths[i].push_back(r.world.robots[i].base.position());
     if (r.robots[i].assigned) robot_evaluation[i].emplace_back(r.time, r.robots[i].e_true);
   }
-  const int every = static_cast<int>(std::max(1.0, std::round(setup.scenario.parameters.rate * 3.0)));
+  const int every =
+      static_cast<int>(std::max(1.0, std::round(setup.scenario.parameters.rate * 3.0)));
   for (size_t k = 0; k < r.truth.targets.size(); ++k) {
     const sim::TargetTruth& tt = r.truth.targets[k];
     target_paths[k].push_back(tt.pose.position());

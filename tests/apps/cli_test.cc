@@ -12,8 +12,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "support/cli_runner.h"
 #include <nlohmann/json.hpp>
+#include "support/cli_runner.h"
 
 namespace {
 

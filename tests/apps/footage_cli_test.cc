@@ -19,11 +19,11 @@
 #include <opencv2/videoio.hpp>
 
 #include "support/cli_runner.h"
+#include "vantage/core/frames.h"
 #include "vantage/core/numbers.h"
+#include "vantage/model/body_frames.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
-#include "vantage/core/frames.h"
-#include "vantage/model/body_frames.h"
 
 namespace vantage {
 namespace {

@@ -11,8 +11,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "support/cli_runner.h"
 #include <opencv2/imgcodecs.hpp>
+#include "support/cli_runner.h"
 
 namespace {
 
@@ -26,7 +26,6 @@ class RenderCliTest : public vantage::test::CliTest {
   std::string Hallway() const {
     return std::string("'") + VANTAGE_SOURCE_DIR + "/data/scenarios/paper_fig6_hallway.yaml'";
   }
-
 };
 
 TEST_F(RenderCliTest, WritesTheCameraViewAtTheScenarioIntrinsics) {
@@ -76,8 +75,8 @@ TEST_F(RenderCliTest, AnInvalidScenarioListsEveryProblem) {
                              "  boundary: [[0, 0], [4, 0], [4, 4], [0, 4]]\n"
                              "camera: {width: 640, height: 480, fx: -600, fy: 600}\n"
                              "parameters: {sigma: -1, colour: red}\n";
-  const CliResult r = Run("render '" + scenario + "' --topdown --out '" + (dir_ / "m.png").string() +
-                       "'");
+  const CliResult r =
+      Run("render '" + scenario + "' --topdown --out '" + (dir_ / "m.png").string() + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("bad.yaml:3: camera.fx"));
   EXPECT_THAT(r.err, HasSubstr("bad.yaml:4: parameters.sigma"));

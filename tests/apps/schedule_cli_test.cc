@@ -17,8 +17,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "support/cli_runner.h"
 #include <nlohmann/json.hpp>
+#include "support/cli_runner.h"
 
 namespace {
 
@@ -59,7 +59,6 @@ class ScheduleCliTest : public vantage::test::CliTest {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.exit_code == 0 ? Json::parse(r.out) : Json();
   }
-
 };
 
 TEST_F(ScheduleCliTest, PaperFig5StartGivesEachObjectItsOwnCamera) {

@@ -2,8 +2,8 @@
 // (docs/bundles.md), their relation to the scenario bodies' tag poses (src/frames.h), the error
 // messages, the single-tag bundle, coplanarity and the look-up by tag.
 
-#include "vantage/io/bundle_io.h"
 #include "vantage/model/tag_bundle.h"
+#include "vantage/io/bundle_io.h"
 
 #include <cmath>
 #include <string>

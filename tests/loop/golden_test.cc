@@ -54,8 +54,8 @@ class GoldenTest : public ::testing::TestWithParam<GoldenRun> {};
 
 TEST_P(GoldenTest, TimelineAndEventsAreUnchanged) {
   const GoldenRun& run = GetParam();
-  const Scenario scenario = LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") +
-                                         run.scenario + ".yaml");
+  const Scenario scenario =
+      LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") + run.scenario + ".yaml");
   SimulationOptions options;
   options.out = (fs::temp_directory_path() /
                  ("vantage_golden_" + std::string(run.folder) + "_" + std::to_string(::getpid())))
@@ -72,8 +72,8 @@ TEST_P(GoldenTest, TimelineAndEventsAreUnchanged) {
     const std::string want = ReadAll(recorded / file);
     const std::string got = ReadAll(fs::path(options.out) / file);
     ASSERT_FALSE(want.empty()) << "missing " << (recorded / file);
-    EXPECT_TRUE(want == got) << run.folder << "/" << file
-                             << " differs, first at " << FirstDifference(want, got);
+    EXPECT_TRUE(want == got) << run.folder << "/" << file << " differs, first at "
+                             << FirstDifference(want, got);
   }
   fs::remove_all(options.out);
 }

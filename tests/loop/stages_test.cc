@@ -21,8 +21,8 @@ namespace {
 LoopSetup Hallway(bool oracle) {
   LoopConfig config;
   config.oracle = oracle;
-  return MakeLoopSetup(
-      LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml"), config);
+  return MakeLoopSetup(LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml"),
+                       config);
 }
 
 TEST(StagesTest, CamerasAreDueAtTheirRateStaggeredByRobot) {

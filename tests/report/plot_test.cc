@@ -19,8 +19,8 @@
 
 #include "support/input_error.h"
 #include "vantage/core/error.h"
-#include "vantage/placement/evaluation.h"
 #include "vantage/core/geometry.h"
+#include "vantage/placement/evaluation.h"
 #include "vantage/placement/placement.h"
 
 namespace vantage {

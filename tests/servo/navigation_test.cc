@@ -17,9 +17,9 @@
 #include "support/servo_integrator.h"
 
 #include "support/input_error.h"
-#include "vantage/servo/servo.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
+#include "vantage/servo/servo.h"
 
 namespace vantage::servo {
 namespace {

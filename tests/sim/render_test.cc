@@ -23,8 +23,8 @@
 #include <Eigen/QR>
 #include <opencv2/imgproc.hpp>
 
-#include "vantage/sim/render_scene.h"
 #include "vantage/core/error.h"
+#include "vantage/sim/render_scene.h"
 
 namespace vantage::sim {
 namespace {

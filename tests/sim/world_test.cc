@@ -11,11 +11,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "vantage/sim/render_scene.h"
-#include "vantage/model/energy.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
 #include "vantage/io/scenario_io.h"
+#include "vantage/model/energy.h"
+#include "vantage/sim/render_scene.h"
 
 namespace vantage::sim {
 namespace {

@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vantage/servo/servo.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
+#include "vantage/servo/servo.h"
 
 namespace vantage::servo_test {
 

@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
-#include "vantage/sim/render_scene.h"
-#include "vantage/sim/renderer.h"
 #include "vantage/core/frames.h"
 #include "vantage/model/body_frames.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 #include "vantage/vision/corner_refine.h"
 #include "vantage/vision/detector.h"
 

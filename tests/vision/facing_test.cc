@@ -1,18 +1,18 @@
 // Facing from a tag's pose: exact on synthetic poses for every face, and on rendered images
 // (vantage::sim's renderer) through detection and IPPE pose, against the renderer's ground truth.
 
-#include "vantage/model/body_frames.h"
 #include "vantage/vision/facing.h"
+#include "vantage/model/body_frames.h"
 
 #include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
-#include "vantage/sim/render_scene.h"
-#include "vantage/sim/renderer.h"
 #include "vantage/core/camera.h"
 #include "vantage/core/error.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/pose.h"
 
@@ -31,7 +31,7 @@ Eigen::Isometry3d CameraLookingAtTag(const Eigen::Isometry3d& X_WT, double dista
   const Vector2 p_WC = X_WT.translation().head<2>() + distance * UnitVector(normal + yaw);
   const Vector2 to_tag = X_WT.translation().head<2>() - p_WC;
   return CameraPose(Pose2{p_WC.x(), p_WC.y(), std::atan2(to_tag.y(), to_tag.x())}, 0.0,
-                         X_WT.translation().z());
+                    X_WT.translation().z());
 }
 
 TEST(FacingTest, ExactFromEveryFaceAndHeading) {
@@ -78,8 +78,7 @@ TEST(FacingTest, FromRenderedImages) {
   target.X_WG = TargetPose(Pose2{1.0, 0.5, phi});
   target.body.tags.push_back(TagSpec{7, Face::kFront, 0.2, 0.5});
   scene.targets.push_back(target);
-  const Eigen::Isometry3d X_WT =
-      target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
+  const Eigen::Isometry3d X_WT = target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
   const CameraIntrinsics k;
   sim::Renderer renderer(k);
   const TagDetector detector;

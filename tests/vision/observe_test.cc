@@ -9,10 +9,10 @@
 #include <gtest/gtest.h>
 
 #include "support/input_error.h"
-#include "vantage/sim/render_scene.h"
-#include "vantage/sim/renderer.h"
 #include "vantage/core/frames.h"
 #include "vantage/model/body_frames.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 #include "vantage/vision/observe.h"
 
 namespace vantage::vision {

@@ -9,10 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include "vantage/core/camera.h"
 #include "vantage/model/body_frames.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
-#include "vantage/core/camera.h"
 #include "vantage/vision/detector.h"
 #include "vantage/vision/pose.h"
 
@@ -51,8 +51,7 @@ View MakeView(double distance, double yaw) {
   target.body.tags.push_back(TagSpec{kTagId, Face::kFront, kTagSize, kTagHeight});
   view.scene.targets.push_back(target);
 
-  const Eigen::Isometry3d X_WT =
-      target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
+  const Eigen::Isometry3d X_WT = target.X_WG * TagPoseInTarget(target.body, target.body.tags[0]);
   const Eigen::Vector3d p_WT = X_WT.translation();
   const Eigen::Vector3d outward = -X_WT.linear().col(2);
   const double normal = std::atan2(outward.y(), outward.x());

@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "support/input_error.h"
-#include "vantage/sim/render_scene.h"
-#include "vantage/sim/renderer.h"
 #include "vantage/core/frames.h"
 #include "vantage/core/random.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 #include "vantage/vision/observe.h"
 #include "vantage/vision/target_pose.h"
 

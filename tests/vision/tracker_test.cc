@@ -337,7 +337,6 @@ TEST(TrackerTest, LostTrackIsExcludedAndRestarts) {
   EXPECT_NEAR(tracked[1].since_update, 2.5 - 72 * kDt, 1e-9);
   EXPECT_FALSE(tracked[1].lost);
 
-
   const MeasurementOutcome o = Apply(
       state, Measurement(1, 2.5, {Hypothesis(tracked[0].pose.x, 0.0, 0.0, 0.02, 0.02)}), config);
   EXPECT_TRUE(o.accepted);

@@ -33,8 +33,9 @@
 /// - Lost target (track mode without a measurement): first the pan turns toward the target's
 ///   predicted bearing (from the group estimate in the input, otherwise the last seen bearing
 ///   extrapolated at its last rate, else the current view) for `search_predict_time`; then it
-///   sweeps back and forth around that bearing at `search_sweep_rate`, the sweep widening by `search_width_step` at
-///   every reversal until it spans the pan limits. The base keeps driving to its goal.
+///   sweeps back and forth around that bearing at `search_sweep_rate`, the sweep widening by
+///   `search_width_step` at every reversal until it spans the pan limits. The base keeps driving to
+///   its goal.
 /// - Released: the base brakes to rest at max_acceleration; the camera stays on at
 ///   `released_frame_rate` (0 turns it off) and the pan sweeps slowly over its limits so targets
 ///   entering the region are found. Idle: brake, hold the pan, camera off.
@@ -47,9 +48,9 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/servo/navigation.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
+#include "vantage/servo/navigation.h"
 
 namespace vantage::servo {
 
@@ -165,12 +166,12 @@ struct VisualMeasurement {
 
 /// The robot's state from odometry and everything the step needs.
 struct ServoInput {
-  ServoMode mode = ServoMode::kTrack;  ///< what to do
-  Pose2 base;                          ///< X_WB: base pose in W (m, rad)
-  double pan = 0.0;                    ///< pan angle relative to the base (rad)
-  Vector2 velocity_W{0.0, 0.0};        ///< holonomic: base velocity in W (m/s)
-  double forward_speed = 0.0;          ///< unicycle: speed along B's x (m/s)
-  ServoGoal goal;                      ///< used in kTrack
+  ServoMode mode = ServoMode::kTrack;            ///< what to do
+  Pose2 base;                                    ///< X_WB: base pose in W (m, rad)
+  double pan = 0.0;                              ///< pan angle relative to the base (rad)
+  Vector2 velocity_W{0.0, 0.0};                  ///< holonomic: base velocity in W (m/s)
+  double forward_speed = 0.0;                    ///< unicycle: speed along B's x (m/s)
+  ServoGoal goal;                                ///< used in kTrack
   std::optional<VisualMeasurement> measurement;  ///< the latest detection, if any
   std::vector<DiscObstacle> others;              ///< the other robots, as moving discs
 };
@@ -200,10 +201,10 @@ struct ControllerState {
   SearchPhase phase = SearchPhase::kTracking;  ///< search phase
   double lost_time = 0.0;                      ///< time since the last measurement (s)
   bool has_bearing = false;                    ///< whether a bearing was ever seen
-  double last_bearing_W = 0.0;    ///< bearing of the target centre in W when last seen (rad)
+  double last_bearing_W = 0.0;     ///< bearing of the target centre in W when last seen (rad)
   double last_bearing_rate = 0.0;  ///< its rate when last seen (rad/s)
-  double sweep_direction = 1.0;   ///< +1 counter-clockwise, -1 clockwise
-  double sweep_half_width = 0.0;  ///< current sweep half-width (rad)
+  double sweep_direction = 1.0;    ///< +1 counter-clockwise, -1 clockwise
+  double sweep_half_width = 0.0;   ///< current sweep half-width (rad)
   /// Bearing in W (rad) the sweep is centred on, latched when the sweep starts (followed live
   /// while the goal carries target estimates).
   double sweep_center_W = 0.0;
@@ -219,16 +220,16 @@ struct ControllerState {
 
 /// Diagnostics of one step.
 struct ServoDiagnostics {
-  double image_error = 0.0;   ///< x of the measured centre (normalized), 0 without one
-  double pan_gain = 0.0;      ///< adaptive pan gain used (1/s), 0 without a measurement
-  double base_gain = 0.0;     ///< adaptive base gain used (1/s)
-  bool pbvs = false;          ///< true when the base followed the PBVS (target pose measured)
-  bool singular = false;      ///< true when the pan task was singular and the pan held
-  bool pan_at_limit = false;  ///< true when a pan limit clipped the pan rate
-  Pose2 goal_W;               ///< the camera goal now (moved with its target) (m, rad)
-  double goal_distance = 0.0;  ///< distance from the camera to the goal (m)
-  bool detour = false;        ///< true when the straight way was blocked and a path was followed
-  Vector2 waypoint{0.0, 0.0};  ///< the point driven to (the goal or the path's next vertex) (m)
+  double image_error = 0.0;      ///< x of the measured centre (normalized), 0 without one
+  double pan_gain = 0.0;         ///< adaptive pan gain used (1/s), 0 without a measurement
+  double base_gain = 0.0;        ///< adaptive base gain used (1/s)
+  bool pbvs = false;             ///< true when the base followed the PBVS (target pose measured)
+  bool singular = false;         ///< true when the pan task was singular and the pan held
+  bool pan_at_limit = false;     ///< true when a pan limit clipped the pan rate
+  Pose2 goal_W;                  ///< the camera goal now (moved with its target) (m, rad)
+  double goal_distance = 0.0;    ///< distance from the camera to the goal (m)
+  bool detour = false;           ///< true when the straight way was blocked and a path was followed
+  Vector2 waypoint{0.0, 0.0};    ///< the point driven to (the goal or the path's next vertex) (m)
   bool safety_modified = false;  ///< true when the safety layer changed the base command
   bool braking = false;          ///< true when no velocity was admissible and the base braked
   double clearance = 0.0;        ///< clearance of the chosen braking path (m)

@@ -19,15 +19,15 @@ namespace vantage::sim {
 
 /// A target as the renderer draws it.
 struct RenderTarget {
-  int id = 0;                                       ///< target id
+  int id = 0;                                              ///< target id
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< target pose in W (m)
-  TargetBody body;                                  ///< shape, size and tags
+  TargetBody body;                                         ///< shape, size and tags
 };
 
 /// Everything in view. Plain value.
 struct RenderScene {
-  Region region;                     ///< floor polygon, walls along its boundary, obstacles
-  double wall_height = 2.5;          ///< boundary wall height (m); obstacles carry their own
+  Region region;                      ///< floor polygon, walls along its boundary, obstacles
+  double wall_height = 2.5;           ///< boundary wall height (m); obstacles carry their own
   std::vector<RenderTarget> targets;  ///< the targets
 };
 

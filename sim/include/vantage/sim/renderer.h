@@ -10,9 +10,9 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "vantage/sim/render_scene.h"
 #include "vantage/core/camera.h"
 #include "vantage/model/scenario.h"
+#include "vantage/sim/render_scene.h"
 
 namespace vantage::sim {
 

@@ -15,9 +15,9 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/sim/render_scene.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
+#include "vantage/sim/render_scene.h"
 
 namespace vantage::sim {
 

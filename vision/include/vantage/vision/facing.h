@@ -8,10 +8,10 @@
 
 #include <Eigen/Geometry>
 
-#include "vantage/placement/evaluation.h"
 #include "vantage/core/frames.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/scenario.h"
+#include "vantage/placement/evaluation.h"
 
 namespace vantage::vision {
 

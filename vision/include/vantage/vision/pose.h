@@ -42,8 +42,9 @@ struct TagPose {
 /// reprojection_error_px, best first. Lens distortion is handled by OpenCV (it undistorts the
 /// corners before IPPE and distorts the reprojection). Usually two solutions; one when OpenCV
 /// returns one. When IPPE_SQUARE returns a non-finite pose (OpenCV 4.6 does for some exact
-/// squares), general IPPE (SOLVEPNP_IPPE) solves it instead; poses are always finite. Noise-free corners give the true pose as the best solution, to 1e-13 rad in
-/// general and to ~3e-7 rad exactly head-on (where the reprojection error is flat in the tilt).
+/// squares), general IPPE (SOLVEPNP_IPPE) solves it instead; poses are always finite. Noise-free
+/// corners give the true pose as the best solution, to 1e-13 rad in general and to ~3e-7 rad
+/// exactly head-on (where the reprojection error is flat in the tilt).
 /// @throws InputError unless tag_size > 0 and finite, every corner is finite and the four corners
 /// form a convex quadrilateral of non-zero area; or as ValidateCameraModel (names "camera").
 std::vector<TagPose> EstimateTagPoses(const std::array<Eigen::Vector2d, 4>& corners_px,

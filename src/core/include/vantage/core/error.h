@@ -41,26 +41,27 @@ class InvariantError : public std::logic_error {
 }  // namespace vantage
 
 /// Throws `vantage::InputError` with message `msg` unless `cond` holds; the condition goes into
-/// the error's detail(). `msg` is a stream expression: `VANTAGE_THROW_UNLESS(s > 0, "sigma is " << s);`
-#define VANTAGE_THROW_UNLESS(cond, msg)                                                  \
-  do {                                                                                   \
-    if (!(cond)) {                                                                       \
-      std::ostringstream vantage_message_;                                               \
-      vantage_message_ << msg;                                                           \
-      throw ::vantage::InputError(vantage_message_.str(), std::string("requires ") + #cond + \
-                                                              " at " + __FILE__ + ":" +  \
-                                                              std::to_string(__LINE__)); \
-    }                                                                                    \
+/// the error's detail(). `msg` is a stream expression: `VANTAGE_THROW_UNLESS(s > 0, "sigma is " <<
+/// s);`
+#define VANTAGE_THROW_UNLESS(cond, msg)                                                           \
+  do {                                                                                            \
+    if (!(cond)) {                                                                                \
+      std::ostringstream vantage_message_;                                                        \
+      vantage_message_ << msg;                                                                    \
+      throw ::vantage::InputError(                                                                \
+          vantage_message_.str(),                                                                 \
+          std::string("requires ") + #cond + " at " + __FILE__ + ":" + std::to_string(__LINE__)); \
+    }                                                                                             \
   } while (false)
 
 /// Throws `vantage::InputError` with message `msg` (a stream expression), for bad input found
 /// where there is no single condition to test.
-#define VANTAGE_THROW(msg)                                                            \
-  do {                                                                                \
-    std::ostringstream vantage_message_;                                              \
-    vantage_message_ << msg;                                                          \
-    throw ::vantage::InputError(vantage_message_.str(), std::string("at ") + __FILE__ + \
-                                                            ":" + std::to_string(__LINE__)); \
+#define VANTAGE_THROW(msg)                                                                       \
+  do {                                                                                           \
+    std::ostringstream vantage_message_;                                                         \
+    vantage_message_ << msg;                                                                     \
+    throw ::vantage::InputError(vantage_message_.str(),                                          \
+                                std::string("at ") + __FILE__ + ":" + std::to_string(__LINE__)); \
   } while (false)
 
 /// Throws `vantage::InvariantError` naming the condition and the source line unless `cond` holds.

@@ -2,11 +2,11 @@
 
 /// @file
 /// The project's fixed geometry, written once: a target standing on the floor, a camera on a
-/// robot's pan head, and the corners of a tag (the tags on a body: vantage/model/body_frames.h). The renderer draws from these, the vision
-/// module estimates with them and the servo controllers aim with them.
-/// Frames (docs/notation.md): W world (z up), G target (x along its facing direction, z up),
-/// T tag (libapriltag: x right, y down, z into the tag), C camera optical (x right, y down,
-/// z forward), B robot base, P pan head.
+/// robot's pan head, and the corners of a tag (the tags on a body: vantage/model/body_frames.h).
+/// The renderer draws from these, the vision module estimates with them and the servo controllers
+/// aim with them. Frames (docs/notation.md): W world (z up), G target (x along its facing
+/// direction, z up), T tag (libapriltag: x right, y down, z into the tag), C camera optical (x
+/// right, y down, z forward), B robot base, P pan head.
 
 #include <array>
 

@@ -83,22 +83,22 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
 
 /// The loop's state between steps. Plain value.
 struct LoopState {
-  int step = 0;                                ///< steps taken
-  sim::WorldState world;                       ///< the simulated world (robots and targets)
-  vision::TrackerState tracker;                ///< the multi-camera tracker
-  SchedulerMemory memory;                      ///< the scheduler's hysteresis
-  Decision decision;                           ///< the latest decision (empty before the first)
-  bool decided = false;                        ///< whether a decision was made yet
-  double next_schedule = 0.0;                  ///< time of the next decision (s)
-  std::vector<servo::ControllerState> servo;   ///< per robot, scenario order
-  std::vector<servo::ServoCommand> command;    ///< the last command per robot
-  std::vector<long> frames;                    ///< frames captured per robot
-  std::vector<int> since_full;                 ///< region-of-interest frames since a full one
-  std::vector<bool> missed;                    ///< a group target was missed in the last frame
-  std::map<int, int> observer;                 ///< target id -> robot id in the latest decision
-  std::map<int, bool> target_known;            ///< target id -> tracked and not lost
-  std::map<int, Pose2> predicted;              ///< estimates predicted to this step (m, rad)
-  std::vector<bool> blocked;                   ///< robot stopped by an obstacle last step
+  int step = 0;                               ///< steps taken
+  sim::WorldState world;                      ///< the simulated world (robots and targets)
+  vision::TrackerState tracker;               ///< the multi-camera tracker
+  SchedulerMemory memory;                     ///< the scheduler's hysteresis
+  Decision decision;                          ///< the latest decision (empty before the first)
+  bool decided = false;                       ///< whether a decision was made yet
+  double next_schedule = 0.0;                 ///< time of the next decision (s)
+  std::vector<servo::ControllerState> servo;  ///< per robot, scenario order
+  std::vector<servo::ServoCommand> command;   ///< the last command per robot
+  std::vector<long> frames;                   ///< frames captured per robot
+  std::vector<int> since_full;                ///< region-of-interest frames since a full one
+  std::vector<bool> missed;                   ///< a group target was missed in the last frame
+  std::map<int, int> observer;                ///< target id -> robot id in the latest decision
+  std::map<int, bool> target_known;           ///< target id -> tracked and not lost
+  std::map<int, Pose2> predicted;             ///< estimates predicted to this step (m, rad)
+  std::vector<bool> blocked;                  ///< robot stopped by an obstacle last step
 };
 
 /// The state at t = 0: the world at its start, every camera surveying at the full frame rate
@@ -138,16 +138,16 @@ struct RobotRecord {
 
 /// Everything a recorder needs of one step. Plain value.
 struct StepRecord {
-  int step = 0;                           ///< index of the step (0 first)
-  double time_before = 0.0;               ///< the step's start (s)
-  double time = 0.0;                      ///< the step's end, the world's new time (s)
-  sim::WorldState world;                  ///< the world at `time`
-  sim::GroundTruth truth_before;          ///< the truth at time_before
-  sim::GroundTruth truth;                 ///< the truth at `time`
-  Decision decision;                      ///< in force after this step's decide stage
-  bool decided_now = false;               ///< the scheduler ran this step
-  double schedule_time = 0.0;             ///< the time of the latest decision (s)
-  std::vector<TargetEstimate> estimates;  ///< the estimates the step decided and acted on
+  int step = 0;                              ///< index of the step (0 first)
+  double time_before = 0.0;                  ///< the step's start (s)
+  double time = 0.0;                         ///< the step's end, the world's new time (s)
+  sim::WorldState world;                     ///< the world at `time`
+  sim::GroundTruth truth_before;             ///< the truth at time_before
+  sim::GroundTruth truth;                    ///< the truth at `time`
+  Decision decision;                         ///< in force after this step's decide stage
+  bool decided_now = false;                  ///< the scheduler ran this step
+  double schedule_time = 0.0;                ///< the time of the latest decision (s)
+  std::vector<TargetEstimate> estimates;     ///< the estimates the step decided and acted on
   std::vector<servo::ServoCommand> command;  ///< per robot
   std::vector<CameraFrame> frames;           ///< per robot
   std::vector<RobotRecord> robots;           ///< per robot

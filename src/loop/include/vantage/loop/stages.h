@@ -36,13 +36,13 @@ struct SenseInput {
 
 /// What the cameras said.
 struct SenseOutput {
-  std::vector<CameraFrame> frames;                     ///< per robot
+  std::vector<CameraFrame> frames;                      ///< per robot
   std::vector<vision::TargetMeasurement> measurements;  ///< for the tracker, every camera
-  std::vector<int> since_full;                         ///< next LoopState::since_full
-  std::vector<bool> missed;                            ///< next LoopState::missed
-  long frames_rendered = 0;                            ///< images rendered
-  long frames_processed = 0;                           ///< images through vision
-  double render_s = 0.0, vision_s = 0.0;               ///< wall time (s)
+  std::vector<int> since_full;                          ///< next LoopState::since_full
+  std::vector<bool> missed;                             ///< next LoopState::missed
+  long frames_rendered = 0;                             ///< images rendered
+  long frames_processed = 0;                            ///< images through vision
+  double render_s = 0.0, vision_s = 0.0;                ///< wall time (s)
 };
 
 /// Renders the due cameras (when vision needs them or images are kept) and runs vision on them:
@@ -103,8 +103,8 @@ const Assignment* AssignmentOf(const Decision& decision, int robot_id);
 
 /// The servo's part of a step.
 struct ActOutput {
-  std::vector<servo::ControllerState> servo;    ///< next controller states
-  std::vector<servo::ServoCommand> command;     ///< per robot
+  std::vector<servo::ControllerState> servo;      ///< next controller states
+  std::vector<servo::ServoCommand> command;       ///< per robot
   std::vector<sim::RobotCommand> robot_commands;  ///< what the world executes
 };
 

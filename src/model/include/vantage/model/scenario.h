@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "vantage/core/camera.h"
+#include "vantage/core/geometry.h"
 #include "vantage/model/energy.h"
 #include "vantage/placement/evaluation.h"
-#include "vantage/core/geometry.h"
 
 namespace vantage {
 
@@ -123,7 +123,7 @@ struct Scenario {
   /// Lens distortion of camera.calibration (OpenCV order k1 k2 p1 p2 [k3 ...]); empty for a
   /// pinhole camera. The renderer draws the pinhole image; the vision module undistorts.
   std::vector<double> camera_distortion;
-  double frame_rate = 30.0;         ///< camera frames per second (Hz). > 0.
+  double frame_rate = 30.0;  ///< camera frames per second (Hz). > 0.
   /// Frames per second (Hz) of a released robot's camera, which keeps watching so targets that
   /// enter are found; 0 turns released cameras off. >= 0, <= frame_rate. Lower saves energy and
   /// processing, finds entering targets later.

@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "vantage/placement/evaluation.h"
 #include "vantage/core/geometry.h"
+#include "vantage/placement/evaluation.h"
 
 namespace vantage {
 

@@ -19,31 +19,31 @@ namespace vantage::report {
 
 /// How to run and report one simulation. Plain value.
 struct SimulationOptions {
-  std::string out;           ///< output folder (created)
-  loop::LoopConfig loop;     ///< policy, oracle, search regions
-  bool video = true;         ///< write simulation.mp4 (top-down view beside the cameras)
-  bool plots = true;         ///< write topdown.png and evaluation.png
-  bool progress = true;      ///< a progress bar on stderr when it is a terminal
-  double duration = -1.0;    ///< simulated time (s); < 0 keeps the scenario's
-  long long seed = -1;       ///< < 0 keeps the scenario's
-  double video_fps = 10.0;   ///< video frames per simulated second (Hz), in (0, rate]
+  std::string out;          ///< output folder (created)
+  loop::LoopConfig loop;    ///< policy, oracle, search regions
+  bool video = true;        ///< write simulation.mp4 (top-down view beside the cameras)
+  bool plots = true;        ///< write topdown.png and evaluation.png
+  bool progress = true;     ///< a progress bar on stderr when it is a terminal
+  double duration = -1.0;   ///< simulated time (s); < 0 keeps the scenario's
+  long long seed = -1;      ///< < 0 keeps the scenario's
+  double video_fps = 10.0;  ///< video frames per simulated second (Hz), in (0, rate]
   /// Also write the video frame at this simulated time (s) as snapshot.png; < 0 writes none.
   double snapshot = -1.0;
 };
 
 /// The headline numbers of a run, for batch tables. Plain value.
 struct SimulationResult {
-  std::string scenario;                ///< the scenario's source
-  std::string policy;                  ///< paper or balanced
-  bool oracle = false;                 ///< ground-truth estimates
-  unsigned seed = 0;                   ///< the run's seed
-  double duration = 0.0;               ///< simulated s
-  double mean_evaluation = 0.0;        ///< [0, 1]
-  double fraction_above = 0.0;  ///< mean over targets of the time fraction with E >= threshold
-  double total_distance = 0.0;  ///< m
-  double total_energy = 0.0;    ///< J
-  int handoffs = 0;             ///< targets that changed camera
-  int collisions = 0;           ///< robot-robot contacts plus robots stopped by an obstacle
+  std::string scenario;          ///< the scenario's source
+  std::string policy;            ///< paper or balanced
+  bool oracle = false;           ///< ground-truth estimates
+  unsigned seed = 0;             ///< the run's seed
+  double duration = 0.0;         ///< simulated s
+  double mean_evaluation = 0.0;  ///< [0, 1]
+  double fraction_above = 0.0;   ///< mean over targets of the time fraction with E >= threshold
+  double total_distance = 0.0;   ///< m
+  double total_energy = 0.0;     ///< J
+  int handoffs = 0;              ///< targets that changed camera
+  int collisions = 0;            ///< robot-robot contacts plus robots stopped by an obstacle
   double facing_error_mean_deg = 0.0;  ///< image estimate vs truth, over tracked target-steps
   double facing_error_p95_deg = 0.0;   ///< the 95th percentile of the same
   long frames_rendered = 0;            ///< camera images rendered

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
+#include "vantage/core/geometry.h"
 #include "vantage/model/energy.h"
 #include "vantage/placement/evaluation.h"
-#include "vantage/core/geometry.h"
 #include "vantage/placement/placement.h"
 
 namespace vantage {
