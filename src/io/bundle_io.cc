@@ -78,13 +78,7 @@ void ReadBundleTag(const YAML::Node& node, const std::string& path, double defau
 
 std::vector<TagBundle> ParseTagBundles(const std::string& yaml_text, const std::string& source) {
   Problems problems(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(yaml_text, source);
   if (!CheckKeys(root, "", {"bundles"}, problems) || !Require(root, "", "bundles", problems)) {
     problems.ThrowIfAny();
   }
@@ -163,11 +157,7 @@ std::vector<TagBundle> ParseTagBundles(const std::string& yaml_text, const std::
 }
 
 std::vector<TagBundle> LoadTagBundles(const std::string& path) {
-  std::ifstream file(path);
-  VANTAGE_THROW_UNLESS(file.good(), "bundle file '" << path << "' cannot be read");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseTagBundles(text.str(), path);
+  return ParseTagBundles(ReadFileText(path, "bundle"), path);
 }
 
 }  // namespace vantage

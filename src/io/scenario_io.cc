@@ -821,13 +821,7 @@ void ReadRobots(const YAML::Node& node, Context& context) {
 
 Scenario ParseScenario(const std::string& yaml_text, const std::string& source) {
   Problems problems(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
-                     ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = LoadYaml(yaml_text, source);
   Scenario scenario;
   scenario.source = source;
   if (!CheckKeys(root, "", {"region", "camera", "parameters", "degradations", "targets", "robots"},
@@ -852,11 +846,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
 }
 
 Scenario LoadScenario(const std::string& path) {
-  std::ifstream file(path);
-  VANTAGE_THROW_UNLESS(file.good(), "scenario file '" << path << "' cannot be read");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return ParseScenario(text.str(), path);
+  return ParseScenario(ReadFileText(path, "scenario"), path);
 }
 
 }  // namespace vantage

@@ -1,11 +1,12 @@
 #pragma once
 
-// Strict YAML reading shared by the core's file formats (scenarios, tag bundles): every problem
-// collected with file:line:key so a user fixes a file in one pass. Internal to the core.
+// Strict YAML reading shared by io's file formats (scenarios, tag bundles): every problem
+// collected with file:line:key so a user fixes a file in one pass. Internal to io.
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <optional>
 #include <set>
@@ -45,6 +46,25 @@ inline const TagFamilyInfo* FindTagFamily(const std::string& name) {
     if (name == family.name) return &family;
   }
   return nullptr;
+}
+
+// The whole text of a file; `kind` names it in the message ("scenario file 'x' cannot be read").
+inline std::string ReadFileText(const std::string& path, const char* kind) {
+  std::ifstream file(path);
+  VANTAGE_THROW_UNLESS(file.good(), kind << " file '" << path << "' cannot be read");
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// Parses YAML text; a syntax error is one InputError naming `source` and the line.
+inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1) +
+                     ": YAML syntax error: " + e.msg);
+  }
 }
 
 inline std::string Format(double value) {

@@ -6,6 +6,14 @@
 
 namespace vantage::loop {
 
+const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
+  const Pose2* pose = nullptr;
+  for (const TargetEstimate& e : estimates) {
+    if (e.id == id) pose = &e.pose;
+  }
+  return pose;
+}
+
 const Assignment* AssignmentOf(const Decision& decision, int robot_id) {
   for (const Assignment& a : decision.assignments) {
     if (a.robot_id == robot_id) return &a;

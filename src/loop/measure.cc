@@ -33,14 +33,6 @@ bool ContactEvents(const LoopSetup& setup, const sim::WorldState& before,
   return blocked;
 }
 
-const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
-  const Pose2* pose = nullptr;
-  for (const TargetEstimate& e : estimates) {
-    if (e.id == id) pose = &e.pose;
-  }
-  return pose;
-}
-
 // E of robot i's group (true and estimated) from its camera at the step's end; each target's
 // best E and whether it is observed go into the sample.
 RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,

@@ -45,14 +45,6 @@ std::string TimelineHeader(const Scenario& scenario) {
   return header;
 }
 
-const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
-  const Pose2* pose = nullptr;
-  for (const TargetEstimate& e : estimates) {
-    if (e.id == id) pose = &e.pose;
-  }
-  return pose;
-}
-
 std::string TimelineRow(const loop::StepRecord& r) {
   std::ostringstream row;
   row << FormatNumber(r.time, 8);
@@ -71,7 +63,7 @@ std::string TimelineRow(const loop::StepRecord& r) {
     const sim::TargetTruth& tt = r.truth.targets[k];
     row << "," << FormatNumber(tt.pose.x, 7) << "," << FormatNumber(tt.pose.y, 7) << ","
         << FormatNumber(tt.pose.theta, 7);
-    if (const Pose2* est = EstimateOf(r.estimates, tt.id)) {
+    if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) {
       row << "," << FormatNumber(est->x, 7) << "," << FormatNumber(est->y, 7) << ","
           << FormatNumber(est->theta, 7);
     } else {
@@ -227,7 +219,7 @@ void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, b
     CanvasTarget ct;
     ct.id = tt.id;
     ct.truth = tt.pose;
-    if (const Pose2* est = EstimateOf(r.estimates, tt.id)) ct.estimate = *est;
+    if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) ct.estimate = *est;
     canvas.targets.push_back(ct);
   }
   canvas.robot_paths = robot_paths;

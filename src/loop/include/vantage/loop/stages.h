@@ -96,6 +96,9 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
 std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const Decision& after,
                                       const std::map<int, int>& observer_before);
 
+/// The estimated pose of target `id` among `estimates` (the last one with that id), or nullptr.
+const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id);
+
 /// The assignment of `robot_id` in `decision`, or nullptr.
 const Assignment* AssignmentOf(const Decision& decision, int robot_id);
 
