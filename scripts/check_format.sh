@@ -4,7 +4,11 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-mapfile -t files < <(git ls-files '*.cc' '*.h' '*.cpp' '*.hpp')
+if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+  mapfile -t files < <(git ls-files '*.cc' '*.h' '*.cpp' '*.hpp')
+else  # a source tree without git (an unpacked archive)
+  mapfile -t files < <(find src vision sim servo tests bench \( -name '*.cc' -o -name '*.h' \) | sort)
+fi
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

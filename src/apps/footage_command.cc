@@ -197,13 +197,12 @@ cv::Mat ToGrey(const cv::Mat& image) {
   return grey;
 }
 
-std::string Fmt(double v, int digits = 6) { return FormatNumber(v, digits); }
-
 std::string QuaternionColumns(const Eigen::Matrix3d& R) {
   Eigen::Quaterniond q(R);
   q.normalize();
   if (q.w() < 0) q.coeffs() *= -1.0;  // one sign, so equal rotations print equally
-  return Fmt(q.w(), 9) + "," + Fmt(q.x(), 9) + "," + Fmt(q.y(), 9) + "," + Fmt(q.z(), 9);
+  return FormatNumber(q.w(), 9) + "," + FormatNumber(q.x(), 9) + "," + FormatNumber(q.y(), 9) +
+         "," + FormatNumber(q.z(), 9);
 }
 
 // The footage's world frame: the camera's level frame, x forward (z_C), y left (-x_C), z up
@@ -378,24 +377,26 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
 std::string DetectionRow(const FrameStamp& at, const vision::TagObservation& tag) {
   const vision::TagDetection& d = tag.detection;
   std::ostringstream row;
-  row << at.frame << "," << Fmt(at.time) << "," << d.id;
-  for (const Eigen::Vector2d& c : d.corners_px) row << "," << Fmt(c.x(), 8) << "," << Fmt(c.y(), 8);
+  row << at.frame << "," << FormatNumber(at.time) << "," << d.id;
+  for (const Eigen::Vector2d& c : d.corners_px)
+    row << "," << FormatNumber(c.x(), 8) << "," << FormatNumber(c.y(), 8);
   if (!tag.poses.empty()) {
     const Eigen::Isometry3d& X_CT = tag.poses[0].X_CT;
-    row << "," << Fmt(X_CT.translation().x(), 8) << "," << Fmt(X_CT.translation().y(), 8) << ","
-        << Fmt(X_CT.translation().z(), 8) << "," << QuaternionColumns(X_CT.linear()) << ","
-        << Fmt(vision::RelativeYaw(X_CT) / kRadPerDeg, 6) << ","
-        << Fmt(tag.poses[0].reprojection_error_px, 5);
+    row << "," << FormatNumber(X_CT.translation().x(), 8) << ","
+        << FormatNumber(X_CT.translation().y(), 8) << "," << FormatNumber(X_CT.translation().z(), 8)
+        << "," << QuaternionColumns(X_CT.linear()) << ","
+        << FormatNumber(vision::RelativeYaw(X_CT) / kRadPerDeg, 6) << ","
+        << FormatNumber(tag.poses[0].reprojection_error_px, 5);
   } else {
     row << ",,,,,,,,,";
   }
   if (tag.poses.size() >= 2) {
-    row << "," << Fmt(vision::RelativeYaw(tag.poses[1].X_CT) / kRadPerDeg, 6) << ","
-        << Fmt(tag.poses[1].reprojection_error_px, 5);
+    row << "," << FormatNumber(vision::RelativeYaw(tag.poses[1].X_CT) / kRadPerDeg, 6) << ","
+        << FormatNumber(tag.poses[1].reprojection_error_px, 5);
   } else {
     row << ",,";
   }
-  row << "," << Fmt(d.decision_margin, 5) << "," << d.hamming;
+  row << "," << FormatNumber(d.decision_margin, 5) << "," << d.hamming;
   return row.str();
 }
 
@@ -452,13 +453,16 @@ TargetReport ReportTarget(const FootagePipeline& p, const FrameStamp& at,
   std::string tags;
   for (int id : t.tag_ids) tags += (tags.empty() ? "" : " ") + std::to_string(id);
   std::ostringstream row;
-  row << at.frame << "," << Fmt(at.time) << "," << t.target_id << ",\"" << name << "\"," << tags
-      << "," << t.hypotheses.size() << "," << Fmt(h.X_CG.translation().x(), 8) << ","
-      << Fmt(h.X_CG.translation().y(), 8) << "," << Fmt(h.X_CG.translation().z(), 8) << ","
-      << QuaternionColumns(h.X_CG.linear()) << "," << Fmt(h.reprojection_error_px, 5) << ","
-      << Fmt(h.X_CG.translation().norm(), 6) << "," << Fmt(relative / kRadPerDeg, 6) << ","
-      << (std::isnan(tracked_relative) ? "" : Fmt(tracked_relative / kRadPerDeg, 6)) << ","
-      << Fmt(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << "," << Fmt(e, 6);
+  row << at.frame << "," << FormatNumber(at.time) << "," << t.target_id << ",\"" << name << "\","
+      << tags << "," << t.hypotheses.size() << "," << FormatNumber(h.X_CG.translation().x(), 8)
+      << "," << FormatNumber(h.X_CG.translation().y(), 8) << ","
+      << FormatNumber(h.X_CG.translation().z(), 8) << "," << QuaternionColumns(h.X_CG.linear())
+      << "," << FormatNumber(h.reprojection_error_px, 5) << ","
+      << FormatNumber(h.X_CG.translation().norm(), 6) << ","
+      << FormatNumber(relative / kRadPerDeg, 6) << ","
+      << (std::isnan(tracked_relative) ? "" : FormatNumber(tracked_relative / kRadPerDeg, 6)) << ","
+      << FormatNumber(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << ","
+      << FormatNumber(e, 6);
   return {row.str(), {e, relative}};
 }
 

@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "vantage/core/error.h"
+#include "vantage/core/numbers.h"
 
 namespace vantage {
 namespace {
@@ -42,11 +43,7 @@ std::string ReadFile(const std::string& path) {
 }
 
 // Numbers in messages: as written in the file where that matters (10 significant digits).
-std::string Format(double value) {
-  std::ostringstream out;
-  out << std::setprecision(10) << value;
-  return out.str();
-}
+std::string Format(double value) { return FormatNumber(value, 10); }
 
 std::string Trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r\n");

@@ -19,6 +19,7 @@
 
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
+#include "vantage/core/numbers.h"
 
 namespace vantage::detail {
 
@@ -67,11 +68,7 @@ inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {
   }
 }
 
-inline std::string Format(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
+inline std::string Format(double value) { return FormatNumber(value); }
 
 inline std::string Format(const Vector2& p) {
   return "(" + Format(p.x()) + ", " + Format(p.y()) + ")";
