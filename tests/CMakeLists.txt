@@ -66,6 +66,10 @@ vantage_test(servo navigation_test LIBS vantage::servo)
 vantage_test(loop adapters_test LIBS vantage::loop vantage::io)
 vantage_test(loop stages_test LIBS vantage::loop vantage::io)
 vantage_test(loop golden_test LIBS vantage::report vantage::io TIMEOUT 600)
+if(VANTAGE_SANITIZE OR NOT CMAKE_BUILD_TYPE STREQUAL "Release")
+  # Recorded from the Release build; other flags round differently in the last digit.
+  target_compile_definitions(golden_test PRIVATE VANTAGE_GOLDEN_EXACT=0)
+endif()
 
 vantage_test(apps cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps schedule_cli_test LIBS vantage::core nlohmann_json::nlohmann_json)

@@ -2,13 +2,21 @@
 // from images and as an oracle, byte for byte as the loop wrote them before it became a library
 // (tests/data/golden/README.md). A change that means to change behaviour re-records them with
 // scripts/record_golden.sh and says why in its commit.
+//
+// Byte for byte holds for the optimised build the files were recorded with. The sanitizer build
+// (-O1) rounds some results differently in the last digit, and in a closed loop such a digit
+// grows (a tracker that weighs two hypotheses picks the other one a few frames later): there
+// events.csv must still match exactly and timeline.csv in its shape and every field that is not
+// a number (who observes whom), its numbers being left to the optimised build.
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +47,46 @@ std::string FirstDifference(const std::string& a, const std::string& b) {
       return "line " + std::to_string(line) + ":\n  recorded: " + la + "\n  now:      " + lb;
     }
   }
+}
+
+#ifndef VANTAGE_GOLDEN_EXACT
+#define VANTAGE_GOLDEN_EXACT 1
+#endif
+
+std::vector<std::string> Split(const std::string& text, char separator) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(text);
+  while (std::getline(in, part, separator)) parts.push_back(part);
+  if (!text.empty() && text.back() == separator) parts.emplace_back();
+  return parts;
+}
+
+bool IsNumber(const std::string& text) {
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0';
+}
+
+// Whether two CSV texts agree: exactly, or (`numbers` false) in every field but the numbers;
+// the first disagreement in `where`.
+bool SameCsv(const std::string& want, const std::string& got, bool numbers, std::string& where) {
+  if (want == got) return true;
+  const std::vector<std::string> a = Split(want, '\n'), b = Split(got, '\n');
+  where = FirstDifference(want, got);
+  if (numbers || a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const std::vector<std::string> ca = Split(a[i], ','), cb = Split(b[i], ',');
+    if (ca.size() != cb.size()) return false;
+    for (size_t k = 0; k < ca.size(); ++k) {
+      if (ca[k] != cb[k] && !(IsNumber(ca[k]) && IsNumber(cb[k]))) {
+        where = "line " + std::to_string(i + 1) + " field " + std::to_string(k + 1) + ": " + ca[k] +
+                " recorded, " + cb[k] + " now";
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 struct GoldenRun {
@@ -72,8 +120,10 @@ TEST_P(GoldenTest, TimelineAndEventsAreUnchanged) {
     const std::string want = ReadAll(recorded / file);
     const std::string got = ReadAll(fs::path(options.out) / file);
     ASSERT_FALSE(want.empty()) << "missing " << (recorded / file);
-    EXPECT_TRUE(want == got) << run.folder << "/" << file << " differs, first at "
-                             << FirstDifference(want, got);
+    std::string where;
+    const bool numbers = VANTAGE_GOLDEN_EXACT || std::string(file) == "events.csv";
+    EXPECT_TRUE(SameCsv(want, got, numbers, where))
+        << run.folder << "/" << file << " differs, first at " << where;
   }
   fs::remove_all(options.out);
 }
