@@ -1,4 +1,4 @@
-// Eq. (4) search versus the dense-grid baseline named in issue 2: a 1 cm grid over a
+// Eq. (4) search versus the dense-grid baseline named by the project: a 1 cm grid over a
 // 10 m x 10 m region with obstacles, for 1, 2, 4 and 8 targets. Each benchmark checks that the
 // search and the grid agree on the optimum before timing.
 

@@ -1,4 +1,4 @@
-// Policy comparison (issue 3): `paper` versus `balanced` over seeded random kinematic scenarios
+// Policy comparison: `paper` versus `balanced` over seeded random kinematic scenarios
 // (no rendering). Prints a Markdown table per scenario and the means; exit code 0.
 //   policy_comparison [scenarios=24] [duration_s=300] [battery_capacity_J=2000] [battery_weight]
 

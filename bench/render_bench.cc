@@ -1,4 +1,4 @@
-// Rendering cost (issue 4): one 640 x 480 view of a hallway (region (-8, -2)-(10, 4), two
+// Rendering cost: one 640 x 480 view of a hallway (region (-8, -2)-(10, 4), two
 // targets, four obstacles), the eight views of one step (eight cameras along y = 3), and the
 // floor of what any frame can cost, a bare OSMesa clear + glReadPixels of the same size, in the
 // same run. Prints the ratio of one view to that floor (goal: within 2x). Also times libapriltag

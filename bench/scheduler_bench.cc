@@ -1,6 +1,6 @@
-// Scheduling step time for (robots, targets) = (8, 2), (100, 20), (1000, 200), both policies
-// (issue 3). Targets and robots are spread uniformly at a fixed density (region side
-// 6 m * sqrt(targets)), seeded.
+// Scheduling step time for (robots, targets) = (8, 2), (100, 20), (1000, 200), both policies.
+// Targets and robots are spread uniformly at a fixed density (region side 6 m * sqrt(targets)),
+// seeded.
 
 #include <benchmark/benchmark.h>
 

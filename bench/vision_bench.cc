@@ -1,4 +1,4 @@
-// Vision pipeline speed (issue 5): on one 640 x 480 frame rendered by vantage's own renderer (the
+// Vision pipeline speed: on one 640 x 480 frame rendered by vantage's own renderer (the
 // hallway of render_bench with the camera 2.3-2.9 m from two targets carrying 0.2 m tag36h11
 // tags, fx = 600), bare libapriltag detection (TagDetector without sub-pixel corners) against
 // the whole per-frame pipeline of the closed loop (default detector + ObserveFrame +

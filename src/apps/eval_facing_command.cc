@@ -46,7 +46,7 @@ constexpr double kAimJitter = 1.5 * kRadPerDeg;
 constexpr int kWarmUpFrames = 5;
 // Two hypotheses closer than this in facing are not an ambiguity worth counting a flip on.
 constexpr double kFlipGap = 1.0 * kRadPerDeg;
-// The accuracy goal of issue 5, checked on the reference condition.
+// The accuracy goal, checked on the reference condition.
 constexpr double kGoalRmsDeg = 1.0;
 constexpr double kGoalMaxAngleDeg = 75.0;
 constexpr double kGoalMaxDistance = 3.0;

@@ -1,7 +1,7 @@
 #pragma once
 
 /// @file
-/// The servo controllers of one camera robot (issue 6): a pure step function from what the robot
+/// The servo controllers of one camera robot: a pure step function from what the robot
 /// knows now (odometry, the scheduler's goal, the target estimates, the visual measurement) to
 /// the command for the next step and the state to carry over.
 ///

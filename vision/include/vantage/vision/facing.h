@@ -2,7 +2,7 @@
 
 /// @file
 /// A target's facing from a tag's pose: the first step from "where is the tag?" to "which way is
-/// the target looking?" (issue 5), and the evaluation E of the observing camera (eq. 3) computed
+/// the target looking?", and the evaluation E of the observing camera (eq. 3) computed
 /// from that estimate. Frames (docs/notation.md): W world, C camera optical, T tag (libapriltag:
 /// z into the tag), G target (x along its facing phi, z up).
 

@@ -1,7 +1,7 @@
 #pragma once
 
 /// @file
-/// The battery and energy model of a camera robot (issue 3). Moving is the dominant cost, as the
+/// The battery and energy model of a camera robot. Moving is the dominant cost, as the
 /// paper stresses (section IV); panning, idling and the camera cost less.
 
 #include <string>

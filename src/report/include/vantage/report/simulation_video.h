@@ -1,7 +1,7 @@
 #pragma once
 
 /// @file
-/// The video of `vantage simulate` (issue 6): a top-down view of the world frame W drawn with
+/// The video of `vantage simulate`: a top-down view of the world frame W drawn with
 /// OpenCV for every video frame, composed beside the active cameras' images, and written as an
 /// MP4 that appears at its path only when complete.
 

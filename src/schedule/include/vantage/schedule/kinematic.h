@@ -3,7 +3,7 @@
 /// @file
 /// A kinematic team run (no rendering): point targets move, the scheduler decides every period,
 /// holonomic robots drive straight to their goals at their speed limit, batteries drain. It is
-/// the test bed of the scheduling policies (issue 3): the estimates are the true states, so it
+/// the test bed of the scheduling policies: the estimates are the true states, so it
 /// measures the scheduler alone, not vision or servoing.
 
 #include <cstdint>

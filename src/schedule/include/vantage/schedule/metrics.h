@@ -1,7 +1,7 @@
 #pragma once
 
 /// @file
-/// Run metrics shared by both scheduling policies and the simulator (issue 3): the paper's
+/// Run metrics shared by both scheduling policies and the simulator: the paper's
 /// objective (mean evaluation over targets and time, each target counted once, by its best
 /// observing camera), time at or above the threshold, time unobserved, distance and energy per
 /// robot, the spread of energy use across the team, and handoffs.

@@ -1,7 +1,7 @@
 #pragma once
 
 /// @file
-/// The camera scheduler (issue 3): every dT it decides how many cameras observe which targets,
+/// The camera scheduler: every dT it decides how many cameras observe which targets,
 /// which robot goes where, and which robots are released. Plain 2-D states in, a Decision out;
 /// no rendering, so the simulator, footage tools and a distributed team all reuse it.
 ///
