@@ -30,6 +30,8 @@ endfunction()
 vantage_test(core geometry_test LIBS vantage::core)
 vantage_test(core frames_test LIBS vantage::core vantage::model)
 
+vantage_test(model scenario_validation_test LIBS vantage::model vantage::io)
+
 vantage_test(placement evaluation_test LIBS vantage::placement)
 vantage_test(placement placement_test LIBS vantage::placement)
 

@@ -842,6 +842,8 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
   if (root["targets"].IsDefined()) ReadTargets(root["targets"], context);
   if (root["robots"].IsDefined()) ReadRobots(root["robots"], context);
   problems.ThrowIfAny();
+  // The model's own checks, which a file that passed the reader's always passes.
+  ValidateScenario(scenario);
   return scenario;
 }
 

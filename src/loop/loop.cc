@@ -33,6 +33,7 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
   VANTAGE_THROW_UNLESS(scenario.camera.has_value(),
                        scenario.source << " has no camera section; simulate renders the cameras");
   VANTAGE_THROW_UNLESS(!scenario.robots.empty(), scenario.source << " has no robots");
+  ValidateScenario(setup.scenario);
   VANTAGE_THROW_UNLESS(config.full_frame_every >= 1,
                        "full_frame_every is " << config.full_frame_every << ", expected >= 1");
   VANTAGE_THROW_UNLESS(std::isfinite(config.roi_margin_px) && config.roi_margin_px >= 0.0,

@@ -134,6 +134,15 @@ struct Scenario {
   std::vector<RobotSpec> robots;    ///< the camera robots
 };
 
+/// Checks a scenario built in code as the file reader checks a file (vantage/io/scenario_io.h,
+/// which adds the file's lines): the region; the camera and its frame rates; the parameters
+/// (d_opt, sigma > 0, threshold in [0, 1], period, rate, duration > 0); the degradations; unique
+/// target and robot ids and tag ids per family; bodies, tags and limits > 0; pan limits holding
+/// the start; batteries; every start inside the region and clear of obstacles.
+/// @throws InputError listing every problem, one per line, as "<key path>: <problem>" (e.g.
+/// "robots[1].max_speed: is -1 m/s, expected > 0"), after a first line naming the source.
+void ValidateScenario(const Scenario& scenario);
+
 /// The model of the scenario's cameras: its `camera` intrinsics, no distortion.
 /// @throws InputError naming the scenario's source when it has no `camera` section.
 CameraModel CameraModelFromScenario(const Scenario& scenario);
