@@ -64,17 +64,20 @@ void RenderCamera(const Scenario& scenario, const sim::WorldState& world, const 
 
 void RenderMap(const Scenario& scenario, const sim::WorldState& world, const RenderFlags& f) {
   MapFigure map;
-  map.region = scenario.region;
+  map.scene.region = scenario.region;
   const double fov = scenario.camera ? HorizontalFov(*scenario.camera) : 0.0;
   map.fov_range = scenario.parameters.evaluation.d_opt + 2.0 * scenario.parameters.evaluation.sigma;
   for (const sim::RobotWorldState& r : world.robots) {
-    map.robots.push_back({r.id, r.base.position(), WrapAngle(r.base.theta + r.pan), fov, true});
+    map.scene.robots.push_back(
+        {r.id, r.base.position(), WrapAngle(r.base.theta + r.pan), fov, true, {}});
   }
-  for (const sim::TargetState& t : world.targets) map.targets.push_back({t.id, t.X_WG});
+  for (const sim::TargetState& t : world.targets) {
+    map.scene.targets.push_back({t.id, t.X_WG, std::nullopt});
+  }
   char title[256];
   const std::string name = std::filesystem::path(scenario.source).filename().string();
   std::snprintf(title, sizeof(title), "%s at t = %.2f s", name.c_str(), f.time);
-  map.title = title;
+  map.scene.title = title;
   WriteMapPng(map, f.out);
   std::printf("wrote %s: top-down map at t = %.3f s\n", f.out.c_str(), f.time);
 }

@@ -572,7 +572,7 @@ void WritePng(const std::string& path, const char* what, const Draw& draw) {
   temp.Keep();
 }
 
-void DrawFovWedge(const MapRobot& robot, double range) {
+void DrawFovWedge(const TopDownRobot& robot, double range) {
   constexpr int kSteps = 24;
   std::vector<Vector2> wedge = {robot.position};
   for (int k = 0; k <= kSteps; ++k) {
@@ -589,47 +589,48 @@ void DrawLabel(const Vector2& at, const std::string& text, PLINT colour) {
   plschr(0.0, 1.0);
 }
 
-void DrawMapPaths(const std::vector<MapPath>& paths) {
-  for (const MapPath& path : paths) {
-    const PLINT colour = path.kind == MapPath::Kind::kTarget  ? kTargetRed
-                         : path.kind == MapPath::Kind::kRobot ? kRobotBlue
-                                                              : kOptimumGreen;
+void DrawMapPaths(const std::vector<TopDownPath>& paths) {
+  for (const TopDownPath& path : paths) {
+    const PLINT colour = path.kind == TopDownPath::Kind::kTarget  ? kTargetRed
+                         : path.kind == TopDownPath::Kind::kRobot ? kRobotBlue
+                                                                  : kOptimumGreen;
     if (path.points.size() >= 2) DrawPolyline(path.points, colour, 1.5);
   }
 }
 
 void DrawMap(const MapFigure& figure) {
-  Box2 window = BoundingBox(figure.region.boundary);
+  const TopDownScene& scene = figure.scene;
+  Box2 window = BoundingBox(scene.region.boundary);
   const double margin = 0.04 * std::max(window.width(), window.height());
   window.min -= Vector2::Constant(margin);
   window.max += Vector2::Constant(margin);
   const double extent = std::max(window.width(), window.height());
   plvpas(0.13, 0.95, 0.1, 0.9, window.height() / window.width());
   plwind(window.min.x(), window.max.x(), window.min.y(), window.max.y());
-  FillPolygon(figure.region.boundary.vertices, kFloor, kFloor, 0.0);
+  FillPolygon(scene.region.boundary.vertices, kFloor, kFloor, 0.0);
   // Wedges first, so obstacles (which block the view) and paths stay legible on top of them.
   const double range = figure.fov_range > 0.0 ? figure.fov_range : 0.15 * extent;
-  for (const MapRobot& robot : figure.robots) {
+  for (const TopDownRobot& robot : scene.robots) {
     if (robot.active && robot.fov > 0.0) DrawFovWedge(robot, range);
   }
-  DrawRegion(figure.region);
-  DrawMapPaths(figure.paths);
+  DrawRegion(scene.region);
+  DrawMapPaths(scene.paths);
   const double half = 0.012 * extent;
-  for (const MapRobot& robot : figure.robots) {
+  for (const TopDownRobot& robot : scene.robots) {
     const Vector2 d(half, half);
     const Vector2 p = robot.position;
     FillPolygon({p - d, p + Vector2(half, -half), p + d, p + Vector2(-half, half)},
                 robot.active ? kRobotBlue : kReleasedGrey, kBlack, 1.2);
     DrawLabel(p + Vector2(0.0, -3.2 * half), "R" + std::to_string(robot.id), kBlack);
   }
-  for (const MapTarget& target : figure.targets) {
+  for (const TopDownTarget& target : scene.targets) {
     DrawArrow(target.pose.position(), target.pose.theta, kArrowFraction * extent, kTargetRed);
     FillPolygon(Circle(target.pose.position(), kTargetDotFraction * extent), kTargetRed, kBlack,
                 1.5);
     DrawLabel(target.pose.position() + Vector2(0.0, -3.2 * half), "T" + std::to_string(target.id),
               kTargetRed);
   }
-  DrawAxes(figure.title.empty() ? "Top-down map" : EscapeText(figure.title));
+  DrawAxes(scene.title.empty() ? "Top-down map" : EscapeText(scene.title));
 }
 
 // ---- Line figures -------------------------------------------------------------------------
@@ -1183,8 +1184,8 @@ void WriteHeatmapPng(const HeatmapFigure& figure, const std::string& path) {
 
 void WriteMapPng(const MapFigure& figure, const std::string& path) {
   VANTAGE_THROW_UNLESS(
-      figure.region.boundary.vertices.size() >= 3,
-      "map region boundary has " << figure.region.boundary.vertices.size() << " vertices");
+      figure.scene.region.boundary.vertices.size() >= 3,
+      "map region boundary has " << figure.scene.region.boundary.vertices.size() << " vertices");
   VANTAGE_THROW_UNLESS(figure.width_px > 0 && figure.width_px <= kMaxPagePx,
                        "map width_px is " << figure.width_px);
   VANTAGE_THROW_UNLESS(figure.height_px > 0 && figure.height_px <= kMaxPagePx,

@@ -120,6 +120,7 @@ struct RunRecorder::Impl {
         events(o.out + "/events.csv", "time_s,event,robot,targets,detail") {}
 
   void Accumulate(const loop::StepRecord& r);
+  std::vector<TopDownPath> Paths(bool with_optimum) const;
   void VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot);
   void WriteMap(const std::string& name) const;
   void WriteEvaluation(const std::string& name) const;
@@ -192,39 +193,40 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
   }
 }
 
+std::vector<TopDownPath> RunRecorder::Impl::Paths(bool with_optimum) const {
+  std::vector<TopDownPath> paths;
+  for (const auto& path : robot_paths) paths.push_back({TopDownPath::Kind::kRobot, path});
+  for (const auto& path : target_paths) paths.push_back({TopDownPath::Kind::kTarget, path});
+  if (with_optimum) paths.push_back({TopDownPath::Kind::kOptimum, optimum_path});
+  return paths;
+}
+
 void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot) {
-  CanvasScene canvas;
-  canvas.region = setup.scenario.region;
-  canvas.time = r.time;
-  canvas.title = std::filesystem::path(setup.scenario.source).filename().string() + ", " +
-                 PolicyName(setup.config.policy) + (setup.config.oracle ? ", oracle" : ", vision");
+  TopDownScene scene;
+  scene.region = setup.scenario.region;
+  scene.time = r.time;
+  scene.title = std::filesystem::path(setup.scenario.source).filename().string() + ", " +
+                PolicyName(setup.config.policy) + (setup.config.oracle ? ", oracle" : ", vision");
   std::vector<std::pair<std::string, cv::Mat>> images;
   for (size_t i = 0; i < r.world.robots.size(); ++i) {
     const sim::RobotWorldState& robot = r.world.robots[i];
     const Assignment* job = loop::AssignmentOf(r.decision, robot.id);
-    CanvasRobot cr;
-    cr.id = robot.id;
-    cr.position = robot.base.position();
-    cr.view_direction = WrapAngle(robot.base.theta + robot.pan);
-    cr.fov = setup.fov;
-    cr.active = job != nullptr;
-    if (job) cr.target_ids = job->target_ids;
-    canvas.robots.push_back(cr);
+    TopDownRobot drawn{
+        robot.id,  robot.base.position(), WrapAngle(robot.base.theta + robot.pan),
+        setup.fov, job != nullptr,        job ? job->target_ids : std::vector<int>{}};
+    scene.robots.push_back(drawn);
     if (job && !r.frames[i].image.empty()) {
       images.emplace_back("R" + std::to_string(robot.id) + " -> T" + Join(job->target_ids, " T"),
                           r.frames[i].image);
     }
   }
   for (const sim::TargetTruth& tt : r.truth.targets) {
-    CanvasTarget ct;
-    ct.id = tt.id;
-    ct.truth = tt.pose;
-    if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) ct.estimate = *est;
-    canvas.targets.push_back(ct);
+    TopDownTarget drawn{tt.id, tt.pose, std::nullopt};
+    if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) drawn.estimate = *est;
+    scene.targets.push_back(drawn);
   }
-  canvas.robot_paths = robot_paths;
-  canvas.target_paths = target_paths;
-  const cv::Mat composed = ComposeVideoFrame(DrawTopDown(canvas, 720, 480), images, 480);
+  scene.paths = Paths(/*with_optimum=*/false);
+  const cv::Mat composed = ComposeVideoFrame(DrawTopDown(scene, 720, 480), images, 480);
   if (video_step) video->Write(composed);
   if (snapshot) WriteImageAtomically(options.out + "/snapshot.png", composed);
 }
@@ -244,20 +246,17 @@ void RunRecorder::Record(const loop::StepRecord& record) {
 void RunRecorder::Impl::WriteMap(const std::string& name) const {
   const Scenario& scenario = setup.scenario;
   MapFigure map;
-  map.region = scenario.region;
-  map.title = name + ", " + RunTitle(setup) + ": targets every 3 s";
+  map.scene.region = scenario.region;
+  map.scene.title = name + ", " + RunTitle(setup) + ": targets every 3 s";
   // Wide regions get a short page, so the map fills it.
   const Box2 box = BoundingBox(scenario.region.boundary);
   map.height_px =
       static_cast<int>(std::clamp(1000.0 * box.height() / box.width() + 260.0, 420.0, 900.0));
-  for (const auto& [id, p] : sampled_targets) map.targets.push_back(MapTarget{id, p});
-  for (size_t i = 0; i < scenario.robots.size(); ++i) {
-    map.robots.push_back(
-        MapRobot{scenario.robots[i].id, scenario.robots[i].start.position(), 0.0, 0.0, false});
-    map.paths.push_back(MapPath{MapPath::Kind::kRobot, robot_paths[i]});
+  for (const auto& [id, p] : sampled_targets) map.scene.targets.push_back({id, p, std::nullopt});
+  for (const RobotSpec& robot : scenario.robots) {
+    map.scene.robots.push_back({robot.id, robot.start.position(), 0.0, 0.0, false, {}});
   }
-  for (const auto& path : target_paths) map.paths.push_back(MapPath{MapPath::Kind::kTarget, path});
-  map.paths.push_back(MapPath{MapPath::Kind::kOptimum, optimum_path});
+  map.scene.paths = Paths(/*with_optimum=*/true);
   WriteMapPng(map, options.out + "/topdown.png");
 }
 

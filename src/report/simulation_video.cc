@@ -35,6 +35,7 @@ const cv::Scalar kRobotEdge(40, 40, 40);
 const cv::Scalar kRobotPath(190, 100, 30);
 const cv::Scalar kTarget(30, 30, 215);
 const cv::Scalar kTargetPath(110, 110, 240);
+const cv::Scalar kOptimumPath(60, 160, 40);
 const cv::Scalar kEstimate(0, 140, 255);
 const cv::Scalar kWedge(255, 175, 90);
 const cv::Scalar kWedgeEdge(245, 205, 160);
@@ -163,8 +164,8 @@ void DrawFloor(cv::Mat& canvas, const Region& region, const Mapping& map) {
 }
 
 // The active robots' field-of-view wedges.
-void DrawWedges(cv::Mat& canvas, const std::vector<CanvasRobot>& robots, const Mapping& map) {
-  for (const CanvasRobot& robot : robots) {
+void DrawWedges(cv::Mat& canvas, const std::vector<TopDownRobot>& robots, const Mapping& map) {
+  for (const TopDownRobot& robot : robots) {
     if (!robot.active || !(robot.fov > 0.0)) continue;
     const double fov = std::min(robot.fov, 2.0 * M_PI);
     const int steps = std::max(2, static_cast<int>(std::ceil(fov / (4.0 * kRadPerDeg))));
@@ -193,43 +194,41 @@ MarkSizes MarkSizesAt(double scale) {
           std::clamp(0.18 * scale, 4.0, 12.0)};
 }
 
-// The robots' paths, each with a hollow square where the robot started, and the targets' paths.
-void DrawPaths(cv::Mat& canvas, const CanvasScene& scene, const Mapping& map,
+// The paths: robots' with a hollow square where the robot started, targets' and the optimum's.
+void DrawPaths(cv::Mat& canvas, const TopDownScene& scene, const Mapping& map,
                const MarkSizes& size) {
-  for (const std::vector<Vector2>& path : scene.robot_paths) {
-    const std::vector<std::vector<cv::Point>> line{FixedPath(path, map)};
+  for (const TopDownPath& path : scene.paths) {
+    const std::vector<std::vector<cv::Point>> line{FixedPath(path.points, map)};
     if (line[0].size() < 2) continue;
-    cv::polylines(canvas, line, false, kRobotPath, 1, cv::LINE_AA, kShift);
+    const cv::Scalar colour = path.kind == TopDownPath::Kind::kRobot    ? kRobotPath
+                              : path.kind == TopDownPath::Kind::kTarget ? kTargetPath
+                                                                        : kOptimumPath;
+    cv::polylines(canvas, line, false, colour, 1, cv::LINE_AA, kShift);
+    if (path.kind != TopDownPath::Kind::kRobot) continue;
     // A hollow square where the robot started, as in the paper's Figs. 4 and 6.
     const cv::Point corner = Mapping::ToFixed(cv::Point2d(0.6 * size.half, 0.6 * size.half));
     cv::rectangle(canvas, line[0].front() - corner, line[0].front() + corner, kRobotPath, 1,
                   cv::LINE_AA, kShift);
   }
-  for (const std::vector<Vector2>& path : scene.target_paths) {
-    const std::vector<std::vector<cv::Point>> line{FixedPath(path, map)};
-    if (line[0].size() >= 2) {
-      cv::polylines(canvas, line, false, kTargetPath, 1, cv::LINE_AA, kShift);
-    }
-  }
 }
 
 // A dashed line from each active robot to each target it observes.
-void DrawObservationLines(cv::Mat& canvas, const CanvasScene& scene, const Mapping& map) {
-  for (const CanvasRobot& robot : scene.robots) {
+void DrawObservationLines(cv::Mat& canvas, const TopDownScene& scene, const Mapping& map) {
+  for (const TopDownRobot& robot : scene.robots) {
     if (!robot.active) continue;
     for (int id : robot.target_ids) {
-      for (const CanvasTarget& target : scene.targets) {
+      for (const TopDownTarget& target : scene.targets) {
         if (target.id != id) continue;
-        DashedLine(canvas, map.Pixel(robot.position), map.Pixel(target.truth.position()), kObserve);
+        DashedLine(canvas, map.Pixel(robot.position), map.Pixel(target.pose.position()), kObserve);
       }
     }
   }
 }
 
 // Each target: the estimate's ring and arrow, then the true dot, arrow and label.
-void DrawTargets(cv::Mat& canvas, const std::vector<CanvasTarget>& targets, const Mapping& map,
+void DrawTargets(cv::Mat& canvas, const std::vector<TopDownTarget>& targets, const Mapping& map,
                  const MarkSizes& size) {
-  for (const CanvasTarget& target : targets) {
+  for (const TopDownTarget& target : targets) {
     if (target.estimate) {
       const cv::Point2d e = map.Pixel(target.estimate->position());
       const cv::Point2d tip = e + size.arrow * cv::Point2d(std::cos(target.estimate->theta),
@@ -239,9 +238,9 @@ void DrawTargets(cv::Mat& canvas, const std::vector<CanvasTarget>& targets, cons
       cv::circle(canvas, Mapping::ToFixed(e), static_cast<int>((size.dot + 2.0) * kSubPixel),
                  kEstimate, 2, cv::LINE_AA, kShift);
     }
-    const cv::Point2d c = map.Pixel(target.truth.position());
+    const cv::Point2d c = map.Pixel(target.pose.position());
     const cv::Point2d tip =
-        c + size.arrow * cv::Point2d(std::cos(target.truth.theta), -std::sin(target.truth.theta));
+        c + size.arrow * cv::Point2d(std::cos(target.pose.theta), -std::sin(target.pose.theta));
     cv::arrowedLine(canvas, Mapping::ToFixed(c), Mapping::ToFixed(tip), kTarget, 2, cv::LINE_AA,
                     kShift, 0.3);
     cv::circle(canvas, Mapping::ToFixed(c), static_cast<int>(size.dot * kSubPixel), kTarget,
@@ -252,9 +251,9 @@ void DrawTargets(cv::Mat& canvas, const std::vector<CanvasTarget>& targets, cons
 }
 
 // Each robot: its square (blue when active, grey when not), its view tick and its label.
-void DrawRobots(cv::Mat& canvas, const std::vector<CanvasRobot>& robots, const Mapping& map,
+void DrawRobots(cv::Mat& canvas, const std::vector<TopDownRobot>& robots, const Mapping& map,
                 const MarkSizes& size) {
-  for (const CanvasRobot& robot : robots) {
+  for (const TopDownRobot& robot : robots) {
     const cv::Point2d c = map.Pixel(robot.position);
     const cv::Point2d h(size.half, size.half);
     cv::rectangle(canvas, Mapping::ToFixed(c - h), Mapping::ToFixed(c + h),
@@ -271,10 +270,10 @@ void DrawRobots(cv::Mat& canvas, const std::vector<CanvasRobot>& robots, const M
 }
 
 // The time at the top right, the title at the top left cut to the room left beside it.
-void DrawHeading(cv::Mat& canvas, const std::string& full_title, double time) {
+void DrawHeading(cv::Mat& canvas, const std::string& full_title, std::optional<double> time) {
   const int width_px = canvas.cols;
-  char time_text[48];
-  std::snprintf(time_text, sizeof(time_text), "t = %.2f s", time);
+  char time_text[48] = "";
+  if (time) std::snprintf(time_text, sizeof(time_text), "t = %.2f s", *time);
   int baseline = 0;
   const double font = 0.55;
   const cv::Size time_size =
@@ -297,7 +296,7 @@ void DrawHeading(cv::Mat& canvas, const std::string& full_title, double time) {
 
 }  // namespace
 
-cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px) {
+cv::Mat DrawTopDown(const TopDownScene& scene, int width_px, int height_px) {
   const Mapping map = CheckedMapping(scene.region.boundary, width_px, height_px);
   cv::Mat canvas(height_px, width_px, CV_8UC3, kOutside);
   DrawFloor(canvas, scene.region, map);

@@ -53,7 +53,8 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsKey) {
   EXPECT_THAT(ProblemsOf(s), HasSubstr("parameters.threshold: is 1.5, expected in [0, 1]"));
   s = Valid();
   s.targets[0].trajectory.start = Vector2(9.0, 0.0);
-  EXPECT_THAT(ProblemsOf(s), HasSubstr("targets[0].trajectory.start: (9, 0) is outside the region"));
+  EXPECT_THAT(ProblemsOf(s),
+              HasSubstr("targets[0].trajectory.start: (9, 0) is outside the region"));
   s = Valid();
   s.robots.push_back(s.robots[0]);
   EXPECT_THAT(ProblemsOf(s), HasSubstr("robots[1].id: 1 is used twice"));

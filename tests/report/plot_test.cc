@@ -183,14 +183,14 @@ namespace {
 
 MapFigure Hallway() {
   MapFigure f;
-  f.region = MakeBoxRegion(-8, -2, 10, 4);
-  f.region.obstacles.push_back(
+  f.scene.region = MakeBoxRegion(-8, -2, 10, 4);
+  f.scene.region.obstacles.push_back(
       MakeObstacle(Polygon{{{2, 1}, {3, 1}, {3, 2}, {2, 2}}}, 1.0, "obstacle 1"));
   for (int i = 0; i < 8; ++i) {
-    f.robots.push_back({i + 1, {-6.0 + 2 * i, 3.0}, -M_PI / 2, 0.98, i != 3});
+    f.scene.robots.push_back({i + 1, {-6.0 + 2 * i, 3.0}, -M_PI / 2, 0.98, i != 3, {}});
   }
-  f.targets = {{1, {-6, 0, 0}}, {2, {-5.5, 0.3, 0}}};
-  f.paths.push_back({MapPath::Kind::kTarget, {{-6, 0}, {-3, 0}, {0, 0.2}}});
+  f.scene.targets = {{1, {-6, 0, 0}, std::nullopt}, {2, {-5.5, 0.3, 0}, std::nullopt}};
+  f.scene.paths.push_back({TopDownPath::Kind::kTarget, {{-6, 0}, {-3, 0}, {0, 0.2}}});
   return f;
 }
 
@@ -206,7 +206,7 @@ TEST_F(PlotTest, WritesATopDownMap) {
 
 TEST_F(PlotTest, MapNeedsARegion) {
   MapFigure figure = Hallway();
-  figure.region.boundary.vertices.clear();
+  figure.scene.region.boundary.vertices.clear();
   try {
     WriteMapPng(figure, dir_ / "map.png");
     FAIL() << "no exception";

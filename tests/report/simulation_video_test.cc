@@ -53,8 +53,8 @@ bool IsOrange(cv::Vec3b c) { return c[2] > 200 && c[1] > 90 && c[1] < 190 && c[0
 constexpr int kW = 400, kH = 300;
 const Box2 kBox{{0.0, 0.0}, {10.0, 5.0}};
 
-CanvasScene BoxScene() {
-  CanvasScene scene;
+TopDownScene BoxScene() {
+  TopDownScene scene;
   scene.region = MakeBoxRegion(0.0, 0.0, 10.0, 5.0);
   return scene;
 }
@@ -73,10 +73,10 @@ TEST(DrawTopDownTest, SizeAndBackground) {
 }
 
 TEST(DrawTopDownTest, TargetIsRedAtItsPointWithOrangeEstimate) {
-  CanvasScene scene = BoxScene();
-  CanvasTarget target;
+  TopDownScene scene = BoxScene();
+  TopDownTarget target;
   target.id = 1;
-  target.truth = {2.5, 2.5, M_PI / 2};  // facing +y: the arrow goes up the screen
+  target.pose = {2.5, 2.5, M_PI / 2};  // facing +y: the arrow goes up the screen
   target.estimate = Pose2{7.5, 2.5, 0.0};
   scene.targets.push_back(target);
   const cv::Mat image = DrawTopDown(scene, kW, kH);
@@ -93,9 +93,9 @@ TEST(DrawTopDownTest, TargetIsRedAtItsPointWithOrangeEstimate) {
 }
 
 TEST(DrawTopDownTest, ActiveRobotBlueWithWedgeInactiveGreyWithout) {
-  CanvasScene scene = BoxScene();
-  CanvasRobot inactive{1, {2.5, 2.5}, -M_PI / 2, 1.0, false, {}};
-  CanvasRobot active{2, {7.5, 2.5}, -M_PI / 2, 1.0, true, {}};
+  TopDownScene scene = BoxScene();
+  TopDownRobot inactive{1, {2.5, 2.5}, -M_PI / 2, 1.0, false, {}};
+  TopDownRobot active{2, {7.5, 2.5}, -M_PI / 2, 1.0, true, {}};
   scene.robots = {inactive, active};
   const cv::Mat image = DrawTopDown(scene, kW, kH);
   // The centre pixel is under the view-direction tick; look beside it, inside the square.
@@ -111,14 +111,14 @@ TEST(DrawTopDownTest, ActiveRobotBlueWithWedgeInactiveGreyWithout) {
 }
 
 TEST(DrawTopDownTest, ObstaclesPathsAndObservationLines) {
-  CanvasScene scene = BoxScene();
+  TopDownScene scene = BoxScene();
   scene.region = MakeRegion(
       scene.region.boundary,
       {MakeObstacle(Polygon{{{4.0, 3.5}, {6.0, 3.5}, {6.0, 4.5}, {4.0, 4.5}}}, 1.0, "pillar")});
-  scene.robots = {CanvasRobot{1, {1.0, 1.0}, 0.0, 0.8, true, {7}}};
-  scene.targets = {CanvasTarget{7, {9.0, 1.0, M_PI}, std::nullopt}};
-  scene.robot_paths = {{{1.0, 4.0}, {1.0, 1.0}}};
-  scene.target_paths = {{{9.0, 4.0}, {9.0, 1.0}}};
+  scene.robots = {TopDownRobot{1, {1.0, 1.0}, 0.0, 0.8, true, {7}}};
+  scene.targets = {TopDownTarget{7, {9.0, 1.0, M_PI}, std::nullopt}};
+  scene.paths = {{TopDownPath::Kind::kRobot, {{1.0, 4.0}, {1.0, 1.0}}},
+                 {TopDownPath::Kind::kTarget, {{9.0, 4.0}, {9.0, 1.0}}}};
   const cv::Mat image = DrawTopDown(scene, kW, kH);
   EXPECT_TRUE(IsGrey(At(image, ExpectedPixel(kBox, kW, kH, {5.0, 4.0})))) << "obstacle fill";
   const cv::Vec3b robot_path = At(image, ExpectedPixel(kBox, kW, kH, {1.0, 3.0}));
@@ -137,7 +137,7 @@ TEST(DrawTopDownTest, ObstaclesPathsAndObservationLines) {
 }
 
 TEST(DrawTopDownTest, BadInput) {
-  CanvasScene scene;
+  TopDownScene scene;
   EXPECT_THAT(test::InputErrorOf([&] { DrawTopDown(scene, kW, kH); }), HasSubstr("boundary"));
   EXPECT_THAT(test::InputErrorOf([&] { DrawTopDown(BoxScene(), 10, kH); }), HasSubstr("10 x 300"));
 }
@@ -298,29 +298,29 @@ TEST_F(VideoSinkTest, BadInput) {
 
 // The paper's hallway (Fig. 6) a few seconds in: eight robots along the upper wall, two of them
 // active, two targets with estimates and paths. Written for a look, and timed.
-CanvasScene HallwayScene() {
-  CanvasScene scene;
+TopDownScene HallwayScene() {
+  TopDownScene scene;
   scene.region = MakeRegion(
       Polygon{{{-8.0, -2.0}, {10.0, -2.0}, {10.0, 4.0}, {-8.0, 4.0}}},
       {MakeObstacle(Polygon{{{3.0, -2.0}, {4.0, -2.0}, {4.0, -1.2}, {3.0, -1.2}}}, 1.0, "bench")});
   const double fov = 2.0 * std::atan(320.0 / 600.0);
   for (int i = 0; i < 8; ++i) {
-    CanvasRobot robot;
+    TopDownRobot robot;
     robot.id = i + 1;
     robot.position = {-6.0 + 2.0 * i, 3.0};
     robot.view_direction = -M_PI / 2;
     robot.fov = fov;
     scene.robots.push_back(robot);
-    scene.robot_paths.push_back({robot.position});
+    scene.paths.push_back({TopDownPath::Kind::kRobot, {robot.position}});
   }
   // Robots 1 and 2 followed the targets for 6 s, down and to the right.
   for (int r = 0; r < 2; ++r) {
-    CanvasRobot& robot = scene.robots[r];
+    TopDownRobot& robot = scene.robots[r];
     robot.active = true;
     for (int k = 1; k <= 120; ++k) {
       const double t = k * 0.05;
       robot.position = Vector2(-6.0 + 2.0 * r + 0.35 * t, 3.0 - 0.18 * t);
-      scene.robot_paths[r].push_back(robot.position);
+      scene.paths[r].points.push_back(robot.position);
     }
   }
   scene.robots[0].view_direction = -M_PI / 2 - 0.35;
@@ -328,17 +328,19 @@ CanvasScene HallwayScene() {
   scene.robots[1].view_direction = -M_PI / 2 - 0.45;
   scene.robots[1].target_ids = {2};
   const double t = 6.0;
-  scene.targets.push_back(CanvasTarget{1, {-6.0 + 0.6 * t, 0.0, 0.0}, Pose2{-2.3, 0.12, 0.15}});
-  scene.targets.push_back(CanvasTarget{2, {-5.5 + 0.3 * t, 0.3, 0.0}, Pose2{-3.8, 0.2, -0.2}});
-  scene.target_paths = {{{-6.0, 0.0}, scene.targets[0].truth.position()},
-                        {{-5.5, 0.3}, scene.targets[1].truth.position()}};
+  scene.targets.push_back(TopDownTarget{1, {-6.0 + 0.6 * t, 0.0, 0.0}, Pose2{-2.3, 0.12, 0.15}});
+  scene.targets.push_back(TopDownTarget{2, {-5.5 + 0.3 * t, 0.3, 0.0}, Pose2{-3.8, 0.2, -0.2}});
+  scene.paths.push_back(
+      {TopDownPath::Kind::kTarget, {{-6.0, 0.0}, scene.targets[0].pose.position()}});
+  scene.paths.push_back(
+      {TopDownPath::Kind::kTarget, {{-5.5, 0.3}, scene.targets[1].pose.position()}});
   scene.time = t;
   scene.title = "paper_fig6_hallway  policy paper";
   return scene;
 }
 
 TEST(SimulationVideoExample, HallwayFrameAndTiming) {
-  const CanvasScene scene = HallwayScene();
+  const TopDownScene scene = HallwayScene();
   cv::Mat camera(480, 640, CV_8UC1);
   cv::randu(camera, 0, 255);
   const std::vector<std::pair<std::string, cv::Mat>> cameras{{"R1 -> T1", camera},

@@ -11,6 +11,7 @@
 
 #include "vantage/core/geometry.h"
 #include "vantage/placement/placement.h"
+#include "vantage/report/top_down.h"
 
 namespace vantage {
 
@@ -37,39 +38,13 @@ struct HeatmapFigure {
 /// written (naming the path).
 void WriteHeatmapPng(const HeatmapFigure& figure, const std::string& path);
 
-/// A camera robot on a map.
-struct MapRobot {
-  int id = 0;                   ///< robot id, drawn as "R<id>"
-  Vector2 position{0.0, 0.0};   ///< camera position in W (m)
-  double view_direction = 0.0;  ///< camera view direction in W (rad)
-  double fov = 0.0;             ///< horizontal field of view (rad); 0 draws no wedge
-  bool active = true;           ///< false draws a released robot in grey, without a wedge
-};
-
-/// A target on a map.
-struct MapTarget {
-  int id = 0;  ///< target id, drawn as "T<id>"
-  Pose2 pose;  ///< position (m) and facing phi (rad) in W
-};
-
-/// A path drawn on a map.
-struct MapPath {
-  enum class Kind { kTarget, kRobot, kOptimum };
-  Kind kind = Kind::kTarget;    ///< colour: targets red, robots blue, optimum green
-  std::vector<Vector2> points;  ///< in W (m)
-};
-
-/// A top-down map: region, obstacles, targets with facing arrows, robots with their fields of
-/// view, optional paths. Plain value.
+/// A top-down map figure: the scene (region, obstacles, targets with facing arrows, robots with
+/// their fields of view, paths; its title, or "Top-down map") with axes in metres. Plain value.
 struct MapFigure {
-  Region region;                   ///< boundary (at least 3 vertices) and obstacles
-  std::vector<MapTarget> targets;  ///< dots with an arrow along the facing
-  std::vector<MapRobot> robots;    ///< squares with a field-of-view wedge
-  std::vector<MapPath> paths;      ///< polylines
-  double fov_range = 0.0;          ///< wedge length (m); 0 picks 15% of the map's extent
-  std::string title;               ///< figure title; empty for "Top-down map"
-  int width_px = 1000;             ///< PNG width (px)
-  int height_px = 800;             ///< PNG height (px)
+  TopDownScene scene;      ///< what is drawn; estimates, observed targets and time are not
+  double fov_range = 0.0;  ///< wedge length (m); 0 picks 15% of the map's extent
+  int width_px = 1000;     ///< PNG width (px)
+  int height_px = 800;     ///< PNG height (px)
 };
 
 /// Writes the map as a PNG (temporary file, then rename).

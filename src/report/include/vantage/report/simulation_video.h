@@ -15,38 +15,9 @@
 #include <opencv2/videoio.hpp>
 
 #include "vantage/core/geometry.h"
+#include "vantage/report/top_down.h"
 
 namespace vantage::report {
-
-/// A camera robot as the top-down view draws it.
-struct CanvasRobot {
-  int id = 0;                   ///< robot id, labelled "R<id>"
-  Vector2 position{0.0, 0.0};   ///< camera position in W (m)
-  double view_direction = 0.0;  ///< camera view direction in W, counter-clockwise from +x (rad)
-  double fov = 0.0;             ///< horizontal field of view (rad); <= 0 draws no wedge
-  bool active = false;          ///< false: a released robot, grey, with no wedge and no lines
-  std::vector<int> target_ids;  ///< ids of the targets it observes (dashed lines, active only)
-};
-
-/// A target as the top-down view draws it.
-struct CanvasTarget {
-  int id = 0;                     ///< target id, labelled "T<id>"
-  Pose2 truth;                    ///< true position (m) and facing phi (rad) in W
-  std::optional<Pose2> estimate;  ///< the vision estimate in W, when there is one
-};
-
-/// What the top-down view shows at one instant. Plain value.
-struct CanvasScene {
-  Region region;                                   ///< boundary and obstacles in W (m)
-  std::vector<CanvasRobot> robots;                 ///< drawn in this order
-  std::vector<CanvasTarget> targets;               ///< drawn in this order
-  std::vector<std::vector<Vector2>> robot_paths;   ///< per robot (same order), positions so far
-                                                   ///< in W (m); may be shorter than `robots`
-  std::vector<std::vector<Vector2>> target_paths;  ///< per target (same order), true positions
-                                                   ///< so far in W (m)
-  double time = 0.0;                               ///< simulated time (s), printed top right
-  std::string title;                               ///< printed top left, e.g. scenario and policy
-};
 
 /// Pixels kept clear around the region in DrawTopDown: at the left, right and bottom edges.
 inline constexpr int kTopDownMarginPx = 12;
@@ -55,11 +26,13 @@ inline constexpr int kTopDownTopMarginPx = 30;
 
 /// Draws the scene top-down with OpenCV (not PLplot: this runs for every video frame).
 /// Floor light grey inside the boundary, white outside; boundary walls black; obstacles filled
-/// grey; robot paths thin blue; target paths thin red; each target a red dot with an arrow along
+/// grey; robot paths thin blue with a hollow square at the start; target paths thin red; the
+/// optimum's path thin green; each target a red dot with an arrow along
 /// its true facing and, with an estimate, a hollow orange ring and arrow at the estimate; each
 /// robot a blue square (grey when not active) labelled "R<id>", an active one with a translucent
 /// field-of-view wedge 2.5 m long and a dashed line to each target it observes; the title top
-/// left, "t = <time> s" top right. Anti-aliased, with sub-pixel coordinates.
+/// left, "t = <time> s" top right when the scene has a time. Anti-aliased, with sub-pixel
+/// coordinates.
 ///
 /// Mapping W -> pixels: equal scale on both axes, the boundary's bounding box fitted into the
 /// canvas less kTopDownMarginPx at the left, right and bottom and kTopDownTopMarginPx at the
@@ -70,7 +43,7 @@ inline constexpr int kTopDownTopMarginPx = 30;
 /// @return a `height_px` x `width_px` CV_8UC3 (BGR) image.
 /// @throws InputError when the boundary has fewer than 3 vertices or no area, or the size is not
 /// in [64, 8192] px.
-cv::Mat DrawTopDown(const CanvasScene& scene, int width_px, int height_px);
+cv::Mat DrawTopDown(const TopDownScene& scene, int width_px, int height_px);
 
 /// One video frame: `topdown` (scaled to `height_px` tall, aspect kept) on the left and, on the
 /// right, a panel height_px * 4 / 3 wide with the camera images in a grid, each scaled to fit its
