@@ -28,8 +28,9 @@ case "$kind" in
                                          -DVANTAGE_SANITIZE=ON -DVANTAGE_BUILD_BENCHMARKS=OFF) ;;
   *) echo "setup: unknown build kind '$kind' (release|asan)" >&2; exit 2 ;;
 esac
-# VANTAGE_WERROR=ON (the test command sets it) makes every warning an error.
-flags+=("-DVANTAGE_WERROR=${VANTAGE_WERROR:-OFF}")
+# VANTAGE_WERROR=ON (the test command sets it) makes every warning an error. Unset, the build
+# tree keeps what it had, so the two quick-start commands do not rebuild each other's work.
+[ -n "${VANTAGE_WERROR:-}" ] && flags+=("-DVANTAGE_WERROR=${VANTAGE_WERROR}")
 jobs="$(nproc)"
 cmake -S "$root" -B "$build" "${flags[@]}" >&2
 cmake --build "$build" -j "$jobs" >&2
