@@ -62,9 +62,6 @@ double ThreadSeconds() {
 constexpr double kFps = 30.0;
 constexpr int kSequenceFrames = 60;
 constexpr int kFullEvery = 10;
-// The ROI growth rule of src/apps/footage_command.cc (kRoiGrowth, kRoiMinMargin).
-constexpr double kRoiGrowth = 0.6;
-constexpr double kRoiMinMargin = 24.0;
 
 using bench::Cart;
 using bench::Person;
@@ -462,20 +459,6 @@ BENCHMARK(BM_Facing)->Unit(benchmark::kMicrosecond);
 
 enum RoiMode { kFullFrame = 0, kPreviousDetections = 1, kTrackerPrediction = 2 };
 
-// The footage rule: each tag's corner box grown by 60% of its larger side, at least 24 px.
-cv::Rect GrownBox(const vision::TagDetection& d) {
-  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
-  for (const Eigen::Vector2d& c : d.corners_px) {
-    u0 = std::min(u0, c.x());
-    v0 = std::min(v0, c.y());
-    u1 = std::max(u1, c.x());
-    v1 = std::max(v1, c.y());
-  }
-  const double margin = std::max(kRoiMinMargin, kRoiGrowth * std::max(u1 - u0, v1 - v0));
-  return cv::Rect(static_cast<int>(u0 - margin), static_cast<int>(v0 - margin),
-                  static_cast<int>(u1 - u0 + 2 * margin), static_cast<int>(v1 - v0 + 2 * margin));
-}
-
 struct SequenceResult {
   std::vector<std::set<int>> found;  // tag ids per frame
   int full_passes = 0;
@@ -514,7 +497,8 @@ SequenceResult RunSequence(RoiMode mode) {
           const double size_px =
               Camera().intrinsics.fx * 0.2 / std::max(0.1, X_CG.translation().z());
           regions->push_back(vision::PredictedRegion(
-              b, X_CG, Camera(), std::max(kRoiMinMargin, kRoiGrowth * size_px)));
+              b, X_CG, Camera(),
+              std::max(vision::kRegionMinMarginPx, vision::kRegionGrowth * size_px)));
         }
       }
     }
@@ -539,7 +523,7 @@ SequenceResult RunSequence(RoiMode mode) {
     last_boxes.clear();
     for (const vision::TagDetection& d : detections) {
       ids.insert(d.id);
-      last_boxes.push_back(GrownBox(d));
+      last_boxes.push_back(vision::RegionAroundDetection(d));
     }
     last_targets.clear();
     for (const vision::TargetObservation& t : seen.targets) last_targets.insert(t.target_id);

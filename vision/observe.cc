@@ -104,4 +104,17 @@ cv::Rect PredictedRegion(const TagBundle& bundle, const Eigen::Isometry3d& X_CG,
   return cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
 }
 
+cv::Rect RegionAroundDetection(const TagDetection& d) {
+  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
+  for (const Eigen::Vector2d& c : d.corners_px) {
+    u0 = std::min(u0, c.x());
+    v0 = std::min(v0, c.y());
+    u1 = std::max(u1, c.x());
+    v1 = std::max(v1, c.y());
+  }
+  const double margin = std::max(kRegionMinMarginPx, kRegionGrowth * std::max(u1 - u0, v1 - v0));
+  return cv::Rect(static_cast<int>(u0 - margin), static_cast<int>(v0 - margin),
+                  static_cast<int>(u1 - u0 + 2 * margin), static_cast<int>(v1 - v0 + 2 * margin));
+}
+
 }  // namespace vantage::vision

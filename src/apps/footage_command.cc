@@ -39,10 +39,7 @@ namespace {
 // A video whose reads keep failing for this many frames in a row has ended (or is beyond
 // repair); isolated failures are reported and skipped.
 constexpr int kMaxFailuresInRow = 25;
-// Region-of-interest mode: the last detections' boxes grown by this much of their size, and at
-// least this many pixels, and a full-frame pass every so many frames.
-constexpr double kRoiGrowth = 0.6;
-constexpr double kRoiMinMargin = 24.0;
+// Region-of-interest mode searches around the last detections (vision::RegionAroundDetection).
 
 struct FootageFlags {
   std::string input;
@@ -400,21 +397,6 @@ std::string DetectionRow(const FrameStamp& at, const vision::TagObservation& tag
   return row.str();
 }
 
-// Where to search for a tag in the next frame (region-of-interest mode): its corners' box grown
-// by kRoiGrowth of its size, at least kRoiMinMargin px.
-cv::Rect SearchBoxAround(const vision::TagDetection& d) {
-  double u0 = 1e9, v0 = 1e9, u1 = -1e9, v1 = -1e9;
-  for (const Eigen::Vector2d& c : d.corners_px) {
-    u0 = std::min(u0, c.x());
-    v0 = std::min(v0, c.y());
-    u1 = std::max(u1, c.x());
-    v1 = std::max(v1, c.y());
-  }
-  const double margin = std::max(kRoiMinMargin, kRoiGrowth * std::max(u1 - u0, v1 - v0));
-  return cv::Rect(static_cast<int>(u0 - margin), static_cast<int>(v0 - margin),
-                  static_cast<int>(u1 - u0 + 2 * margin), static_cast<int>(v1 - v0 + 2 * margin));
-}
-
 // A target's evaluation E and its relative facing (rad), as the annotation labels it.
 struct TargetFacing {
   double evaluation = 0.0;
@@ -574,7 +556,7 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
   for (const vision::TagObservation& tag : observed.seen.tags) {
     out.detections.Row(DetectionRow(at, tag));
     ++tally.tag_rows;
-    state.last_boxes.push_back(SearchBoxAround(tag.detection));
+    state.last_boxes.push_back(vision::RegionAroundDetection(tag.detection));
   }
   const std::vector<vision::TrackedTarget> tracked =
       p.flags.no_track ? std::vector<vision::TrackedTarget>{}

@@ -111,5 +111,17 @@ TEST(ObserveTest, PredictedRegionIsEmptyBehindTheCamera) {
   EXPECT_TRUE(PredictedRegion(s.bundles[0], behind, camera, 5.0).empty());
 }
 
+// The next frame's search box: the corners' box grown by 60% of its larger side, 24 px at least.
+TEST(ObserveTest, RegionAroundDetectionGrowsWithTheTag) {
+  TagDetection small;
+  small.corners_px = {Eigen::Vector2d(100, 120), Eigen::Vector2d(120, 120),
+                      Eigen::Vector2d(120, 100), Eigen::Vector2d(100, 100)};
+  EXPECT_EQ(RegionAroundDetection(small), cv::Rect(76, 76, 68, 68));  // 20 px: the 24 px floor
+  TagDetection large = small;
+  large.corners_px[1].x() = 200;  // 100 px wide, 20 px high
+  large.corners_px[2].x() = 200;
+  EXPECT_EQ(RegionAroundDetection(large), cv::Rect(40, 40, 220, 140));  // margin 60 px
+}
+
 }  // namespace
 }  // namespace vantage::vision

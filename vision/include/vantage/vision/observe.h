@@ -59,6 +59,19 @@ FrameObservation ObserveFrame(const TagDetector& detector, const cv::Mat& grey,
                               const CameraModel& camera, const TargetPoseConfig& config = {},
                               const std::optional<SearchRegions>& regions = std::nullopt);
 
+/// Region-of-interest growth of a tag seen in the last frame, for the next frame's search: the
+/// margin is this fraction of the tag's larger side in the image (a tag moving by up to that
+/// between frames stays inside), and at least kRegionMinMarginPx. Larger finds faster motion and
+/// searches more pixels.
+inline constexpr double kRegionGrowth = 0.6;
+/// The smallest margin (px) of a region around a detection, for small, distant tags.
+inline constexpr double kRegionMinMarginPx = 24.0;
+
+/// The pixel rectangle to search in the next frame for a tag detected at `detection`: its
+/// corners' bounding box grown on each side by max(kRegionMinMarginPx, kRegionGrowth * its larger
+/// side) (px, pixel-centre convention; not clipped to the image).
+cv::Rect RegionAroundDetection(const TagDetection& detection);
+
 /// The pixel rectangle around the projections of a bundle's tags (with their white borders)
 /// for a target predicted at X_CG, grown by `margin` (px on each side), or an empty rectangle
 /// when no tag is in front of the camera. For SearchRegions.
