@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "key_path.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
 #include "vantage/schedule/scheduler.h"
@@ -34,13 +35,8 @@ using OrderedJson = nlohmann::ordered_json;
 // ---- JSON paths and field errors. Every message starts with the JSON path of the field, so a
 // user finds the problem without counting list entries by hand.
 
-std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-std::string Index(const std::string& path, size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
+using detail::Index;
+using detail::Join;
 
 [[noreturn]] void Fail(const std::string& path, const std::string& problem) {
   throw InputError((path.empty() ? "(document)" : path) + ": " + problem);

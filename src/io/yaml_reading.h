@@ -17,6 +17,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "key_path.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
 #include "vantage/core/numbers.h"
@@ -133,14 +134,6 @@ inline bool CheckKeys(const YAML::Node& map, const std::string& path,
     }
   }
   return true;
-}
-
-inline std::string Join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-inline std::string Index(const std::string& path, size_t i) {
-  return path + "[" + std::to_string(i) + "]";
 }
 
 // Reports map[key] as missing (at the enclosing mapping's line) unless present; returns whether
