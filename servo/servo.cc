@@ -79,6 +79,7 @@ void CheckInput(const ServoInput& in) {
       std::isfinite(g.x) && std::isfinite(g.y) && std::isfinite(g.theta) &&
           in.goal.aim_W.allFinite() && std::isfinite(in.goal.aim_height),
       "servo goal (" << g.x << ", " << g.y << ", " << g.theta << ") or aim point is not finite");
+  VANTAGE_THROW_UNLESS(!in.standby || in.standby->allFinite(), "servo standby point is not finite");
   for (const GoalTarget& t : in.goal.targets) {
     VANTAGE_THROW_UNLESS(std::isfinite(t.X_WG.x) && std::isfinite(t.X_WG.y) &&
                              std::isfinite(t.X_WG.theta) && t.velocity.allFinite(),
@@ -107,7 +108,7 @@ struct MovingGoal {
 
 MovingGoal UpdateGoal(const ServoConfig& config, const ServoGoal& goal, ControllerState& state) {
   const Pose2& g = goal.camera_goal;
-  const bool follow = config.goal_follows_target && !goal.targets.empty();
+  const bool follow = config.goal_follows_target && !goal.targets.empty() && !goal.meet;
   const int reference_id = follow ? goal.targets.front().id : 0;
   const bool changed = !state.has_goal || std::abs(g.x - state.latched_goal_W.x) > 1e-9 ||
                        std::abs(g.y - state.latched_goal_W.y) > 1e-9 ||
@@ -454,6 +455,17 @@ ServoOutput ServoStep(const ServoConfig& config, const RobotSpec& spec, const Re
     next.phase = SearchPhase::kTracking;
     next.lost_time = 0.0;
     if (input.mode == ServoMode::kReleased) {
+      // Through the navigation layer, so a waiting robot still gets out of the way.
+      const MovingGoal wait{
+          input.standby ? Pose2{input.standby->x(), input.standby->y(), 0.0} : input.base,
+          Vector2::Zero()};
+      const Eigen::Isometry3d X_WC = CameraPose(input.base, input.pan, spec.mount_height);
+      const BaseResult base = TrackBase(config, spec, region, input, wait, X_WC, dt);
+      command = base.command;
+      diag.detour = base.detour;
+      diag.waypoint = base.waypoint;
+      diag.safety_modified = base.safe.modified;
+      diag.braking = base.safe.braking;
       command.camera_on = config.released_frame_rate > 0.0;
       command.frame_rate = config.released_frame_rate;
       if (next.released_direction > 0.0 && input.pan >= spec.pan_max - 1e-9) {

@@ -143,10 +143,11 @@ TargetState StartTarget(const TargetSpec& spec, std::uint32_t seed) {
       break;
   }
   t.X_WG = {tr.start.x(), tr.start.y(), Facing(tr, t.velocity, 0.0)};
+  t.present = tr.enter_time <= 0.0;
   return t;
 }
 
-void StepTarget(TargetState& t, const TargetSpec& spec, const Region& region, double time,
+void MoveTarget(TargetState& t, const TargetSpec& spec, const Region& region, double time,
                 double dt) {
   const TrajectorySpec& tr = spec.trajectory;
   Vector2 p = t.X_WG.position();
@@ -200,6 +201,21 @@ void StepTarget(TargetState& t, const TargetSpec& spec, const Region& region, do
       t.X_WG = {p.x(), p.y(), Facing(tr, t.velocity, t.X_WG.theta)};
       return;
     }
+  }
+}
+
+// Steps a target over (time - dt, time]: it waits for its entry, then moves with the time since
+// entering, and is gone once it has left the boundary.
+void StepTarget(TargetState& t, const TargetSpec& spec, const Region& region, double time,
+                double dt) {
+  const double enter = spec.trajectory.enter_time;
+  if (t.left || time < enter) return;
+  t.present = true;
+  MoveTarget(t, spec, region, time - enter, std::min(dt, time - enter));
+  if (!Contains(region.boundary, t.X_WG.position())) {
+    t.present = false;
+    t.left = true;
+    t.velocity = Vector2::Zero();
   }
 }
 
@@ -280,7 +296,9 @@ void StepRobot(RobotWorldState& r, const RobotSpec& spec, const Region& region,
   r.pan = pan;
   r.camera_on = command.camera_on;
 
-  const double energy = EnergyDrawn(spec.energy, moved, panned, dt, r.camera_on);
+  // The step that empties the battery draws what is left: the charge never goes below 0.
+  const double energy =
+      std::min(EnergyDrawn(spec.energy, moved, panned, dt, r.camera_on), r.charge);
   r.charge -= energy;
   r.energy += energy;
   r.distance += moved;
@@ -375,6 +393,7 @@ GroundTruth MakeGroundTruth(const Scenario& scenario, const WorldState& state) {
     t.pose = s.X_WG;
     t.velocity = s.velocity;
     t.X_WG = TargetPose(s.X_WG);
+    t.present = s.present;
     truth.targets.push_back(t);
   }
   return truth;
@@ -399,6 +418,7 @@ RenderScene MakeRenderScene(const Scenario& scenario, const WorldState& state) {
   scene.region = scenario.region;
   scene.wall_height = scenario.wall_height;
   for (size_t i = 0; i < state.targets.size(); ++i) {
+    if (!state.targets[i].present) continue;
     RenderTarget target;
     target.id = state.targets[i].id;
     target.X_WG = TargetPose(state.targets[i].X_WG);

@@ -88,7 +88,8 @@ void RunBatch(const SimulateFlags& f) {
   CsvWriter table(f.out + "/batch_summary.csv",
                   "run,scenario,policy,oracle,seed,duration_s,mean_evaluation,fraction_above,"
                   "handoffs,total_distance_m,total_energy_j,collisions,facing_error_mean_deg,"
-                  "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor");
+                  "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor,contacts,"
+                  "camera_count_reversals,longest_gap_s,energy_gini");
   std::atomic<size_t> next{0};
   std::mutex lock;
   std::string failure;
@@ -108,12 +109,15 @@ void RunBatch(const SimulateFlags& f) {
         o.progress = false;
         const SimulationResult r = report::Simulate(scenarios[i], o);
         char row[1024];
-        std::snprintf(row, sizeof(row),
-                      "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f", i,
-                      r.scenario.c_str(), r.policy.c_str(), r.oracle ? 1 : 0, r.seed, r.duration,
-                      r.mean_evaluation, r.fraction_above, r.handoffs, r.total_distance,
-                      r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg,
-                      r.frames_rendered, r.wall_time, r.realtime_factor);
+        std::snprintf(
+            row, sizeof(row),
+            "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f,%d,%d,"
+            "%.3f,%.4f",
+            i, r.scenario.c_str(), r.policy.c_str(), r.oracle ? 1 : 0, r.seed, r.duration,
+            r.mean_evaluation, r.fraction_above, r.handoffs, r.total_distance, r.total_energy,
+            r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, r.frames_rendered,
+            r.wall_time, r.realtime_factor, r.contacts, r.camera_count_reversals, r.longest_gap,
+            r.energy_gini);
         std::lock_guard<std::mutex> guard(lock);
         table.Row(row);
         progress.Update(++done);

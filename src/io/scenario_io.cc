@@ -452,15 +452,13 @@ void ReadTags(const YAML::Node& node, const std::string& path, TargetBody& body,
   }
 }
 
-// Checks that a constant-velocity target stays clear of obstacles over the scenario's duration and
-// leaves the region only through an entrance.
-void CheckStraightPath(const YAML::Node& node, const std::string& path, const Vector2& start,
-                       const Vector2& velocity, const Context& context) {
+// Why a target walking straight from `start` to `end` over [t0, t1] (s) cannot: the first obstacle
+// it meets, or the place where it leaves the boundary other than through an entrance; empty when
+// it can. `t1` < 0 leaves the times out of the message.
+std::string WhyPathBlocked(const Context& context, const Vector2& start, const Vector2& end,
+                           double t0, double t1, const std::string& before) {
   const Scenario& scenario = context.scenario;
-  const double duration = scenario.parameters.duration;
-  const Vector2 end = start + duration * velocity;
-  if ((end - start).norm() <= 0.0) return;
-  // The first obstacle met, and where.
+  if ((end - start).norm() <= 0.0) return "";
   double s_obstacle = 1.0;
   int hit = -1;
   for (size_t k = 0; k < scenario.region.obstacles.size(); ++k) {
@@ -480,23 +478,32 @@ void CheckStraightPath(const YAML::Node& node, const std::string& path, const Ve
     return Contains(walls.boundary, b) && HasLineOfSight(walls, a, b);
   });
   auto at = [&](double s) {
-    return "at t = " + Format(s * duration) + " s, " + Format(start + s * (end - start));
+    const std::string place = Format(start + s * (end - start));
+    return t1 < 0.0 ? "at " + place : "at t = " + Format(t0 + s * (t1 - t0)) + " s, " + place;
   };
   if (hit >= 0 && s_obstacle <= s_wall) {
-    context.problems.Add(node, path,
-                         "the target meets " + ObstacleName(context, hit) + " " + at(s_obstacle) +
-                             " (before parameters.duration = " + Format(duration) + " s)");
-    return;
+    return "the target meets " + ObstacleName(context, hit) + " " + at(s_obstacle) + before;
   }
-  if (s_wall >= 1.0) return;
+  if (s_wall >= 1.0) return "";
   const Vector2 exit = start + s_wall * (end - start);
   for (const auto& [a, b] : scenario.entrances) {
-    if (DistanceToSegment(exit, a, b) <= kOnBoundaryTolerance) return;  // it leaves by a door
+    if (DistanceToSegment(exit, a, b) <= kOnBoundaryTolerance) return "";  // it leaves by a door
   }
-  context.problems.Add(
-      node, path,
-      "the target leaves region.boundary " + at(s_wall) +
-          ", not through an entrance (before parameters.duration = " + Format(duration) + " s)");
+  return "the target leaves region.boundary " + at(s_wall) + ", not through an entrance" + before;
+}
+
+// Checks that a constant-velocity target stays clear of obstacles from its entry to the end of
+// the scenario and leaves the region only through an entrance.
+void CheckStraightPath(const YAML::Node& node, const std::string& path,
+                       const TrajectorySpec& trajectory, const Context& context) {
+  const double duration = context.scenario.parameters.duration;
+  const double moving = duration - trajectory.enter_time;
+  if (moving <= 0.0) return;
+  const std::string why =
+      WhyPathBlocked(context, trajectory.start, trajectory.start + moving * trajectory.velocity,
+                     trajectory.enter_time, duration,
+                     " (before parameters.duration = " + Format(duration) + " s)");
+  if (!why.empty()) context.problems.Add(node, path, why);
 }
 
 // The trajectory's type, when it is given and known; its keys are checked against the type's
@@ -504,9 +511,9 @@ void CheckStraightPath(const YAML::Node& node, const std::string& path, const Ve
 std::optional<std::string> ReadTrajectoryType(const YAML::Node& node, const std::string& path,
                                               Problems& problems) {
   const std::map<std::string, std::set<std::string>> keys = {
-      {"constant_velocity", {"type", "start", "velocity"}},
-      {"waypoints", {"type", "start", "points", "speed", "speeds"}},
-      {"random", {"type", "start", "speed", "heading", "manoeuvre_index"}},
+      {"constant_velocity", {"type", "start", "enter_time", "velocity"}},
+      {"waypoints", {"type", "start", "enter_time", "points", "speed", "speeds"}},
+      {"random", {"type", "start", "enter_time", "speed", "heading", "manoeuvre_index"}},
   };
   std::optional<std::string> type;
   if (Require(node, path, "type", problems)) {
@@ -552,8 +559,7 @@ void ReadConstantVelocity(const TrajectoryNode& in, TrajectorySpec& trajectory, 
   if (!velocity) return;
   trajectory.velocity = *velocity;
   if (in.start_free && context.duration_ok) {
-    CheckStraightPath(in.node["velocity"], Join(in.path, "velocity"), trajectory.start, *velocity,
-                      context);
+    CheckStraightPath(in.node["velocity"], Join(in.path, "velocity"), trajectory, context);
   }
 }
 
@@ -576,7 +582,10 @@ void ReadWaypointPoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Co
     }
     trajectory.waypoints.push_back(*p);
     const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
-    if (!why.empty()) {
+    // The last point may lie outside the boundary: the last leg then leaves through an entrance
+    // (checked with the legs).
+    const bool exits = k + 1 == points.size() && !Contains(context.scenario.region.boundary, *p);
+    if (!why.empty() && !exits) {
       problems.Add(points[k], Index(points_path, k), why);
       all_read = false;
     }
@@ -588,6 +597,11 @@ void ReadWaypointPoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Co
     if ((to - from).norm() <= 0.0) {
       problems.Add(points[k], Index(points_path, k),
                    Format(to) + " repeats the previous point (a leg of zero length)");
+    } else if (!Contains(context.scenario.region.boundary, to)) {
+      const std::string why = WhyPathBlocked(context, from, to, 0.0, -1.0, "");
+      if (!why.empty()) {
+        problems.Add(points[k], Index(points_path, k), "the last leg: " + why);
+      }
     } else if (!HasLineOfSight(context.scenario.region, from, to)) {
       problems.Add(points[k], Index(points_path, k),
                    "the leg from " + Format(from) + " to " + Format(to) +
@@ -673,6 +687,7 @@ void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectoryS
   }
   const std::optional<std::string> type = ReadTrajectoryType(node, path, context.problems);
   const TrajectoryNode in{node, path, ReadTrajectoryStart(node, path, trajectory, context)};
+  ReadNumber(node, path, "enter_time", trajectory.enter_time, context.problems, NonNegative);
   if (!type) return;
   if (*type == "constant_velocity") {
     ReadConstantVelocity(in, trajectory, context);

@@ -23,6 +23,7 @@
 #include "key_path.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
+#include "vantage/core/numbers.h"
 #include "vantage/schedule/scheduler.h"
 
 namespace vantage {
@@ -258,7 +259,8 @@ SchedulerConfig ReadConfig(const Json* value) {
   if (value) {
     const Fields f(*value, "parameters",
                    {"battery_weight", "d_opt", "exact_partition_limit", "fov", "handoff_margin",
-                    "max_prediction", "period", "policy", "sigma", "threshold", "view_angle"});
+                    "handover_floor", "handover_time", "hold_margin", "hold_time", "max_prediction",
+                    "max_unserved", "period", "policy", "sigma", "threshold", "view_angle"});
     if (const Json* policy = f.Find("policy")) c.policy = ReadPolicy(*policy, f.Path("policy"));
     f.Coordinate("d_opt", c.evaluation.d_opt);
     f.Coordinate("sigma", c.evaluation.sigma);
@@ -269,6 +271,11 @@ SchedulerConfig ReadConfig(const Json* value) {
     f.Number("handoff_margin", c.handoff_margin);
     f.Number("battery_weight", c.battery_weight);
     f.Number("max_prediction", c.max_prediction);
+    f.Number("hold_time", c.hold_time);
+    f.Number("hold_margin", c.hold_margin);
+    f.Number("handover_time", c.handover_time);
+    f.Number("handover_floor", c.handover_floor);
+    f.Number("max_unserved", c.max_unserved);
     f.Integer("exact_partition_limit", c.exact_partition_limit);
   }
   // Checked here rather than only in Schedule: the default region is grown by d_opt and sigma.
@@ -386,17 +393,60 @@ int ReadIdKey(const std::string& key, const std::string& path) {
   return static_cast<int>(id);
 }
 
+// `{"<target id>": value, ...}` read with `read` into `out`.
+template <typename T, typename Read>
+void ReadById(const Fields& f, const char* key, std::map<int, T>& out, Read read) {
+  const Json* object = f.Find(key);
+  if (!object) return;
+  const std::string path = f.Path(key);
+  if (!object->is_object()) Fail(path, "expected an object, got " + Describe(*object));
+  for (auto it = object->begin(); it != object->end(); ++it) {
+    const std::string entry = Join(path, it.key());
+    out[ReadIdKey(it.key(), entry)] = read(it.value(), entry);
+  }
+}
+
+double ReadNonNegative(const Json& value, const std::string& path) {
+  const double v = AsNumber(value, path);
+  if (v < 0.0) Fail(path, "is " + FormatNumber(v) + " s, expected >= 0");
+  return v;
+}
+
 SchedulerMemory ReadMemory(const Json* value) {
   SchedulerMemory memory;
   if (!value) return memory;
-  const Fields f(*value, "memory", {"observer_of_target"});
-  const Json* observers = f.Find("observer_of_target");
-  if (!observers) return memory;
-  const std::string path = f.Path("observer_of_target");
-  if (!observers->is_object()) Fail(path, "expected an object, got " + Describe(*observers));
-  for (auto it = observers->begin(); it != observers->end(); ++it) {
-    const std::string entry = Join(path, it.key());
-    memory.observer_of_target[ReadIdKey(it.key(), entry)] = AsInteger(it.value(), entry);
+  const Fields f(*value, "memory",
+                 {"groups", "handovers", "last_count_change", "observer_of_target", "since_change",
+                  "since_count_change", "unserved"});
+  ReadById(f, "observer_of_target", memory.observer_of_target, AsInteger);
+  ReadById(f, "unserved", memory.unserved, ReadNonNegative);
+  ReadById(f, "handovers", memory.handovers, [](const Json& v, const std::string& path) {
+    const Fields h(v, path, {"elapsed", "from_robot"});
+    return Handover{h.Integer("from_robot"), ReadNonNegative(h.Get("elapsed"), h.Path("elapsed"))};
+  });
+  if (const Json* groups = f.Find("groups")) {
+    const std::string path = f.Path("groups");
+    for (size_t i = 0; i < AsList(*groups, path).size(); ++i) {
+      const std::string entry = Index(path, i);
+      std::vector<int> ids;
+      for (size_t k = 0; k < AsList((*groups)[i], entry).size(); ++k) {
+        ids.push_back(AsInteger((*groups)[i][k], Index(entry, k)));
+      }
+      std::sort(ids.begin(), ids.end());
+      memory.groups.push_back(ids);
+    }
+    std::sort(memory.groups.begin(), memory.groups.end());
+  }
+  if (const Json* v = f.Find("since_change")) {
+    memory.since_change = ReadNonNegative(*v, f.Path("since_change"));
+  }
+  if (const Json* v = f.Find("since_count_change")) {
+    memory.since_count_change = ReadNonNegative(*v, f.Path("since_count_change"));
+  }
+  f.Integer("last_count_change", memory.last_count_change);
+  if (memory.last_count_change < -1 || memory.last_count_change > 1) {
+    Fail(f.Path("last_count_change"),
+         "is " + std::to_string(memory.last_count_change) + ", expected -1, 0 or 1");
   }
   return memory;
 }
@@ -465,7 +515,8 @@ OrderedJson AssignmentJson(const Assignment& a) {
           {"predicted_value", a.predicted_value},
           {"unique", a.unique},
           {"distance", a.distance},
-          {"handoff", a.handoff}};
+          {"handoff", a.handoff},
+          {"watching", a.watching}};
 }
 
 OrderedJson MemoryJson(const SchedulerMemory& memory) {
@@ -473,7 +524,22 @@ OrderedJson MemoryJson(const SchedulerMemory& memory) {
   for (const auto& [target, robot] : memory.observer_of_target) {
     observers[std::to_string(target)] = robot;
   }
-  return {{"observer_of_target", observers}};
+  OrderedJson unserved = OrderedJson::object();
+  for (const auto& [target, time] : memory.unserved) unserved[std::to_string(target)] = time;
+  OrderedJson handovers = OrderedJson::object();
+  for (const auto& [target, h] : memory.handovers) {
+    handovers[std::to_string(target)] = {{"from_robot", h.from_robot}, {"elapsed", h.elapsed}};
+  }
+  // The balanced policy's fields only where they hold something, so the paper's memory stays
+  // as short as it is.
+  OrderedJson out = {{"observer_of_target", observers}};
+  if (!memory.groups.empty()) out["groups"] = memory.groups;
+  if (memory.since_change > 0.0) out["since_change"] = memory.since_change;
+  if (memory.since_count_change > 0.0) out["since_count_change"] = memory.since_count_change;
+  if (memory.last_count_change != 0) out["last_count_change"] = memory.last_count_change;
+  if (!handovers.empty()) out["handovers"] = handovers;
+  if (!unserved.empty()) out["unserved"] = unserved;
+  return out;
 }
 
 OrderedJson ResultJson(const ScheduleResult& result, Policy policy,
@@ -481,7 +547,9 @@ OrderedJson ResultJson(const ScheduleResult& result, Policy policy,
   const Decision& d = result.decision;
   // Every group, observed or not, in a stable order (by smallest target id).
   std::vector<std::vector<int>> groups = d.unobserved;
-  for (const Assignment& a : d.assignments) groups.push_back(a.target_ids);
+  for (const Assignment& a : d.assignments) {
+    if (!a.target_ids.empty()) groups.push_back(a.target_ids);
+  }
   std::sort(groups.begin(), groups.end());
   OrderedJson assignments = OrderedJson::array();
   for (const Assignment& a : d.assignments) assignments.push_back(AssignmentJson(a));

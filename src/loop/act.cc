@@ -2,6 +2,7 @@
 
 #include "vantage/core/error.h"
 #include "vantage/loop/stages.h"
+#include "vantage/model/body_frames.h"
 
 namespace vantage::loop {
 namespace {
@@ -22,24 +23,44 @@ std::vector<servo::DiscObstacle> OtherRobots(const LoopSetup& setup, const LoopS
   return others;
 }
 
-// The goal of a robot tracking `job`: the scheduler's camera goal, the group's estimates, and
-// the aim point at their centroid (the goal's position when none is estimated).
+// The estimated targets as moving discs: robots keep out of their bodies plus a margin.
+void AddTargets(const LoopSetup& setup, const std::vector<TargetEstimate>& estimates,
+                std::vector<servo::DiscObstacle>& others) {
+  for (const TargetEstimate& e : estimates) {
+    for (const TargetSpec& spec : setup.scenario.targets) {
+      if (spec.id != e.id) continue;
+      servo::DiscObstacle target;
+      target.position = e.pose.position();
+      target.radius = FootprintRadius(spec.body) + setup.config.target_margin;
+      target.velocity = e.velocity;
+      target.max_acceleration = setup.config.target_acceleration;
+      others.push_back(target);
+    }
+  }
+}
+
+// The goal of a robot tracking `job`: the scheduler's camera goal, the estimates of its group
+// and of the targets it keeps watching during a handover, and the aim point at their centroid
+// (the goal's position when none is estimated). A robot that only watches holds its goal.
 servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
                               const std::vector<TargetEstimate>& estimates) {
   servo::ServoGoal goal;
   goal.camera_goal = job.goal;
+  goal.meet = job.meet;
   Vector2 centroid = Vector2::Zero();
   int n = 0;
-  for (int id : job.target_ids) {
+  for (int id : WatchList(job)) {
     for (const TargetEstimate& e : estimates) {
       if (e.id != id) continue;
-      goal.targets.push_back(servo::GoalTarget{id, e.pose, e.velocity});
+      if (!job.target_ids.empty())
+        goal.targets.push_back(servo::GoalTarget{id, e.pose, e.velocity});
       centroid += e.pose.position();
       ++n;
     }
   }
   goal.aim_W = n > 0 ? Vector2(centroid / n) : job.goal.position();
-  goal.aim_height = job.target_ids.empty() ? 1.0 : setup.aim_height.at(job.target_ids[0]);
+  const std::vector<int> watch = WatchList(job);
+  goal.aim_height = watch.empty() ? 1.0 : setup.aim_height.at(watch[0]);
   return goal;
 }
 
@@ -109,6 +130,7 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     in.velocity_W = r.velocity_W;
     in.forward_speed = r.forward_speed;
     in.others = OtherRobots(setup, state, i);
+    AddTargets(setup, estimates, in.others);
     const Assignment* job = state.decided ? AssignmentOf(state.decision, spec.id) : nullptr;
     if (r.charge <= 0.0 || !state.decided) {
       in.mode = servo::ServoMode::kIdle;  // empty, or surveying until the first decision
@@ -117,7 +139,7 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     } else {
       in.mode = servo::ServoMode::kTrack;
       in.goal = TrackingGoal(setup, *job, estimates);
-      in.measurement = GroupMeasurement(setup, job->target_ids, frames[i]);
+      in.measurement = GroupMeasurement(setup, WatchList(*job), frames[i]);
     }
     const servo::ServoOutput step =
         servo::ServoStep(setup.servo, spec, setup.scenario.region, state.servo[i], in, setup.dt);

@@ -6,7 +6,9 @@ namespace vantage::loop {
 
 std::vector<TargetEstimate> TrueTargetEstimates(const sim::WorldState& state) {
   std::vector<TargetEstimate> estimates;
-  for (const sim::TargetState& t : state.targets) estimates.push_back({t.id, t.X_WG, t.velocity});
+  for (const sim::TargetState& t : state.targets) {
+    if (t.present) estimates.push_back({t.id, t.X_WG, t.velocity});
+  }
   return estimates;
 }
 

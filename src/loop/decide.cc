@@ -14,6 +14,12 @@ const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id) {
   return pose;
 }
 
+std::vector<int> WatchList(const Assignment& job) {
+  std::vector<int> ids = job.target_ids;
+  ids.insert(ids.end(), job.watching.begin(), job.watching.end());
+  return ids;
+}
+
 const Assignment* AssignmentOf(const Decision& decision, int robot_id) {
   for (const Assignment& a : decision.assignments) {
     if (a.robot_id == robot_id) return &a;
@@ -35,6 +41,13 @@ std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const
   std::map<int, int> observer;
   for (const Assignment& a : after.assignments) {
     const Assignment* was = before ? AssignmentOf(*before, a.robot_id) : nullptr;
+    if (a.target_ids.empty()) {  // only watching targets it handed over
+      if (!was || was->watching != a.watching) {
+        events.push_back(LoopEvent{time, "watch", a.robot_id, a.watching,
+                                   "keeps watching until the new camera sees better"});
+      }
+      continue;
+    }
     if (!was || was->target_ids != a.target_ids) {
       events.push_back(LoopEvent{time, "assign", a.robot_id, a.target_ids,
                                  "goal " + FormatNumber(a.goal.x, 4) + " " +
@@ -58,6 +71,23 @@ std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const
   return events;
 }
 
+namespace {
+
+// Whether a robot the decision in force relies on has run out of charge: its targets are then
+// reassigned at once rather than at the next period.
+bool ObserverDepleted(const LoopSetup& setup, const LoopState& state) {
+  if (!state.decided) return false;
+  for (size_t i = 0; i < state.world.robots.size(); ++i) {
+    if (state.world.robots[i].charge <= 0.0 &&
+        AssignmentOf(state.decision, setup.scenario.robots[i].id) != nullptr) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
                     const std::vector<TargetEstimate>& estimates) {
   DecideOutput out;
@@ -66,9 +96,10 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
   out.next_schedule = state.next_schedule;
   out.observer = state.observer;
   const double t = state.world.time;
-  if (t < state.next_schedule - 1e-9) return out;
+  const bool due = t >= state.next_schedule - 1e-9;
+  if (!due && !ObserverDepleted(setup, state)) return out;
   out.decided_now = true;
-  out.next_schedule = state.next_schedule + setup.scenario.parameters.period;
+  if (due) out.next_schedule = state.next_schedule + setup.scenario.parameters.period;
   // Only estimates the scheduler can place (inside the region, clear of obstacles).
   std::vector<TargetEstimate> placeable;
   for (const TargetEstimate& e : estimates) {
@@ -81,7 +112,10 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
     decision = result.decision;
     out.memory = result.memory;
   } else {
-    for (const RobotSpec& r : setup.scenario.robots) decision.released.push_back(r.id);
+    for (size_t i = 0; i < setup.scenario.robots.size(); ++i) {
+      const int id = setup.scenario.robots[i].id;
+      (state.world.robots[i].charge > 0.0 ? decision.released : decision.depleted).push_back(id);
+    }
   }
   out.events =
       DecisionEvents(t, state.decided ? &state.decision : nullptr, decision, state.observer);

@@ -3,7 +3,9 @@
 #include <cmath>
 
 #include "vantage/core/error.h"
+#include "vantage/core/numbers.h"
 #include "vantage/loop/stages.h"
+#include "vantage/model/body_frames.h"
 #include "vantage/placement/evaluation.h"
 
 namespace vantage::loop {
@@ -33,6 +35,55 @@ bool ContactEvents(const LoopSetup& setup, const sim::WorldState& before,
   return blocked;
 }
 
+// Targets that entered or left the region, and robots whose battery ran out, over the step.
+void PresenceEvents(const sim::WorldState& before, const sim::WorldState& after,
+                    std::vector<LoopEvent>& events) {
+  for (size_t k = 0; k < after.targets.size(); ++k) {
+    const sim::TargetState& t = after.targets[k];
+    if (t.present == before.targets[k].present) continue;
+    events.push_back(
+        LoopEvent{after.time,
+                  t.present ? "target_entered" : "target_left",
+                  0,
+                  {t.id},
+                  "at " + FormatNumber(t.X_WG.x, 4) + " " + FormatNumber(t.X_WG.y, 4)});
+  }
+  for (size_t i = 0; i < after.robots.size(); ++i) {
+    if (before.robots[i].charge > 0.0 && after.robots[i].charge <= 0.0) {
+      events.push_back(
+          LoopEvent{after.time,
+                    "depleted",
+                    after.robots[i].id,
+                    {},
+                    "battery empty after " + FormatNumber(after.robots[i].energy, 5) + " J"});
+    }
+  }
+}
+
+// Robot i's disc came into contact with a target's body it was clear of before.
+void TargetContactEvents(const LoopSetup& setup, const sim::WorldState& before,
+                         const sim::WorldState& after, size_t i, std::vector<LoopEvent>& events) {
+  const double radius = setup.config.robot_radius;
+  for (size_t k = 0; k < after.targets.size(); ++k) {
+    if (!after.targets[k].present) continue;
+    const TargetBody& body = setup.scenario.targets[k].body;
+    const double d =
+        FootprintDistance(body, after.targets[k].X_WG, after.robots[i].base.position());
+    const double d_before =
+        before.targets[k].present
+            ? FootprintDistance(body, before.targets[k].X_WG, before.robots[i].base.position())
+            : radius;
+    if (d < radius && d_before >= radius) {
+      events.push_back(LoopEvent{after.time,
+                                 "contact",
+                                 after.robots[i].id,
+                                 {after.targets[k].id},
+                                 "target " + std::to_string(after.targets[k].id) + " at " +
+                                     FormatNumber(d + radius, 3) + " m"});
+    }
+  }
+}
+
 // E of robot i's group (true and estimated) from its camera at the step's end; each target's
 // best E and whether it is observed go into the sample.
 RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,
@@ -44,9 +95,20 @@ RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,
   record.assigned = true;
   record.e_true = 1.0;
   record.e_est = 1.0;
+  // Its watched targets count for their best E, not for the camera's group.
+  for (int id : job.watching) {
+    for (size_t k = 0; k < truth.targets.size(); ++k) {
+      if (truth.targets[k].id != id || !truth.targets[k].present) continue;
+      const Pose2& pose = truth.targets[k].pose;
+      if (!InView(setup.scenario.region, X_WC, setup.fov, pose.position())) continue;
+      sample.target_observed[k] = true;
+      sample.target_value[k] = std::max(sample.target_value[k], ETotal(p_WC, pose, evaluation));
+    }
+  }
+  if (job.target_ids.empty()) record.assigned = false;
   for (int id : job.target_ids) {
     for (size_t k = 0; k < truth.targets.size(); ++k) {
-      if (truth.targets[k].id != id) continue;
+      if (truth.targets[k].id != id || !truth.targets[k].present) continue;
       const Pose2& pose = truth.targets[k].pose;
       const bool in_view = InView(setup.scenario.region, X_WC, setup.fov, pose.position());
       const double e = in_view ? ETotal(p_WC, pose, evaluation) : 0.0;
@@ -77,6 +139,8 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
   sample.target_value.assign(n_targets, 0.0);
   sample.target_observed.assign(n_targets, false);
   sample.handoffs = handoffs;
+  for (const sim::TargetState& t : after.targets) sample.target_present.push_back(t.present);
+  PresenceEvents(before, after, out.events);
   out.robots.resize(n_robots);
   out.blocked.assign(n_robots, false);
   for (size_t i = 0; i < n_robots; ++i) {
@@ -84,6 +148,7 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
     sample.robot_energy.push_back(after.robots[i].energy - before.robots[i].energy);
     out.blocked[i] = ContactEvents(setup, before, after, commands, sample.robot_distance.back(),
                                    state.blocked[i], i, out.events);
+    TargetContactEvents(setup, before, after, i, out.events);
     const Assignment* job = AssignmentOf(decision, setup.scenario.robots[i].id);
     if (job == nullptr) continue;
     out.robots[i] =
@@ -92,6 +157,7 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
   if (!setup.config.oracle) {
     // The estimate is of the step's start: compare with the truth then.
     for (const sim::TargetTruth& tt : truth_after.targets) {
+      if (!tt.present) continue;
       const Pose2* estimate = EstimateOf(estimates, tt.id);
       if (estimate == nullptr) continue;
       for (const sim::TargetTruth& old : truth_before.targets) {

@@ -78,7 +78,7 @@ void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopSta
   }
   if (job) {
     bool missed = false;
-    for (int id : job->target_ids) {
+    for (int id : WatchList(*job)) {
       bool seen = false;
       for (const auto& o : frame.observation.targets) seen = seen || o.target_id == id;
       missed = missed || !seen;
@@ -91,7 +91,7 @@ void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopSta
 void OracleView(const LoopSetup& setup, const sim::GroundTruth& truth,
                 const Eigen::Isometry3d& X_WC, CameraFrame& frame) {
   for (const sim::TargetTruth& tt : truth.targets) {
-    if (InView(setup.scenario.region, X_WC, setup.fov, tt.pose.position())) {
+    if (tt.present && InView(setup.scenario.region, X_WC, setup.fov, tt.pose.position())) {
       frame.seen.emplace_back(tt.id, X_WC.inverse() * tt.X_WG);
     }
   }

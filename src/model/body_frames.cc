@@ -1,5 +1,6 @@
 #include "vantage/model/body_frames.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "vantage/core/error.h"
@@ -62,6 +63,23 @@ bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
   X_GT.linear().col(2) = z_T;
   X_GT.translation() = p_G;
   return true;
+}
+
+double FootprintDistance(const TargetBody& body, const Pose2& X_WG, const Vector2& p_W) {
+  const Vector2 d = p_W - X_WG.position();
+  if (body.shape == BodyShape::kCylinder) return std::max(0.0, d.norm() - 0.5 * body.width);
+  // The point in G: rotate by -phi, then the distance to the axis-aligned box.
+  const double c = std::cos(X_WG.theta);
+  const double s = std::sin(X_WG.theta);
+  const Vector2 p_G(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  const Vector2 outside(std::max(0.0, std::abs(p_G.x()) - 0.5 * body.length),
+                        std::max(0.0, std::abs(p_G.y()) - 0.5 * body.width));
+  return outside.norm();
+}
+
+double FootprintRadius(const TargetBody& body) {
+  if (body.shape == BodyShape::kCylinder) return 0.5 * body.width;
+  return 0.5 * std::hypot(body.length, body.width);
 }
 
 }  // namespace vantage

@@ -92,6 +92,7 @@ void CheckTrajectory(const Region& region, const std::string& key, const Traject
   out.Finite(key + ".heading", t.heading);
   out.NonNegative(key + ".manoeuvre_index", t.manoeuvre_index, "rad/s^0.5");
   if (t.facing) out.Finite(key + ".facing", *t.facing);
+  out.NonNegative(key + ".enter_time", t.enter_time, "s");
 }
 
 void CheckTargets(const Scenario& s, Problems& out) {

@@ -106,6 +106,8 @@ struct RunRecorder::Impl {
   double output_s = 0.0;
   long frames_rendered = 0, frames_processed = 0;
   int collisions = 0;
+  int robot_contacts = 0, target_contacts = 0, depletions = 0;
+  int last_count = -1, last_count_change = 0, count_changes = 0, count_reversals = 0;
   std::vector<double> facing_errors;
   std::vector<std::vector<Vector2>> robot_paths, target_paths;
   std::vector<Vector2> optimum_path;
@@ -120,6 +122,16 @@ struct RunRecorder::Impl {
         events(o.out + "/events.csv", "time_s,event,robot,targets,detail") {}
 
   void Accumulate(const loop::StepRecord& r);
+  // A reversal is a change of the camera count against the direction of the change before it.
+  void CountCameras(int count) {
+    if (last_count >= 0 && count != last_count) {
+      const int direction = count > last_count ? 1 : -1;
+      if (last_count_change != 0 && direction != last_count_change) ++count_reversals;
+      last_count_change = direction;
+      ++count_changes;
+    }
+    last_count = count;
+  }
   std::vector<TopDownPath> Paths(bool with_optimum) const;
   void VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot);
   void WriteMap(const std::string& name) const;
@@ -167,14 +179,19 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
   facing_errors.insert(facing_errors.end(), r.facing_errors.begin(), r.facing_errors.end());
   for (const loop::LoopEvent& e : r.events) {
     if (e.kind == "blocked" || e.kind == "contact") ++collisions;
+    if (e.kind == "contact") ++(e.targets.empty() ? robot_contacts : target_contacts);
+    if (e.kind == "depleted") ++depletions;
     if (e.kind == "handoff") handoff_times.push_back(e.time);
   }
+  if (r.decided_now) CountCameras(r.decision.camera_count);
   const double dt = setup.dt;
-  // The single-camera optimum of all targets at each decision, for the top-down figure.
+  // The single-camera optimum of the targets present at each decision, for the top-down figure.
+  std::vector<Pose2> poses;
+  for (const sim::TargetTruth& tt : r.truth_before.targets) {
+    if (tt.present && IsFree(setup.scenario.region, tt.pose.position())) poses.push_back(tt.pose);
+  }
   if (options.plots && r.time_before >= r.schedule_time - 1e-9 &&
-      r.time_before < r.schedule_time + 0.5 * dt && !r.truth_before.targets.empty()) {
-    std::vector<Pose2> poses;
-    for (const sim::TargetTruth& tt : r.truth_before.targets) poses.push_back(tt.pose);
+      r.time_before < r.schedule_time + 0.5 * dt && !poses.empty()) {
     const PlacementOptions po = setup.scheduler.placement;
     optimum_path.push_back(
         OptimalPlacement(poses, setup.scheduler.evaluation, setup.scenario.region, po).p_WC);
@@ -187,6 +204,7 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
       static_cast<int>(std::max(1.0, std::round(setup.scenario.parameters.rate * 3.0)));
   for (size_t k = 0; k < r.truth.targets.size(); ++k) {
     const sim::TargetTruth& tt = r.truth.targets[k];
+    if (!tt.present) continue;
     target_paths[k].push_back(tt.pose.position());
     target_evaluation[k].emplace_back(r.time, r.sample.target_value[k]);
     if (r.step % every == 0) sampled_targets.emplace_back(tt.id, tt.pose);
@@ -221,6 +239,7 @@ void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, b
     }
   }
   for (const sim::TargetTruth& tt : r.truth.targets) {
+    if (!tt.present) continue;
     TopDownTarget drawn{tt.id, tt.pose, std::nullopt};
     if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) drawn.estimate = *est;
     scene.targets.push_back(drawn);
@@ -311,11 +330,16 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["mean_evaluation"] = summary.mean_evaluation;
   nlohmann::json per_target = nlohmann::json::array();
   for (size_t k = 0; k < scenario.targets.size(); ++k) {
+    const double delay = summary.first_observation_delay[k];
     per_target.push_back({{"id", scenario.targets[k].id},
                           {"mean_evaluation", summary.target_mean[k]},
+                          {"time_present_s", summary.time_present[k]},
                           {"time_above_threshold_s", totals.time_above[k]},
                           {"fraction_above_threshold", summary.fraction_above[k]},
-                          {"time_unobserved_s", summary.time_unobserved[k]}});
+                          {"time_unobserved_s", summary.time_unobserved[k]},
+                          {"longest_gap_s", summary.longest_gap[k]},
+                          {"first_observation_delay_s",
+                           std::isnan(delay) ? nlohmann::json() : nlohmann::json(delay)}});
   }
   j["targets"] = per_target;
   nlohmann::json per_robot = nlohmann::json::array();
@@ -328,6 +352,10 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["robots"] = per_robot;
   j["handoffs"] = summary.handoffs;
   j["collisions"] = collisions;
+  j["contacts"] = {{"robots", robot_contacts}, {"targets", target_contacts}};
+  j["depleted"] = depletions;
+  j["camera_count_changes"] = count_changes;
+  j["camera_count_reversals"] = count_reversals;
   j["total_distance"] = summary.total_distance;
   j["total_energy"] = summary.total_energy;
   j["energy_gini"] = summary.energy_gini;
@@ -371,6 +399,10 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state) {
   result.total_energy = summary.total_energy;
   result.handoffs = summary.handoffs;
   result.collisions = m.collisions;
+  result.contacts = m.robot_contacts + m.target_contacts;
+  result.camera_count_reversals = m.count_reversals;
+  for (double gap : summary.longest_gap) result.longest_gap = std::max(result.longest_gap, gap);
+  result.energy_gini = summary.energy_gini;
   double sum = 0.0;
   for (double e : m.facing_errors) sum += e;
   const bool none = m.facing_errors.empty();

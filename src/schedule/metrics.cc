@@ -14,6 +14,11 @@ MetricsTotals MakeTotals(int targets, int robots, double threshold) {
   t.value_integral.assign(targets, 0.0);
   t.time_above.assign(targets, 0.0);
   t.time_unobserved.assign(targets, 0.0);
+  t.time_present.assign(targets, 0.0);
+  t.gap.assign(targets, 0.0);
+  t.longest_gap.assign(targets, 0.0);
+  t.entered.assign(targets, std::nan(""));
+  t.first_observed.assign(targets, std::nan(""));
   t.distance.assign(robots, 0.0);
   t.energy.assign(robots, 0.0);
   return t;
@@ -29,11 +34,27 @@ MetricsTotals Accumulate(MetricsTotals totals, const MetricsSample& s) {
                            s.robot_energy.size() == totals.distance.size(),
                        "metrics sample has " << s.robot_distance.size() << " robots, expected "
                                              << totals.distance.size());
+  VANTAGE_THROW_UNLESS(s.target_present.empty() || s.target_present.size() == s.target_value.size(),
+                       "metrics sample has presence for " << s.target_present.size()
+                                                          << " targets, expected "
+                                                          << s.target_value.size());
+  const double start = totals.duration;
   totals.duration += s.dt;
   for (size_t k = 0; k < s.target_value.size(); ++k) {
+    if (!s.target_present.empty() && !s.target_present[k]) {
+      totals.gap[k] = 0.0;
+      continue;
+    }
+    if (std::isnan(totals.entered[k])) totals.entered[k] = start;
+    totals.time_present[k] += s.dt;
     totals.value_integral[k] += s.target_value[k] * s.dt;
     if (s.target_value[k] >= totals.threshold) totals.time_above[k] += s.dt;
     if (!s.target_observed[k]) totals.time_unobserved[k] += s.dt;
+    if (s.target_observed[k] && std::isnan(totals.first_observed[k])) {
+      totals.first_observed[k] = start;
+    }
+    totals.gap[k] = s.target_value[k] < kGapLevel ? totals.gap[k] + s.dt : 0.0;
+    totals.longest_gap[k] = std::max(totals.longest_gap[k], totals.gap[k]);
   }
   for (size_t r = 0; r < s.robot_distance.size(); ++r) {
     totals.distance[r] += s.robot_distance[r];
@@ -63,15 +84,20 @@ MetricsSummary Summarize(const MetricsTotals& t) {
   s.energy = t.energy;
   s.time_unobserved = t.time_unobserved;
   s.handoffs = t.handoffs;
-  const double scale = t.duration > 0.0 ? 1.0 / t.duration : 0.0;
+  s.time_present = t.time_present;
+  s.longest_gap = t.longest_gap;
+  double integral = 0.0;
+  double present = 0.0;
   for (size_t k = 0; k < t.value_integral.size(); ++k) {
+    const double scale = t.time_present[k] > 0.0 ? 1.0 / t.time_present[k] : 0.0;
     s.target_mean.push_back(t.value_integral[k] * scale);
     s.fraction_above.push_back(t.time_above[k] * scale);
+    s.first_observation_delay.push_back(t.first_observed[k] - t.entered[k]);
+    integral += t.value_integral[k];
+    present += t.time_present[k];
   }
-  if (!s.target_mean.empty()) {
-    s.mean_evaluation = std::accumulate(s.target_mean.begin(), s.target_mean.end(), 0.0) /
-                        static_cast<double>(s.target_mean.size());
-  }
+  // Each target weighs by the time it is present, so a target that stays briefly counts briefly.
+  if (present > 0.0) s.mean_evaluation = integral / present;
   s.total_distance = std::accumulate(t.distance.begin(), t.distance.end(), 0.0);
   s.total_energy = std::accumulate(t.energy.begin(), t.energy.end(), 0.0);
   if (!t.energy.empty() && s.total_energy > 0.0) {

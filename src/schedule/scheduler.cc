@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "balanced.h"
 #include "vantage/core/error.h"
 
 namespace vantage {
@@ -34,6 +35,16 @@ void Validate(const SchedulerConfig& c) {
                        "battery_weight is " << c.battery_weight);
   VANTAGE_THROW_UNLESS(std::isfinite(c.max_prediction) && c.max_prediction >= 0.0,
                        "max_prediction is " << c.max_prediction << " s");
+  VANTAGE_THROW_UNLESS(std::isfinite(c.hold_time) && c.hold_time >= 0.0,
+                       "hold_time is " << c.hold_time << " s");
+  VANTAGE_THROW_UNLESS(c.hold_margin >= 0.0 && c.hold_margin <= c.threshold,
+                       "hold_margin is " << c.hold_margin << ", expected in [0, threshold]");
+  VANTAGE_THROW_UNLESS(std::isfinite(c.handover_time) && c.handover_time >= 0.0,
+                       "handover_time is " << c.handover_time << " s");
+  VANTAGE_THROW_UNLESS(std::isfinite(c.max_unserved) && c.max_unserved > 0.0,
+                       "max_unserved is " << c.max_unserved << " s");
+  VANTAGE_THROW_UNLESS(c.handover_floor >= 0.0 && c.handover_floor <= 1.0,
+                       "handover_floor is " << c.handover_floor);
 }
 
 namespace {
@@ -271,32 +282,10 @@ int Incumbent(const std::vector<int>& target_ids, const SchedulerMemory& memory)
   return best;
 }
 
-// Balanced, step 3: the cost of robot r taking group g, in periods of lost full view.
-// - The view is poor while the robot travels: the group's value times the travel time.
-// - A robot low on charge pays capacity / charge - 1 (0 when full, 1 at half charge, 9 at a
-//   tenth), plus the trip's share of what it has left, so the work moves to fuller robots.
-// - A robot that does not already observe the group pays the handoff margin.
 // Energy (J) a robot needs to drive straight to `goal` with its camera on.
 double TripEnergy(const RobotState& robot, const Vector2& goal) {
   const double distance = (robot.pose.position() - goal).norm();
   return EnergyDrawn(robot.energy, distance, 0.0, distance / robot.max_speed, /*camera_on=*/true);
-}
-
-// A robot that cannot reach the goal ranks after every robot that can, nearest first; the
-// battery term is capped below that tier.
-constexpr double kUnreachableCost = 1e12;
-constexpr double kMaxBatteryTerm = 1e6;
-
-double BalancedCost(const RobotState& robot, const Vector2& goal, double group_value,
-                    bool incumbent, const SchedulerConfig& config) {
-  const double distance = (robot.pose.position() - goal).norm();
-  const double travel_time = distance / robot.max_speed;
-  const double trip_energy = TripEnergy(robot, goal);
-  if (trip_energy >= robot.charge) return kUnreachableCost + distance;
-  const double lost_view = group_value * travel_time / config.period;
-  const double battery = std::min(
-      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
-  return lost_view + config.battery_weight * battery + (incumbent ? 0.0 : config.handoff_margin);
 }
 
 std::vector<Pose2> Predict(const std::vector<TargetEstimate>& targets,
@@ -353,6 +342,89 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
     }
   }
   return out;
+}
+
+// Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
+// robot.
+std::vector<int> AssignByCost(const std::vector<RobotState>& available,
+                              const std::vector<TargetGroup>& groups,
+                              const std::vector<std::vector<int>>& group_ids,
+                              const std::vector<TargetEstimate>& targets, const Region& region,
+                              const SchedulerConfig& config, const SchedulerMemory& memory) {
+  std::vector<int> robot_of_group(groups.size(), -1);
+  if (available.empty()) return robot_of_group;
+  // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
+  // robots left idle, or of a large cost for groups that get no robot.
+  const int n_groups = static_cast<int>(groups.size());
+  const int n_robots = static_cast<int>(available.size());
+  const int rows = std::min(n_groups, n_robots);
+  const bool groups_are_rows = n_groups <= n_robots;
+  const int cols = std::max(n_groups, n_robots);
+  std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
+  for (int g = 0; g < n_groups; ++g) {
+    const int incumbent = Incumbent(group_ids[g], memory);
+    // With more groups than robots, which groups are served matters as much as by whom.
+    const double benefit = n_groups > n_robots
+                               ? balanced::ServeBenefit(groups[g], targets, region, config, memory)
+                               : 0.0;
+    for (int r = 0; r < n_robots; ++r) {
+      const double c = balanced::InterceptCost(available[r], groups[g], targets, region,
+                                               available[r].id == incumbent, config) -
+                       benefit;
+      if (groups_are_rows) {
+        cost[static_cast<size_t>(g) * cols + r] = c;
+      } else {
+        cost[static_cast<size_t>(r) * cols + g] = c;
+      }
+    }
+  }
+  const std::vector<int> match = MinCostAssignment(cost, rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    if (groups_are_rows) {
+      robot_of_group[i] = match[i];
+    } else {
+      robot_of_group[match[i]] = i;
+    }
+  }
+  return robot_of_group;
+}
+
+// The job of `robot` observing `group` (target ids `ids`): the group's optimum, or for the
+// balanced policy the optimum where the group will be when the robot gets there.
+Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
+                          const std::vector<int>& ids, const std::vector<TargetEstimate>& targets,
+                          const Region& region, const SchedulerConfig& config) {
+  Assignment a;
+  a.robot_id = robot.id;
+  a.target_ids = ids;
+  Placement placement = group.placement;
+  if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
+    // Aim where the group will be when the robot intercepts it (or, when it cannot catch up,
+    // would arrive at the current goal). Skipped when the group would move less than the
+    // search resolution.
+    double arrival = balanced::ArrivalTime(robot, group, targets);
+    if (!std::isfinite(arrival)) {
+      arrival = (robot.pose.position() - placement.p_WC).norm() / robot.max_speed;
+    }
+    const double horizon = std::min(config.max_prediction, arrival);
+    double drift = 0.0;
+    for (int m : group.members) drift = std::max(drift, horizon * targets[m].velocity.norm());
+    if (drift > config.placement.resolution_sigma * config.evaluation.sigma) {
+      // The current optimum moved by the group's mean drift is a good first guess.
+      Vector2 drift_mean(0.0, 0.0);
+      for (int m : group.members) drift_mean += horizon * targets[m].velocity;
+      PlacementOptions options = config.placement;
+      options.seeds.push_back(placement.p_WC + drift_mean / group.members.size());
+      placement = OptimalPlacement(Predict(targets, group.members, horizon, region),
+                                   config.evaluation, region, options);
+      a.meet = horizon > config.period;
+    }
+  }
+  a.goal = {placement.p_WC.x(), placement.p_WC.y(), placement.aim};
+  a.predicted_value = placement.value;
+  a.unique = placement.unique;
+  a.distance = (robot.pose.position() - placement.p_WC).norm();
+  return a;
 }
 
 }  // namespace
@@ -455,10 +527,14 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   std::vector<TargetGroup> groups =
       GroupTargets(poses, config.evaluation, region, config.threshold, config.placement,
                    GroupingMethod::kAuto, config.exact_partition_limit);
-  if (config.policy == Policy::kBalanced && config.max_prediction > 0.0 && !available.empty()) {
-    groups = SplitForArrival(groups, targets, available, region, config);
+  if (config.policy == Policy::kBalanced) {
+    if (config.max_prediction > 0.0 && !available.empty()) {
+      groups = SplitForArrival(groups, targets, available, region, config);
+    }
+    const int team = static_cast<int>(available.size());
+    groups = balanced::HoldGroups(groups, targets, team, region, config, memory);
+    groups = balanced::FitToTeam(groups, targets, team, region, config, memory);
   }
-  decision.camera_count = static_cast<int>(groups.size());
   std::vector<std::vector<int>> group_ids;
   std::vector<Vector2> goals;
   for (const TargetGroup& g : groups) {
@@ -473,35 +549,8 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   std::vector<int> robot_of_group(groups.size(), -1);
   if (config.policy == Policy::kPaper) {
     robot_of_group = AssignClosest(available, goals);
-  } else if (!available.empty()) {
-    // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
-    // robots left idle, or of a large cost for groups that get no robot.
-    const int n_groups = static_cast<int>(groups.size());
-    const int n_robots = static_cast<int>(available.size());
-    const int rows = std::min(n_groups, n_robots);
-    const bool groups_are_rows = n_groups <= n_robots;
-    const int cols = std::max(n_groups, n_robots);
-    std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
-    for (int g = 0; g < n_groups; ++g) {
-      const int incumbent = Incumbent(group_ids[g], memory);
-      for (int r = 0; r < n_robots; ++r) {
-        const double c = BalancedCost(available[r], goals[g], groups[g].placement.value,
-                                      available[r].id == incumbent, config);
-        if (groups_are_rows) {
-          cost[static_cast<size_t>(g) * cols + r] = c;
-        } else {
-          cost[static_cast<size_t>(r) * cols + g] = c;
-        }
-      }
-    }
-    const std::vector<int> match = MinCostAssignment(cost, rows, cols);
-    for (int i = 0; i < rows; ++i) {
-      if (groups_are_rows) {
-        robot_of_group[i] = match[i];
-      } else {
-        robot_of_group[match[i]] = i;
-      }
-    }
+  } else {
+    robot_of_group = AssignByCost(available, groups, group_ids, targets, region, config, memory);
   }
 
   std::vector<bool> robot_assigned(available.size(), false);
@@ -513,40 +562,16 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
     }
     robot_assigned[r] = true;
     const RobotState& robot = available[r];
-    Assignment a;
-    a.robot_id = robot.id;
-    a.target_ids = group_ids[g];
-    Placement placement = groups[g].placement;
-    if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
-      // Aim where the group will be when the robot arrives, the arrival time taken from the
-      // current goal. Skipped when the group would move less than the search resolution.
-      const double horizon = std::min(
-          config.max_prediction, (robot.pose.position() - placement.p_WC).norm() / robot.max_speed);
-      double drift = 0.0;
-      for (int m : groups[g].members) drift = std::max(drift, horizon * targets[m].velocity.norm());
-      if (drift > config.placement.resolution_sigma * config.evaluation.sigma) {
-        // The current optimum moved by the group's mean drift is a good first guess.
-        Vector2 drift_mean(0.0, 0.0);
-        for (int m : groups[g].members) drift_mean += horizon * targets[m].velocity;
-        PlacementOptions options = config.placement;
-        options.seeds.push_back(placement.p_WC + drift_mean / groups[g].members.size());
-        placement = OptimalPlacement(Predict(targets, groups[g].members, horizon, region),
-                                     config.evaluation, region, options);
-      }
-    }
-    a.goal = {placement.p_WC.x(), placement.p_WC.y(), placement.aim};
-    a.predicted_value = placement.value;
-    a.unique = placement.unique;
-    a.distance = (robot.pose.position() - placement.p_WC).norm();
+    Assignment a = MakeAssignment(robot, groups[g], group_ids[g], targets, region, config);
     for (int id : a.target_ids) {
       auto it = memory.observer_of_target.find(id);
       if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
       result.memory.observer_of_target[id] = robot.id;
     }
-    if (TripEnergy(robot, placement.p_WC) >= robot.charge) {
+    if (TripEnergy(robot, a.goal.position()) >= robot.charge) {
       std::ostringstream warning;
       warning << "robot " << robot.id << " has " << robot.charge << " J but needs about "
-              << TripEnergy(robot, placement.p_WC) << " J to reach its goal";
+              << TripEnergy(robot, a.goal.position()) << " J to reach its goal";
       decision.warnings.push_back(warning.str());
     }
     decision.assignments.push_back(a);
@@ -556,6 +581,13 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   }
   std::sort(decision.released.begin(), decision.released.end());
   std::sort(decision.depleted.begin(), decision.depleted.end());
+  if (config.policy == Policy::kBalanced) {
+    balanced::MakeBeforeBreak(available, targets, region, config, memory, decision, result.memory);
+    balanced::RememberGroups(decision, targets, config, memory, result.memory);
+  }
+  for (const Assignment& a : decision.assignments) {
+    if (!a.target_ids.empty()) ++decision.camera_count;
+  }
   if (!decision.unobserved.empty()) {
     std::ostringstream warning;
     warning << groups.size() << " camera groups but " << available.size()

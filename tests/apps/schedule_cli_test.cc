@@ -112,7 +112,7 @@ TEST_F(ScheduleCliTest, MoreGroupsThanRobotsWarnsAndLeavesOneGroupUnobserved) {
   const CliResult r = Run("schedule '" + Example("more_groups_than_robots.json") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json d = Json::parse(r.out);
-  EXPECT_EQ(d.at("camera_count"), 3);
+  EXPECT_EQ(d.at("camera_count"), 2);  // cameras; the third group has none
   EXPECT_EQ(d.at("groups"), Json::parse("[[1], [2], [3]]"));
   EXPECT_EQ(AssignmentOf(d, 1).at("targets"), Json::parse("[1]"));
   EXPECT_EQ(AssignmentOf(d, 2).at("targets"), Json::parse("[2]"));
@@ -172,7 +172,11 @@ TEST_F(ScheduleCliTest, MemoryRoundTripKeepsTheDecisionWithoutHandoffs) {
     state["memory"] = first.at("memory");
     const Json second = Decide(Write(state.dump()));
     EXPECT_EQ(second.at("groups"), first.at("groups"));
-    EXPECT_EQ(second.at("memory"), first.at("memory"));
+    // The balanced policy's clocks (since_change, ...) run on; who observes whom does not change.
+    EXPECT_EQ(second.at("memory").at("observer_of_target"),
+              first.at("memory").at("observer_of_target"));
+    EXPECT_EQ(second.at("memory").value("groups", Json::array()),
+              first.at("memory").value("groups", Json::array()));
     ASSERT_EQ(second.at("assignments").size(), first.at("assignments").size());
     for (const Json& a : second.at("assignments")) {
       EXPECT_EQ(a.at("robot"), AssignmentOf(first, a.at("robot")).at("robot"));
@@ -199,14 +203,19 @@ TEST_F(ScheduleCliTest, MemoryGivesHysteresisAndReportsHandoffs) {
   EXPECT_EQ(kept.at("assignments")[0].at("robot"), 2);
   EXPECT_FALSE(kept.at("assignments")[0].at("handoff").get<bool>());
 
-  // A previous observer that loses the target makes the assignment a handoff.
+  // A previous observer that loses the target makes the assignment a handoff; it keeps watching
+  // the target until the new camera sees it better (make before break).
   Json battery = LoadJson(Example("balanced_battery.json"));
   battery["memory"] = Json::parse(R"({"observer_of_target": {"1": 1}})");
   const Json moved = Decide(Write(battery.dump()));
-  ASSERT_EQ(moved.at("assignments").size(), 1u);
-  EXPECT_EQ(moved.at("assignments")[0].at("robot"), 2);
-  EXPECT_TRUE(moved.at("assignments")[0].at("handoff").get<bool>());
-  EXPECT_EQ(moved.at("memory"), Json::parse(R"({"observer_of_target": {"1": 2}})"));
+  ASSERT_EQ(moved.at("assignments").size(), 2u);
+  EXPECT_EQ(AssignmentOf(moved, 2).at("targets"), Json::parse("[1]"));
+  EXPECT_TRUE(AssignmentOf(moved, 2).at("handoff").get<bool>());
+  EXPECT_EQ(AssignmentOf(moved, 1).at("targets"), Json::array());
+  EXPECT_EQ(AssignmentOf(moved, 1).at("watching"), Json::parse("[1]"));
+  EXPECT_EQ(moved.at("camera_count"), 1);
+  EXPECT_EQ(moved.at("memory").at("observer_of_target"), Json::parse(R"({"1": 2})"));
+  EXPECT_EQ(moved.at("memory").at("handovers").at("1").at("from_robot"), 1);
 }
 
 TEST_F(ScheduleCliTest, DefaultRegionAndNoTargets) {

@@ -649,8 +649,9 @@ TEST(ParseScenarioTest, TargetProblems) {
                  "                 manoeuvre_index: -0.1}\n"                              // 11
                  "  - {id: 2, trajectory: {type: constant_velocity, start: [1, 3]}}\n");  // 12
   EXPECT_THAT(random, StartsWith("5 problems in bad.yaml"));
-  EXPECT_THAT(random, HasSubstr("bad.yaml:10: targets[0].trajectory.velocity: unknown key "
-                                "(known: heading, manoeuvre_index, speed, start, type)"));
+  EXPECT_THAT(random,
+              HasSubstr("bad.yaml:10: targets[0].trajectory.velocity: unknown key "
+                        "(known: enter_time, heading, manoeuvre_index, speed, start, type)"));
   EXPECT_THAT(random, HasSubstr("bad.yaml:10: targets[0].trajectory.speed: missing"));
   EXPECT_THAT(random, HasSubstr("bad.yaml:11: targets[0].trajectory.manoeuvre_index: must be >= "
                                 "0, got -0.1"));
@@ -724,14 +725,18 @@ TEST(ParseScenarioTest, TrajectoriesMustStayClear) {
       "  - id: 5\n"                                                                         // 26
       "    tags: {front: 4}\n"                                                              // 27
       "    trajectory: {type: waypoints, start: [1, 0.5], points: []}\n");                  // 28
-  EXPECT_THAT(msg, StartsWith("7 problems in bad.yaml"));
+  EXPECT_THAT(msg, StartsWith("9 problems in bad.yaml"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:11: targets[0].trajectory.velocity: the target meets "
                              "region.obstacles[0] at t = 2 s, (2, 1.5) (before "
                              "parameters.duration = 10 s)"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:14: targets[1].trajectory.velocity: the target leaves "
                              "region.boundary at t = 5 s, (4, 4), not through an entrance"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:20: targets[2].trajectory.points[3]: (7, 1) lies outside "
-                             "region.boundary"));
+  // A last point outside is allowed only beyond an entrance; this room has none.
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:20: targets[2].trajectory.points[3]: the last leg: the "
+                             "target leaves region.boundary at (6, 1.16667), not through an "
+                             "entrance"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:20: targets[2].trajectory.points[2]: the leg from (1, 3) "
+                             "to (4, 1.5) meets an obstacle or leaves the region"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:21: targets[2].trajectory.speeds: has 2 speeds for 4 legs "
                              "(one per leg, or use speed)"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:25: targets[3].trajectory.speeds: give speed or speeds, "
@@ -763,6 +768,106 @@ TEST(ParseScenarioTest, TrajectoriesMustStayClear) {
           "     trajectory: {type: constant_velocity, start: [4, 3], velocity: [0, 0.2]}}\n"
           "parameters: {duration: 5}\n",
       "door.yaml"));
+}
+
+TEST(ParseScenarioTest, EnterTimeIsReadAndChecked) {
+  // kRoom's door is the left wall's y in [1, 3].
+  const Scenario s = ParseScenario(
+      std::string(kRoom) +
+          "targets:\n"
+          "  - {id: 1, tags: {front: 0},\n"
+          "     trajectory: {type: constant_velocity, start: [0, 2.5], velocity: [0.1, 0],\n"
+          "                  enter_time: 2.5}}\n"
+          "  - {id: 2, tags: {front: 1},\n"
+          "     trajectory: {type: waypoints, start: [0, 1.5], points: [[1, 1.5]], speed: 1,\n"
+          "                  enter_time: 7}}\n"
+          "  - {id: 3, tags: {front: 2},\n"
+          "     trajectory: {type: random, start: [1, 3], speed: 1, enter_time: 0.25}}\n"
+          "  - {id: 4, tags: {front: 3},\n"
+          "     trajectory: {type: random, start: [1, 3], speed: 1}}\n",
+      "enter.yaml");
+  ASSERT_EQ(s.targets.size(), 4u);
+  EXPECT_NEAR(s.targets[0].trajectory.enter_time, 2.5, kTol);
+  EXPECT_NEAR(s.targets[1].trajectory.enter_time, 7.0, kTol);
+  EXPECT_NEAR(s.targets[2].trajectory.enter_time, 0.25, kTol);
+  EXPECT_EQ(s.targets[3].trajectory.enter_time, 0.0);  // present from the start
+
+  // Negative, or not a number: file, line and key.
+  const std::string msg = ParseError(std::string(kRoom) +                                // 1-6
+                                     "targets:\n"                                        // 7
+                                     "  - id: 1\n"                                       // 8
+                                     "    tags: {front: 0}\n"                            // 9
+                                     "    trajectory:\n"                                 // 10
+                                     "      type: random\n"                              // 11
+                                     "      start: [1, 3]\n"                             // 12
+                                     "      speed: 1\n"                                  // 13
+                                     "      enter_time: -1\n"                            // 14
+                                     "  - id: 2\n"                                       // 15
+                                     "    tags: {front: 1}\n"                            // 16
+                                     "    trajectory: {type: random, start: [1, 3],\n"   // 17
+                                     "                 speed: 1, enter_time: soon}\n");  // 18
+  EXPECT_THAT(msg, StartsWith("2 problems in bad.yaml"));
+  EXPECT_THAT(msg,
+              HasSubstr("bad.yaml:14: targets[0].trajectory.enter_time: must be >= 0, got -1"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:18: targets[1].trajectory.enter_time: expected a number, "
+                             "got 'soon'"));
+}
+
+TEST(ParseScenarioTest, StraightPathsAreCheckedFromTheirEntry) {
+  // 0.3 m/s along y = 3.5 from x = 0: over the whole 20 s it would leave through the right wall
+  // at t = 20 s; entering at 5 s it gets only 4.5 m, inside.
+  const std::string late =
+      std::string(kRoom) +
+      "targets:\n"
+      "  - {id: 1, tags: {front: 0},\n"
+      "     trajectory: {type: constant_velocity, start: [0.1, 3.5], velocity: [0.3, 0],\n"
+      "                  enter_time: 5}}\n";
+  const Scenario s = ParseScenario(late, "late.yaml");
+  EXPECT_NEAR(s.targets[0].trajectory.enter_time, 5.0, kTol);
+  std::string early = late;
+  early.replace(early.find("enter_time: 5"), 13, "enter_time: 0");
+  EXPECT_THAT(ParseError(early), HasSubstr("targets[0].trajectory.velocity: the target leaves "
+                                           "region.boundary at t = 19.6667 s, (6, 3.5)"));
+  // The time of a problem counts from the start of the run, not from the entry.
+  const std::string msg = ParseError(
+      std::string(kRoom) +                                                               // 1-6
+      "targets:\n"                                                                       // 7
+      "  - {id: 1, tags: {front: 0},\n"                                                  // 8
+      "     trajectory: {type: constant_velocity, start: [0, 3.5], velocity: [1, 0],\n"  // 9
+      "                  enter_time: 10}}\n");                                           // 10
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:9: targets[0].trajectory.velocity: the target leaves "
+                             "region.boundary at t = 16 s, (6, 3.5), not through an entrance "
+                             "(before parameters.duration = 20 s)"));
+}
+
+TEST(ParseScenarioTest, ALastWaypointMayLieBeyondAnEntrance) {
+  // The last leg leaves through the left door (x = 0, y in [1, 3]) at y = 2.5.
+  const Scenario s = ParseScenario(
+      std::string(kRoom) +
+          "targets:\n"
+          "  - {id: 1, tags: {front: 0},\n"
+          "     trajectory: {type: waypoints, start: [1, 3.5], points: [[1, 2.5], [-1, 2.5]],\n"
+          "                  speed: 0.5}}\n",
+      "exit.yaml");
+  ASSERT_EQ(s.targets[0].trajectory.waypoints.size(), 2u);
+  EXPECT_NEAR(s.targets[0].trajectory.waypoints[1].x(), -1.0, kTol);
+  EXPECT_NEAR(s.targets[0].trajectory.waypoints[1].y(), 2.5, kTol);
+  // Beside the door, through the wall, it is refused; and only the last point may lie outside.
+  const std::string msg = ParseError(
+      std::string(kRoom) +                                                                  // 1-6
+      "targets:\n"                                                                          // 7
+      "  - {id: 1, tags: {front: 0},\n"                                                     // 8
+      "     trajectory: {type: waypoints, start: [1, 3.5], points: [[-1, 3.5]],\n"          // 9
+      "                  speed: 0.5}}\n"                                                    // 10
+      "  - {id: 2, tags: {front: 1},\n"                                                     // 11
+      "     trajectory: {type: waypoints, start: [1, 2.5], points: [[-1, 2.5], [1, 2]],\n"  // 12
+      "                  speed: 0.5}}\n");                                                  // 13
+  EXPECT_THAT(msg, StartsWith("2 problems in bad.yaml"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:9: targets[0].trajectory.points[0]: the last leg: the "
+                             "target leaves region.boundary at (0, 3.5), not through an "
+                             "entrance"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: targets[1].trajectory.points[0]: (-1, 2.5) lies "
+                             "outside region.boundary"));
 }
 
 TEST(ParseScenarioTest, RobotProblems) {

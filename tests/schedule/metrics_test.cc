@@ -46,6 +46,32 @@ TEST(MetricsTest, AccumulatesTheObjectiveAndTheEnergySpread) {
   EXPECT_EQ(s.handoffs, 1);
 }
 
+TEST(MetricsTest, CountsATargetOnlyWhilePresent) {
+  // Target 1 enters at t = 1 s, is unseen for 2 s, seen at E = 0.8 for 1 s and leaves at 4 s.
+  MetricsTotals totals = MakeTotals(2, 0, 0.5);
+  auto sample = [](bool present, double value) {
+    MetricsSample s;
+    s.dt = 1.0;
+    s.target_value = {1.0, value};
+    s.target_observed = {true, value > 0.0};
+    s.target_present = {true, present};
+    return s;
+  };
+  for (const MetricsSample& s : {sample(false, 0.0), sample(true, 0.0), sample(true, 0.05),
+                                 sample(true, 0.8), sample(false, 0.0), sample(false, 0.0)}) {
+    totals = Accumulate(totals, s);
+  }
+  const MetricsSummary s = Summarize(totals);
+  EXPECT_DOUBLE_EQ(s.time_present[1], 3.0);
+  EXPECT_DOUBLE_EQ(s.target_mean[1], (0.05 + 0.8) / 3.0);
+  EXPECT_DOUBLE_EQ(s.time_unobserved[1], 1.0);
+  EXPECT_DOUBLE_EQ(s.longest_gap[1], 2.0);  // E < 0.1 from its entry until it is seen well
+  EXPECT_DOUBLE_EQ(s.first_observation_delay[1], 1.0);
+  EXPECT_DOUBLE_EQ(s.first_observation_delay[0], 0.0);
+  // Weighted by presence: 6 s of target 0 at 1, 3 s of target 1.
+  EXPECT_DOUBLE_EQ(s.mean_evaluation, (6.0 + 0.85) / 9.0);
+}
+
 TEST(MetricsTest, RejectsMismatchedSamples) {
   MetricsSample s;
   s.dt = 1.0;

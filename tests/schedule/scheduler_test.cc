@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -304,7 +305,7 @@ TEST(ScheduleTest, MoreGroupsThanRobotsAssignsWhatItCanAndWarns) {
     SchedulerConfig config;
     config.policy = policy;
     const Decision d = Schedule(robots, targets, MakeBoxRegion(-10, -10, 10, 10), config).decision;
-    EXPECT_EQ(d.camera_count, 3);
+    EXPECT_EQ(d.camera_count, 2);  // cameras, not groups
     ASSERT_EQ(d.assignments.size(), 2u);
     EXPECT_THAT(JobOf(d, 1)->target_ids, ElementsAre(1));
     EXPECT_THAT(JobOf(d, 2)->target_ids, ElementsAre(3));
@@ -338,6 +339,180 @@ TEST(ScheduleTest, RejectsBadStates) {
   EXPECT_THAT(ErrorOf({Robot(1, 0, 0)}, {Walker(1, 20.0, 0.0, 0.0, 0.0)}),
               HasSubstr("target 1 at (20, 0) is outside the region"));
   EXPECT_THROW(ParsePolicy("greedy"), InputError);
+}
+
+TEST(InterceptTimeTest, StationaryFleeingAndApproachingPoints) {
+  const Vector2 origin(0.0, 0.0);
+  const Vector2 p_0(3.0, 0.0);  // 3 m away
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(0.0, 0.0)), 5.0, 1e-12);
+  EXPECT_EQ(InterceptTime(origin, 0.6, origin, Vector2(1.0, 0.0)), 0.0);  // already there
+  // Fleeing at the robot's speed (or faster), or across at its speed: never caught.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(InterceptTime(origin, 0.6, p_0, Vector2(0.6, 0.0)), inf);
+  EXPECT_EQ(InterceptTime(origin, 0.6, p_0, Vector2(0.9, 0.0)), inf);
+  EXPECT_EQ(InterceptTime(origin, 0.6, p_0, Vector2(0.0, 0.6)), inf);
+  // Head-on they close at v + s: d / (v + s), also at equal speeds.
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(-0.4, 0.0)), 3.0 / (0.4 + 0.6), 1e-12);
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(-0.6, 0.0)), 3.0 / 1.2, 1e-12);
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(-1.5, 0.0)), 3.0 / 2.1, 1e-12);
+  // Fleeing slower: d / (s - v).
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(0.2, 0.0)), 3.0 / 0.4, 1e-12);
+  // Crossing at 0.4 m/s: 9 + (0.4 t)^2 = (0.6 t)^2, t = sqrt(45) s.
+  EXPECT_NEAR(InterceptTime(origin, 0.6, p_0, Vector2(0.0, 0.4)), std::sqrt(45.0), 1e-12);
+  // Translation invariant.
+  EXPECT_NEAR(InterceptTime(Vector2(-2.0, 5.0), 0.6, Vector2(1.0, 5.0), Vector2(0.0, 0.0)), 5.0,
+              1e-12);
+}
+
+// Five targets 8 m or more apart (no camera can share two) for three robots.
+std::vector<TargetEstimate> FiveApart() {
+  return {Walker(1, -8.0, -6.0, M_PI / 2, 0.0), Walker(2, 0.0, -6.0, M_PI / 2, 0.0),
+          Walker(3, 8.0, -6.0, M_PI / 2, 0.0), Walker(4, -4.0, 4.0, M_PI / 2, 0.0),
+          Walker(5, 4.0, 4.0, M_PI / 2, 0.0)};
+}
+
+// Every target of `targets` is in exactly one assigned group or one unobserved group.
+void ExpectEveryTargetAccountedFor(const Decision& d, const std::vector<TargetEstimate>& targets) {
+  std::vector<int> ids;
+  for (const Assignment& a : d.assignments)
+    ids.insert(ids.end(), a.target_ids.begin(), a.target_ids.end());
+  for (const std::vector<int>& g : d.unobserved) ids.insert(ids.end(), g.begin(), g.end());
+  std::sort(ids.begin(), ids.end());
+  std::vector<int> expected;
+  for (const TargetEstimate& t : targets) expected.push_back(t.id);
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(ids, expected);
+}
+
+TEST(ScheduleTest, BalancedNeverMakesMoreGroupsThanRobotsWithCharge) {
+  const std::vector<TargetEstimate> targets = FiveApart();
+  const Region region = MakeBoxRegion(-10, -10, 10, 10);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  std::vector<RobotState> robots = {Robot(1, -8.0, -3.0), Robot(2, 8.0, -3.0), Robot(3, 0.0, 7.0)};
+  const Decision d = Schedule(robots, targets, region, config).decision;
+  int with_targets = 0;
+  for (const Assignment& a : d.assignments) with_targets += a.target_ids.empty() ? 0 : 1;
+  EXPECT_EQ(with_targets, 3);  // every robot works
+  EXPECT_EQ(d.camera_count, with_targets);
+  EXPECT_EQ(d.unobserved.size(), 2u);
+  EXPECT_TRUE(d.released.empty());
+  ExpectEveryTargetAccountedFor(d, targets);
+  ASSERT_FALSE(d.warnings.empty());
+  EXPECT_THAT(d.warnings.back(), HasSubstr("3 robots with charge"));
+
+  // An empty battery leaves two robots: at most two cameras.
+  robots[2].charge = 0.0;
+  const Decision two = Schedule(robots, targets, region, config).decision;
+  with_targets = 0;
+  for (const Assignment& a : two.assignments) {
+    with_targets += a.target_ids.empty() ? 0 : 1;
+    EXPECT_NE(a.robot_id, 3);
+  }
+  EXPECT_LE(with_targets, 2);
+  EXPECT_EQ(two.camera_count, with_targets);
+  EXPECT_THAT(two.depleted, ElementsAre(3));
+  EXPECT_EQ(two.unobserved.size(), 3u);
+  ExpectEveryTargetAccountedFor(two, targets);
+}
+
+TEST(ScheduleTest, BalancedMakesBeforeBreaking) {
+  // Target 7 stands at the origin facing +y; its optimum is (0, 2). Robot 1 observed it and is
+  // 0.3 m from the optimum but nearly empty (60 J of 2000), so it is spared: robot 2, 2 m away,
+  // gets the target. From where it stands robot 1 still sees it far better.
+  const std::vector<TargetEstimate> targets = {Walker(7, 0.0, 0.0, M_PI / 2, 0.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  RobotState low = Robot(1, 0.3, 2.0);
+  low.charge = 60.0;
+  const std::vector<RobotState> robots = {low, Robot(2, -2.0, 2.0)};
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  SchedulerMemory memory;
+  memory.observer_of_target[7] = 1;
+  const ScheduleResult result = Schedule(robots, targets, region, config, memory);
+  const Decision& d = result.decision;
+  ASSERT_NE(JobOf(d, 2), nullptr);
+  EXPECT_THAT(JobOf(d, 2)->target_ids, ElementsAre(7));
+  EXPECT_TRUE(JobOf(d, 2)->handoff);
+  const double e_old =
+      EvaluateInRegion(low.pose.position(), {targets[0].pose}, config.evaluation, region);
+  const double e_new =
+      EvaluateInRegion(robots[1].pose.position(), {targets[0].pose}, config.evaluation, region);
+  ASSERT_GT(e_old, e_new);
+  ASSERT_GE(e_old, config.handover_floor);
+  // Robot 1 keeps the target in view where it stands, with nothing else to do.
+  const Assignment* watch = JobOf(d, 1);
+  ASSERT_NE(watch, nullptr);
+  EXPECT_TRUE(watch->target_ids.empty());
+  EXPECT_THAT(watch->watching, ElementsAre(7));
+  EXPECT_NEAR(watch->goal.x, 0.3, 1e-12);
+  EXPECT_NEAR(watch->goal.y, 2.0, 1e-12);
+  EXPECT_NEAR(watch->goal.theta, AimAngle(low.pose.position(), Vector2(0.0, 0.0)), 1e-12);
+  EXPECT_NEAR(watch->predicted_value, e_old, 1e-12);
+  EXPECT_TRUE(d.released.empty());
+  EXPECT_EQ(d.camera_count, 1);  // the watching camera does not count
+  ASSERT_EQ(result.memory.handovers.count(7), 1u);
+  EXPECT_EQ(result.memory.handovers.at(7).from_robot, 1);
+  EXPECT_NEAR(result.memory.handovers.at(7).elapsed, config.period, 1e-12);
+  EXPECT_EQ(result.memory.observer_of_target.at(7), 2);
+
+  // The handover goes on at the next decision, and ends after handover_time.
+  const ScheduleResult next = Schedule(robots, targets, region, config, result.memory);
+  ASSERT_NE(JobOf(next.decision, 1), nullptr);
+  EXPECT_THAT(JobOf(next.decision, 1)->watching, ElementsAre(7));
+  EXPECT_NEAR(next.memory.handovers.at(7).elapsed, 2.0 * config.period, 1e-12);
+  SchedulerMemory expired = result.memory;
+  expired.handovers[7].elapsed = config.handover_time;
+  const Decision done = Schedule(robots, targets, region, config, expired).decision;
+  EXPECT_EQ(JobOf(done, 1), nullptr);
+  EXPECT_THAT(done.released, ElementsAre(1));
+
+  // An old camera that sees the target worse than the new one breaks at once.
+  const std::vector<RobotState> behind = {Robot(1, 4.0, -4.0), Robot(2, 0.2, 2.0)};
+  const ScheduleResult at_once = Schedule(behind, targets, region, config, memory);
+  EXPECT_THAT(JobOf(at_once.decision, 2)->target_ids, ElementsAre(7));
+  EXPECT_EQ(JobOf(at_once.decision, 1), nullptr);
+  EXPECT_THAT(at_once.decision.released, ElementsAre(1));
+  EXPECT_TRUE(at_once.memory.handovers.empty());
+}
+
+TEST(ScheduleTest, BalancedHoldsTheGroupsWhileTheyAreStillGood) {
+  // Two targets 0.6 m apart: fresh, one camera sees both.
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0),
+                                               Walker(2, 0.6, 0.0, M_PI / 2, 0.0)};
+  const std::vector<RobotState> robots = {Robot(1, -0.5, 2.0), Robot(2, 1.1, 2.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  const Decision fresh = Schedule(robots, targets, region, config).decision;
+  ASSERT_EQ(fresh.camera_count, 1);
+  // The last decision split them and did so just now: the split is held.
+  SchedulerMemory memory;
+  memory.groups = {{1}, {2}};
+  memory.since_change = 0.0;
+  memory.observer_of_target = {{1, 1}, {2, 2}};
+  const ScheduleResult held = Schedule(robots, targets, region, config, memory);
+  EXPECT_EQ(held.decision.camera_count, 2);
+  ASSERT_NE(JobOf(held.decision, 1), nullptr);
+  ASSERT_NE(JobOf(held.decision, 2), nullptr);
+  EXPECT_THAT(JobOf(held.decision, 1)->target_ids, ElementsAre(1));
+  EXPECT_THAT(JobOf(held.decision, 2)->target_ids, ElementsAre(2));
+  EXPECT_EQ(held.memory.groups, memory.groups);
+  EXPECT_NEAR(held.memory.since_change, config.period, 1e-12);  // unchanged: time runs on
+  // Once hold_time has passed they are regrouped.
+  memory.since_change = config.hold_time;
+  const ScheduleResult regrouped = Schedule(robots, targets, region, config, memory);
+  EXPECT_EQ(regrouped.decision.camera_count, 1);
+  EXPECT_EQ(regrouped.memory.groups, (std::vector<std::vector<int>>{{1, 2}}));
+  EXPECT_EQ(regrouped.memory.since_change, 0.0);
+  // A held group that is no longer good (its targets 8 m apart) is not kept.
+  const std::vector<TargetEstimate> apart = {Walker(1, -4.0, 0.0, M_PI / 2, 0.0),
+                                             Walker(2, 4.0, 0.0, M_PI / 2, 0.0)};
+  SchedulerMemory together;
+  together.groups = {{1, 2}};
+  together.since_change = 0.0;
+  const Decision split = Schedule(robots, apart, region, config, together).decision;
+  EXPECT_EQ(split.camera_count, 2);
 }
 
 // Random scenes of a few targets in loose clusters: the greedy heuristic must find as few cameras

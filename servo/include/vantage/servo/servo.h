@@ -126,9 +126,11 @@ void Validate(const ServoConfig& config);
 
 /// What the robot is asked to do.
 enum class ServoMode {
-  kTrack,     ///< go to the goal and watch the goal's targets
-  kReleased,  ///< stop; camera on at the released frame rate, pan sweeping
-  kIdle,      ///< stop; pan held; camera off
+  kTrack,  ///< go to the goal and watch the goal's targets
+  /// wait (at ServoInput::standby when given, else where it is); camera on at the released frame
+  /// rate, pan sweeping; steps aside from robots and targets coming at it
+  kReleased,
+  kIdle,  ///< stop; pan held; camera off
 };
 
 /// A target of the group a robot watches, as estimated (the scheduler's TargetEstimate).
@@ -149,6 +151,9 @@ struct ServoGoal {
   Vector2 aim_W{0.0, 0.0};
   /// Height of the aim point above the floor (m), for its depth from the estimates.
   double aim_height = 1.2;
+  /// The goal is a meeting point fixed in W (where the group will be when the robot gets
+  /// there): it is not carried along with the reference target.
+  bool meet = false;
 };
 
 /// What vision measured in the latest image.
@@ -173,7 +178,10 @@ struct ServoInput {
   double forward_speed = 0.0;                    ///< unicycle: speed along B's x (m/s)
   ServoGoal goal;                                ///< used in kTrack
   std::optional<VisualMeasurement> measurement;  ///< the latest detection, if any
-  std::vector<DiscObstacle> others;              ///< the other robots, as moving discs
+  /// the other robots and the estimated targets, as moving discs
+  std::vector<DiscObstacle> others;
+  /// kReleased: where to wait (m, in W), e.g. where targets are likely to come; none: stop.
+  std::optional<Vector2> standby;
 };
 
 /// What the robot is commanded to do over the next step (converted by the app to the

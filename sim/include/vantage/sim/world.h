@@ -33,6 +33,10 @@ struct TargetState {
   int leg = 0;
   double heading = 0.0;         ///< kRandom: direction of travel in W (rad). Unused otherwise.
   std::uint64_t rng_state = 0;  ///< kRandom: generator state (splitmix64). Unused otherwise.
+  /// In the region: from TrajectorySpec::enter_time until it leaves the boundary. An absent
+  /// target stands still where it entered or left and is not drawn.
+  bool present = true;
+  bool left = false;  ///< it has left the region (through an entrance) and does not come back
 };
 
 /// The state of one camera robot in the world (not the scheduler's vantage::RobotState, see
@@ -49,9 +53,9 @@ struct RobotWorldState {
   double forward_speed = 0.0;
   double turn_rate = 0.0;  ///< base heading rate over the last step (rad/s); 0 when holonomic
   double pan_rate = 0.0;   ///< pan rate over the last step (rad/s)
-  /// Energy left (J). Starts at RobotSpec::charge (capacity when negative); may end slightly
-  /// below 0 on the step that empties it. At <= 0 the robot is dead: it does not move or pan,
-  /// its camera is off and it draws nothing.
+  /// Energy left (J), >= 0. Starts at RobotSpec::charge (capacity when negative); the step that
+  /// empties it draws only what is left. At 0 the robot is dead: it does not move or pan, its
+  /// camera is off and it draws nothing.
   double charge = 0.0;
   double distance = 0.0;    ///< distance the base has moved since the start (m)
   double pan_travel = 0.0;  ///< total angle the pan head has turned since the start (rad)
@@ -92,6 +96,7 @@ struct TargetTruth {
   Pose2 pose;                  ///< planar X_WG: position (m) and facing phi (rad) in W
   Vector2 velocity{0.0, 0.0};  ///< velocity in W (m/s)
   Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();  ///< TargetPose(pose) (m)
+  bool present = true;  ///< in the region now (TargetState::present)
 };
 
 /// Ground truth at one instant.
@@ -119,12 +124,14 @@ WorldState StartWorld(const Scenario& scenario);
 /// one), leave the region or cross a wall stops where it would first do so, with zero velocity.
 /// Energy: EnergyDrawn(distance moved, pan turned, dt, camera_on) per step; base turning is free.
 ///
-/// Targets: constant velocity at start + velocity * t exactly (t the new time, whatever the
-/// obstacles); waypoints along straight legs at their speeds, carrying the time left at a
-/// waypoint into the next leg, and stopping at the last; random at constant speed with its
-/// heading a random walk (heading += manoeuvre_index * sqrt(dt) * N(0, 1) per step), turning
-/// back (heading + pi, staying put that step) where the step would enter an obstacle or leave
-/// the region. Random targets therefore depend on dt; step them at the scenario's rate.
+/// Targets: absent before their enter_time, then moving from their start with the time since
+/// entering, until they leave the boundary (absent from then on). Constant velocity at
+/// start + velocity * t exactly (t the time since entering, whatever the obstacles); waypoints
+/// along straight legs at their speeds, carrying the time left at a waypoint into the next leg, and
+/// stopping at the last; random at constant speed with its heading a random walk (heading +=
+/// manoeuvre_index * sqrt(dt) * N(0, 1) per step), turning back (heading + pi, staying put that
+/// step) where the step would enter an obstacle or leave the region. Random targets therefore
+/// depend on dt; step them at the scenario's rate.
 ///
 /// @throws InputError when dt is not finite or <= 0, the state does not belong to the scenario
 /// (sizes or ids differ), a command names an unknown robot or a robot twice, or a command is not
@@ -142,8 +149,8 @@ GroundTruth MakeGroundTruth(const Scenario& scenario, const WorldState& state);
 /// @throws InputError when t is not finite or < 0, or as StartWorld.
 WorldState WorldAt(const Scenario& scenario, double t);
 
-/// What the renderer draws: the region with its walls (Scenario::wall_height), and every target
-/// with its body and tags at its pose.
+/// What the renderer draws: the region with its walls (Scenario::wall_height), and every present
+/// target with its body and tags at its pose.
 RenderScene MakeRenderScene(const Scenario& scenario, const WorldState& state);
 
 }  // namespace vantage::sim

@@ -13,8 +13,8 @@
 
 namespace vantage::loop {
 
-/// The true target states as the scheduler's estimates: id, planar X_WG (m, rad), velocity (m/s).
-/// What `--oracle` runs decide from.
+/// The true states of the targets present as the scheduler's estimates: id, planar X_WG (m, rad),
+/// velocity (m/s). What `--oracle` runs decide from.
 std::vector<TargetEstimate> TrueTargetEstimates(const sim::WorldState& state);
 
 /// The robots as the scheduler sees them: id, pose = base position with the camera's view

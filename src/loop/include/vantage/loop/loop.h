@@ -56,6 +56,13 @@ struct LoopConfig {
   /// The predicted tag boxes are grown by this margin (px): a target walking 1 m/s 2 m away
   /// moves ~10 px a frame at fx = 600. Smaller is faster and loses fast targets.
   double roi_margin_px = 40.0;
+  /// Robots keep this far (m) outside a target's footprint disc (FootprintRadius), as the
+  /// navigation layer sees the estimated targets. Larger: fewer contacts with targets that turn
+  /// towards a robot, wider detours around crowds.
+  double target_margin = 0.15;
+  /// The acceleration (m/s^2) the navigation layer allows an estimated target, which bounds
+  /// where it can be by the time a robot has braked. Larger: more berth in front of walkers.
+  double target_acceleration = 0.5;
 };
 
 /// What a run keeps fixed: the scenario and everything derived from it once. Plain value.

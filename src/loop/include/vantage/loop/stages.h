@@ -86,19 +86,24 @@ struct DecideOutput {
   int handoffs = 0;               ///< targets that changed robots
 };
 
-/// Every period dT: the scheduler on the estimates it can place (inside the region, clear of
-/// obstacles), or every robot released when there are none.
+/// Every period dT, and at once when a robot of the decision in force has run out of charge:
+/// the scheduler on the estimates it can place (inside the region, clear of obstacles), or every
+/// robot with charge released when there are none.
 DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
                     const std::vector<TargetEstimate>& estimates);
 
 /// The events that going from `before` (nullptr: no decision yet) to `after` implies at `time`
-/// (s): camera_count, assign, handoff (against `observer_before`), release, in that order.
+/// (s): camera_count, assign (or watch, for a camera that only keeps handed-over targets in view),
+/// handoff (against `observer_before`), release, in that order.
 std::vector<LoopEvent> DecisionEvents(double time, const Decision* before, const Decision& after,
                                       const std::map<int, int>& observer_before);
 
 /// The estimated pose of target `id` among `estimates` (the last one with that id), or nullptr.
 const Pose2* EstimateOf(const std::vector<TargetEstimate>& estimates, int id);
 
+/// What the camera of `job` keeps in view: its group, then the targets it watches during a
+/// handover.
+std::vector<int> WatchList(const Assignment& job);
 /// The assignment of `robot_id` in `decision`, or nullptr.
 const Assignment* AssignmentOf(const Decision& decision, int robot_id);
 
@@ -133,16 +138,18 @@ sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& comman
 
 /// What the step achieved, against the truth.
 struct MeasureOutput {
-  MetricsSample sample;               ///< per target E (best camera) and observed, per robot
-  std::vector<RobotRecord> robots;    ///< per robot
-  std::vector<bool> blocked;          ///< next LoopState::blocked
-  std::vector<LoopEvent> events;      ///< blocked, contact
+  MetricsSample sample;             ///< per target E (best camera) and observed, per robot
+  std::vector<RobotRecord> robots;  ///< per robot
+  std::vector<bool> blocked;        ///< next LoopState::blocked
+  /// blocked, contact (with a robot or a target), target_entered, target_left, depleted
+  std::vector<LoopEvent> events;
   std::vector<double> facing_errors;  ///< vision only (rad)
 };
 
 /// Compares the world before and after the step and the estimates with the truth: each camera's
-/// E of its group (true and estimated), each target's best E, robots stopped by obstacles or
-/// touching each other, and the facing error of every estimate.
+/// E of its group (true and estimated), each present target's best E, robots stopped by
+/// obstacles or touching each other or a target's body, targets entering and leaving, batteries
+/// running out, and the facing error of every estimate.
 MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
                       const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
                       const Decision& decision, const std::vector<TargetEstimate>& estimates,

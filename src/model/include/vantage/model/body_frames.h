@@ -24,4 +24,12 @@ Eigen::Isometry3d TagPoseInTarget(const TargetBody& body, const TagSpec& tag);
 bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
                     Eigen::Isometry3d& X_GT);
 
+/// Distance (m) from the point p_W on the floor to the footprint of `body` standing at X_WG (its
+/// box rotated by the facing, or its disc); 0 inside.
+double FootprintDistance(const TargetBody& body, const Pose2& X_WG, const Vector2& p_W);
+
+/// Radius (m) of the smallest disc about G's origin holding the body's footprint: the half
+/// diagonal of a box, the radius of a cylinder.
+double FootprintRadius(const TargetBody& body);
+
 }  // namespace vantage

@@ -75,9 +75,14 @@ struct TrajectorySpec {
   /// The facing direction phi: when absent the target faces its direction of travel (and keeps
   /// its last one when it stops); when given it faces this fixed angle (rad).
   std::optional<double> facing;
+  /// When the target enters (s, >= 0): it is absent before, appears at `start` then and its
+  /// motion starts then. Typically `start` lies on an entrance.
+  double enter_time = 0.0;
 };
 
-/// A target of a scenario.
+/// A target of a scenario. It is present in the region from TrajectorySpec::enter_time until it
+/// leaves the boundary (through an entrance: a constant-velocity path or the last waypoint leg
+/// may end outside); absent targets are not drawn, seen, scheduled or counted.
 struct TargetSpec {
   int id = 0;                 ///< unique target id
   TargetBody body;            ///< shape and tags

@@ -33,17 +33,21 @@ struct SimulationOptions {
 
 /// The headline numbers of a run, for batch tables. Plain value.
 struct SimulationResult {
-  std::string scenario;          ///< the scenario's source
-  std::string policy;            ///< paper or balanced
-  bool oracle = false;           ///< ground-truth estimates
-  unsigned seed = 0;             ///< the run's seed
-  double duration = 0.0;         ///< simulated s
-  double mean_evaluation = 0.0;  ///< [0, 1]
-  double fraction_above = 0.0;   ///< mean over targets of the time fraction with E >= threshold
-  double total_distance = 0.0;   ///< m
-  double total_energy = 0.0;     ///< J
-  int handoffs = 0;              ///< targets that changed camera
-  int collisions = 0;            ///< robot-robot contacts plus robots stopped by an obstacle
+  std::string scenario;            ///< the scenario's source
+  std::string policy;              ///< paper or balanced
+  bool oracle = false;             ///< ground-truth estimates
+  unsigned seed = 0;               ///< the run's seed
+  double duration = 0.0;           ///< simulated s
+  double mean_evaluation = 0.0;    ///< [0, 1]
+  double fraction_above = 0.0;     ///< mean over targets of the time fraction with E >= threshold
+  double total_distance = 0.0;     ///< m
+  double total_energy = 0.0;       ///< J
+  int handoffs = 0;                ///< targets that changed camera
+  int collisions = 0;              ///< robot-robot contacts plus robots stopped by an obstacle
+  int contacts = 0;                ///< robot discs touching another robot or a target's body
+  int camera_count_reversals = 0;  ///< camera-count changes against the direction of the last
+  double longest_gap = 0.0;        ///< longest time a present target had E < kGapLevel (s)
+  double energy_gini = 0.0;        ///< Gini coefficient of the robots' energy use, [0, 1)
   double facing_error_mean_deg = 0.0;  ///< image estimate vs truth, over tracked target-steps
   double facing_error_p95_deg = 0.0;   ///< the 95th percentile of the same
   long frames_rendered = 0;            ///< camera images rendered

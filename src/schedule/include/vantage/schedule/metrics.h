@@ -3,8 +3,10 @@
 /// @file
 /// Run metrics shared by both scheduling policies and the simulator: the paper's
 /// objective (mean evaluation over targets and time, each target counted once, by its best
-/// observing camera), time at or above the threshold, time unobserved, distance and energy per
-/// robot, the spread of energy use across the team, and handoffs.
+/// observing camera, and only while it is in the region), time at or above the threshold, time
+/// unobserved, the longest gap in a target's view, the delay from a target's entry to its first
+/// observation, distance and energy per robot, the spread of energy use across the team, and
+/// handoffs.
 
 #include <vector>
 
@@ -12,13 +14,19 @@ namespace vantage {
 
 /// What happened during one step of a run.
 struct MetricsSample {
-  double dt = 0.0;                     ///< step length (s). > 0.
-  std::vector<double> target_value;    ///< per target: E of its best observing camera, 0 if none
-  std::vector<bool> target_observed;   ///< per target: whether any camera observed it
+  double dt = 0.0;                    ///< step length (s). > 0.
+  std::vector<double> target_value;   ///< per target: E of its best observing camera, 0 if none
+  std::vector<bool> target_observed;  ///< per target: whether any camera observed it
+  /// per target: whether it is in the region; empty means every target is. Absent targets
+  /// count nowhere.
+  std::vector<bool> target_present;
   std::vector<double> robot_distance;  ///< per robot: distance moved in the step (m)
   std::vector<double> robot_energy;    ///< per robot: energy drawn in the step (J)
   int handoffs = 0;                    ///< targets that changed observer in the step
 };
+
+/// E below which a present target counts as not watched in MetricsTotals::longest_gap.
+constexpr double kGapLevel = 0.1;
 
 /// Running totals. Plain value; start from MakeTotals and fold samples in with Accumulate.
 struct MetricsTotals {
@@ -26,7 +34,12 @@ struct MetricsTotals {
   double duration = 0.0;                ///< time covered (s)
   std::vector<double> value_integral;   ///< per target: integral of E over time (s)
   std::vector<double> time_above;       ///< per target: time with E >= threshold (s)
-  std::vector<double> time_unobserved;  ///< per target: time with no camera on it (s)
+  std::vector<double> time_unobserved;  ///< per target: present time with no camera on it (s)
+  std::vector<double> time_present;     ///< per target: time in the region (s)
+  std::vector<double> gap;              ///< per target: present time with E < kGapLevel so far (s)
+  std::vector<double> longest_gap;      ///< per target: longest such stretch (s)
+  std::vector<double> entered;          ///< per target: first time present (s), NaN before
+  std::vector<double> first_observed;   ///< per target: first time observed (s), NaN before
   std::vector<double> distance;         ///< per robot: distance moved (m)
   std::vector<double> energy;           ///< per robot: energy drawn (J)
   int handoffs = 0;                     ///< total handoffs
@@ -41,21 +54,26 @@ MetricsTotals Accumulate(MetricsTotals totals, const MetricsSample& sample);
 
 /// The summary of a run.
 struct MetricsSummary {
-  double duration = 0.0;                ///< s
-  double mean_evaluation = 0.0;         ///< mean over targets and time of E, [0, 1]
-  std::vector<double> target_mean;      ///< per target mean E over time
-  std::vector<double> fraction_above;   ///< per target fraction of time with E >= threshold
-  std::vector<double> time_unobserved;  ///< per target (s)
-  std::vector<double> distance;         ///< per robot (m)
-  std::vector<double> energy;           ///< per robot (J)
-  double total_distance = 0.0;          ///< m
-  double total_energy = 0.0;            ///< J
-  double energy_max_over_mean = 0.0;    ///< 1 when every robot used the same energy
-  double energy_gini = 0.0;             ///< Gini coefficient of energy use, [0, 1)
-  int handoffs = 0;                     ///< total handoffs
+  double duration = 0.0;  ///< s
+  /// mean of E over targets and the time each is present, [0, 1]
+  double mean_evaluation = 0.0;
+  std::vector<double> target_mean;      ///< per target mean E over its present time (0 if never)
+  std::vector<double> fraction_above;   ///< per target fraction of present time with E >= threshold
+  std::vector<double> time_unobserved;  ///< per target, while present (s)
+  std::vector<double> time_present;     ///< per target (s)
+  std::vector<double> longest_gap;      ///< per target: longest stretch with E < kGapLevel (s)
+  /// per target: time from its entry to its first observation (s); NaN when never observed
+  std::vector<double> first_observation_delay;
+  std::vector<double> distance;       ///< per robot (m)
+  std::vector<double> energy;         ///< per robot (J)
+  double total_distance = 0.0;        ///< m
+  double total_energy = 0.0;          ///< J
+  double energy_max_over_mean = 0.0;  ///< 1 when every robot used the same energy
+  double energy_gini = 0.0;           ///< Gini coefficient of energy use, [0, 1)
+  int handoffs = 0;                   ///< total handoffs
 };
 
-/// Summarises totals (means over the duration; 0 where the duration is 0).
+/// Summarises totals (means over the present time; 0 where it is 0).
 MetricsSummary Summarize(const MetricsTotals& totals);
 
 /// The Gini coefficient of non-negative values: 0 when all are equal, up to (n-1)/n when one

@@ -12,11 +12,22 @@
 ///   above the threshold (or every target has its own camera: an imperfect view beats none).
 ///   Each optimal position gets its closest robot (Euclidean); on a conflict the next closest.
 ///   Robots not assigned are released and stop.
-/// - `balanced` (ours): the same groups, assigned by minimum total cost (Hungarian method) where
-///   the cost counts the evaluation lost while travelling, a battery term that grows as the
-///   robot's charge falls (so robots low on battery are spared and the work spreads over the
-///   team), and a handoff margin (hysteresis); goals aim where the targets will be when the robot
-///   arrives.
+/// - `balanced` (ours): the same groups, then
+///   - held: a change of the groups is not made within `hold_time` of the last one (a reversal
+///     of the camera count not within twice that) unless a held group's E falls below the
+///     threshold by `hold_margin`;
+///   - fitted to the team: never more groups than robots with charge; groups are merged or left
+///     out where that loses the least summed E, the targets served keeping their cameras until
+///     a target left out for `max_unserved` takes its turn;
+///   - assigned by minimum total cost (Hungarian method) where the cost counts the evaluation
+///     lost until the robot intercepts the group's moving optimum (a robot that cannot catch up
+///     ranks after every robot that can), a battery term that grows as the robot's charge falls
+///     (so robots low on battery are spared and the work spreads over the team), and a handoff
+///     margin (a swap of two robots' targets pays it twice);
+///   - aimed where the targets will be at the intercept;
+///   - made before broken: a target handed to a new camera stays in its old camera's watch list
+///     until the new camera's E for it reaches the old one's, the old camera loses it, or
+///     `handover_time` passes.
 
 #include <map>
 #include <string>
@@ -69,9 +80,10 @@ struct SchedulerConfig {
   int exact_partition_limit = 6;
   /// The scheduling period dT (s) > 0; the balanced policy's cost counts travel time against it.
   double period = 1.0;
-  /// balanced: the cost a robot that does not already observe a group pays to take it over (in
-  /// units of lost evaluation). Larger: fewer handoffs, slower to react. >= 0.
-  double handoff_margin = 0.15;
+  /// balanced: what a robot that does not already observe a group pays to take it over, in
+  /// seconds of full view lost (a swap of two robots' groups pays it twice, so it is made only
+  /// when it gains more than twice this). Larger: fewer handoffs, slower to react. >= 0.
+  double handoff_margin = 1.0;
   /// balanced: weight of the battery term, capacity / charge - 1 + trip energy / charge, in
   /// periods of lost view: at 8 a robot at half charge yields to a full one that arrives up to
   /// eight periods later. Larger spreads the work more evenly at the price of longer trips; 0
@@ -81,14 +93,43 @@ struct SchedulerConfig {
   /// balanced: the longest look-ahead (s) when predicting where targets will be on arrival. >= 0;
   /// 0 turns prediction off.
   double max_prediction = 4.0;
+  /// balanced: the groups are kept for at least this long (s) after a change, and a change of the
+  /// camera count against the last one's direction for twice this long, unless a kept group's E
+  /// falls below threshold - hold_margin. Larger: calmer teams, slower to regroup. >= 0.
+  double hold_time = 5.0;
+  /// balanced: how far below the threshold a kept group may fall before it is regrouped anyway,
+  /// in [0, threshold].
+  double hold_margin = 0.1;
+  /// balanced: the longest time (s) an old camera keeps watching a target handed to a new one
+  /// (make before break). 0 breaks at once, as the paper does. >= 0.
+  double handover_time = 4.0;
+  /// balanced, more groups than robots: a target left out this long (s) is served before any
+  /// target that is not (until then the targets served keep their cameras); shorter rotates
+  /// more often, at more travel without a view. > 0.
+  double max_unserved = 10.0;
+  /// balanced: the evaluation a robot must have of a target (from where it stands) to count as
+  /// still seeing it during a handover, in [0, 1].
+  double handover_floor = 0.1;
 };
 
 /// @throws InputError naming the field and its value when a field is out of range.
 void Validate(const SchedulerConfig& config);
 
-/// What the scheduler remembers between steps: who observed whom. Plain value.
+/// A target being handed from one camera to another (make before break).
+struct Handover {
+  int from_robot = 0;    ///< the robot that observed it before
+  double elapsed = 0.0;  ///< time since the handover began (s)
+};
+
+/// What the scheduler remembers between decisions. Plain value.
 struct SchedulerMemory {
   std::map<int, int> observer_of_target;  ///< target id -> robot id of the last decision
+  std::vector<std::vector<int>> groups;   ///< balanced: the last decision's groups (target ids)
+  double since_change = 0.0;              ///< balanced: time since the groups last changed (s)
+  double since_count_change = 0.0;    ///< balanced: time since the camera count last changed (s)
+  int last_count_change = 0;          ///< balanced: +1 or -1, the direction of that change; 0 none
+  std::map<int, Handover> handovers;  ///< balanced: target id -> its handover in progress
+  std::map<int, double> unserved;     ///< balanced: target id -> time left out so far (s)
 };
 
 /// One camera's job.
@@ -100,6 +141,12 @@ struct Assignment {
   bool unique = true;            ///< whether the group's optimum is a single global maximum
   double distance = 0.0;         ///< straight-line distance from the robot to the goal (m)
   bool handoff = false;          ///< true when some target of the group changes observer
+  /// The goal is where the robot meets the group's moving optimum (balanced): it waits there
+  /// rather than following the group until the next decision.
+  bool meet = false;
+  /// Targets handed to another camera that this one keeps in view until the new camera has
+  /// them (balanced). Not part of its group; an assignment may hold only these.
+  std::vector<int> watching;
 };
 
 /// The decision of one step.
@@ -109,7 +156,8 @@ struct Decision {
   std::vector<int> depleted;                 ///< robots left out for an empty battery
   std::vector<std::vector<int>> unobserved;  ///< groups no robot was left for (target ids)
   std::vector<std::string> warnings;         ///< human-readable notes (more groups than robots)
-  int camera_count = 0;                      ///< number of groups the targets were split into
+  /// Cameras observing a group (assignments with targets; handovers' old cameras not counted).
+  int camera_count = 0;
 };
 
 /// The result of one step: the decision and the memory for the next step.
@@ -152,6 +200,10 @@ std::vector<TargetGroup> GroupTargets(const std::vector<Pose2>& targets,
 ScheduleResult Schedule(const std::vector<RobotState>& robots,
                         const std::vector<TargetEstimate>& targets, const Region& region,
                         const SchedulerConfig& config, const SchedulerMemory& memory = {});
+
+/// The earliest time (s) at which a robot at p_R moving at up to `speed` (m/s) can meet a point
+/// that starts at p_0 and moves at `velocity` (m/s), all in W; +infinity when it cannot.
+double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0, const Vector2& velocity);
 
 /// Minimum-cost assignment of rows to columns (Kuhn-Munkres, in the shortest augmenting path
 /// form of Jonker and Volgenant, 1987), for a rows x cols cost matrix (row-major) with

@@ -1,0 +1,350 @@
+// The balanced policy's stages beyond the paper's.
+
+#include "balanced.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "vantage/model/energy.h"
+
+namespace vantage {
+
+double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0,
+                     const Vector2& velocity) {
+  // |p_0 + velocity t - p_R| = speed t: a t^2 + b t + c = 0 with the smallest root t >= 0.
+  const Vector2 d = p_0 - p_R;
+  const double c = d.squaredNorm();
+  if (c <= 0.0) return 0.0;
+  const double a = velocity.squaredNorm() - speed * speed;
+  const double b = 2.0 * d.dot(velocity);
+  const double inf = std::numeric_limits<double>::infinity();
+  if (std::abs(a) < 1e-12) return b < 0.0 ? -c / b : inf;
+  const double discriminant = b * b - 4.0 * a * c;
+  if (discriminant < 0.0) return inf;
+  const double root = std::sqrt(discriminant);
+  const double t1 = (-b - root) / (2.0 * a);
+  const double t2 = (-b + root) / (2.0 * a);
+  double best = inf;
+  for (double t : {t1, t2}) {
+    if (t >= 0.0) best = std::min(best, t);
+  }
+  return best;
+}
+
+namespace balanced {
+namespace {
+
+std::vector<int> IdsOf(const std::vector<int>& members,
+                       const std::vector<TargetEstimate>& targets) {
+  std::vector<int> ids;
+  for (int m : members) ids.push_back(targets[m].id);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+std::vector<Pose2> PosesOf(const std::vector<int>& members,
+                           const std::vector<TargetEstimate>& targets) {
+  std::vector<Pose2> poses;
+  for (int m : members) poses.push_back(targets[m].pose);
+  return poses;
+}
+
+// The weight of a target in FitToTeam: the targets served now keep their cameras (a change
+// costs travel without a view), until a target left out for max_unserved overrides everything.
+double Weight(int id, const SchedulerConfig& config, const SchedulerMemory& memory) {
+  constexpr double kServedBonus = 0.5;
+  const auto it = memory.unserved.find(id);
+  if (it != memory.unserved.end() && it->second >= config.max_unserved - 1e-9) return 100.0;
+  return memory.observer_of_target.count(id) > 0 ? 1.0 + kServedBonus : 1.0;
+}
+
+// The weighted sum of the members' evaluations from the group's optimum; -1 when no position
+// sees them all.
+double GroupValue(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
+                  const Region& region, const SchedulerConfig& config,
+                  const SchedulerMemory& memory) {
+  if (group.placement.value <= 0.0) return -1.0;
+  double sum = 0.0;
+  for (int m : group.members) {
+    sum += Weight(targets[m].id, config, memory) *
+           EvaluateInRegion(group.placement.p_WC, {targets[m].pose}, config.evaluation, region);
+  }
+  return sum;
+}
+
+Vector2 MeanVelocity(const TargetGroup& group, const std::vector<TargetEstimate>& targets) {
+  Vector2 velocity = Vector2::Zero();
+  for (int m : group.members) velocity += targets[m].velocity;
+  return velocity / static_cast<double>(std::max<size_t>(group.members.size(), 1));
+}
+
+// The members' poses `t` seconds ahead at their estimated velocities (a prediction that leaves
+// the free region keeps the present position).
+std::vector<Pose2> PredictedPoses(const TargetGroup& group,
+                                  const std::vector<TargetEstimate>& targets, double t,
+                                  const Region& region) {
+  std::vector<Pose2> poses;
+  for (int m : group.members) {
+    Pose2 p = targets[m].pose;
+    const Vector2 ahead = p.position() + t * targets[m].velocity;
+    if (IsFree(region, ahead)) {
+      p.x = ahead.x();
+      p.y = ahead.y();
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+// The first time (s) the robot, driving at full speed toward the group's optimum moving with
+// the group, stands where it sees the (predicted) group at a good view: the threshold, or nine
+// tenths of what the optimum offers when that is less. Sampled every kGoodViewStep up to the
+// intercept (at most kGoodViewHorizon); +infinity when none is found.
+double GoodViewTime(const RobotState& robot, const TargetGroup& group,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
+                    const SchedulerConfig& config) {
+  constexpr double kGoodViewStep = 0.25;
+  constexpr double kGoodViewHorizon = 12.0;
+  const double good = std::min(config.threshold, 0.9 * group.placement.value);
+  const Vector2 velocity = MeanVelocity(group, targets);
+  const double intercept =
+      InterceptTime(robot.pose.position(), robot.max_speed, group.placement.p_WC, velocity);
+  const double horizon = std::min(kGoodViewHorizon, intercept);
+  for (double t = 0.0; t <= horizon + 1e-9; t += kGoodViewStep) {
+    const Vector2 optimum = group.placement.p_WC + t * velocity;
+    const Vector2 to = optimum - robot.pose.position();
+    const double reach = std::min(robot.max_speed * t, to.norm());
+    const Vector2 at =
+        to.norm() > 0.0 ? Vector2(robot.pose.position() + reach * to.normalized()) : optimum;
+    if (EvaluateInRegion(at, PredictedPoses(group, targets, t, region), config.evaluation,
+                         region) >= good) {
+      return t;
+    }
+  }
+  return intercept;
+}
+
+}  // namespace
+
+std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
+                                    const std::vector<TargetEstimate>& targets, int robots,
+                                    const Region& region, const SchedulerConfig& config,
+                                    const SchedulerMemory& memory) {
+  if (memory.groups.empty() || config.hold_time <= 0.0) return groups;
+  std::vector<std::vector<int>> now;
+  for (const TargetGroup& g : groups) now.push_back(IdsOf(g.members, targets));
+  std::sort(now.begin(), now.end());
+  if (now == memory.groups) return groups;
+  // Held only over the same targets, and only while the team can serve every kept group.
+  std::set<int> ids_now, ids_before;
+  for (const TargetEstimate& t : targets) ids_now.insert(t.id);
+  for (const auto& g : memory.groups) ids_before.insert(g.begin(), g.end());
+  if (ids_now != ids_before || static_cast<int>(memory.groups.size()) > robots) return groups;
+  const int change = static_cast<int>(groups.size()) - static_cast<int>(memory.groups.size());
+  const bool reversal = change != 0 && memory.last_count_change != 0 &&
+                        (change > 0 ? 1 : -1) != memory.last_count_change;
+  const bool held = memory.since_change < config.hold_time - 1e-9 ||
+                    (reversal && memory.since_count_change < 2.0 * config.hold_time - 1e-9);
+  if (!held) return groups;
+  std::vector<TargetGroup> kept;
+  for (const std::vector<int>& ids : memory.groups) {
+    TargetGroup g;
+    for (size_t k = 0; k < targets.size(); ++k) {
+      if (std::binary_search(ids.begin(), ids.end(), targets[k].id)) {
+        g.members.push_back(static_cast<int>(k));
+      }
+    }
+    g.placement =
+        OptimalPlacement(PosesOf(g.members, targets), config.evaluation, region, config.placement);
+    if (g.placement.value < config.threshold - config.hold_margin) return groups;
+    kept.push_back(std::move(g));
+  }
+  return kept;
+}
+
+std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
+                                   const std::vector<TargetEstimate>& targets, int robots,
+                                   const Region& region, const SchedulerConfig& config,
+                                   const SchedulerMemory& memory) {
+  std::vector<double> value;
+  for (const TargetGroup& g : groups) {
+    value.push_back(GroupValue(g, targets, region, config, memory));
+  }
+  while (static_cast<int>(groups.size()) > std::max(robots, 0)) {
+    // The merge whose camera sees its members better than either group's camera sees its own:
+    // with fewer robots than groups one of them would go without.
+    double best_gain = 0.0;
+    size_t best_g = 0;
+    size_t best_h = 0;
+    TargetGroup best_union;
+    double best_union_value = 0.0;
+    for (size_t g = 0; g < groups.size(); ++g) {
+      for (size_t h = g + 1; h < groups.size(); ++h) {
+        TargetGroup u;
+        std::merge(groups[g].members.begin(), groups[g].members.end(), groups[h].members.begin(),
+                   groups[h].members.end(), std::back_inserter(u.members));
+        u.placement = OptimalPlacement(PosesOf(u.members, targets), config.evaluation, region,
+                                       config.placement);
+        const double merged = GroupValue(u, targets, region, config, memory);
+        const double gain = merged - std::max(value[g], value[h]);
+        if (gain > best_gain) {
+          best_gain = gain;
+          best_g = g;
+          best_h = h;
+          best_union = std::move(u);
+          best_union_value = merged;
+        }
+      }
+    }
+    if (best_gain <= 0.0) break;
+    groups[best_g] = std::move(best_union);
+    value[best_g] = best_union_value;
+    groups.erase(groups.begin() + static_cast<long>(best_h));
+    value.erase(value.begin() + static_cast<long>(best_h));
+  }
+  return groups;
+}
+
+double ServeBenefit(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
+                    const Region& region, const SchedulerConfig& config,
+                    const SchedulerMemory& memory) {
+  return std::max(GroupValue(group, targets, region, config, memory), 0.0) * config.max_unserved /
+         config.period;
+}
+
+double ArrivalTime(const RobotState& robot, const TargetGroup& group,
+                   const std::vector<TargetEstimate>& targets) {
+  return InterceptTime(robot.pose.position(), robot.max_speed, group.placement.p_WC,
+                       MeanVelocity(group, targets));
+}
+
+double InterceptCost(const RobotState& robot, const TargetGroup& group,
+                     const std::vector<TargetEstimate>& targets, const Region& region,
+                     bool incumbent, const SchedulerConfig& config) {
+  // A robot that cannot catch up ranks after every robot that can, by distance: this many
+  // seconds are added to its straight-line travel time.
+  constexpr double kCannotCatchUp = 30.0;
+  constexpr double kUnreachableCost = 1e12;
+  constexpr double kMaxBatteryTerm = 1e6;
+  const double distance = (robot.pose.position() - group.placement.p_WC).norm();
+  const double intercept = ArrivalTime(robot, group, targets);
+  const double travel = std::isfinite(intercept) ? robot.max_speed * intercept : distance;
+  const double trip_energy =
+      EnergyDrawn(robot.energy, travel, 0.0, travel / robot.max_speed, /*camera_on=*/true);
+  if (trip_energy >= robot.charge) return kUnreachableCost + distance;
+  double arrival = GoodViewTime(robot, group, targets, region, config);
+  if (!std::isfinite(arrival)) arrival = distance / robot.max_speed + kCannotCatchUp;
+  const double lost_view = group.placement.value * arrival / config.period;
+  const double battery = std::min(
+      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
+  return lost_view + config.battery_weight * battery +
+         (incumbent ? 0.0 : config.handoff_margin / config.period);
+}
+
+void MakeBeforeBreak(const std::vector<RobotState>& robots,
+                     const std::vector<TargetEstimate>& targets, const Region& region,
+                     const SchedulerConfig& config, const SchedulerMemory& memory,
+                     Decision& decision, SchedulerMemory& next) {
+  next.handovers.clear();
+  if (config.handover_time <= 0.0) return;
+  auto robot_of = [&](int id) -> const RobotState* {
+    for (const RobotState& r : robots) {
+      if (r.id == id && r.charge > 0.0) return &r;
+    }
+    return nullptr;
+  };
+  auto value_from = [&](const RobotState& r, const Pose2& target) {
+    return EvaluateInRegion(r.pose.position(), {target}, config.evaluation, region);
+  };
+  const std::vector<Assignment> assigned = decision.assignments;
+  for (const Assignment& a : assigned) {
+    for (int id : a.target_ids) {
+      // A handover in progress goes on; a new one starts when the observer changes.
+      int from_id = 0;
+      double elapsed = 0.0;
+      const auto ongoing = memory.handovers.find(id);
+      const auto old = memory.observer_of_target.find(id);
+      if (ongoing != memory.handovers.end() && ongoing->second.from_robot != a.robot_id &&
+          old != memory.observer_of_target.end() && old->second == a.robot_id) {
+        from_id = ongoing->second.from_robot;
+        elapsed = ongoing->second.elapsed;
+      } else if (old != memory.observer_of_target.end() && old->second != a.robot_id) {
+        from_id = old->second;
+      } else {
+        continue;
+      }
+      const RobotState* from = robot_of(from_id);
+      const RobotState* to = robot_of(a.robot_id);
+      if (from == nullptr || to == nullptr || elapsed >= config.handover_time) continue;
+      const Pose2* pose = nullptr;
+      for (const TargetEstimate& t : targets) {
+        if (t.id == id) pose = &t.pose;
+      }
+      const double e_from = value_from(*from, *pose);
+      if (e_from < config.handover_floor || value_from(*to, *pose) >= e_from) continue;
+      // The old camera keeps the target: alone where it stands when it has nothing else, or
+      // together with its new group when one position still sees both.
+      auto job = std::find_if(decision.assignments.begin(), decision.assignments.end(),
+                              [&](const Assignment& b) { return b.robot_id == from->id; });
+      if (job == decision.assignments.end()) {
+        Assignment watch;
+        watch.robot_id = from->id;
+        watch.watching = {id};
+        watch.goal = {from->pose.x, from->pose.y, AimAngle(from->pose.position(), pose->position())};
+        watch.predicted_value = e_from;
+        decision.assignments.push_back(watch);
+        decision.released.erase(
+            std::remove(decision.released.begin(), decision.released.end(), from->id),
+            decision.released.end());
+      } else {
+        std::vector<Pose2> both;
+        for (const TargetEstimate& t : targets) {
+          const bool mine = std::count(job->target_ids.begin(), job->target_ids.end(), t.id) > 0 ||
+                            std::count(job->watching.begin(), job->watching.end(), t.id) > 0;
+          if (mine || t.id == id) both.push_back(t.pose);
+        }
+        const Placement p = OptimalPlacement(both, config.evaluation, region, config.placement);
+        if (p.value < config.handover_floor) continue;  // its new group comes first: break
+        job->goal = {p.p_WC.x(), p.p_WC.y(), p.aim};
+        job->distance = (from->pose.position() - p.p_WC).norm();
+        job->watching.push_back(id);
+        std::sort(job->watching.begin(), job->watching.end());
+      }
+      next.handovers[id] = Handover{from->id, elapsed + config.period};
+    }
+  }
+}
+
+void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>& targets,
+                    const SchedulerConfig& config, const SchedulerMemory& memory,
+                    SchedulerMemory& next) {
+  std::vector<std::vector<int>> groups;
+  std::set<int> served;
+  for (const Assignment& a : decision.assignments) {
+    if (a.target_ids.empty()) continue;
+    groups.push_back(a.target_ids);
+    served.insert(a.target_ids.begin(), a.target_ids.end());
+  }
+  std::sort(groups.begin(), groups.end());
+  const int change = static_cast<int>(groups.size()) - static_cast<int>(memory.groups.size());
+  next.groups = groups;
+  next.since_change = groups == memory.groups ? memory.since_change + config.period : 0.0;
+  if (change != 0 && !memory.groups.empty()) {
+    next.since_count_change = 0.0;
+    next.last_count_change = change > 0 ? 1 : -1;
+  } else {
+    next.since_count_change = memory.since_count_change + config.period;
+    next.last_count_change = memory.last_count_change;
+  }
+  next.unserved.clear();
+  for (const TargetEstimate& t : targets) {
+    if (served.count(t.id) > 0) continue;
+    const auto it = memory.unserved.find(t.id);
+    next.unserved[t.id] = (it == memory.unserved.end() ? 0.0 : it->second) + config.period;
+  }
+}
+
+}  // namespace balanced
+}  // namespace vantage

@@ -1,0 +1,58 @@
+#pragma once
+
+// The balanced policy's stages beyond the paper's (vantage/schedule/scheduler.h): holding the
+// groups, fitting them to the team, the intercept cost and make before break. Internal to the
+// schedule module.
+
+#include <vector>
+
+#include "vantage/schedule/scheduler.h"
+
+namespace vantage::balanced {
+
+// The groups to use: the last decision's groups on the current estimates while they are held
+// (SchedulerConfig::hold_time) and still good enough, else `groups`.
+std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
+                                    const std::vector<TargetEstimate>& targets, int robots,
+                                    const Region& region, const SchedulerConfig& config,
+                                    const SchedulerMemory& memory);
+
+// With more groups than `robots`: merges groups while one camera sees a merged group better (in
+// summed, weighted E) than either group's camera sees its own. The assignment leaves out what
+// is still too many (ServeBenefit).
+std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
+                                   const std::vector<TargetEstimate>& targets, int robots,
+                                   const Region& region, const SchedulerConfig& config,
+                                   const SchedulerMemory& memory);
+
+// What serving `group` is worth over max_unserved, in periods of full view: its members' E from
+// its optimum, each weighted (the targets served keep their cameras; a target left out for
+// max_unserved outweighs the rest). With more groups than robots the assignment subtracts it
+// from the cost, so the robots serve what is worth most for its travel.
+double ServeBenefit(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
+                    const Region& region, const SchedulerConfig& config,
+                    const SchedulerMemory& memory);
+
+// When robot `robot` can be at a good view of `group` (s): its intercept of the group's optimum
+// moving with the group's mean velocity; +infinity when it cannot catch up.
+double ArrivalTime(const RobotState& robot, const TargetGroup& group,
+                   const std::vector<TargetEstimate>& targets);
+
+// The cost of `robot` taking `group`, in periods of lost full view (see Schedule).
+double InterceptCost(const RobotState& robot, const TargetGroup& group,
+                     const std::vector<TargetEstimate>& targets, const Region& region,
+                     bool incumbent, const SchedulerConfig& config);
+
+// Make before break: targets handed to a new camera stay on their old camera's watch list while
+// it still sees them better. Updates `decision` and the handovers of `next`.
+void MakeBeforeBreak(const std::vector<RobotState>& robots,
+                     const std::vector<TargetEstimate>& targets, const Region& region,
+                     const SchedulerConfig& config, const SchedulerMemory& memory,
+                     Decision& decision, SchedulerMemory& next);
+
+// The memory of the groups, the camera count and the targets left out after `decision`.
+void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>& targets,
+                    const SchedulerConfig& config, const SchedulerMemory& memory,
+                    SchedulerMemory& next);
+
+}  // namespace vantage::balanced
