@@ -144,6 +144,7 @@ TargetState StartTarget(const TargetSpec& spec, std::uint32_t seed) {
   }
   t.X_WG = {tr.start.x(), tr.start.y(), Facing(tr, t.velocity, 0.0)};
   t.present = tr.enter_time <= 0.0;
+  if (!t.present) t.velocity = Vector2::Zero();  // it waits, facing the way it will walk in
   return t;
 }
 

@@ -131,5 +131,39 @@ TEST(TagCornersInTagTest, LibapriltagOrder) {
   ExpectVector(c[3], Eigen::Vector3d(-0.1, -0.1, 0.0));
 }
 
+TEST(FootprintTest, BoxRotatedByItsFacing) {
+  // 0.3 m along G's x, 0.5 m along G's y, facing +y: in W it spans x in [0.75, 1.25] and
+  // y in [1.85, 2.15].
+  const TargetBody box = Box(0.3, 0.5);
+  const Pose2 X_WG{1.0, 2.0, M_PI / 2};
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.0, 2.0)), 0.0, kTol);
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.1, 2.1)), 0.0, kTol);
+  // Inside only because the box is turned: unturned it would be 0.05 m beyond the front.
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.2, 2.0)), 0.0, kTol);
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.75, 2.0)), 0.5, kTol);   // off its side
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.0, 2.55)), 0.4, kTol);   // ahead of it
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.0, 1.45)), 0.4, kTol);   // behind it
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(1.55, 2.55)), 0.5, kTol);  // 0.3, 0.4 corner
+  EXPECT_NEAR(FootprintDistance(box, X_WG, Vector2(0.45, 1.45)), 0.5, kTol);
+  // Facing +x the same point off the side is 0.6 m from its front face.
+  EXPECT_NEAR(FootprintDistance(box, Pose2{1.0, 2.0, 0.0}, Vector2(1.75, 2.0)), 0.6, kTol);
+  EXPECT_NEAR(FootprintRadius(box), 0.5 * std::sqrt(0.3 * 0.3 + 0.5 * 0.5), kTol);
+}
+
+TEST(FootprintTest, CylinderIsADiscWhateverItsFacing) {
+  TargetBody cylinder;
+  cylinder.shape = BodyShape::kCylinder;
+  cylinder.length = 3.0;  // unused by a cylinder
+  cylinder.width = 0.5;   // radius 0.25
+  for (double phi : {0.0, 1.0, -2.5}) {
+    const Pose2 X_WG{-1.0, 0.5, phi};
+    EXPECT_NEAR(FootprintDistance(cylinder, X_WG, Vector2(-1.0, 0.5)), 0.0, kTol);
+    EXPECT_NEAR(FootprintDistance(cylinder, X_WG, Vector2(-1.2, 0.5)), 0.0, kTol);
+    EXPECT_NEAR(FootprintDistance(cylinder, X_WG, Vector2(-1.0 + 0.6, 0.5 + 0.8)), 0.75, kTol);
+    EXPECT_NEAR(FootprintDistance(cylinder, X_WG, Vector2(-1.0, 0.5 - 0.3)), 0.05, kTol);
+  }
+  EXPECT_NEAR(FootprintRadius(cylinder), 0.25, kTol);
+}
+
 }  // namespace
 }  // namespace vantage

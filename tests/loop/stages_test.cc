@@ -241,6 +241,153 @@ TEST(StagesTest, StepIsAFunctionOfItsState) {
   EXPECT_NEAR(a.record.time - a.record.time_before, setup.dt, 1e-12);
 }
 
+// An 8 m x 6 m room with a door in its left wall (y in [2, 4]): target 1 stands still, target 2
+// enters through the door at 2 s, target 3 walks out through it at 2.04 s. Robot 1, closest to
+// target 1's optimum (4, 4), has a 3 J battery.
+LoopSetup DoorRoom() {
+  const Scenario scenario = ParseScenario(
+      "region:\n"
+      "  boundary: [[0, 0], [8, 0], [8, 6], [0, 6]]\n"
+      "  entrances:\n"
+      "    - [[0, 2], [0, 4]]\n"
+      "camera: {width: 640, height: 480, fx: 600, fy: 600}\n"
+      "parameters: {period: 0.5, rate: 10, duration: 6, seed: 1}\n"
+      "targets:\n"
+      "  - {id: 1, tags: {front: 0}, facing: 1.5707963267948966,\n"
+      "     trajectory: {type: constant_velocity, start: [4, 2], velocity: [0, 0]}}\n"
+      "  - {id: 2, tags: {front: 1},\n"
+      "     trajectory: {type: constant_velocity, start: [0, 3], velocity: [0.3, 0],\n"
+      "                  enter_time: 2}}\n"
+      "  - {id: 3, tags: {front: 2},\n"
+      "     trajectory: {type: constant_velocity, start: [1.02, 3.2], velocity: [-0.5, 0]}}\n"
+      "robots:\n"
+      "  - {id: 1, start: [4, 5, -1.5707963267948966], battery: {charge: 3}}\n"
+      "  - {id: 2, start: [7, 5, -1.5707963267948966]}\n",
+      "door_room.yaml");
+  LoopConfig config;
+  config.oracle = true;
+  return MakeLoopSetup(scenario, config);
+}
+
+int CountEvents(const std::vector<LoopEvent>& events, const std::string& kind) {
+  int n = 0;
+  for (const LoopEvent& e : events) n += e.kind == kind ? 1 : 0;
+  return n;
+}
+
+TEST(StagesTest, TargetsEnterAndLeaveAndABatteryRunsOut) {
+  const LoopSetup setup = DoorRoom();
+  Perception perception(setup, /*render=*/false);
+  LoopState state = StartLoop(setup);
+  std::vector<LoopEvent> events;
+  std::vector<StepRecord> records;
+  while (!Finished(setup, state)) {
+    StepResult result = Step(setup, perception, state);
+    for (const sim::RobotWorldState& r : result.record.world.robots) {
+      ASSERT_GE(r.charge, 0.0) << "robot " << r.id << " at t = " << result.record.time;
+    }
+    events.insert(events.end(), result.record.events.begin(), result.record.events.end());
+    records.push_back(std::move(result.record));
+    state = std::move(result.next);
+  }
+  ASSERT_EQ(records.size(), 60u);
+
+  // Target 2 enters once, at 2 s (within a step).
+  ASSERT_EQ(CountEvents(events, "target_entered"), 1);
+  ASSERT_EQ(CountEvents(events, "target_left"), 1);
+  for (const LoopEvent& e : events) {
+    if (e.kind == "target_entered") {
+      EXPECT_THAT(e.targets, ::testing::ElementsAre(2));
+      EXPECT_NEAR(e.time, 2.0, setup.dt + 1e-9);
+      EXPECT_GE(e.time, 2.0 - 1e-9);
+    }
+    if (e.kind == "target_left") {
+      EXPECT_THAT(e.targets, ::testing::ElementsAre(3));
+      EXPECT_NEAR(e.time, 2.04, setup.dt + 1e-9);
+      EXPECT_GE(e.time, 2.04);
+    }
+  }
+  for (const StepRecord& r : records) {
+    ASSERT_EQ(r.sample.target_present.size(), 3u);
+    EXPECT_TRUE(r.sample.target_present[0]);
+    EXPECT_EQ(r.sample.target_present[1], r.time >= 2.0 - 1e-9) << "t = " << r.time;
+    EXPECT_EQ(r.sample.target_present[2], r.time < 2.04) << "t = " << r.time;
+    // A decision never names a target that was absent when it was made.
+    if (!r.decided_now) continue;
+    for (const Assignment& a : r.decision.assignments) {
+      for (int id : a.target_ids) {
+        if (id == 2) {
+          EXPECT_GE(r.time_before, 2.0 - 1e-9) << "t = " << r.time;
+        }
+        if (id == 3) {
+          EXPECT_LT(r.time_before, 2.04) << "t = " << r.time;
+        }
+      }
+    }
+  }
+
+  // Robot 1 runs out once, at exactly 0 J, and is replaced in the next step, not the next period.
+  ASSERT_EQ(CountEvents(events, "depleted"), 1);
+  size_t empty_step = records.size();
+  for (size_t k = 0; k < records.size(); ++k) {
+    for (const LoopEvent& e : records[k].events) {
+      if (e.kind == "depleted") {
+        EXPECT_EQ(e.robot_id, 1);
+        empty_step = k;
+      }
+    }
+  }
+  ASSERT_LT(empty_step + 1, records.size());
+  EXPECT_EQ(records[empty_step].world.robots[0].charge, 0.0);
+  EXPECT_NEAR(records[empty_step].world.robots[0].energy, 3.0, 1e-9);
+  ASSERT_NE(AssignmentOf(records[empty_step].decision, 1), nullptr);  // it was working
+  const StepRecord& after = records[empty_step + 1];
+  EXPECT_TRUE(after.decided_now);
+  EXPECT_EQ(AssignmentOf(after.decision, 1), nullptr);
+  EXPECT_THAT(after.decision.depleted, ::testing::ElementsAre(1));
+  const Vector2 stopped = records[empty_step].world.robots[0].base.position();
+  for (size_t k = empty_step; k < records.size(); ++k) {
+    EXPECT_EQ(records[k].world.robots[0].charge, 0.0);
+    EXPECT_EQ(records[k].world.robots[0].base.position(), stopped);
+  }
+}
+
+TEST(StagesTest, MeasureReportsContactWithAPresentTargetsBody) {
+  const LoopSetup setup = DoorRoom();  // robot_radius 0.3 m
+  const LoopState state = StartLoop(setup);
+  // Target 1 is a 0.3 m x 0.5 m box at (4, 2) facing +y: in W, x in [3.75, 4.25], y in
+  // [1.85, 2.15].
+  auto contacts = [&](const Vector2& robot1, const Vector2& robot2) {
+    sim::WorldState after = state.world;
+    after.time = setup.dt;
+    after.robots[0].base.x = robot1.x();
+    after.robots[0].base.y = robot1.y();
+    after.robots[1].base.x = robot2.x();
+    after.robots[1].base.y = robot2.y();
+    std::vector<sim::RobotCommand> commands(2);
+    commands[0].robot_id = 1;
+    commands[1].robot_id = 2;
+    const MeasureOutput out =
+        Measure(setup, state, after, sim::MakeGroundTruth(setup.scenario, state.world),
+                sim::MakeGroundTruth(setup.scenario, after), Decision{}, {}, commands, 0);
+    std::vector<LoopEvent> found;
+    for (const LoopEvent& e : out.events) {
+      if (e.kind == "contact") found.push_back(e);
+    }
+    return found;
+  };
+  // 0.25 m in front of the box (its centre 0.4 m away): a contact with target 1.
+  const std::vector<LoopEvent> front = contacts({4.0, 2.4}, {7.0, 5.0});
+  ASSERT_EQ(front.size(), 1u);
+  EXPECT_EQ(front[0].robot_id, 1);
+  EXPECT_THAT(front[0].targets, ::testing::ElementsAre(1));
+  EXPECT_NEAR(front[0].time, setup.dt, 1e-12);
+  // 0.35 m beside it (but 0.6 m from its centre) is clear; so is standing on the door where the
+  // absent target 2 waits to enter.
+  EXPECT_TRUE(contacts({4.6, 2.0}, {7.0, 5.0}).empty());
+  EXPECT_TRUE(contacts({4.0, 2.5}, {0.1, 3.0}).empty());
+}
+
 TEST(StagesTest, SetupRejectsWhatTheLoopCannotRun) {
   Scenario scenario = LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml");
   EXPECT_THROW(MakeLoopSetup(scenario, {}, 0.0), InputError);

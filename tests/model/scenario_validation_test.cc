@@ -77,6 +77,13 @@ TEST(ScenarioValidationTest, EachProblemIsNamedByItsKey) {
   s = Valid();
   s.targets[0].body.tags.clear();
   EXPECT_THAT(ProblemsOf(s), HasSubstr("targets[0].body.tags: is empty"));
+  s = Valid();
+  s.targets[0].trajectory.enter_time = -0.5;
+  EXPECT_THAT(ProblemsOf(s),
+              HasSubstr("targets[0].trajectory.enter_time: is -0.5 s, expected >= 0"));
+  s = Valid();
+  s.targets[0].trajectory.enter_time = 3.0;  // entering later is fine
+  EXPECT_EQ(ProblemsOf(s), "");
 }
 
 TEST(ScenarioValidationTest, EveryProblemAtOnceAfterTheSource) {

@@ -255,6 +255,146 @@ TEST(WorldTargetTest, RandomWithManoeuvreZeroIsAStraightLine) {
   EXPECT_NEAR(w.targets[0].X_WG.theta, 0.3, 1e-15);  // faces its heading
 }
 
+// A 10 m x 10 m room without obstacles and a door in the middle of each of its left and right
+// walls, for targets that enter and leave.
+Scenario DoorRoom(const std::string& targets) {
+  return ParseScenario(
+      "region:\n"
+      "  boundary: [[-5, -5], [5, -5], [5, 5], [-5, 5]]\n"
+      "  entrances:\n"
+      "    - [[-5, -1], [-5, 1]]\n"
+      "    - [[5, -1], [5, 1]]\n"
+      "parameters: {rate: 10, duration: 20, seed: 3}\n"
+      "targets:\n" +
+          targets,
+      "door_room.yaml");
+}
+
+TEST(WorldTargetTest, EnterTimeKeepsATargetAbsentThenStartsItsMotion) {
+  const Scenario s = DoorRoom(
+      "  - {id: 7, tags: {front: 0}, trajectory: {type: constant_velocity, start: [-5, 0], "
+      "velocity: [0.5, 0.25], enter_time: 2}}\n");
+  ASSERT_EQ(s.targets[0].trajectory.enter_time, 2.0);
+  const Vector2 start(-5.0, 0.0);  // on the left door
+  const Vector2 v(0.5, 0.25);
+  EXPECT_FALSE(StartWorld(s).targets[0].present);
+  for (double t : {0.1, 1.0, 1.9}) {
+    const WorldState w = WorldAt(s, t);
+    const TargetState& target = w.targets[0];
+    EXPECT_FALSE(target.present) << "t = " << t;
+    EXPECT_FALSE(target.left) << "t = " << t;
+    // It waits, standing still, where it will enter.
+    EXPECT_EQ(target.X_WG.x, start.x()) << "t = " << t;
+    EXPECT_EQ(target.X_WG.y, start.y()) << "t = " << t;
+    EXPECT_EQ(target.velocity.norm(), 0.0) << "t = " << t;
+    EXPECT_FALSE(MakeGroundTruth(s, w).targets[0].present) << "t = " << t;
+    EXPECT_TRUE(MakeRenderScene(s, w).targets.empty()) << "t = " << t;
+  }
+  // From 2 s it moves with the time since entering: start + v (t - 2), exactly.
+  for (double t : {2.0, 2.1, 3.5, 10.0, 19.0}) {
+    const WorldState w = WorldAt(s, t);
+    const TargetState& target = w.targets[0];
+    EXPECT_TRUE(target.present) << "t = " << t;
+    const Vector2 expected = start + (w.time - 2.0) * v;
+    EXPECT_NEAR(target.X_WG.x, expected.x(), 1e-12) << "t = " << t;
+    EXPECT_NEAR(target.X_WG.y, expected.y(), 1e-12) << "t = " << t;
+    EXPECT_NEAR(target.X_WG.theta, std::atan2(0.25, 0.5), 1e-12) << "t = " << t;
+    EXPECT_TRUE(MakeGroundTruth(s, w).targets[0].present) << "t = " << t;
+    const RenderScene scene = MakeRenderScene(s, w);
+    ASSERT_EQ(scene.targets.size(), 1u) << "t = " << t;
+    EXPECT_EQ(scene.targets[0].id, 7);
+  }
+  // A step that straddles the entry (1.95 s to 2.25 s) moves it only for the 0.25 s after it.
+  const auto [after, truth] = StepWorld(StepWorld(WorldAt(s, 1.9), s, {}, 0.05).first, s, {}, 0.3);
+  EXPECT_NEAR(after.time, 2.25, 1e-12);
+  EXPECT_TRUE(after.targets[0].present);
+  EXPECT_TRUE(truth.targets[0].present);
+  EXPECT_NEAR(after.targets[0].X_WG.x, start.x() + 0.25 * v.x(), 1e-12);
+  EXPECT_NEAR(after.targets[0].X_WG.y, start.y() + 0.25 * v.y(), 1e-12);
+}
+
+TEST(WorldTargetTest, WaypointsStartTheirFirstLegAtEnterTime) {
+  // 2 m right at 1 m/s from 3 s: at 4 s half way, from 5 s stopped at the point.
+  const Scenario s = DoorRoom(
+      "  - {id: 7, tags: {front: 0}, trajectory: {type: waypoints, start: [-5, 0], "
+      "points: [[-3, 0]], speed: 1, enter_time: 3}}\n");
+  const WorldState waiting = WorldAt(s, 2.9);
+  EXPECT_FALSE(waiting.targets[0].present);
+  EXPECT_EQ(waiting.targets[0].X_WG.x, -5.0);
+  EXPECT_EQ(waiting.targets[0].leg, 0);
+  const WorldState at4 = WorldAt(s, 4.0);
+  EXPECT_TRUE(at4.targets[0].present);
+  EXPECT_NEAR(at4.targets[0].X_WG.x, -4.0, 1e-9);
+  const WorldState at8 = WorldAt(s, 8.0);
+  EXPECT_TRUE(at8.targets[0].present);
+  EXPECT_NEAR(at8.targets[0].X_WG.x, -3.0, 1e-12);
+  EXPECT_EQ(at8.targets[0].leg, 1);
+}
+
+TEST(WorldTargetTest, ATargetThatWalksOutThroughADoorIsGoneForGood) {
+  // Reaches the right door (x = 5) at t = 2.96 s and is outside from the step after, at 3 s.
+  const Scenario s = DoorRoom(
+      "  - {id: 7, tags: {front: 0}, trajectory: {type: constant_velocity, start: [3.52, 0.5], "
+      "velocity: [0.5, 0]}}\n"
+      "  - {id: 8, tags: {front: 1}, trajectory: {type: constant_velocity, start: [0, -3], "
+      "velocity: [0, 0.1]}}\n");
+  WorldState w = StartWorld(s);
+  ASSERT_TRUE(w.targets[0].present);
+  bool gone = false;
+  Pose2 where_left;
+  for (int k = 1; k <= 200; ++k) {  // to t = 20 s
+    w = StepWorld(w, s, {}, 0.1).first;
+    const TargetState& target = w.targets[0];
+    if (3.52 + 0.5 * w.time <= 5.0) {
+      ASSERT_TRUE(target.present) << "t = " << w.time;
+      EXPECT_NEAR(target.X_WG.x, 3.52 + 0.5 * w.time, 1e-12) << "t = " << w.time;
+      continue;
+    }
+    ASSERT_FALSE(target.present) << "t = " << w.time;
+    ASSERT_TRUE(target.left) << "t = " << w.time;
+    EXPECT_EQ(target.velocity.norm(), 0.0) << "t = " << w.time;
+    if (!gone) {
+      gone = true;
+      where_left = target.X_WG;
+      EXPECT_NEAR(w.time, 3.0, 1e-9);  // the first step that ends outside
+    }
+    // It stands where it left and does not come back.
+    EXPECT_EQ(target.X_WG.x, where_left.x) << "t = " << w.time;
+    EXPECT_EQ(target.X_WG.y, where_left.y) << "t = " << w.time;
+    EXPECT_FALSE(MakeGroundTruth(s, w).targets[0].present) << "t = " << w.time;
+    // The other target is unaffected and still drawn; the one that left is not.
+    const RenderScene scene = MakeRenderScene(s, w);
+    ASSERT_EQ(scene.targets.size(), 1u) << "t = " << w.time;
+    EXPECT_EQ(scene.targets[0].id, 8);
+  }
+  EXPECT_TRUE(gone);
+  EXPECT_TRUE(w.targets[1].present);
+  EXPECT_NEAR(w.targets[1].X_WG.y, -3.0 + 0.1 * 20.0, 1e-9);
+  EXPECT_FALSE(WorldAt(s, 15.0).targets[0].present);
+}
+
+TEST(WorldTargetTest, AWaypointsTargetLeavesThroughADoorOnItsLastLeg) {
+  // (0, 0) -> (4, 0.5) -> (6, 0.5) at 1 m/s: the last leg crosses the right door at x = 5,
+  // 1 m after the corner.
+  const Scenario s = DoorRoom(
+      "  - {id: 7, tags: {front: 0}, trajectory: {type: waypoints, start: [0, 0], "
+      "points: [[4, 0.5], [6, 0.5]], speed: 1}}\n");
+  const double at_door = std::hypot(4.0, 0.5) + 1.0;  // 5.03 s
+  const double last_inside = std::floor(at_door * 10.0) / 10.0;
+  const WorldState before = WorldAt(s, last_inside);
+  EXPECT_TRUE(before.targets[0].present);
+  EXPECT_LE(before.targets[0].X_WG.x, 5.0);
+  const WorldState after = WorldAt(s, last_inside + 0.1);
+  EXPECT_FALSE(after.targets[0].present);
+  EXPECT_TRUE(after.targets[0].left);
+  EXPECT_GT(after.targets[0].X_WG.x, 5.0);
+  const WorldState end = WorldAt(s, 20.0);
+  EXPECT_FALSE(end.targets[0].present);
+  EXPECT_TRUE(end.targets[0].left);
+  EXPECT_EQ(end.targets[0].X_WG.x, after.targets[0].X_WG.x);  // stands where it left
+  EXPECT_TRUE(MakeRenderScene(s, end).targets.empty());
+}
+
 // --- Robots --------------------------------------------------------------------------------
 
 TEST(WorldRobotTest, StartsAtRestWithFullCharge) {
@@ -463,6 +603,40 @@ TEST(WorldRobotTest, EmptyBatteryCannotMove) {
   v = StepMany(v, low, {Velocity(0.5, 0.0)}, 0.1, 5);
   EXPECT_EQ(v.robots[0].base.x, x);
   EXPECT_NEAR(v.robots[0].energy, 2.0 - v.robots[0].charge, 1e-12);
+}
+
+TEST(WorldRobotTest, TheStepThatEmptiesTheBatteryDrawsOnlyWhatIsLeft) {
+  // Default model: 20 J/m and 0.2 W idle. Accelerating at 1 m/s^2 in 0.1 s steps draws
+  // 0.22 J, 0.42 J, then 0.62 J, more than the 0.36 J left: the third step empties it.
+  const Scenario s = OneRobot("[0, -3, 0]", "max_acceleration: 1, battery: {charge: 1}");
+  WorldState w = StartWorld(s);
+  ASSERT_EQ(w.robots[0].charge, 1.0);
+  for (int k = 1; k <= 3; ++k) {
+    w = StepWorld(w, s, {Velocity(0.5, 0.0)}, 0.1).first;
+    ASSERT_GE(w.robots[0].charge, 0.0) << "step " << k;
+    if (k < 3) {
+      ASSERT_GT(w.robots[0].charge, 0.0) << "step " << k;
+    }
+  }
+  EXPECT_NEAR(w.robots[0].base.x, 0.01 + 0.02 + 0.03, 1e-12);  // it made the whole third step
+  EXPECT_EQ(w.robots[0].charge, 0.0);                          // exactly: never below
+  EXPECT_NEAR(w.robots[0].energy, 1.0, 1e-12);
+  // Dead: commanded to drive, pan and observe, it does nothing and draws nothing.
+  const RobotWorldState dead = w.robots[0];
+  RobotCommand c = Velocity(0.5, 0.0);
+  c.pan_rate = 1.0;
+  c.camera_on = true;
+  for (int k = 0; k < 20; ++k) {
+    w = StepWorld(w, s, {c}, 0.1).first;
+    EXPECT_EQ(w.robots[0].charge, 0.0) << "step " << k;
+  }
+  EXPECT_EQ(w.robots[0].base.x, dead.base.x);
+  EXPECT_EQ(w.robots[0].base.y, dead.base.y);
+  EXPECT_EQ(w.robots[0].pan, dead.pan);
+  EXPECT_EQ(w.robots[0].energy, dead.energy);
+  EXPECT_EQ(w.robots[0].distance, dead.distance);
+  EXPECT_EQ(w.robots[0].velocity_W.norm(), 0.0);
+  EXPECT_FALSE(w.robots[0].camera_on);
 }
 
 // --- The whole world -----------------------------------------------------------------------
