@@ -27,7 +27,7 @@ def scenarios(only):
     return files
 
 
-def run_batch(vantage, files, modes, out, threads):
+def run_batch(vantage, files, modes, out, threads, preposition):
     out.mkdir(parents=True, exist_ok=True)
     batch = out / "runs.yaml"
     lines = ["runs:"]
@@ -35,7 +35,8 @@ def run_batch(vantage, files, modes, out, threads):
         for mode in modes:
             for policy in ("paper", "balanced"):
                 oracle = "true" if mode == "oracle" else "false"
-                lines.append(f"  - {{scenario: {f}, policy: {policy}, oracle: {oracle}}}")
+                lines.append(f"  - {{scenario: {f}, policy: {policy}, oracle: {oracle}, "
+                             f"preposition: {preposition}}}")
     batch.write_text("\n".join(lines) + "\n")
     subprocess.run([str(vantage), "simulate", "--batch", str(batch), "--out", str(out / "runs"),
                     "--no-video", "--no-plots", "--threads", str(threads)], check=True)
@@ -49,14 +50,16 @@ def table(rows, files, mode):
         if (r["oracle"] == "1") != (mode == "oracle"):
             continue
         by[(pathlib.Path(r["scenario"]).stem, r["policy"])] = r
-    cols = ["mean E", "above", "gap s", "handoffs", "reversals", "energy J", "Gini", "contacts"]
+    cols = ["mean E", "above", "gap s", "handoffs", "reversals", "energy J", "Gini", "contacts",
+            "1st obs s"]
     keys = ["mean_evaluation", "fraction_above", "longest_gap_s", "handoffs",
-            "camera_count_reversals", "total_energy_j", "energy_gini", "contacts"]
+            "camera_count_reversals", "total_energy_j", "energy_gini", "contacts",
+            "first_observation_delay_s"]
     out = [f"### {'from images' if mode == 'images' else 'oracle'}", "",
            "| scenario | " + " | ".join(f"{c} paper | {c} balanced" for c in cols) +
            " | E ratio |",
            "|---" * (2 + 2 * len(cols)) + "|"]
-    ratios, energy_p, energy_b, e_p, e_b = [], 0.0, 0.0, [], []
+    ratios, energy_p, energy_b, e_p, e_b, d_p, d_b = [], 0.0, 0.0, [], [], [], []
     reversals, duration, contacts = {"paper": 0, "balanced": 0}, 0.0, {"paper": 0, "balanced": 0}
     for f in files:
         p, b = by.get((f.stem, "paper")), by.get((f.stem, "balanced"))
@@ -68,12 +71,15 @@ def table(rows, files, mode):
                 v = float(r[k])
                 cells.append(f"{v:.3f}" if k in ("mean_evaluation", "fraction_above",
                                                   "energy_gini") else f"{v:.1f}"
-                             if k in ("longest_gap_s",) else f"{v:.0f}")
+                             if k in ("longest_gap_s", "first_observation_delay_s")
+                             else f"{v:.0f}")
         ep, eb = float(p["mean_evaluation"]), float(b["mean_evaluation"])
         ratio = eb / ep if ep > 0 else float("inf")
         ratios.append((ratio, f.stem))
         e_p.append(ep)
         e_b.append(eb)
+        d_p.append(float(p["first_observation_delay_s"]))
+        d_b.append(float(b["first_observation_delay_s"]))
         energy_p += float(p["total_energy_j"])
         energy_b += float(b["total_energy_j"])
         duration += float(p["duration_s"])
@@ -93,7 +99,10 @@ def table(rows, files, mode):
             f"(ratio {energy_b / energy_p:.2f}).",
             f"Camera-count reversals per 10 s: paper {10 * reversals['paper'] / duration:.2f}, "
             f"balanced {10 * reversals['balanced'] / duration:.2f}. Contacts: paper "
-            f"{contacts['paper']}, balanced {contacts['balanced']}.", ""]
+            f"{contacts['paper']}, balanced {contacts['balanced']}.",
+            f"Mean delay from a target's entry to its first observation: paper "
+            f"{sum(d_p) / len(d_p):.2f} s, balanced {sum(d_b) / len(d_b):.2f} s "
+            f"(worst {max(d_p):.1f} s and {max(d_b):.1f} s).", ""]
     return "\n".join(out)
 
 
@@ -104,6 +113,9 @@ def main():
     parser.add_argument("--modes", default="images,oracle")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--only", default="")
+    parser.add_argument("--preposition", action="store_true",
+                        help="balanced with prepositioning (released robots drive to standby "
+                             "points)")
     args = parser.parse_args()
     modes = [m for m in args.modes.split(",") if m]
     for m in modes:
@@ -112,7 +124,8 @@ def main():
     files = scenarios(set(filter(None, args.only.split(","))))
     if not files:
         sys.exit("suite_benchmark: no scenario matches --only")
-    rows = run_batch(args.vantage, files, modes, pathlib.Path(args.out), args.threads)
+    rows = run_batch(args.vantage, files, modes, pathlib.Path(args.out), args.threads,
+                     "true" if args.preposition else "false")
     for m in modes:
         print(table(rows, files, m))
 

@@ -210,9 +210,11 @@ void MoveTarget(TargetState& t, const TargetSpec& spec, const Region& region, do
 void StepTarget(TargetState& t, const TargetSpec& spec, const Region& region, double time,
                 double dt) {
   const double enter = spec.trajectory.enter_time;
-  if (t.left || time < enter) return;
+  // Step times accumulate rounding: an entry within a nanosecond of the step's end happens now.
+  if (t.left || time < enter - 1e-9) return;
   t.present = true;
-  MoveTarget(t, spec, region, time - enter, std::min(dt, time - enter));
+  const double since = std::max(0.0, time - enter);
+  MoveTarget(t, spec, region, since, std::min(dt, since));
   if (!Contains(region.boundary, t.X_WG.position())) {
     t.present = false;
     t.left = true;

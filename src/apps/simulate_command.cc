@@ -41,6 +41,7 @@ struct SimulateFlags {
   int threads = 2;
   double snapshot = -1.0;
   bool no_roi = false;
+  bool preposition = false;
 };
 
 // The bundled default: the paper's hallway (Fig. 6).
@@ -89,7 +90,8 @@ void RunBatch(const SimulateFlags& f) {
                   "run,scenario,policy,oracle,seed,duration_s,mean_evaluation,fraction_above,"
                   "handoffs,total_distance_m,total_energy_j,collisions,facing_error_mean_deg,"
                   "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor,contacts,"
-                  "camera_count_reversals,longest_gap_s,energy_gini");
+                  "camera_count_reversals,longest_gap_s,energy_gini,first_observation_delay_s,"
+                  "never_observed,preposition");
   std::atomic<size_t> next{0};
   std::mutex lock;
   std::string failure;
@@ -102,6 +104,7 @@ void RunBatch(const SimulateFlags& f) {
         o.out = f.out + "/run_" + std::to_string(i);
         o.loop.policy = runs[i].policy;
         o.loop.oracle = runs[i].oracle;
+        o.loop.preposition = runs[i].preposition;
         o.seed = runs[i].seed;
         o.duration = runs[i].duration;
         o.video = !f.no_video;
@@ -112,12 +115,13 @@ void RunBatch(const SimulateFlags& f) {
         std::snprintf(
             row, sizeof(row),
             "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f,%d,%d,"
-            "%.3f,%.4f",
+            "%.3f,%.4f,%.3f,%d,%d",
             i, r.scenario.c_str(), r.policy.c_str(), r.oracle ? 1 : 0, r.seed, r.duration,
             r.mean_evaluation, r.fraction_above, r.handoffs, r.total_distance, r.total_energy,
             r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, r.frames_rendered,
             r.wall_time, r.realtime_factor, r.contacts, r.camera_count_reversals, r.longest_gap,
-            r.energy_gini);
+            r.energy_gini, r.first_observation_delay, r.never_observed,
+            runs[i].preposition ? 1 : 0);
         std::lock_guard<std::mutex> guard(lock);
         table.Row(row);
         progress.Update(++done);
@@ -144,10 +148,10 @@ void Run(const SimulateFlags& f) {
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
     VANTAGE_THROW_UNLESS(f.policy == "paper" && !f.oracle && f.duration < 0.0 && f.seed < 0 &&
-                             f.snapshot < 0.0 && !f.no_roi,
-                         "--batch takes each run's policy, oracle, duration and seed from the "
-                         "batch file; drop --policy, --oracle, --duration, --seed, --snapshot "
-                         "and --no-roi");
+                             f.snapshot < 0.0 && !f.no_roi && !f.preposition,
+                         "--batch takes each run's policy, oracle, duration, seed and "
+                         "preposition from the batch file; drop --policy, --oracle, --duration, "
+                         "--seed, --snapshot, --no-roi and --preposition");
     RunBatch(f);
     return;
   }
@@ -162,6 +166,7 @@ void Run(const SimulateFlags& f) {
   o.seed = f.seed;
   o.snapshot = f.snapshot;
   o.loop.no_roi = f.no_roi;
+  o.loop.preposition = f.preposition;
   PrintResult(report::Simulate(scenario, o), o);
 }
 
@@ -195,6 +200,9 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--no-roi", flags->no_roi,
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");
+  cmd->add_flag("--preposition", flags->preposition,
+                "balanced: released robots drive to where targets are likely to come (learned "
+                "from where targets have been, doors first) instead of stopping where they are");
   cmd->add_option("--snapshot", flags->snapshot,
                   "Also write the video frame at this simulated time (s) as snapshot.png");
   cmd->callback([flags] { Run(*flags); });

@@ -30,10 +30,11 @@ std::vector<BatchRun> LoadBatch(const std::string& path) {
     for (const auto& kv : n) {
       const std::string key = kv.first.as<std::string>();
       VANTAGE_THROW_UNLESS(key == "scenario" || key == "policy" || key == "seed" ||
-                               key == "seeds" || key == "oracle" || key == "duration",
+                               key == "seeds" || key == "oracle" || key == "duration" ||
+                               key == "preposition",
                            where << "." << key
-                                 << ": unknown key (known: duration, oracle, policy, scenario, "
-                                    "seed, seeds)");
+                                 << ": unknown key (known: duration, oracle, policy, preposition, "
+                                    "scenario, seed, seeds)");
     }
     BatchRun run;
     VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
@@ -42,6 +43,7 @@ std::vector<BatchRun> LoadBatch(const std::string& path) {
       run.scenario = s.is_absolute() ? s.string() : (base / s).string();
       if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
       if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
+      if (n["preposition"].IsDefined()) run.preposition = n["preposition"].as<bool>();
       if (n["duration"].IsDefined()) {
         run.duration = n["duration"].as<double>();
         VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,

@@ -39,6 +39,13 @@ void AddTargets(const LoopSetup& setup, const std::vector<TargetEstimate>& estim
   }
 }
 
+const Standby* StandbyOf(const Decision& decision, int robot_id) {
+  for (const Standby& s : decision.standby) {
+    if (s.robot_id == robot_id) return &s;
+  }
+  return nullptr;
+}
+
 // The goal of a robot tracking `job`: the scheduler's camera goal, the estimates of its group
 // and of the targets it keeps watching during a handover, and the aim point at their centroid
 // (the goal's position when none is estimated). A robot that only watches holds its goal.
@@ -136,6 +143,8 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
       in.mode = servo::ServoMode::kIdle;  // empty, or surveying until the first decision
     } else if (!job) {
       in.mode = servo::ServoMode::kReleased;
+      const Standby* wait = StandbyOf(state.decision, spec.id);
+      if (wait != nullptr && wait->move) in.standby = wait->p_W;
     } else {
       in.mode = servo::ServoMode::kTrack;
       in.goal = TrackingGoal(setup, *job, estimates);
@@ -148,6 +157,11 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     if (!state.decided && r.charge > 0.0) {  // survey before the first decision
       command.camera_on = true;
       command.frame_rate = setup.scenario.frame_rate;
+    }
+    const Standby* wait = job ? nullptr : StandbyOf(state.decision, spec.id);
+    if (state.decided && wait != nullptr && !wait->watching) {  // another camera covers it
+      command.camera_on = false;
+      command.frame_rate = 0.0;
     }
     out.command[i] = command;
     out.robot_commands.push_back(ToRobotCommand(spec.id, command));

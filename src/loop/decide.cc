@@ -91,6 +91,9 @@ bool ObserverDepleted(const LoopSetup& setup, const LoopState& state) {
 DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
                     const std::vector<TargetEstimate>& estimates) {
   DecideOutput out;
+  std::vector<Vector2> seen;
+  for (const TargetEstimate& e : estimates) seen.push_back(e.pose.position());
+  out.density = UpdateTransitDensity(state.density, seen, setup.dt, setup.config.density);
   out.decision = state.decision;
   out.memory = state.memory;
   out.next_schedule = state.next_schedule;
@@ -107,8 +110,10 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
   }
   Decision decision;
   if (!placeable.empty()) {
-    const ScheduleResult result = Schedule(SchedulerRobots(setup.scenario, state.world), placeable,
-                                           setup.scenario.region, setup.scheduler, state.memory);
+    const bool balanced = setup.config.policy == Policy::kBalanced;
+    const ScheduleResult result =
+        Schedule(SchedulerRobots(setup.scenario, state.world), placeable, setup.scenario.region,
+                 setup.scheduler, state.memory, balanced ? &out.density : nullptr);
     decision = result.decision;
     out.memory = result.memory;
   } else {

@@ -51,6 +51,7 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
   setup.scheduler.evaluation.fov = setup.fov;
   setup.scheduler.threshold = parameters.threshold;
   setup.scheduler.period = parameters.period;
+  setup.scheduler.preposition = config.preposition;
   Validate(setup.scheduler);
   setup.servo.tracking_frame_rate = scenario.frame_rate;
   setup.servo.released_frame_rate = scenario.released_frame_rate;
@@ -78,6 +79,8 @@ LoopState StartLoop(const LoopSetup& setup) {
   state.since_full.assign(n, 0);
   state.missed.assign(n, true);
   state.blocked.assign(n, false);
+  state.density =
+      MakeTransitDensity(setup.scenario.region, setup.scenario.entrances, setup.config.density);
   // Before the first decision every camera surveys at the full frame rate, pan still.
   for (servo::ServoCommand& c : state.command) {
     c.camera_on = true;
@@ -159,6 +162,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   next.memory = std::move(decided.memory);
   next.next_schedule = decided.next_schedule;
   next.observer = std::move(decided.observer);
+  next.density = std::move(decided.density);
   record.cost.scheduler = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();

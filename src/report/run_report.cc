@@ -61,6 +61,10 @@ std::string TimelineRow(const loop::StepRecord& r) {
   }
   for (size_t k = 0; k < r.truth.targets.size(); ++k) {
     const sim::TargetTruth& tt = r.truth.targets[k];
+    if (!tt.present) {  // not in the region: no pose, no estimate, no E
+      row << ",,,,,,,";
+      continue;
+    }
     row << "," << FormatNumber(tt.pose.x, 7) << "," << FormatNumber(tt.pose.y, 7) << ","
         << FormatNumber(tt.pose.theta, 7);
     if (const Pose2* est = loop::EstimateOf(r.estimates, tt.id)) {
@@ -403,6 +407,18 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state) {
   result.camera_count_reversals = m.count_reversals;
   for (double gap : summary.longest_gap) result.longest_gap = std::max(result.longest_gap, gap);
   result.energy_gini = summary.energy_gini;
+  double delays = 0.0;
+  int observed = 0;
+  for (size_t k = 0; k < summary.first_observation_delay.size(); ++k) {
+    const double delay = summary.first_observation_delay[k];
+    if (!std::isnan(delay)) {
+      delays += delay;
+      ++observed;
+    } else if (summary.time_present[k] > 0.0) {
+      ++result.never_observed;
+    }
+  }
+  result.first_observation_delay = observed > 0 ? delays / observed : 0.0;
   double sum = 0.0;
   for (double e : m.facing_errors) sum += e;
   const bool none = m.facing_errors.empty();

@@ -234,11 +234,18 @@ double InterceptCost(const RobotState& robot, const TargetGroup& group,
   const double trip_energy =
       EnergyDrawn(robot.energy, travel, 0.0, travel / robot.max_speed, /*camera_on=*/true);
   if (trip_energy >= robot.charge) return kUnreachableCost + distance;
+  const double battery = std::min(
+      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
+  // An observer that has a good view of its group from where it stands keeps it, unless its
+  // battery says otherwise: hold_time seconds of view are worth more than any gain elsewhere,
+  // which stops swaps and ping-pong handoffs while views are good.
+  if (incumbent && EvaluateInRegion(robot.pose.position(), PosesOf(group.members, targets),
+                                    config.evaluation, region) >= config.threshold) {
+    return config.battery_weight * battery - config.hold_time / config.period;
+  }
   double arrival = GoodViewTime(robot, group, targets, region, config);
   if (!std::isfinite(arrival)) arrival = distance / robot.max_speed + kCannotCatchUp;
   const double lost_view = group.placement.value * arrival / config.period;
-  const double battery = std::min(
-      robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
   return lost_view + config.battery_weight * battery +
          (incumbent ? 0.0 : config.handoff_margin / config.period);
 }
@@ -292,7 +299,8 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
         Assignment watch;
         watch.robot_id = from->id;
         watch.watching = {id};
-        watch.goal = {from->pose.x, from->pose.y, AimAngle(from->pose.position(), pose->position())};
+        watch.goal = {from->pose.x, from->pose.y,
+                      AimAngle(from->pose.position(), pose->position())};
         watch.predicted_value = e_from;
         decision.assignments.push_back(watch);
         decision.released.erase(
@@ -344,6 +352,65 @@ void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>&
     const auto it = memory.unserved.find(t.id);
     next.unserved[t.id] = (it == memory.unserved.end() ? 0.0 : it->second) + config.period;
   }
+}
+
+std::vector<Standby> Preposition(const std::vector<RobotState>& robots, const Decision& decision,
+                                 const TransitDensity& density, const Region& region,
+                                 const SchedulerConfig& config) {
+  std::vector<const RobotState*> released;
+  for (int id : decision.released) {
+    for (const RobotState& r : robots) {
+      if (r.id == id) released.push_back(&r);
+    }
+  }
+  std::vector<Vector2> watched;
+  for (const Assignment& a : decision.assignments) watched.push_back(a.goal.position());
+  const std::vector<Vector2> points =
+      StandbyPoints(density, region, config.evaluation, static_cast<int>(released.size()), watched);
+  std::vector<Standby> out;
+  for (const RobotState* r : released) out.push_back({r->id, r->pose.position(), false, true});
+  if (config.preposition && !points.empty() && !released.empty()) {
+    // Rows are the smaller side of the distance matrix.
+    const bool points_are_rows = points.size() <= released.size();
+    const int rows = static_cast<int>(std::min(points.size(), released.size()));
+    const int cols = static_cast<int>(std::max(points.size(), released.size()));
+    std::vector<double> cost(static_cast<size_t>(rows) * cols);
+    for (int i = 0; i < rows; ++i) {
+      for (int j = 0; j < cols; ++j) {
+        const Vector2& p = points[points_are_rows ? i : j];
+        const RobotState* r = released[points_are_rows ? j : i];
+        cost[static_cast<size_t>(i) * cols + j] = (p - r->pose.position()).norm();
+      }
+    }
+    const std::vector<int> match = MinCostAssignment(cost, rows, cols);
+    for (int i = 0; i < rows; ++i) {
+      const size_t point = points_are_rows ? i : match[i];
+      const size_t robot = points_are_rows ? match[i] : i;
+      const Vector2 here = released[robot]->pose.position();
+      const double there = CoveredDensity(density, region, config.evaluation, points[point]);
+      if (there > config.standby_gain * CoveredDensity(density, region, config.evaluation, here)) {
+        out[robot].p_W = points[point];
+        out[robot].move = true;
+      }
+    }
+  }
+  if (config.sentinel_spacing > 0.0) {
+    // The robots that cover the most density watch; the rest sleep within reach of one.
+    std::vector<std::pair<double, size_t>> order;
+    for (size_t k = 0; k < out.size(); ++k) {
+      order.emplace_back(-CoveredDensity(density, region, config.evaluation, out[k].p_W), k);
+    }
+    std::sort(order.begin(), order.end());
+    std::vector<Vector2> sentinels;
+    for (const auto& [value, k] : order) {
+      const bool near = std::any_of(sentinels.begin(), sentinels.end(), [&](const Vector2& p) {
+        return (p - out[k].p_W).norm() < config.sentinel_spacing;
+      });
+      out[k].watching = !near;
+      if (!near) sentinels.push_back(out[k].p_W);
+    }
+  }
+  return out;
 }
 
 }  // namespace balanced

@@ -55,4 +55,12 @@ void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>&
                     const SchedulerConfig& config, const SchedulerMemory& memory,
                     SchedulerMemory& next);
 
+// Where the released robots of `decision` wait and which keep watching: StandbyPoints for as
+// many as there are, matched by least total distance; a robot moves only when its point covers
+// standby_gain times what its place covers. Then the robots covering the most density keep their
+// cameras on, each sentinel_spacing from the others.
+std::vector<Standby> Preposition(const std::vector<RobotState>& robots, const Decision& decision,
+                                 const TransitDensity& density, const Region& region,
+                                 const SchedulerConfig& config);
+
 }  // namespace vantage::balanced

@@ -45,6 +45,10 @@ void Validate(const SchedulerConfig& c) {
                        "max_unserved is " << c.max_unserved << " s");
   VANTAGE_THROW_UNLESS(c.handover_floor >= 0.0 && c.handover_floor <= 1.0,
                        "handover_floor is " << c.handover_floor);
+  VANTAGE_THROW_UNLESS(std::isfinite(c.standby_gain) && c.standby_gain >= 1.0,
+                       "standby_gain is " << c.standby_gain);
+  VANTAGE_THROW_UNLESS(std::isfinite(c.sentinel_spacing) && c.sentinel_spacing >= 0.0,
+                       "sentinel_spacing is " << c.sentinel_spacing << " m");
 }
 
 namespace {
@@ -500,7 +504,8 @@ std::vector<int> MinCostAssignment(const std::vector<double>& cost, int rows, in
 
 ScheduleResult Schedule(const std::vector<RobotState>& robots,
                         const std::vector<TargetEstimate>& targets, const Region& region,
-                        const SchedulerConfig& config, const SchedulerMemory& memory) {
+                        const SchedulerConfig& config, const SchedulerMemory& memory,
+                        const TransitDensity* density) {
   Validate(config);
   ValidateRegion(region);
   ValidateStates(robots, targets, region);
@@ -584,6 +589,9 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   if (config.policy == Policy::kBalanced) {
     balanced::MakeBeforeBreak(available, targets, region, config, memory, decision, result.memory);
     balanced::RememberGroups(decision, targets, config, memory, result.memory);
+    if (density != nullptr) {
+      decision.standby = balanced::Preposition(available, decision, *density, region, config);
+    }
   }
   for (const Assignment& a : decision.assignments) {
     if (!a.target_ids.empty()) ++decision.camera_count;

@@ -136,12 +136,13 @@ TEST(ScheduleIoTest, DecisionKeysInTheDocumentedOrder) {
   result.decision.unobserved = {{3}};
   result.decision.camera_count = 2;
   result.memory.observer_of_target = {{1, 2}};
-  EXPECT_EQ(ScheduleResultToJson(result, Policy::kBalanced, {"a note"}),
-            R"({"policy":"balanced","camera_count":2,"groups":[[1],[3]],"assignments":[)"
-            R"({"robot":2,"targets":[1],"goal":{"x":1.0,"y":2.0,"aim":0.5},)"
-            R"("predicted_value":0.75,"unique":true,"distance":3.0,"handoff":false,"watching":[]}],)"
-            R"("released":[1],"depleted":[],"unobserved":[[3]],"warnings":["a note"],)"
-            R"("memory":{"observer_of_target":{"1":2}}})");
+  EXPECT_EQ(
+      ScheduleResultToJson(result, Policy::kBalanced, {"a note"}),
+      R"({"policy":"balanced","camera_count":2,"groups":[[1],[3]],"assignments":[)"
+      R"({"robot":2,"targets":[1],"goal":{"x":1.0,"y":2.0,"aim":0.5},)"
+      R"("predicted_value":0.75,"unique":true,"distance":3.0,"handoff":false,"watching":[]}],)"
+      R"("released":[1],"depleted":[],"unobserved":[[3]],"warnings":["a note"],)"
+      R"("memory":{"observer_of_target":{"1":2}}})");
 }
 
 }  // namespace

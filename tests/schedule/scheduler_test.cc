@@ -252,17 +252,19 @@ TEST(ScheduleTest, BalancedSparesARobotLowOnCharge) {
 
 TEST(ScheduleTest, BalancedAimsWhereTheTargetWillBe) {
   const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, 0.0, 0.5)};  // walks +x
-  const std::vector<RobotState> robots = {Robot(1, 2.0, 3.0, 0.5)};
+  const std::vector<RobotState> robots = {Robot(1, 2.0, 3.0, 1.0)};
   const Region region = MakeBoxRegion(-10, -10, 10, 10);
   SchedulerConfig config;
   const Assignment paper = Schedule(robots, targets, region, config).decision.assignments.at(0);
   EXPECT_NEAR(paper.goal.x, 2.0, 1e-9);
+  EXPECT_FALSE(paper.meet);
   config.policy = Policy::kBalanced;
   const Assignment ahead = Schedule(robots, targets, region, config).decision.assignments.at(0);
-  // About 3 m away at 0.5 m/s: the target is about 1.5 m further on when the robot arrives.
-  EXPECT_GT(ahead.goal.x, 3.0);
-  EXPECT_LT(ahead.goal.x, 4.5);
+  // The optimum (2, 0) moves +x at 0.5 m/s; the robot, 3 m off at 1 m/s, meets it when
+  // 0.25 t^2 + 9 = t^2: t = sqrt(12) s, 0.5 sqrt(12) m further on.
+  EXPECT_NEAR(ahead.goal.x, 2.0 + 0.5 * std::sqrt(12.0), 0.03);
   EXPECT_NEAR(ahead.goal.y, 0.0, 1e-9);
+  EXPECT_TRUE(ahead.meet);
 }
 
 TEST(ScheduleTest, BalancedRanksUnreachableRobotsLastAndWarnsWhenOnlyTheyRemain) {

@@ -16,12 +16,13 @@ struct BatchRun {
   std::string scenario;            ///< scenario path, resolved against the batch file's folder
   Policy policy = Policy::kPaper;  ///< scheduling policy
   bool oracle = false;             ///< ground-truth estimates
+  bool preposition = false;        ///< balanced: released robots drive to standby points
   long long seed = -1;             ///< < 0 keeps the scenario's
   double duration = -1.0;          ///< simulated time (s); < 0 keeps the scenario's
 };
 
-/// Reads a batch file: `runs: [{scenario, policy, seed, seeds, oracle, duration}]`, paths
-/// relative to the file; `seeds: [a, b]` expands to one run per seed.
+/// Reads a batch file: `runs: [{scenario, policy, seed, seeds, oracle, duration, preposition}]`,
+/// paths relative to the file; `seeds: [a, b]` expands to one run per seed.
 /// @throws InputError naming the file, line and key of the first problem.
 std::vector<BatchRun> LoadBatch(const std::string& path);
 

@@ -63,6 +63,11 @@ struct LoopConfig {
   /// The acceleration (m/s^2) the navigation layer allows an estimated target, which bounds
   /// where it can be by the time a robot has braked. Larger: more berth in front of walkers.
   double target_acceleration = 0.5;
+  /// balanced: released robots drive to where targets are likely to come, by the density of
+  /// where targets have been (SchedulerConfig::preposition). The density (learned from the
+  /// estimates, the entrances as a prior) always decides which released cameras keep watching.
+  bool preposition = false;
+  TransitDensityConfig density;  ///< how the density learns
 };
 
 /// What a run keeps fixed: the scenario and everything derived from it once. Plain value.
@@ -106,6 +111,7 @@ struct LoopState {
   std::map<int, bool> target_known;           ///< target id -> tracked and not lost
   std::map<int, Pose2> predicted;             ///< estimates predicted to this step (m, rad)
   std::vector<bool> blocked;                  ///< robot stopped by an obstacle last step
+  TransitDensity density;                     ///< where targets have been (balanced)
 };
 
 /// The state at t = 0: the world at its start, every camera surveying at the full frame rate

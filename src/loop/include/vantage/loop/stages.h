@@ -84,6 +84,7 @@ struct DecideOutput {
   std::map<int, int> observer;    ///< target id -> robot id
   std::vector<LoopEvent> events;  ///< the diff against the previous decision
   int handoffs = 0;               ///< targets that changed robots
+  TransitDensity density;         ///< next LoopState::density: the estimates of this step added
 };
 
 /// Every period dT, and at once when a robot of the decision in force has run out of charge:

@@ -48,6 +48,9 @@ struct SimulationResult {
   int camera_count_reversals = 0;  ///< camera-count changes against the direction of the last
   double longest_gap = 0.0;        ///< longest time a present target had E < kGapLevel (s)
   double energy_gini = 0.0;        ///< Gini coefficient of the robots' energy use, [0, 1)
+  /// mean over the targets observed of the delay from entry to first observation (s); 0 if none
+  double first_observation_delay = 0.0;
+  int never_observed = 0;              ///< targets present at some time but never observed
   double facing_error_mean_deg = 0.0;  ///< image estimate vs truth, over tracked target-steps
   double facing_error_p95_deg = 0.0;   ///< the 95th percentile of the same
   long frames_rendered = 0;            ///< camera images rendered

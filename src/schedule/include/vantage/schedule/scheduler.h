@@ -27,7 +27,10 @@
 ///   - aimed where the targets will be at the intercept;
 ///   - made before broken: a target handed to a new camera stays in its old camera's watch list
 ///     until the new camera's E for it reaches the old one's, the old camera loses it, or
-///     `handover_time` passes.
+///     `handover_time` passes;
+///   - with a TransitDensity from the caller: only some of the robots left without targets keep
+///     their cameras on, `sentinel_spacing` apart, those covering the most density first; with
+///     `preposition` they also wait where targets are likely to come (StandbyPoints).
 
 #include <map>
 #include <string>
@@ -37,6 +40,7 @@
 #include "vantage/model/energy.h"
 #include "vantage/placement/evaluation.h"
 #include "vantage/placement/placement.h"
+#include "vantage/schedule/transit_density.h"
 
 namespace vantage {
 
@@ -90,9 +94,12 @@ struct SchedulerConfig {
   /// ignores batteries. The default was chosen with bench/policy_comparison (docs/benchmarks.md).
   /// >= 0.
   double battery_weight = 8.0;
-  /// balanced: the longest look-ahead (s) when predicting where targets will be on arrival. >= 0;
-  /// 0 turns prediction off.
-  double max_prediction = 4.0;
+  /// balanced: the longest look-ahead (s) when predicting where targets will be on arrival, and
+  /// so how far ahead a meeting point may lie. Longer lets robots ahead of a walker wait for it,
+  /// but trusts constant velocity further (targets that stop or turn are met in the wrong
+  /// place). 8 s was the best of 2, 4, 6 and 8 s on the scenario suite (docs/benchmarks.md).
+  /// >= 0; 0 turns prediction off.
+  double max_prediction = 8.0;
   /// balanced: the groups are kept for at least this long (s) after a change, and a change of the
   /// camera count against the last one's direction for twice this long, unless a kept group's E
   /// falls below threshold - hold_margin. Larger: calmer teams, slower to regroup. >= 0.
@@ -110,6 +117,18 @@ struct SchedulerConfig {
   /// balanced: the evaluation a robot must have of a target (from where it stands) to count as
   /// still seeing it during a handover, in [0, 1].
   double handover_floor = 0.1;
+  /// balanced, with a density: released robots drive to standby points where targets are likely
+  /// to come. Off by default: on the scenario suite it cost 9% more energy for no gain in E or in
+  /// the time to find entering targets (docs/benchmarks.md).
+  bool preposition = false;
+  /// balanced, with a density: a released robot moves to its standby point only when that covers
+  /// this many times the density its present place covers (>= 1). Larger: fewer trips, more
+  /// energy saved, slower to gravitate to where targets come.
+  double standby_gain = 1.5;
+  /// balanced, with a density: released robots closer than this (m) to a released robot that
+  /// keeps watching turn their cameras off (camera_power saved); the ones covering the most
+  /// density watch first. 0 keeps every released camera on. >= 0.
+  double sentinel_spacing = 6.0;
 };
 
 /// @throws InputError naming the field and its value when a field is out of range.
@@ -130,6 +149,14 @@ struct SchedulerMemory {
   int last_count_change = 0;          ///< balanced: +1 or -1, the direction of that change; 0 none
   std::map<int, Handover> handovers;  ///< balanced: target id -> its handover in progress
   std::map<int, double> unserved;     ///< balanced: target id -> time left out so far (s)
+};
+
+/// Where a released robot waits, and whether its camera watches (balanced prepositioning).
+struct Standby {
+  int robot_id = 0;       ///< a released robot
+  Vector2 p_W{0.0, 0.0};  ///< where it waits (m, in W): its standby point or where it stands
+  bool move = false;      ///< it drives to p_W; false: it stops where it is
+  bool watching = true;   ///< false: its camera sleeps (another released camera covers it)
 };
 
 /// One camera's job.
@@ -158,6 +185,8 @@ struct Decision {
   std::vector<std::string> warnings;         ///< human-readable notes (more groups than robots)
   /// Cameras observing a group (assignments with targets; handovers' old cameras not counted).
   int camera_count = 0;
+  /// balanced with a density: one entry per released robot (ascending ids); empty otherwise.
+  std::vector<Standby> standby;
 };
 
 /// The result of one step: the decision and the memory for the next step.
@@ -194,12 +223,14 @@ std::vector<TargetGroup> GroupTargets(const std::vector<Pose2>& targets,
                                       double threshold, const PlacementOptions& options,
                                       GroupingMethod method, int exact_partition_limit = 6);
 
-/// One scheduling step (steps 2-4 of section IV.B, and the balanced policy).
+/// One scheduling step (steps 2-4 of section IV.B, and the balanced policy). `density`, when
+/// given, places the balanced policy's released robots (Decision::standby).
 /// @throws InputError for duplicate ids, non-finite states, a speed <= 0, an invalid config, or a
 /// target outside the region or inside an obstacle (naming the robot or target id).
 ScheduleResult Schedule(const std::vector<RobotState>& robots,
                         const std::vector<TargetEstimate>& targets, const Region& region,
-                        const SchedulerConfig& config, const SchedulerMemory& memory = {});
+                        const SchedulerConfig& config, const SchedulerMemory& memory = {},
+                        const TransitDensity* density = nullptr);
 
 /// The earliest time (s) at which a robot at p_R moving at up to `speed` (m/s) can meet a point
 /// that starts at p_0 and moves at `velocity` (m/s), all in W; +infinity when it cannot.
