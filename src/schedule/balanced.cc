@@ -51,12 +51,15 @@ std::vector<Pose2> PosesOf(const std::vector<int>& members,
   return poses;
 }
 
-// The weight of a target in FitToTeam: the targets served now keep their cameras (a change
-// costs travel without a view), until a target left out for max_unserved overrides everything.
-double Weight(int id, const SchedulerConfig& config, const SchedulerMemory& memory) {
+// The weight of a target: the targets served now keep their cameras (a change costs travel
+// without a view); a target left out for max_unserved overrides everything when `overdue`
+// counts (a robot can get it a good view within max_unserved).
+double Weight(int id, const SchedulerConfig& config, const SchedulerMemory& memory, bool overdue) {
   constexpr double kServedBonus = 0.5;
   const auto it = memory.unserved.find(id);
-  if (it != memory.unserved.end() && it->second >= config.max_unserved - 1e-9) return 100.0;
+  if (overdue && it != memory.unserved.end() && it->second >= config.max_unserved - 1e-9) {
+    return 100.0;
+  }
   return memory.observer_of_target.count(id) > 0 ? 1.0 + kServedBonus : 1.0;
 }
 
@@ -64,11 +67,11 @@ double Weight(int id, const SchedulerConfig& config, const SchedulerMemory& memo
 // sees them all.
 double GroupValue(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
                   const Region& region, const SchedulerConfig& config,
-                  const SchedulerMemory& memory) {
+                  const SchedulerMemory& memory, bool overdue = false) {
   if (group.placement.value <= 0.0) return -1.0;
   double sum = 0.0;
   for (int m : group.members) {
-    sum += Weight(targets[m].id, config, memory) *
+    sum += Weight(targets[m].id, config, memory, overdue) *
            EvaluateInRegion(group.placement.p_WC, {targets[m].pose}, config.evaluation, region);
   }
   return sum;
@@ -137,11 +140,15 @@ std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
   for (const TargetGroup& g : groups) now.push_back(IdsOf(g.members, targets));
   std::sort(now.begin(), now.end());
   if (now == memory.groups) return groups;
-  // Held only over the same targets, and only while the team can serve every kept group.
+  // Held only over the same targets, and not when the new groups fit the team and the old did
+  // not.
   std::set<int> ids_now, ids_before;
   for (const TargetEstimate& t : targets) ids_now.insert(t.id);
   for (const auto& g : memory.groups) ids_before.insert(g.begin(), g.end());
-  if (ids_now != ids_before || static_cast<int>(memory.groups.size()) > robots) return groups;
+  const bool fits_now = static_cast<int>(groups.size()) <= robots;
+  if (ids_now != ids_before || (fits_now && static_cast<int>(memory.groups.size()) > robots)) {
+    return groups;
+  }
   const int change = static_cast<int>(groups.size()) - static_cast<int>(memory.groups.size());
   const bool reversal = change != 0 && memory.last_count_change != 0 &&
                         (change > 0 ? 1 : -1) != memory.last_count_change;
@@ -187,6 +194,9 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
                    groups[h].members.end(), std::back_inserter(u.members));
         u.placement = OptimalPlacement(PosesOf(u.members, targets), config.evaluation, region,
                                        config.placement);
+        // Only a camera that sees the merged group nearly as well as the threshold asks is one
+        // camera for both, not a camera for one of them.
+        if (u.placement.value < config.threshold - config.hold_margin) continue;
         const double merged = GroupValue(u, targets, region, config, memory);
         const double gain = merged - std::max(value[g], value[h]);
         if (gain > best_gain) {
@@ -207,11 +217,12 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
   return groups;
 }
 
-double ServeBenefit(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
-                    const Region& region, const SchedulerConfig& config,
-                    const SchedulerMemory& memory) {
-  return std::max(GroupValue(group, targets, region, config, memory), 0.0) * config.max_unserved /
-         config.period;
+double ServeBenefit(const RobotState& robot, const TargetGroup& group,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
+                    const SchedulerConfig& config, const SchedulerMemory& memory) {
+  const bool in_reach = GoodViewTime(robot, group, targets, region, config) <= config.max_unserved;
+  return std::max(GroupValue(group, targets, region, config, memory, in_reach), 0.0) *
+         config.max_unserved / config.period;
 }
 
 double ArrivalTime(const RobotState& robot, const TargetGroup& group,
@@ -325,10 +336,12 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
   }
 }
 
-void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>& targets,
+void RememberGroups(const std::vector<RobotState>& robots, const Decision& decision,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory,
                     SchedulerMemory& next) {
-  std::vector<std::vector<int>> groups;
+  // Every group, served or left out, so that holding compares partitions of the same targets.
+  std::vector<std::vector<int>> groups = decision.unobserved;
   std::set<int> served;
   for (const Assignment& a : decision.assignments) {
     if (a.target_ids.empty()) continue;
@@ -346,11 +359,26 @@ void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>&
     next.since_count_change = memory.since_count_change + config.period;
     next.last_count_change = memory.last_count_change;
   }
+  // A target left out counts its time until its camera has a good view of it, so a turn that
+  // has begun is not given up while the camera is on its way.
   next.unserved.clear();
   for (const TargetEstimate& t : targets) {
-    if (served.count(t.id) > 0) continue;
     const auto it = memory.unserved.find(t.id);
-    next.unserved[t.id] = (it == memory.unserved.end() ? 0.0 : it->second) + config.period;
+    const double before = it == memory.unserved.end() ? 0.0 : it->second;
+    if (served.count(t.id) == 0) {
+      next.unserved[t.id] = before + config.period;
+      continue;
+    }
+    if (before <= 0.0) continue;
+    for (const Assignment& a : decision.assignments) {
+      if (std::count(a.target_ids.begin(), a.target_ids.end(), t.id) == 0) continue;
+      for (const RobotState& r : robots) {
+        if (r.id == a.robot_id && EvaluateInRegion(r.pose.position(), {t.pose}, config.evaluation,
+                                                   region) < config.threshold) {
+          next.unserved[t.id] = before;
+        }
+      }
+    }
   }
 }
 

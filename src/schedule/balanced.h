@@ -25,13 +25,14 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
                                    const Region& region, const SchedulerConfig& config,
                                    const SchedulerMemory& memory);
 
-// What serving `group` is worth over max_unserved, in periods of full view: its members' E from
-// its optimum, each weighted (the targets served keep their cameras; a target left out for
-// max_unserved outweighs the rest). With more groups than robots the assignment subtracts it
-// from the cost, so the robots serve what is worth most for its travel.
-double ServeBenefit(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
-                    const Region& region, const SchedulerConfig& config,
-                    const SchedulerMemory& memory);
+// What `robot` serving `group` is worth over max_unserved, in periods of full view: the
+// members' E from the group's optimum, each weighted (the targets served keep their cameras; a
+// target left out for max_unserved outweighs the rest when the robot can get it a good view
+// within max_unserved). With more groups than robots the assignment subtracts it from the
+// cost, so the robots serve what is worth most for their travel.
+double ServeBenefit(const RobotState& robot, const TargetGroup& group,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
+                    const SchedulerConfig& config, const SchedulerMemory& memory);
 
 // When robot `robot` can be at a good view of `group` (s): its intercept of the group's optimum
 // moving with the group's mean velocity; +infinity when it cannot catch up.
@@ -51,7 +52,8 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
                      Decision& decision, SchedulerMemory& next);
 
 // The memory of the groups, the camera count and the targets left out after `decision`.
-void RememberGroups(const Decision& decision, const std::vector<TargetEstimate>& targets,
+void RememberGroups(const std::vector<RobotState>& robots, const Decision& decision,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory,
                     SchedulerMemory& next);
 

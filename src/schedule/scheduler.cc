@@ -367,11 +367,12 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
-    // With more groups than robots, which groups are served matters as much as by whom.
-    const double benefit = n_groups > n_robots
-                               ? balanced::ServeBenefit(groups[g], targets, region, config, memory)
-                               : 0.0;
     for (int r = 0; r < n_robots; ++r) {
+      // With more groups than robots, which groups are served matters as much as by whom.
+      const double benefit =
+          n_groups > n_robots
+              ? balanced::ServeBenefit(available[r], groups[g], targets, region, config, memory)
+              : 0.0;
       const double c = balanced::InterceptCost(available[r], groups[g], targets, region,
                                                available[r].id == incumbent, config) -
                        benefit;
@@ -588,7 +589,7 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   std::sort(decision.depleted.begin(), decision.depleted.end());
   if (config.policy == Policy::kBalanced) {
     balanced::MakeBeforeBreak(available, targets, region, config, memory, decision, result.memory);
-    balanced::RememberGroups(decision, targets, config, memory, result.memory);
+    balanced::RememberGroups(available, decision, targets, region, config, memory, result.memory);
     if (density != nullptr) {
       decision.standby = balanced::Preposition(available, decision, *density, region, config);
     }
