@@ -37,6 +37,7 @@ vantage_test(placement placement_test LIBS vantage::placement)
 
 vantage_test(schedule scheduler_test LIBS vantage::schedule)
 vantage_test(schedule metrics_test LIBS vantage::schedule)
+vantage_test(schedule transit_density_test LIBS vantage::schedule)
 
 vantage_test(io scenario_test LIBS vantage::io)
 vantage_test(io calibration_test LIBS vantage::io)

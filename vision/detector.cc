@@ -64,6 +64,20 @@ struct TagDetector::Impl {
   }
 };
 
+int FittingMaxHamming(const std::string& family, int wanted) {
+  VANTAGE_THROW_UNLESS(wanted >= 0 && wanted <= 3, "max_hamming is " << wanted);
+  const AprilTagFamily* functions = FindAprilTagFamily(family);
+  VANTAGE_THROW_UNLESS(functions != nullptr, "detector family is \""
+                                                 << family
+                                                 << "\"; known families: " << AprilTagFamilyList());
+  apriltag_family_t* f = functions->create();
+  VANTAGE_DEMAND(f != nullptr);
+  int h = wanted;
+  while (h > 0 && DecodeTableBytes(*f, h) > kMaxDecodeTableBytes) --h;
+  functions->destroy(f);
+  return h;
+}
+
 TagDetector::TagDetector(const DetectorConfig& config) : impl_(std::make_unique<Impl>()) {
   Validate(config);
   impl_->config = config;

@@ -238,6 +238,7 @@ void CheckFrameFlags(const FootageFlags& f) {
 vision::TagDetector MakeDetector(const FootageFlags& f) {
   vision::DetectorConfig config;
   config.family = f.family;
+  config.max_hamming = vision::FittingMaxHamming(f.family, config.max_hamming);
   config.decimate = f.decimate;
   config.threads = f.threads;
   return vision::TagDetector(config);

@@ -98,6 +98,7 @@ Perception::Perception(const LoopSetup& setup, bool render) : impl_(std::make_un
   for (const std::string& family : setup.families) {
     vision::DetectorConfig c;
     c.family = family;
+    c.max_hamming = vision::FittingMaxHamming(family, c.max_hamming);
     impl_->detectors.emplace(family, vision::TagDetector(c));
     c.decimate = 2.0;
     impl_->survey_detectors.emplace(family, vision::TagDetector(c));

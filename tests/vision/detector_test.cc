@@ -251,6 +251,18 @@ TEST(DetectorTest, OversizedDecodeTableIsRefused) {
   const std::string message = InputErrorOf([&] { TagDetector detector(config); });
   EXPECT_THAT(message, HasSubstr("max_hamming is 2 for family tagStandard52h13"));
   EXPECT_THAT(message, HasSubstr("6032"));  // MiB
+  // FittingMaxHamming picks what fits: 2 where the table is small, 1 for the three large ones.
+  EXPECT_EQ(FittingMaxHamming("tag36h11"), 2);
+  EXPECT_EQ(FittingMaxHamming("tagStandard41h12"), 2);
+  for (const char* large : {"tagCircle49h12", "tagStandard52h13", "tagCustom48h12"}) {
+    EXPECT_EQ(FittingMaxHamming(large), 1) << large;
+    DetectorConfig fitted;
+    fitted.family = large;
+    fitted.max_hamming = FittingMaxHamming(large);
+    EXPECT_NO_THROW(TagDetector{fitted}) << large;
+  }
+  EXPECT_EQ(FittingMaxHamming("tag36h11", 0), 0);
+  EXPECT_THROW(FittingMaxHamming("tag99h99"), InputError);
 }
 
 TEST(DetectorTest, ConfigErrorsNameTheField) {

@@ -81,6 +81,12 @@ struct TagDetection {
 
 /// A libapriltag detector for one family: owns the apriltag_detector_t and the family (freed on
 /// destruction). Movable, not copyable; a moved-from detector can only be destroyed or assigned.
+/// The largest max_hamming, at most `wanted` (0..3), whose decode table for `family` stays within
+/// the detector's 256 MiB: 2 for most families, 1 for tagCircle49h12, tagStandard52h13 and
+/// tagCustom48h12 (whose 2-bit tables would take 4.5-7.2 GB).
+/// @throws InputError for an unknown family (listing the known ones) or `wanted` outside 0..3.
+int FittingMaxHamming(const std::string& family, int wanted = 2);
+
 /// Not thread-safe: libapriltag keeps scratch state in the detector, so use one per thread.
 class TagDetector {
  public:
