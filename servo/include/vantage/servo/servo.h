@@ -24,7 +24,10 @@
 ///   the approach speed by sqrt(2 a d) so the base can stop at the goal, and go through the
 ///   navigation layer (navigation.h): a visibility-graph path when the straight way is blocked,
 ///   a right-hand sidestep near another robot that is in the way (so two robots wanting each
-///   other's place pass instead of stopping face to face), then the safety filter.
+///   other's place pass instead of stopping face to face), a step aside from any disc (a target
+///   or a robot) whose line passes closer than contact plus the clearance margin within 3 s (a
+///   target does not give way), then the safety filter. A released robot goes through the same
+///   layer with its waiting place as the goal.
 /// - Unicycle base: the desired planar velocity is projected on the heading (forward speed,
 ///   reversing when that is shorter) while the heading turns toward it; the pan feed-forward
 ///   cancels the base's turn, since camera rotation = base turn + pan (ViSP's vpPioneerPan models
