@@ -247,8 +247,8 @@ Vector2 GiveWay(const NavigationConfig& nav, const RobotSpec& spec, const Vector
 // nothing is admissible. A disc moving at `o.velocity` that would pass closer than contact plus
 // the clearance margin within kEvadeHorizon adds a velocity away from its line, as fast as
 // needed to clear it by then.
-Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p,
-              Vector2 desired, const std::vector<DiscObstacle>& others) {
+Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p, Vector2 desired,
+              const std::vector<DiscObstacle>& others) {
   constexpr double kEvadeHorizon = 3.0;  // s
   for (const DiscObstacle& o : others) {
     const double speed = o.velocity.norm();
@@ -323,8 +323,8 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
   }
   Vector2 desired = feedback + goal.velocity;
   if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-  desired = Evade(config.navigation, spec, p, GiveWay(config.navigation, spec, p, desired, in.others),
-                  in.others);
+  desired = Evade(config.navigation, spec, p,
+                  GiveWay(config.navigation, spec, p, desired, in.others), in.others);
 
   if (spec.kinematics == Kinematics::kHolonomic) {
     result.safe =
