@@ -429,13 +429,22 @@ std::vector<Standby> Preposition(const std::vector<RobotState>& robots, const De
       order.emplace_back(-CoveredDensity(density, region, config.evaluation, out[k].p_W), k);
     }
     std::sort(order.begin(), order.end());
+    // A robot sleeps only near a sentinel that also sees every place it would watch.
     std::vector<Vector2> sentinels;
+    std::set<int> watched;
     for (const auto& [value, k] : order) {
+      const std::vector<int> mine =
+          CellsInSight(density, region, out[k].p_W, config.sentinel_spacing);
       const bool near = std::any_of(sentinels.begin(), sentinels.end(), [&](const Vector2& p) {
         return (p - out[k].p_W).norm() < config.sentinel_spacing;
       });
-      out[k].watching = !near;
-      if (!near) sentinels.push_back(out[k].p_W);
+      const bool seen =
+          std::all_of(mine.begin(), mine.end(), [&](int cell) { return watched.count(cell) > 0; });
+      out[k].watching = !(near && seen);
+      if (out[k].watching) {
+        sentinels.push_back(out[k].p_W);
+        watched.insert(mine.begin(), mine.end());
+      }
     }
   }
   return out;

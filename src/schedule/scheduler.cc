@@ -420,9 +420,13 @@ Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
       for (int m : group.members) drift_mean += horizon * targets[m].velocity;
       PlacementOptions options = config.placement;
       options.seeds.push_back(placement.p_WC + drift_mean / group.members.size());
-      placement = OptimalPlacement(Predict(targets, group.members, horizon, region),
-                                   config.evaluation, region, options);
-      a.meet = horizon > config.period;
+      const Placement ahead = OptimalPlacement(Predict(targets, group.members, horizon, region),
+                                               config.evaluation, region, options);
+      // A group that will have come apart by then is served where it is now.
+      if (ahead.value >= std::min(placement.value, config.threshold) - config.hold_margin) {
+        placement = ahead;
+        a.meet = horizon > config.period;
+      }
     }
   }
   a.goal = {placement.p_WC.x(), placement.p_WC.y(), placement.aim};

@@ -87,6 +87,19 @@ TransitDensity UpdateTransitDensity(TransitDensity density, const std::vector<Ve
   return density;
 }
 
+std::vector<int> CellsInSight(const TransitDensity& density, const Region& region,
+                              const Vector2& p_W, double range) {
+  std::vector<int> cells;
+  for (size_t k = 0; k < density.weight.size(); ++k) {
+    if (density.weight[k] <= 0.0) continue;
+    const Vector2 c = CentreOf(density, static_cast<int>(k));
+    if ((c - p_W).norm() <= range && HasLineOfSight(region, p_W, c)) {
+      cells.push_back(static_cast<int>(k));
+    }
+  }
+  return cells;
+}
+
 double CoveredDensity(const TransitDensity& density, const Region& region,
                       const EvaluationParams& params, const Vector2& p_W) {
   double sum = 0.0;

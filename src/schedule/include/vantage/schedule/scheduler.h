@@ -125,8 +125,9 @@ struct SchedulerConfig {
   /// this many times the density its present place covers (>= 1). Larger: fewer trips, more
   /// energy saved, slower to gravitate to where targets come.
   double standby_gain = 1.5;
-  /// balanced, with a density: released robots closer than this (m) to a released robot that
-  /// keeps watching turn their cameras off (camera_power saved); the ones covering the most
+  /// balanced, with a density: a released robot turns its camera off (camera_power saved) when a
+  /// released robot that keeps watching stands closer than this (m) and sees, within this range
+  /// and in line of sight, every place of the density it would see; the ones covering the most
   /// density watch first. 0 keeps every released camera on. >= 0.
   double sentinel_spacing = 6.0;
 };

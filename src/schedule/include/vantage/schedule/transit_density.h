@@ -65,6 +65,11 @@ std::vector<Vector2> StandbyPoints(const TransitDensity& density, const Region& 
                                    const EvaluationParams& params, int count,
                                    const std::vector<Vector2>& covered);
 
+/// The cells holding some density whose centres a camera at p_W (m, in W) sees within `range`
+/// (m), in line of sight: what a released camera sweeping its pan could notice. Ascending.
+std::vector<int> CellsInSight(const TransitDensity& density, const Region& region,
+                              const Vector2& p_W, double range);
+
 /// The density a robot at p_W (m, in W) would cover, as StandbyPoints counts it.
 double CoveredDensity(const TransitDensity& density, const Region& region,
                       const EvaluationParams& params, const Vector2& p_W);
