@@ -83,24 +83,6 @@ Vector2 MeanVelocity(const TargetGroup& group, const std::vector<TargetEstimate>
   return velocity / static_cast<double>(std::max<size_t>(group.members.size(), 1));
 }
 
-// The members' poses `t` seconds ahead at their estimated velocities (a prediction that leaves
-// the free region keeps the present position).
-std::vector<Pose2> PredictedPoses(const TargetGroup& group,
-                                  const std::vector<TargetEstimate>& targets, double t,
-                                  const Region& region) {
-  std::vector<Pose2> poses;
-  for (int m : group.members) {
-    Pose2 p = targets[m].pose;
-    const Vector2 ahead = p.position() + t * targets[m].velocity;
-    if (IsFree(region, ahead)) {
-      p.x = ahead.x();
-      p.y = ahead.y();
-    }
-    poses.push_back(p);
-  }
-  return poses;
-}
-
 // The first time (s) the robot, driving at full speed toward the group's optimum moving with
 // the group, stands where it sees the (predicted) group at a good view: the threshold, or nine
 // tenths of what the optimum offers when that is less. Sampled every kGoodViewStep up to the
@@ -121,7 +103,7 @@ double GoodViewTime(const RobotState& robot, const TargetGroup& group,
     const double reach = std::min(robot.max_speed * t, to.norm());
     const Vector2 at =
         to.norm() > 0.0 ? Vector2(robot.pose.position() + reach * to.normalized()) : optimum;
-    if (EvaluateInRegion(at, PredictedPoses(group, targets, t, region), config.evaluation,
+    if (EvaluateInRegion(at, PredictedPoses(group.members, targets, t, region), config.evaluation,
                          region) >= good) {
       return t;
     }
@@ -130,6 +112,22 @@ double GoodViewTime(const RobotState& robot, const TargetGroup& group,
 }
 
 }  // namespace
+
+std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
+                                  const std::vector<TargetEstimate>& targets, double t,
+                                  const Region& region) {
+  std::vector<Pose2> poses;
+  for (int m : members) {
+    Pose2 p = targets[m].pose;
+    const Vector2 ahead = p.position() + t * targets[m].velocity;
+    if (IsFree(region, ahead)) {  // a prediction into a wall or out of the region is not used
+      p.x = ahead.x();
+      p.y = ahead.y();
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
 
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
                                     const std::vector<TargetEstimate>& targets, int robots,

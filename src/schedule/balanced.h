@@ -10,6 +10,12 @@
 
 namespace vantage::balanced {
 
+// The members' poses (indices into `targets`) `t` seconds ahead at their estimated velocities;
+// a member whose prediction leaves the free region keeps its present position.
+std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
+                                  const std::vector<TargetEstimate>& targets, double t,
+                                  const Region& region);
+
 // The groups to use: the last decision's groups on the current estimates while they are held
 // (SchedulerConfig::hold_time) and still good enough, else `groups`.
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,

@@ -292,22 +292,6 @@ double TripEnergy(const RobotState& robot, const Vector2& goal) {
   return EnergyDrawn(robot.energy, distance, 0.0, distance / robot.max_speed, /*camera_on=*/true);
 }
 
-std::vector<Pose2> Predict(const std::vector<TargetEstimate>& targets,
-                           const std::vector<int>& members, double horizon, const Region& region) {
-  std::vector<Pose2> poses;
-  for (int m : members) {
-    Pose2 p = targets[m].pose;
-    const Vector2 ahead = p.position() + horizon * targets[m].velocity;
-    // A prediction that leaves the region or walks into an obstacle is not used.
-    if (IsFree(region, ahead)) {
-      p.x = ahead.x();
-      p.y = ahead.y();
-    }
-    poses.push_back(p);
-  }
-  return poses;
-}
-
 // Balanced: a group whose shared view will have fallen below the threshold (or lost its single
 // maximum) by the time the nearest robot gets there is split now, on the predicted poses.
 std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
@@ -326,7 +310,8 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
     for (const RobotState& r : robots) {
       arrival = std::min(arrival, (r.pose.position() - g.placement.p_WC).norm() / r.max_speed);
     }
-    const std::vector<Pose2> predicted = Predict(targets, g.members, arrival, region);
+    const std::vector<Pose2> predicted =
+        balanced::PredictedPoses(g.members, targets, arrival, region);
     const Placement later = OptimalPlacement(predicted, config.evaluation, region, floor_options);
     if (later.unique && later.value >= config.threshold) {
       out.push_back(g);
@@ -420,8 +405,9 @@ Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
       for (int m : group.members) drift_mean += horizon * targets[m].velocity;
       PlacementOptions options = config.placement;
       options.seeds.push_back(placement.p_WC + drift_mean / group.members.size());
-      const Placement ahead = OptimalPlacement(Predict(targets, group.members, horizon, region),
-                                               config.evaluation, region, options);
+      const Placement ahead =
+          OptimalPlacement(balanced::PredictedPoses(group.members, targets, horizon, region),
+                           config.evaluation, region, options);
       // A group that will have come apart by then is served where it is now.
       if (ahead.value >= std::min(placement.value, config.threshold) - config.hold_margin) {
         placement = ahead;
