@@ -247,24 +247,22 @@ Vector2 GiveWay(const NavigationConfig& nav, const RobotSpec& spec, const Vector
 // nothing is admissible. A disc moving at `o.velocity` that would pass closer than contact plus
 // the clearance margin within kEvadeHorizon adds a velocity away from its line, as fast as
 // needed to clear it by then.
-Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p,
-              const Vector2& velocity, Vector2 desired, const std::vector<DiscObstacle>& others) {
+Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p, Vector2 desired,
+              const std::vector<DiscObstacle>& others) {
   constexpr double kEvadeHorizon = 3.0;  // s
   for (const DiscObstacle& o : others) {
-    // Relative to the robot: a camera backing away in front of a walker is not in its way.
-    const Vector2 v = o.velocity - velocity;
-    const double speed = v.norm();
+    const double speed = o.velocity.norm();
     if (speed < 0.05) continue;
     const Vector2 d = p - o.position;
-    const double t = d.dot(v) / (speed * speed);  // time of closest approach
+    const double t = d.dot(o.velocity) / (speed * speed);  // time of closest approach
     if (t <= 0.0 || t > kEvadeHorizon) continue;
-    const Vector2 closest = d - t * v;
+    const Vector2 closest = d - t * o.velocity;
     const double miss = closest.norm();
     const double clear = nav.robot_radius + o.radius + nav.clearance_margin;
     if (miss >= clear) continue;
     // Away from its line; straight across it to its right when the robot is on the line.
-    const Vector2 away =
-        miss > 1e-6 ? Vector2(closest / miss) : Vector2(v.y() / speed, -v.x() / speed);
+    const Vector2 away = miss > 1e-6 ? Vector2(closest / miss)
+                                     : Vector2(o.velocity.y() / speed, -o.velocity.x() / speed);
     desired += std::min(spec.max_speed, (clear - miss) / std::max(t, 0.5)) * away;
   }
   if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
@@ -325,7 +323,7 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
   }
   Vector2 desired = feedback + goal.velocity;
   if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-  desired = Evade(config.navigation, spec, p, in.velocity_W,
+  desired = Evade(config.navigation, spec, p,
                   GiveWay(config.navigation, spec, p, desired, in.others), in.others);
 
   if (spec.kinematics == Kinematics::kHolonomic) {
