@@ -54,9 +54,10 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
   servo::ServoGoal goal;
   goal.camera_goal = job.goal;
   goal.meet = job.meet;
+  const std::vector<int> watch = WatchList(job);
   Vector2 centroid = Vector2::Zero();
   int n = 0;
-  for (int id : WatchList(job)) {
+  for (int id : watch) {
     for (const TargetEstimate& e : estimates) {
       if (e.id != id) continue;
       if (!job.target_ids.empty())
@@ -66,7 +67,6 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
     }
   }
   goal.aim_W = n > 0 ? Vector2(centroid / n) : job.goal.position();
-  const std::vector<int> watch = WatchList(job);
   goal.aim_height = watch.empty() ? 1.0 : setup.aim_height.at(watch[0]);
   return goal;
 }
