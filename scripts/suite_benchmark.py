@@ -39,7 +39,8 @@ def run_batch(vantage, files, modes, out, threads, preposition):
                              f"preposition: {preposition}}}")
     batch.write_text("\n".join(lines) + "\n")
     subprocess.run([str(vantage), "simulate", "--batch", str(batch), "--out", str(out / "runs"),
-                    "--no-video", "--no-plots", "--threads", str(threads)], check=True)
+                    "--no-video", "--no-plots", "--threads", str(threads)], check=True,
+                   stdout=sys.stderr)  # its summary line is not part of the table
     with open(out / "runs" / "batch_summary.csv") as f:
         return list(csv.DictReader(f))
 
