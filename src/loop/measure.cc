@@ -1,6 +1,7 @@
 // The measure stage: what a step achieved, against the truth.
 
 #include <cmath>
+#include <optional>
 
 #include "vantage/core/error.h"
 #include "vantage/core/numbers.h"
@@ -95,27 +96,24 @@ RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,
   record.assigned = true;
   record.e_true = 1.0;
   record.e_est = 1.0;
-  // Its watched targets count for their best E, not for the camera's group.
-  for (int id : job.watching) {
-    for (size_t k = 0; k < truth.targets.size(); ++k) {
-      if (truth.targets[k].id != id || !truth.targets[k].present) continue;
-      const Pose2& pose = truth.targets[k].pose;
-      if (!InView(setup.scenario.region, X_WC, setup.fov, pose.position())) continue;
-      sample.target_observed[k] = true;
-      sample.target_value[k] = std::max(sample.target_value[k], ETotal(p_WC, pose, evaluation));
-    }
-  }
-  if (job.target_ids.empty()) record.assigned = false;
-  for (int id : job.target_ids) {
+  // E of present target `id` from this camera (0 out of view), recorded as the target's best.
+  auto view = [&](int id) -> std::optional<double> {
     for (size_t k = 0; k < truth.targets.size(); ++k) {
       if (truth.targets[k].id != id || !truth.targets[k].present) continue;
       const Pose2& pose = truth.targets[k].pose;
       const bool in_view = InView(setup.scenario.region, X_WC, setup.fov, pose.position());
       const double e = in_view ? ETotal(p_WC, pose, evaluation) : 0.0;
-      record.e_true *= e;
       if (in_view) sample.target_observed[k] = true;
       sample.target_value[k] = std::max(sample.target_value[k], e);
+      return e;
     }
+    return std::nullopt;
+  };
+  // Its watched targets count for their best E, not for the camera's group.
+  for (int id : job.watching) view(id);
+  if (job.target_ids.empty()) record.assigned = false;
+  for (int id : job.target_ids) {
+    if (const std::optional<double> e = view(id)) record.e_true *= *e;
     const Pose2* estimate = EstimateOf(estimates, id);
     record.e_est *= estimate == nullptr ? 0.0 : ETotal(p_WC, *estimate, evaluation);
   }

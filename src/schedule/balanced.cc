@@ -83,10 +83,24 @@ Vector2 MeanVelocity(const TargetGroup& group, const std::vector<TargetEstimate>
   return velocity / static_cast<double>(std::max<size_t>(group.members.size(), 1));
 }
 
-// The first time (s) the robot, driving at full speed toward the group's optimum moving with
-// the group, stands where it sees the (predicted) group at a good view: the threshold, or nine
-// tenths of what the optimum offers when that is less. Sampled every kGoodViewStep up to the
-// intercept (at most kGoodViewHorizon); +infinity when none is found.
+}  // namespace
+
+std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
+                                  const std::vector<TargetEstimate>& targets, double t,
+                                  const Region& region) {
+  std::vector<Pose2> poses;
+  for (int m : members) {
+    Pose2 p = targets[m].pose;
+    const Vector2 ahead = p.position() + t * targets[m].velocity;
+    if (IsFree(region, ahead)) {  // a prediction into a wall or out of the region is not used
+      p.x = ahead.x();
+      p.y = ahead.y();
+    }
+    poses.push_back(p);
+  }
+  return poses;
+}
+
 double GoodViewTime(const RobotState& robot, const TargetGroup& group,
                     const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config) {
@@ -109,24 +123,6 @@ double GoodViewTime(const RobotState& robot, const TargetGroup& group,
     }
   }
   return intercept;
-}
-
-}  // namespace
-
-std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
-                                  const std::vector<TargetEstimate>& targets, double t,
-                                  const Region& region) {
-  std::vector<Pose2> poses;
-  for (int m : members) {
-    Pose2 p = targets[m].pose;
-    const Vector2 ahead = p.position() + t * targets[m].velocity;
-    if (IsFree(region, ahead)) {  // a prediction into a wall or out of the region is not used
-      p.x = ahead.x();
-      p.y = ahead.y();
-    }
-    poses.push_back(p);
-  }
-  return poses;
 }
 
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
@@ -215,10 +211,10 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
   return groups;
 }
 
-double ServeBenefit(const RobotState& robot, const TargetGroup& group,
+double ServeBenefit(const TargetGroup& group, double good_view_time,
                     const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory) {
-  const bool in_reach = GoodViewTime(robot, group, targets, region, config) <= config.max_unserved;
+  const bool in_reach = good_view_time <= config.max_unserved;
   return std::max(GroupValue(group, targets, region, config, memory, in_reach), 0.0) *
          config.max_unserved / config.period;
 }
@@ -229,7 +225,7 @@ double ArrivalTime(const RobotState& robot, const TargetGroup& group,
                        MeanVelocity(group, targets));
 }
 
-double InterceptCost(const RobotState& robot, const TargetGroup& group,
+double InterceptCost(const RobotState& robot, const TargetGroup& group, double good_view_time,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config) {
   // A robot that cannot catch up ranks after every robot that can, by distance: this many
@@ -252,7 +248,7 @@ double InterceptCost(const RobotState& robot, const TargetGroup& group,
                                     config.evaluation, region) >= config.threshold) {
     return config.battery_weight * battery - config.hold_time / config.period;
   }
-  double arrival = GoodViewTime(robot, group, targets, region, config);
+  double arrival = good_view_time;
   if (!std::isfinite(arrival)) arrival = distance / robot.max_speed + kCannotCatchUp;
   const double lost_view = group.placement.value * arrival / config.period;
   return lost_view + config.battery_weight * battery +

@@ -36,9 +36,17 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
 // target left out for max_unserved outweighs the rest when the robot can get it a good view
 // within max_unserved). With more groups than robots the assignment subtracts it from the
 // cost, so the robots serve what is worth most for their travel.
-double ServeBenefit(const RobotState& robot, const TargetGroup& group,
+double ServeBenefit(const TargetGroup& group, double good_view_time,
                     const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory);
+
+// The first time (s) `robot`, driving at full speed toward the group's optimum moving with the
+// group, stands where it sees the predicted group at a good view: the threshold, or nine tenths
+// of what the optimum offers when that is less. Sampled every 0.25 s up to the intercept (at
+// most 12 s); the intercept time (+infinity when it cannot catch up) when none is found.
+double GoodViewTime(const RobotState& robot, const TargetGroup& group,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
+                    const SchedulerConfig& config);
 
 // When robot `robot` can be at a good view of `group` (s): its intercept of the group's optimum
 // moving with the group's mean velocity; +infinity when it cannot catch up.
@@ -46,7 +54,7 @@ double ArrivalTime(const RobotState& robot, const TargetGroup& group,
                    const std::vector<TargetEstimate>& targets);
 
 // The cost of `robot` taking `group`, in periods of lost full view (see Schedule).
-double InterceptCost(const RobotState& robot, const TargetGroup& group,
+double InterceptCost(const RobotState& robot, const TargetGroup& group, double good_view_time,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config);
 

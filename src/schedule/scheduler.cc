@@ -353,12 +353,14 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     for (int r = 0; r < n_robots; ++r) {
+      const double good_view =
+          balanced::GoodViewTime(available[r], groups[g], targets, region, config);
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit =
           n_groups > n_robots
-              ? balanced::ServeBenefit(available[r], groups[g], targets, region, config, memory)
+              ? balanced::ServeBenefit(groups[g], good_view, targets, region, config, memory)
               : 0.0;
-      const double c = balanced::InterceptCost(available[r], groups[g], targets, region,
+      const double c = balanced::InterceptCost(available[r], groups[g], good_view, targets, region,
                                                available[r].id == incumbent, config) -
                        benefit;
       if (groups_are_rows) {
@@ -564,10 +566,11 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
       if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
       result.memory.observer_of_target[id] = robot.id;
     }
-    if (TripEnergy(robot, a.goal.position()) >= robot.charge) {
+    const double trip_energy = TripEnergy(robot, a.goal.position());
+    if (trip_energy >= robot.charge) {
       std::ostringstream warning;
       warning << "robot " << robot.id << " has " << robot.charge << " J but needs about "
-              << TripEnergy(robot, a.goal.position()) << " J to reach its goal";
+              << trip_energy << " J to reach its goal";
       decision.warnings.push_back(warning.str());
     }
     decision.assignments.push_back(a);
