@@ -12,36 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double PointSegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
-  const Vector2 ab = b - a;
-  const double length2 = ab.squaredNorm();
-  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
-// Distance between two closed segments: 0 when they meet, otherwise the smallest of the four
-// endpoint-to-segment distances.
-double SegmentSegmentDistance(const Vector2& a, const Vector2& b, const Vector2& c,
-                              const Vector2& d) {
-  if (SegmentsIntersect(a, b, c, d)) return 0.0;
-  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
-                   PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
-}
-
-template <typename F>
-void ForEachEdge(const Region& region, F&& f) {
-  auto polygon_edges = [&f](const Polygon& polygon) {
-    const size_t n = polygon.vertices.size();
-    for (size_t i = 0; i < n; ++i) f(polygon.vertices[i], polygon.vertices[(i + 1) % n]);
-  };
-  polygon_edges(region.boundary);
-  for (const Obstacle& obstacle : region.obstacles) polygon_edges(obstacle.polygon);
-}
-
-bool Inside(const Region& region, const Vector2& p) {
-  return Contains(region.boundary, p) && ObstacleAt(region, p) < 0;
-}
-
 // Position after one step at forward speed v and turn rate omega from `pose` (the exact arc the
 // simulator follows).
 Vector2 ArcEnd(const Pose2& pose, double v, double omega, double dt) {
@@ -161,24 +131,6 @@ void Validate(const NavigationConfig& config) {
                        "navigation samples is " << config.samples);
   VANTAGE_THROW_UNLESS(std::isfinite(config.goal_tolerance) && config.goal_tolerance > 0.0,
                        "navigation goal_tolerance is " << config.goal_tolerance << " m");
-}
-
-double PointClearance(const Region& region, const Vector2& p) {
-  if (!Inside(region, p)) return 0.0;
-  double d = kInf;
-  ForEachEdge(region, [&](const Vector2& a, const Vector2& b) {
-    d = std::min(d, PointSegmentDistance(p, a, b));
-  });
-  return d;
-}
-
-double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b) {
-  if (!Inside(region, a) || !Inside(region, b)) return 0.0;
-  double d = kInf;
-  ForEachEdge(region, [&](const Vector2& c, const Vector2& e) {
-    d = std::min(d, SegmentSegmentDistance(a, b, c, e));
-  });
-  return d;
 }
 
 std::vector<Vector2> PlanPath(const Region& region, const Vector2& start, const Vector2& goal,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "vantage/core/error.h"
@@ -276,6 +277,54 @@ bool HasLineOfSight(const Region& region, const Vector2& a, const Vector2& b) {
   // A wall of the boundary blocks the view when the segment leaves the region; touching the
   // boundary (both ends on an edge of a box region, say) does not.
   return region.boundary_convex || StaysWithinBoundary(region.boundary, a, b);
+}
+
+namespace {
+
+double PointSegmentDistance(const Vector2& p, const Vector2& a, const Vector2& b) {
+  const Vector2 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0.0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+// Distance between two closed segments: 0 when they meet, otherwise the smallest of the four
+// endpoint-to-segment distances.
+double SegmentSegmentDistance(const Vector2& a, const Vector2& b, const Vector2& c,
+                              const Vector2& d) {
+  if (SegmentsIntersect(a, b, c, d)) return 0.0;
+  return std::min({PointSegmentDistance(a, c, d), PointSegmentDistance(b, c, d),
+                   PointSegmentDistance(c, a, b), PointSegmentDistance(d, a, b)});
+}
+
+template <typename F>
+void ForEachEdge(const Region& region, F&& f) {
+  auto polygon_edges = [&f](const Polygon& polygon) {
+    const size_t n = polygon.vertices.size();
+    for (size_t i = 0; i < n; ++i) f(polygon.vertices[i], polygon.vertices[(i + 1) % n]);
+  };
+  polygon_edges(region.boundary);
+  for (const Obstacle& obstacle : region.obstacles) polygon_edges(obstacle.polygon);
+}
+
+}  // namespace
+
+double PointClearance(const Region& region, const Vector2& p) {
+  if (!IsFree(region, p)) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  ForEachEdge(region, [&](const Vector2& a, const Vector2& b) {
+    d = std::min(d, PointSegmentDistance(p, a, b));
+  });
+  return d;
+}
+
+double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b) {
+  if (!IsFree(region, a) || !IsFree(region, b)) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  ForEachEdge(region, [&](const Vector2& c, const Vector2& e) {
+    d = std::min(d, SegmentSegmentDistance(a, b, c, e));
+  });
+  return d;
 }
 
 }  // namespace vantage

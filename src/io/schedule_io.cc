@@ -257,20 +257,23 @@ Policy ReadPolicy(const Json& value, const std::string& path) {
 SchedulerConfig ReadConfig(const Json* value) {
   SchedulerConfig c;
   if (value) {
-    const Fields f(*value, "parameters",
-                   {"battery_weight", "d_opt", "exact_partition_limit", "fov", "handoff_margin",
-                    "handover_floor", "handover_time", "hold_margin", "hold_time", "max_prediction",
-                    "max_unserved", "period", "policy", "sigma", "threshold", "view_angle"});
+    const Fields f(
+        *value, "parameters",
+        {"battery_weight", "clearance", "d_opt", "exact_partition_limit", "fov", "handoff_margin",
+         "handover_floor", "handover_time", "hold_margin", "hold_time", "max_prediction",
+         "max_unserved", "period", "plan_horizon", "policy", "sigma", "threshold", "view_angle"});
     if (const Json* policy = f.Find("policy")) c.policy = ReadPolicy(*policy, f.Path("policy"));
     f.Coordinate("d_opt", c.evaluation.d_opt);
     f.Coordinate("sigma", c.evaluation.sigma);
     f.Coordinate("view_angle", c.evaluation.view_angle);
     f.Number("fov", c.evaluation.fov);
+    f.Number("clearance", c.evaluation.clearance);
     f.Number("threshold", c.threshold);
     f.Number("period", c.period);
     f.Number("handoff_margin", c.handoff_margin);
     f.Number("battery_weight", c.battery_weight);
     f.Number("max_prediction", c.max_prediction);
+    f.Number("plan_horizon", c.plan_horizon);
     f.Number("hold_time", c.hold_time);
     f.Number("hold_margin", c.hold_margin);
     f.Number("handover_time", c.handover_time);

@@ -1,5 +1,7 @@
 #include "vantage/loop/adapters.h"
 
+#include <algorithm>
+
 #include "vantage/core/error.h"
 
 namespace vantage::loop {
@@ -33,10 +35,23 @@ std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const sim::Wor
   return robots;
 }
 
-std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::TrackedTarget>& targets) {
+std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::TrackedTarget>& targets,
+                                               double lost_after, double search_time) {
   std::vector<TargetEstimate> out;
   for (const vision::TrackedTarget& t : targets) {
-    if (!t.lost) out.push_back(TargetEstimate{t.target_id, t.pose, t.velocity});
+    if (!t.lost) {
+      out.push_back(TargetEstimate{t.target_id, t.pose, t.velocity});
+      continue;
+    }
+    const double searched = t.since_update - lost_after;
+    if (searched >= search_time) continue;
+    // Back along the prediction to where the track was lost: a stale velocity extrapolated
+    // for seconds sends the search away from the last evidence.
+    const double back = std::max(searched, 0.0);
+    Pose2 where = t.pose;
+    where.x -= back * t.velocity.x();
+    where.y -= back * t.velocity.y();
+    out.push_back(TargetEstimate{t.target_id, where, Vector2::Zero()});
   }
   return out;
 }

@@ -17,7 +17,9 @@ EstimateOutput Estimate(const LoopSetup& setup, const LoopState& state,
     out.tracker = vision::UpdateTracker(state.tracker, measurements, setup.tracker).state;
     const std::vector<vision::TrackedTarget> tracked =
         vision::TrackedTargets(out.tracker, t, setup.tracker);
-    out.estimates = SchedulerEstimates(tracked);
+    // The paper knows no search: its lost targets leave the schedule at once.
+    const double search = setup.config.policy == Policy::kBalanced ? setup.config.search_time : 0.0;
+    out.estimates = SchedulerEstimates(tracked, setup.tracker.lost_after, search);
     for (const vision::TrackedTarget& tt : tracked) {
       const bool known = !tt.lost;
       const auto was = state.target_known.find(tt.target_id);

@@ -40,6 +40,8 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
                        "roi_margin_px is " << config.roi_margin_px << " px, expected >= 0");
   VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
                        "robot_radius is " << config.robot_radius << " m, expected > 0");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.search_time) && config.search_time >= 0.0,
+                       "search_time is " << config.search_time << " s, expected >= 0");
 
   setup.camera = CameraModelFromScenario(scenario);
   setup.fov = HorizontalFov(*scenario.camera);
@@ -49,6 +51,8 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
   setup.scheduler.policy = config.policy;
   setup.scheduler.evaluation = parameters.evaluation;
   setup.scheduler.evaluation.fov = setup.fov;
+  // Optimal positions where a robot's body fits, so that they can be reached.
+  setup.scheduler.evaluation.clearance = config.robot_radius;
   setup.scheduler.threshold = parameters.threshold;
   setup.scheduler.period = parameters.period;
   setup.scheduler.preposition = config.preposition;

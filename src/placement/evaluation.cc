@@ -16,6 +16,8 @@ void Validate(const EvaluationParams& params) {
                        "view_angle is " << params.view_angle << " rad");
   VANTAGE_THROW_UNLESS(std::isfinite(params.fov) && params.fov >= 0.0 && params.fov < 2.0 * M_PI,
                        "fov is " << params.fov << " rad");
+  VANTAGE_THROW_UNLESS(std::isfinite(params.clearance) && params.clearance >= 0.0,
+                       "clearance is " << params.clearance << " m");
 }
 
 double AimAngle(const Vector2& p_WC, const Vector2& p_WG) {
@@ -75,6 +77,7 @@ double ECombined(const Vector2& p_WC, const std::vector<Pose2>& targets,
 double EvaluateInRegion(const Vector2& p_WC, const std::vector<Pose2>& targets,
                         const EvaluationParams& params, const Region& region) {
   if (!IsFree(region, p_WC)) return 0.0;
+  if (params.clearance > 0.0 && PointClearance(region, p_WC) < params.clearance) return 0.0;
   for (const Pose2& target : targets) {
     if (!HasLineOfSight(region, p_WC, target.position())) return 0.0;
   }

@@ -73,6 +73,7 @@ double Evaluate(const Problem& problem, const Vector2& p) {
     value *= std::exp(-0.5 * z * z) * 0.5 * (1.0 - to_target.dot(t.u_best) / distance);
   }
   if (value == 0.0) return 0.0;
+  if (params.clearance > 0.0 && PointClearance(problem.region, p) < params.clearance) return 0.0;
   for (const PreparedTarget& t : problem.prepared) {
     if (!HasLineOfSight(problem.region, p, t.p_WG)) return 0.0;
   }

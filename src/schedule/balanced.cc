@@ -101,28 +101,79 @@ std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
   return poses;
 }
 
-double GoodViewTime(const RobotState& robot, const TargetGroup& group,
-                    const std::vector<TargetEstimate>& targets, const Region& region,
-                    const SchedulerConfig& config) {
-  constexpr double kGoodViewStep = 0.25;
-  constexpr double kGoodViewHorizon = 12.0;
+namespace {
+
+// Where the group's optimum will be `t` seconds ahead: the present optimum moved with the
+// group's mean velocity (a new search per step would cost a placement search each).
+Vector2 OptimumAt(const TargetGroup& group, const Vector2& velocity, double t) {
+  return group.placement.p_WC + t * velocity;
+}
+
+// See MeetLead: from p_R to an optimum now at `optimum`.
+double LeadFrom(const Vector2& p_R, double speed, const Vector2& optimum, const Vector2& velocity,
+                const SchedulerConfig& config) {
+  double lead = InterceptTime(p_R, speed, optimum, velocity);
+  if (!std::isfinite(lead)) lead = (p_R - optimum).norm() / speed;
+  return std::min(lead, config.max_prediction);
+}
+
+// The goal of a robot at p_R at plan time t: the optimum then (pursue) or where it will be when
+// the robot gets there (meet).
+Vector2 GoalOf(bool meet, const Vector2& p_R, double speed, const TargetGroup& group,
+               const Vector2& velocity, double t, const SchedulerConfig& config) {
+  const Vector2 now = OptimumAt(group, velocity, t);
+  if (!meet) return now;
+  return OptimumAt(group, velocity, t + LeadFrom(p_R, speed, now, velocity, config));
+}
+
+ViewPlan Simulate(bool meet, const RobotState& robot, const TargetGroup& group,
+                  const std::vector<TargetEstimate>& targets, const Region& region,
+                  const SchedulerConfig& config) {
+  constexpr double kPlanStep = 0.25;  // s; the evaluation's scale (sigma) is crossed in ~1 step
   const double good = std::min(config.threshold, 0.9 * group.placement.value);
   const Vector2 velocity = MeanVelocity(group, targets);
-  const double intercept =
-      InterceptTime(robot.pose.position(), robot.max_speed, group.placement.p_WC, velocity);
-  const double horizon = std::min(kGoodViewHorizon, intercept);
-  for (double t = 0.0; t <= horizon + 1e-9; t += kGoodViewStep) {
-    const Vector2 optimum = group.placement.p_WC + t * velocity;
-    const Vector2 to = optimum - robot.pose.position();
-    const double reach = std::min(robot.max_speed * t, to.norm());
-    const Vector2 at =
-        to.norm() > 0.0 ? Vector2(robot.pose.position() + reach * to.normalized()) : optimum;
-    if (EvaluateInRegion(at, PredictedPoses(group.members, targets, t, region), config.evaluation,
-                         region) >= good) {
-      return t;
+  const double speed = robot.max_speed;
+  ViewPlan plan;
+  plan.meet = meet;
+  Vector2 p_R = robot.pose.position();
+  const int steps = std::max(1, static_cast<int>(std::ceil(config.plan_horizon / kPlanStep)));
+  const double dt = config.plan_horizon / steps;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    const std::vector<Pose2> poses =
+        PredictedPoses(group.members, targets, std::min(t, config.max_prediction), region);
+    const double e = EvaluateInRegion(p_R, poses, config.evaluation, region);
+    // What a camera at the moving optimum would see: a group coming apart loses view whoever
+    // serves it, and that is not the robot's loss.
+    const double ideal =
+        EvaluateInRegion(OptimumAt(group, velocity, t), poses, config.evaluation, region);
+    const double weight = (k == 0 || k == steps ? 0.5 : 1.0) * dt;  // trapezoid rule
+    plan.view += weight * e;
+    plan.lost += weight * std::max(ideal - e, 0.0);
+    if (e >= good && !std::isfinite(plan.first_good)) plan.first_good = t;
+    if (k == steps) break;
+    const Vector2 to = GoalOf(meet, p_R, speed, group, velocity, t, config) - p_R;
+    const double move = std::min(speed * dt, to.norm());
+    if (move > 0.0) {
+      const Vector2 next = p_R + move * to.normalized();
+      if (!IsFree(region, next)) continue;  // the planner does not route; a wall ends the drive
+      p_R = next;
+      plan.travel += move;
     }
   }
-  return intercept;
+  return plan;
+}
+
+}  // namespace
+
+ViewPlan PlanView(const RobotState& robot, const TargetGroup& group,
+                  const std::vector<TargetEstimate>& targets, const Region& region,
+                  const SchedulerConfig& config) {
+  const ViewPlan pursue = Simulate(false, robot, group, targets, region, config);
+  if (config.max_prediction <= 0.0) return pursue;
+  const ViewPlan meet = Simulate(true, robot, group, targets, region, config);
+  // Meeting the group ahead must earn its longer drive.
+  return meet.lost < pursue.lost - 1e-9 ? meet : pursue;
 }
 
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
@@ -219,25 +270,20 @@ double ServeBenefit(const TargetGroup& group, double good_view_time,
          config.max_unserved / config.period;
 }
 
-double ArrivalTime(const RobotState& robot, const TargetGroup& group,
-                   const std::vector<TargetEstimate>& targets) {
-  return InterceptTime(robot.pose.position(), robot.max_speed, group.placement.p_WC,
-                       MeanVelocity(group, targets));
+double MeetLead(const RobotState& robot, const TargetGroup& group,
+                const std::vector<TargetEstimate>& targets, const SchedulerConfig& config) {
+  return LeadFrom(robot.pose.position(), robot.max_speed, group.placement.p_WC,
+                  MeanVelocity(group, targets), config);
 }
 
-double InterceptCost(const RobotState& robot, const TargetGroup& group, double good_view_time,
+double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config) {
-  // A robot that cannot catch up ranks after every robot that can, by distance: this many
-  // seconds are added to its straight-line travel time.
-  constexpr double kCannotCatchUp = 30.0;
   constexpr double kUnreachableCost = 1e12;
   constexpr double kMaxBatteryTerm = 1e6;
   const double distance = (robot.pose.position() - group.placement.p_WC).norm();
-  const double intercept = ArrivalTime(robot, group, targets);
-  const double travel = std::isfinite(intercept) ? robot.max_speed * intercept : distance;
-  const double trip_energy =
-      EnergyDrawn(robot.energy, travel, 0.0, travel / robot.max_speed, /*camera_on=*/true);
+  const double trip_energy = EnergyDrawn(robot.energy, plan.travel, 0.0,
+                                         plan.travel / robot.max_speed, /*camera_on=*/true);
   if (trip_energy >= robot.charge) return kUnreachableCost + distance;
   const double battery = std::min(
       robot.energy.capacity / robot.charge - 1.0 + trip_energy / robot.charge, kMaxBatteryTerm);
@@ -248,10 +294,12 @@ double InterceptCost(const RobotState& robot, const TargetGroup& group, double g
                                     config.evaluation, region) >= config.threshold) {
     return config.battery_weight * battery - config.hold_time / config.period;
   }
-  double arrival = good_view_time;
-  if (!std::isfinite(arrival)) arrival = distance / robot.max_speed + kCannotCatchUp;
-  const double lost_view = group.placement.value * arrival / config.period;
-  return lost_view + config.battery_weight * battery +
+  // The view lost over the plan against a camera at the optimum; robots that see next to
+  // nothing in it also pay their straight drive, so they rank by distance.
+  constexpr double kNoView = 1e-3;  // s of full view over the plan
+  double lost = plan.lost;
+  if (plan.view < kNoView) lost += group.placement.value * distance / robot.max_speed;
+  return lost / config.period + config.battery_weight * battery +
          (incumbent ? 0.0 : config.handoff_margin / config.period);
 }
 
@@ -273,13 +321,13 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
   const std::vector<Assignment> assigned = decision.assignments;
   for (const Assignment& a : assigned) {
     for (int id : a.target_ids) {
-      // A handover in progress goes on; a new one starts when the observer changes.
+      // A handover in progress goes on, also when the new camera changes again before it has a
+      // view (the old camera is the one that has one); a new one starts when the observer changes.
       int from_id = 0;
       double elapsed = 0.0;
       const auto ongoing = memory.handovers.find(id);
       const auto old = memory.observer_of_target.find(id);
-      if (ongoing != memory.handovers.end() && ongoing->second.from_robot != a.robot_id &&
-          old != memory.observer_of_target.end() && old->second == a.robot_id) {
+      if (ongoing != memory.handovers.end() && ongoing->second.from_robot != a.robot_id) {
         from_id = ongoing->second.from_robot;
         elapsed = ongoing->second.elapsed;
       } else if (old != memory.observer_of_target.end() && old->second != a.robot_id) {

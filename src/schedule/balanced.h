@@ -4,6 +4,7 @@
 // groups, fitting them to the team, the intercept cost and make before break. Internal to the
 // schedule module.
 
+#include <limits>
 #include <vector>
 
 #include "vantage/schedule/scheduler.h"
@@ -40,21 +41,30 @@ double ServeBenefit(const TargetGroup& group, double good_view_time,
                     const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory);
 
-// The first time (s) `robot`, driving at full speed toward the group's optimum moving with the
-// group, stands where it sees the predicted group at a good view: the threshold, or nine tenths
-// of what the optimum offers when that is less. Sampled every 0.25 s up to the intercept (at
-// most 12 s); the intercept time (+infinity when it cannot catch up) when none is found.
-double GoodViewTime(const RobotState& robot, const TargetGroup& group,
-                    const std::vector<TargetEstimate>& targets, const Region& region,
-                    const SchedulerConfig& config);
+// What `robot` serving `group` would see over SchedulerConfig::plan_horizon, simulated in
+// steps of 0.25 s with the group moving at its estimated velocities (for at most max_prediction)
+// and the robot driving at full speed toward its goal, under the better of two laws: pursue the
+// group's optimum, or meet it where it will be (MeetLead ahead).
+struct ViewPlan {
+  double view = 0.0;  // the integral of the group's E over the plan (s)
+  double lost = 0.0;  // the integral of what a camera at the moving optimum sees more (s)
+  double first_good = std::numeric_limits<double>::infinity();  // first time (s) E reaches
+  // the threshold, or nine tenths of what the optimum offers when that is less; +inf if never
+  double travel = 0.0;  // distance driven (m)
+  bool meet = false;    // the law: meet ahead (true) or pursue the optimum
+};
+ViewPlan PlanView(const RobotState& robot, const TargetGroup& group,
+                  const std::vector<TargetEstimate>& targets, const Region& region,
+                  const SchedulerConfig& config);
 
-// When robot `robot` can be at a good view of `group` (s): its intercept of the group's optimum
-// moving with the group's mean velocity; +infinity when it cannot catch up.
-double ArrivalTime(const RobotState& robot, const TargetGroup& group,
-                   const std::vector<TargetEstimate>& targets);
+// How far ahead (s) a robot meeting `group` aims: the intercept of the group's optimum moving
+// with the group's mean velocity, or the straight drive to it when it cannot catch up, at most
+// max_prediction.
+double MeetLead(const RobotState& robot, const TargetGroup& group,
+                const std::vector<TargetEstimate>& targets, const SchedulerConfig& config);
 
 // The cost of `robot` taking `group`, in periods of lost full view (see Schedule).
-double InterceptCost(const RobotState& robot, const TargetGroup& group, double good_view_time,
+double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config);
 

@@ -35,6 +35,9 @@ void Validate(const SchedulerConfig& c) {
                        "battery_weight is " << c.battery_weight);
   VANTAGE_THROW_UNLESS(std::isfinite(c.max_prediction) && c.max_prediction >= 0.0,
                        "max_prediction is " << c.max_prediction << " s");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(c.plan_horizon) && c.plan_horizon > 0.0 && c.plan_horizon <= 600.0,
+      "plan_horizon is " << c.plan_horizon << " s (in (0, 600])");
   VANTAGE_THROW_UNLESS(std::isfinite(c.hold_time) && c.hold_time >= 0.0,
                        "hold_time is " << c.hold_time << " s");
   VANTAGE_THROW_UNLESS(c.hold_margin >= 0.0 && c.hold_margin <= c.threshold,
@@ -353,14 +356,14 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     for (int r = 0; r < n_robots; ++r) {
-      const double good_view =
-          balanced::GoodViewTime(available[r], groups[g], targets, region, config);
+      const balanced::ViewPlan plan =
+          balanced::PlanView(available[r], groups[g], targets, region, config);
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit =
           n_groups > n_robots
-              ? balanced::ServeBenefit(groups[g], good_view, targets, region, config, memory)
+              ? balanced::ServeBenefit(groups[g], plan.first_good, targets, region, config, memory)
               : 0.0;
-      const double c = balanced::InterceptCost(available[r], groups[g], good_view, targets, region,
+      const double c = balanced::InterceptCost(available[r], groups[g], plan, targets, region,
                                                available[r].id == incumbent, config) -
                        benefit;
       if (groups_are_rows) {
@@ -391,13 +394,11 @@ Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
   a.target_ids = ids;
   Placement placement = group.placement;
   if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
-    // Aim where the group will be when the robot intercepts it (or, when it cannot catch up,
-    // would arrive at the current goal). Skipped when the group would move less than the
+    // Aim where the group will be when the robot intercepts it, when meeting it there sees more
+    // than pursuing its optimum (PlanView). Skipped when the group would move less than the
     // search resolution.
-    double arrival = balanced::ArrivalTime(robot, group, targets);
-    if (!std::isfinite(arrival)) {
-      arrival = (robot.pose.position() - placement.p_WC).norm() / robot.max_speed;
-    }
+    const bool meet = balanced::PlanView(robot, group, targets, region, config).meet;
+    const double arrival = meet ? balanced::MeetLead(robot, group, targets, config) : 0.0;
     const double horizon = std::min(config.max_prediction, arrival);
     double drift = 0.0;
     for (int m : group.members) drift = std::max(drift, horizon * targets[m].velocity.norm());

@@ -400,5 +400,17 @@ TEST(HasLineOfSightTest, EndpointsOnBoxBoundaryDoNotBlock) {
   EXPECT_TRUE(HasLineOfSight(box, {1.0, 1.0}, {1.0, 1.0}));     // a point sees itself
 }
 
+TEST(ClearanceTest, PointsAndSegments) {
+  const Region region =
+      MakeRegion(Polygon{{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}}},
+                 {MakeObstacle(Polygon{{{1, -1}, {2, -1}, {2, 1}, {1, 1}}}, 1.0, "box")});
+  EXPECT_NEAR(PointClearance(region, {0, 0}), 1.0, 1e-12);
+  EXPECT_NEAR(PointClearance(region, {4.5, 0}), 0.5, 1e-12);
+  EXPECT_EQ(PointClearance(region, {1.5, 0}), 0.0);          // inside the box
+  EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);            // outside the room
+  EXPECT_EQ(SegmentClearance(region, {0, 0}, {3, 0}), 0.0);  // crosses the box
+  EXPECT_NEAR(SegmentClearance(region, {0, 2}, {3, 2}), 1.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace vantage

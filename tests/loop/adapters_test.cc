@@ -89,5 +89,24 @@ TEST(AdaptersTest, LostTracksAreNotScheduled) {
   EXPECT_EQ(estimates[0].velocity, Vector2(0.3, -0.1));
 }
 
+TEST(AdaptersTest, LostTracksAreSearchedWhereTheyWereLost) {
+  vision::TrackedTarget lost;
+  lost.target_id = 1;
+  lost.pose = Pose2{4.0, 1.0, 0.5};  // predicted 3 s after the last measurement
+  lost.velocity = Vector2(0.5, -0.25);
+  lost.since_update = 3.0;
+  lost.lost = true;
+  // Lost after 1 s, searched for 5 s: it stands where it was predicted at 1 s, 2 s back.
+  std::vector<TargetEstimate> estimates = SchedulerEstimates({lost}, 1.0, 5.0);
+  ASSERT_EQ(estimates.size(), 1u);
+  EXPECT_NEAR(estimates[0].pose.x, 3.0, 1e-12);
+  EXPECT_NEAR(estimates[0].pose.y, 1.5, 1e-12);
+  EXPECT_EQ(estimates[0].pose.theta, 0.5);
+  EXPECT_EQ(estimates[0].velocity, Vector2(0.0, 0.0));
+  // The search ends search_time after the loss.
+  lost.since_update = 6.0;
+  EXPECT_TRUE(SchedulerEstimates({lost}, 1.0, 5.0).empty());
+}
+
 }  // namespace
 }  // namespace vantage::loop

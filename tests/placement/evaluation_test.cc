@@ -151,7 +151,26 @@ TEST(ValidateTest, NamesTheParameterAndItsValue) {
   p = {};
   p.fov = -0.1;
   EXPECT_THAT(message(p), HasSubstr("fov is -0.1"));
+  p = {};
+  p.clearance = -0.3;
+  EXPECT_THAT(message(p), HasSubstr("clearance is -0.3"));
   EXPECT_EQ(message({}), "no error");
+}
+
+TEST(EvaluateInRegionTest, ZeroWhereTheRobotsBodyDoesNotFit) {
+  Region region = MakeBoxRegion(-5, -5, 5, 5);
+  region.obstacles.push_back(
+      MakeObstacle(Polygon{{{-0.5, 2.2}, {0.5, 2.2}, {0.5, 2.6}, {-0.5, 2.6}}}, 1.0, "box"));
+  EvaluationParams params;
+  params.clearance = 0.3;
+  const std::vector<Pose2> targets = {{0.0, 0.0, M_PI / 2}};
+  // (0, 2) is free but 0.2 m from the box; (0, 1.85) is 0.35 m from it; (4.8, 0) 0.2 m from a
+  // wall.
+  EXPECT_EQ(EvaluateInRegion({0.0, 2.0}, targets, params, region), 0.0);
+  EXPECT_GT(EvaluateInRegion({0.0, 1.85}, targets, params, region), 0.5);
+  EXPECT_EQ(EvaluateInRegion({4.8, 0.0}, {{4.8, -2.0, M_PI / 2}}, params, region), 0.0);
+  params.clearance = 0.0;  // the paper's point camera
+  EXPECT_NEAR(EvaluateInRegion({0.0, 2.0}, targets, params, region), 1.0, 1e-12);
 }
 
 }  // namespace

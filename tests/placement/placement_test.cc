@@ -75,6 +75,26 @@ TEST(PlacementTest, Fig2TargetAtOriginFacingPlusY) {
   ASSERT_EQ(p.maxima.size(), 1u);
 }
 
+TEST(PlacementTest, TheOptimumLeavesRoomForTheRobotsBody) {
+  // The closed-form point (0, 2) lies 0.1 m from a box; with a 0.3 m clearance the optimum is
+  // the best point at least 0.3 m from it, beside the box's corners (mirror images, so not
+  // unique), better than straight in front at (0, 1.8).
+  Region region = MakeBoxRegion(-4, -4, 4, 4);
+  region.obstacles.push_back(Square(0.0, 2.6, 0.5));
+  EvaluationParams params;
+  params.clearance = 0.3;
+  const std::vector<Pose2> target = {{0.0, 0.0, M_PI / 2}};
+  const Placement p = OptimalPlacement(target, params, region);
+  EXPECT_FALSE(p.closed_form);
+  EXPECT_GE(PointClearance(region, p.p_WC), 0.3 - 1e-6);
+  EXPECT_GT(p.value, EvaluateInRegion({0.0, 1.8}, target, params, region));
+  EXPECT_LT(p.value, 1.0);
+  EXPECT_FALSE(p.unique);
+  ASSERT_GE(p.maxima.size(), 2u);
+  EXPECT_NEAR(p.maxima[0].p_WC.x(), -p.maxima[1].p_WC.x(), 0.03);
+  EXPECT_NEAR(p.maxima[0].p_WC.y(), p.maxima[1].p_WC.y(), 0.03);
+}
+
 TEST(PlacementTest, ProfileViewAngleMovesTheOptimumToTheSide) {
   EvaluationParams params;
   params.view_angle = M_PI / 2;

@@ -478,6 +478,51 @@ TEST(ScheduleTest, BalancedMakesBeforeBreaking) {
   EXPECT_TRUE(at_once.memory.handovers.empty());
 }
 
+TEST(ScheduleTest, BalancedHandoverGoesOnWhenTheNewCameraChangesAgain) {
+  // Robot 1 had the view of target 7 and was handing it to robot 3 (the observer in memory) when
+  // robot 2 became the better choice: robot 1, which still sees it, keeps watching until robot 2
+  // does, and the handover's clock runs on.
+  const std::vector<TargetEstimate> targets = {Walker(7, 0.0, 0.0, M_PI / 2, 0.0)};
+  const Region region = MakeBoxRegion(-5, -5, 5, 5);
+  RobotState low = Robot(1, 0.3, 2.0);
+  low.charge = 60.0;
+  const std::vector<RobotState> robots = {low, Robot(2, -2.0, 2.0), Robot(3, 4.5, -4.5)};
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  SchedulerMemory memory;
+  memory.observer_of_target[7] = 3;
+  memory.handovers[7] = Handover{1, 2.0 * config.period};
+  const ScheduleResult result = Schedule(robots, targets, region, config, memory);
+  ASSERT_NE(JobOf(result.decision, 2), nullptr);
+  EXPECT_THAT(JobOf(result.decision, 2)->target_ids, ElementsAre(7));
+  ASSERT_NE(JobOf(result.decision, 1), nullptr);
+  EXPECT_THAT(JobOf(result.decision, 1)->watching, ElementsAre(7));
+  EXPECT_EQ(result.memory.handovers.at(7).from_robot, 1);
+  EXPECT_NEAR(result.memory.handovers.at(7).elapsed, 3.0 * config.period, 1e-12);
+}
+
+TEST(ScheduleTest, BalancedSendsTheRobotThatKeepsAFastWalkerInView) {
+  // The paper's hallway at 5.3 s: object 1 walks +x along y = 0 at 0.6 m/s, the robots' top
+  // speed, its optimum 2 m ahead of it. Robot 4 (0, 3) reaches an oblique view soonest but then
+  // falls behind; robot 5 (2, 3) gets in front of it and stays there. A camera at the moving
+  // optimum would see E = 1 throughout; robot 5 loses less of that over the plan.
+  const std::vector<TargetEstimate> targets = {Walker(1, -2.7, 0.0, 0.0, 0.6)};
+  const Region region = MakeBoxRegion(-8, -2, 10, 4);
+  const std::vector<RobotState> robots = {Robot(4, 0.0, 3.0), Robot(5, 2.0, 3.0)};
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  config.period = 0.25;
+  const Decision paper = Schedule(robots, targets, region, SchedulerConfig{}).decision;
+  EXPECT_EQ(paper.assignments.at(0).robot_id, 4);  // the closest to the optimum (-0.7, 0)
+  const Decision d = Schedule(robots, targets, region, config).decision;
+  ASSERT_EQ(d.assignments.size(), 1u);
+  EXPECT_EQ(d.assignments[0].robot_id, 5);
+  // It meets the walker ahead: the optimum's intercept from (2, 3), at most max_prediction on.
+  EXPECT_TRUE(d.assignments[0].meet);
+  EXPECT_GT(d.assignments[0].goal.x, 1.0);
+  EXPECT_NEAR(d.assignments[0].goal.y, 0.0, 0.05);
+}
+
 TEST(ScheduleTest, BalancedHoldsTheGroupsWhileTheyAreStillGood) {
   // Two targets 0.6 m apart: fresh, one camera sees both.
   const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0),

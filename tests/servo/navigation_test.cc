@@ -46,16 +46,6 @@ RobotSpec Spec(Kinematics kinematics) {
 using servo_test::Integrate;
 using servo_test::Robot;
 
-TEST(Clearance, PointsAndSegments) {
-  const Region region = Room({Box(1, -1, 2, 1)});
-  EXPECT_NEAR(PointClearance(region, {0, 0}), 1.0, 1e-12);
-  EXPECT_NEAR(PointClearance(region, {4.5, 0}), 0.5, 1e-12);
-  EXPECT_EQ(PointClearance(region, {1.5, 0}), 0.0);          // inside the box
-  EXPECT_EQ(PointClearance(region, {6, 0}), 0.0);            // outside the room
-  EXPECT_EQ(SegmentClearance(region, {0, 0}, {3, 0}), 0.0);  // crosses the box
-  EXPECT_NEAR(SegmentClearance(region, {0, 2}, {3, 2}), 1.0, 1e-12);
-}
-
 TEST(PlanPath, GoesAroundABoxKeepingClearance) {
   const Region region = Room({Box(-0.5, -1.5, 0.5, 1.5)});
   const double clearance = 0.45;

@@ -69,14 +69,6 @@ struct NavigationConfig {
 /// @throws InputError naming the field and its value when a field is out of range.
 void Validate(const NavigationConfig& config);
 
-/// Distance (m) from `p` to the nearest obstacle edge or wall; 0 when `p` is outside the boundary
-/// or inside an obstacle.
-double PointClearance(const Region& region, const Vector2& p);
-
-/// Distance (m) from the segment [a, b] to the nearest obstacle edge or wall; 0 when the segment
-/// crosses one, starts or ends outside the boundary or inside an obstacle.
-double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b);
-
 /// The shortest collision-free polyline from `start` to `goal` keeping `clearance` (m) from every
 /// obstacle and wall (visibility graph, Dijkstra), excluding `start`, ending with `goal`. Just
 /// {goal} when the straight segment is clear; empty when no path is found (the goal or the start

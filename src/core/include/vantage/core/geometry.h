@@ -124,4 +124,12 @@ int ObstacleAt(const Region& region, const Vector2& p);
 /// True when the segment from `a` to `b` meets no obstacle and crosses no wall of the boundary.
 bool HasLineOfSight(const Region& region, const Vector2& a, const Vector2& b);
 
+/// Distance (m) from `p` to the nearest obstacle edge or wall; 0 when `p` is outside the boundary
+/// or inside an obstacle.
+double PointClearance(const Region& region, const Vector2& p);
+
+/// Distance (m) from the segment [a, b] to the nearest obstacle edge or wall; 0 when the segment
+/// crosses one, starts or ends outside the boundary or inside an obstacle.
+double SegmentClearance(const Region& region, const Vector2& a, const Vector2& b);
+
 }  // namespace vantage

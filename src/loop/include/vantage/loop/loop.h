@@ -67,6 +67,11 @@ struct LoopConfig {
   /// where targets have been (SchedulerConfig::preposition). The density (learned from the
   /// estimates, the entrances as a prior) always decides which released cameras keep watching.
   bool preposition = false;
+  /// balanced: a target the tracker has lost stays in the schedule this long (s), standing where
+  /// it was lost, so that its camera keeps looking there and finds it again (and the camera count
+  /// does not drop and come back). Longer finds targets hidden for longer, and keeps a camera on
+  /// one that has gone for good; 0 drops lost targets at once, as the paper does. >= 0.
+  double search_time = 5.0;
   TransitDensityConfig density;  ///< how the density learns
 };
 

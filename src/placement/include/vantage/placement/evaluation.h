@@ -35,10 +35,15 @@ struct EvaluationParams {
   /// Horizontal field of view (rad) for the multi-target FOV term; 0 disables it (the paper).
   /// In [0, 2 pi). Larger tolerates more spread-out groups.
   double fov = 0.0;
+  /// A camera closer than this (m) to a wall or an obstacle cannot stand there (EvaluateInRegion
+  /// gives 0): the radius of the robot that carries it, so that optimal positions are reachable.
+  /// 0 is the paper's point camera, which may stand against a wall. >= 0.
+  double clearance = 0.0;
 };
 
-/// @throws InputError naming the field (d_opt, sigma, view_angle, fov) and its value when d_opt or
-/// sigma is not finite and > 0, view_angle is not finite, or fov is outside [0, 2 pi).
+/// @throws InputError naming the field (d_opt, sigma, view_angle, fov, clearance) and its value
+/// when d_opt or sigma is not finite and > 0, view_angle is not finite, fov is outside [0, 2 pi),
+/// or clearance is not finite and >= 0.
 void Validate(const EvaluationParams& params);
 
 /// theta_aim of the paper (Fig. 1): the bearing (rad, in (-pi, pi]) of the vector from the camera
@@ -73,8 +78,9 @@ GroupAim AimAtGroup(const Vector2& p_WC, const std::vector<Pose2>& targets);
 double ECombined(const Vector2& p_WC, const std::vector<Pose2>& targets,
                  const EvaluationParams& params);
 
-/// ECombined inside a region: 0 when a camera cannot stand at p_WC (outside the boundary or in an
-/// obstacle) or when an obstacle or wall blocks the line of sight to any target.
+/// ECombined inside a region: 0 when a camera cannot stand at p_WC (outside the boundary, in an
+/// obstacle or closer than params.clearance to one) or when an obstacle or wall blocks the line of
+/// sight to any target.
 double EvaluateInRegion(const Vector2& p_WC, const std::vector<Pose2>& targets,
                         const EvaluationParams& params, const Region& region);
 

@@ -20,11 +20,13 @@
 ///     out where that loses the least summed E, the targets served keeping their cameras until
 ///     a target left out for `max_unserved` takes its turn;
 ///   - assigned by minimum total cost (Hungarian method) where the cost counts the evaluation
-///     lost until the robot intercepts the group's moving optimum (a robot that cannot catch up
-///     ranks after every robot that can), a battery term that grows as the robot's charge falls
-///     (so robots low on battery are spared and the work spreads over the team), and a handoff
-///     margin (a swap of two robots' targets pays it twice);
-///   - aimed where the targets will be at the intercept;
+///     lost, against a camera at the group's moving optimum, over `plan_horizon` seconds of the
+///     robot serving the group (simulated: the group at its estimated velocities, the robot at
+///     full speed pursuing the optimum or meeting the group ahead, whichever sees more), a
+///     battery term that grows as the robot's charge falls (so robots low on battery are spared
+///     and the work spreads over the team), and a handoff margin (a swap of two robots' targets
+///     pays it twice);
+///   - aimed, when meeting sees more, where the targets will be at the intercept;
 ///   - made before broken: a target handed to a new camera stays in its old camera's watch list
 ///     until the new camera's E for it reaches the old one's, the old camera loses it, or
 ///     `handover_time` passes;
@@ -100,6 +102,12 @@ struct SchedulerConfig {
   /// place). 8 s was the best of 2, 4, 6 and 8 s on the scenario suite (docs/benchmarks.md).
   /// >= 0; 0 turns prediction off.
   double max_prediction = 8.0;
+  /// balanced: how long (s) a robot serving a group is simulated when choosing which robot takes
+  /// it and whether it meets the group ahead or pursues its optimum; the view summed over it is
+  /// what the assignment weighs. Longer favours a robot that will keep a view over one that gets
+  /// a view sooner but falls behind, trusts the predicted motion further, and costs time in
+  /// proportion. In (0, 600].
+  double plan_horizon = 8.0;
   /// balanced: the groups are kept for at least this long (s) after a change, and a change of the
   /// camera count against the last one's direction for twice this long, unless a kept group's E
   /// falls below threshold - hold_margin. Larger: calmer teams, slower to regroup. >= 0.
