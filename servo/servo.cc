@@ -246,13 +246,16 @@ Vector2 GiveWay(const NavigationConfig& nav, const RobotSpec& spec, const Vector
 // so a robot standing in the path of a walker that does not give way (a target) waits until
 // nothing is admissible. A disc moving at `o.velocity` that would pass closer than contact plus
 // the clearance margin within kEvadeHorizon adds a velocity away from its line, as fast as
-// needed to clear it by then.
+// needed to clear it kEvadeLead before the closest approach. Other robots give way themselves
+// (GiveWay and the safety filter): stepping aside from them as well makes pairs dodge each
+// other off their goals.
 Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p, Vector2 desired,
               const std::vector<DiscObstacle>& others) {
-  constexpr double kEvadeHorizon = 3.0;  // s
+  constexpr double kEvadeHorizon = 4.0;  // s
+  constexpr double kEvadeLead = 1.0;     // s
   for (const DiscObstacle& o : others) {
     const double speed = o.velocity.norm();
-    if (speed < 0.05) continue;
+    if (o.gives_way || speed < 0.05) continue;
     const Vector2 d = p - o.position;
     const double t = d.dot(o.velocity) / (speed * speed);  // time of closest approach
     if (t <= 0.0 || t > kEvadeHorizon) continue;
@@ -263,7 +266,12 @@ Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2&
     // Away from its line; straight across it to its right when the robot is on the line.
     const Vector2 away = miss > 1e-6 ? Vector2(closest / miss)
                                      : Vector2(o.velocity.y() / speed, -o.velocity.x() / speed);
-    desired += std::min(spec.max_speed, (clear - miss) / std::max(t, 0.5)) * away;
+    // The pull toward the goal must not hold the robot in the walker's way.
+    const double against = desired.dot(away);
+    if (against < 0.0) desired -= against * away;
+    // Clear by half a second before the closest approach: braking and the safety filter's own
+    // look-ahead need that much.
+    desired += std::min(spec.max_speed, (clear - miss) / std::max(t - kEvadeLead, 0.25)) * away;
   }
   if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
   return desired;

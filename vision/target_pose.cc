@@ -236,6 +236,18 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
   return observations;
 }
 
+TargetObservation UprightHypotheses(const TargetObservation& observation,
+                                    const Eigen::Isometry3d& X_WC, double max_tilt) {
+  TargetObservation upright = observation;
+  upright.hypotheses.clear();
+  const double min_cos = std::cos(max_tilt);
+  for (const TargetPoseHypothesis& h : observation.hypotheses) {
+    const Eigen::Vector3d z_G_W = X_WC.linear() * h.X_CG.linear().col(2);
+    if (z_G_W.z() >= min_cos) upright.hypotheses.push_back(h);
+  }
+  return upright;
+}
+
 double FacingFromTarget(const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CG) {
   const Eigen::Vector3d x_G_W = X_WC.linear() * X_CG.linear().col(0);
   VANTAGE_THROW_UNLESS(x_G_W.head<2>().norm() > 1e-6,

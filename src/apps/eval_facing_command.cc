@@ -215,8 +215,9 @@ CellResult RunCell(const Cell& cell, const EvalFlags& flags, Worker& worker) {
     const vision::FrameObservation seen =
         vision::ObserveFrame(worker.detector, image, bundles, 0.0, camera);
     if (seen.targets.empty()) continue;
+    const vision::TargetObservation obs = vision::UprightHypotheses(seen.targets.front(), X_WC);
+    if (obs.hypotheses.empty()) continue;
     ++result.detected;
-    const vision::TargetObservation& obs = seen.targets.front();
     std::vector<double> facings;
     for (const auto& h : obs.hypotheses) facings.push_back(vision::FacingFromTarget(X_WC, h.X_CG));
     const auto error_of = [](double phi) { return std::abs(WrapAngle(phi - kTargetFacing)); };

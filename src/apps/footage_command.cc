@@ -358,6 +358,12 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
   out.bundles = p.bundles;
   for (const auto& [id, b] : state.single_tags) out.bundles.push_back(b);
   out.seen = vision::ObserveDetections(detections, f.family, out.bundles, f.tag_size, p.camera);
+  std::vector<vision::TargetObservation> upright;
+  for (const vision::TargetObservation& t : out.seen.targets) {
+    vision::TargetObservation standing = vision::UprightHypotheses(t, p.X_WC);
+    if (!standing.hypotheses.empty()) upright.push_back(std::move(standing));
+  }
+  out.seen.targets = std::move(upright);
   std::vector<vision::TargetMeasurement> measurements;
   for (const vision::TargetObservation& t : out.seen.targets) {
     measurements.push_back(vision::MeasurementFromObservation(t, p.X_WC, time, 0));

@@ -371,7 +371,7 @@ RobotState ReadRobot(const Json& value, const std::string& path) {
 }
 
 TargetEstimate ReadTarget(const Json& value, const std::string& path) {
-  const Fields f(value, path, {"id", "pose", "velocity"});
+  const Fields f(value, path, {"id", "pose", "searched", "velocity"});
   TargetEstimate target;
   target.id = f.Integer("id");
   // A target's facing decides where the camera stands: no silent default for phi.
@@ -379,6 +379,12 @@ TargetEstimate ReadTarget(const Json& value, const std::string& path) {
   if (const Json* velocity = f.Find("velocity")) {
     const Fields v(*velocity, f.Path("velocity"), {"x", "y"});
     target.velocity = {v.Coordinate("x"), v.Coordinate("y")};
+  }
+  if (const Json* searched = f.Find("searched")) {
+    if (!searched->is_boolean()) {
+      Fail(f.Path("searched"), "expected true or false, got " + Describe(*searched));
+    }
+    target.searched = searched->get<bool>();
   }
   return target;
 }

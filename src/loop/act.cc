@@ -34,6 +34,7 @@ void AddTargets(const LoopSetup& setup, const std::vector<TargetEstimate>& estim
       target.radius = FootprintRadius(spec.body) + setup.config.target_margin;
       target.velocity = e.velocity;
       target.max_acceleration = setup.config.target_acceleration;
+      target.gives_way = false;
       others.push_back(target);
     }
   }

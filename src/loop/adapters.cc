@@ -36,23 +36,35 @@ std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const sim::Wor
 }
 
 std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::TrackedTarget>& targets,
-                                               double lost_after, double search_time) {
+                                               double lost_after, double search_time,
+                                               int max_searched) {
   std::vector<TargetEstimate> out;
+  std::vector<const vision::TrackedTarget*> lost;
   for (const vision::TrackedTarget& t : targets) {
     if (!t.lost) {
       out.push_back(TargetEstimate{t.target_id, t.pose, t.velocity});
-      continue;
+    } else if (t.since_update - lost_after < search_time) {
+      lost.push_back(&t);
     }
+  }
+  std::stable_sort(lost.begin(), lost.end(),
+                   [](const vision::TrackedTarget* a, const vision::TrackedTarget* b) {
+                     return a->since_update < b->since_update;
+                   });
+  if (static_cast<int>(lost.size()) > max_searched) lost.resize(std::max(max_searched, 0));
+  for (const vision::TrackedTarget* l : lost) {
+    const vision::TrackedTarget& t = *l;
     const double searched = t.since_update - lost_after;
-    if (searched >= search_time) continue;
     // Back along the prediction to where the track was lost: a stale velocity extrapolated
     // for seconds sends the search away from the last evidence.
     const double back = std::max(searched, 0.0);
     Pose2 where = t.pose;
     where.x -= back * t.velocity.x();
     where.y -= back * t.velocity.y();
-    out.push_back(TargetEstimate{t.target_id, where, Vector2::Zero()});
+    out.push_back(TargetEstimate{t.target_id, where, Vector2::Zero(), /*searched=*/true});
   }
+  std::sort(out.begin(), out.end(),
+            [](const TargetEstimate& a, const TargetEstimate& b) { return a.id < b.id; });
   return out;
 }
 

@@ -17,9 +17,14 @@ EstimateOutput Estimate(const LoopSetup& setup, const LoopState& state,
     out.tracker = vision::UpdateTracker(state.tracker, measurements, setup.tracker).state;
     const std::vector<vision::TrackedTarget> tracked =
         vision::TrackedTargets(out.tracker, t, setup.tracker);
-    // The paper knows no search: its lost targets leave the schedule at once.
+    // The paper knows no search: its lost targets leave the schedule at once. A search never
+    // takes a camera from a target in view: at most one per robot with charge to spare.
     const double search = setup.config.policy == Policy::kBalanced ? setup.config.search_time : 0.0;
-    out.estimates = SchedulerEstimates(tracked, setup.tracker.lost_after, search);
+    int spare = 0;
+    for (const sim::RobotWorldState& r : state.world.robots) spare += r.charge > 0.0 ? 1 : 0;
+    for (const vision::TrackedTarget& tt : tracked) spare -= tt.lost ? 0 : 1;
+    out.estimates =
+        SchedulerEstimates(tracked, setup.tracker.lost_after, search, std::max(spare, 0));
     for (const vision::TrackedTarget& tt : tracked) {
       const bool known = !tt.lost;
       const auto was = state.target_known.find(tt.target_id);

@@ -67,10 +67,12 @@ void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopSta
     vision::FrameObservation seen =
         vision::ObserveFrame(detector, image, setup.bundles, 0.0, setup.camera, {}, regions);
     for (auto& tag : seen.tags) frame.observation.tags.push_back(std::move(tag));
-    for (auto& target : seen.targets) {
+    for (const vision::TargetObservation& target : seen.targets) {
+      vision::TargetObservation upright = vision::UprightHypotheses(target, X_WC);
+      if (upright.hypotheses.empty()) continue;
       out.measurements.push_back(
-          vision::MeasurementFromObservation(target, X_WC, state.world.time, robot_id));
-      frame.observation.targets.push_back(std::move(target));
+          vision::MeasurementFromObservation(upright, X_WC, state.world.time, robot_id));
+      frame.observation.targets.push_back(std::move(upright));
     }
   }
   for (const vision::TargetObservation& o : frame.observation.targets) {

@@ -54,13 +54,17 @@ std::vector<Pose2> PosesOf(const std::vector<int>& members,
 // The weight of a target: the targets served now keep their cameras (a change costs travel
 // without a view); a target left out for max_unserved overrides everything when `overdue`
 // counts (a robot can get it a good view within max_unserved).
-double Weight(int id, const SchedulerConfig& config, const SchedulerMemory& memory, bool overdue) {
+double Weight(const TargetEstimate& target, const SchedulerConfig& config,
+              const SchedulerMemory& memory, bool overdue) {
   constexpr double kServedBonus = 0.5;
+  constexpr double kSearchedWeight = 0.5;
+  const double seen = target.searched ? kSearchedWeight : 1.0;
+  const int id = target.id;
   const auto it = memory.unserved.find(id);
   if (overdue && it != memory.unserved.end() && it->second >= config.max_unserved - 1e-9) {
-    return 100.0;
+    return 100.0 * seen;
   }
-  return memory.observer_of_target.count(id) > 0 ? 1.0 + kServedBonus : 1.0;
+  return (memory.observer_of_target.count(id) > 0 ? 1.0 + kServedBonus : 1.0) * seen;
 }
 
 // The weighted sum of the members' evaluations from the group's optimum; -1 when no position
@@ -71,7 +75,7 @@ double GroupValue(const TargetGroup& group, const std::vector<TargetEstimate>& t
   if (group.placement.value <= 0.0) return -1.0;
   double sum = 0.0;
   for (int m : group.members) {
-    sum += Weight(targets[m].id, config, memory, overdue) *
+    sum += Weight(targets[m], config, memory, overdue) *
            EvaluateInRegion(group.placement.p_WC, {targets[m].pose}, config.evaluation, region);
   }
   return sum;

@@ -97,15 +97,25 @@ TEST(AdaptersTest, LostTracksAreSearchedWhereTheyWereLost) {
   lost.since_update = 3.0;
   lost.lost = true;
   // Lost after 1 s, searched for 5 s: it stands where it was predicted at 1 s, 2 s back.
-  std::vector<TargetEstimate> estimates = SchedulerEstimates({lost}, 1.0, 5.0);
+  std::vector<TargetEstimate> estimates = SchedulerEstimates({lost}, 1.0, 5.0, 1);
   ASSERT_EQ(estimates.size(), 1u);
   EXPECT_NEAR(estimates[0].pose.x, 3.0, 1e-12);
   EXPECT_NEAR(estimates[0].pose.y, 1.5, 1e-12);
   EXPECT_EQ(estimates[0].pose.theta, 0.5);
   EXPECT_EQ(estimates[0].velocity, Vector2(0.0, 0.0));
+  EXPECT_TRUE(estimates[0].searched);
+  EXPECT_TRUE(SchedulerEstimates({lost}, 1.0, 5.0, 0).empty());  // no robot to spare
+  // With one robot to spare, the most recently lost target is searched for.
+  vision::TrackedTarget earlier = lost;
+  earlier.target_id = 2;
+  earlier.since_update = 4.0;
+  estimates = SchedulerEstimates({earlier, lost}, 1.0, 5.0, 1);
+  ASSERT_EQ(estimates.size(), 1u);
+  EXPECT_EQ(estimates[0].id, 1);
+  EXPECT_EQ(SchedulerEstimates({lost, earlier}, 1.0, 5.0, 2).size(), 2u);
   // The search ends search_time after the loss.
   lost.since_update = 6.0;
-  EXPECT_TRUE(SchedulerEstimates({lost}, 1.0, 5.0).empty());
+  EXPECT_TRUE(SchedulerEstimates({lost}, 1.0, 5.0, 1).empty());
 }
 
 }  // namespace

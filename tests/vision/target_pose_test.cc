@@ -231,5 +231,32 @@ TEST(TargetPoseTest, ErrorsNameTheInput) {
               HasSubstr("vertical"));
 }
 
+TEST(TargetPoseTest, OnlyStandingHypothesesAreKept) {
+  // A camera 2 m in front of a target at the origin. Hypothesis 0 stands (G = W's orientation),
+  // 1 leans 50 degrees, 2 lies on its side with its x axis vertical (the fit that has no facing).
+  const Eigen::Isometry3d X_WC = CameraAt(2.0, 0.0);
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
+  auto hypothesis = [&](const Eigen::Matrix3d& R_WG) {
+    Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+    X_WG.linear() = R_WG;
+    TargetPoseHypothesis h;
+    h.X_CG = X_CW * X_WG;
+    return h;
+  };
+  TargetObservation observation;
+  observation.target_id = 4;
+  observation.hypotheses = {
+      hypothesis(Eigen::Matrix3d::Identity()),
+      hypothesis(Eigen::AngleAxisd(50.0 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix()),
+      hypothesis(Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitY()).toRotationMatrix())};
+  const TargetObservation upright = UprightHypotheses(observation, X_WC);
+  EXPECT_EQ(upright.target_id, 4);
+  ASSERT_EQ(upright.hypotheses.size(), 2u);
+  EXPECT_TRUE(upright.hypotheses[0].X_CG.isApprox(observation.hypotheses[0].X_CG));
+  EXPECT_TRUE(upright.hypotheses[1].X_CG.isApprox(observation.hypotheses[1].X_CG));
+  EXPECT_THROW(FacingFromTarget(X_WC, observation.hypotheses[2].X_CG), InputError);
+  EXPECT_EQ(UprightHypotheses(observation, X_WC, 40.0 * kDeg).hypotheses.size(), 1u);
+}
+
 }  // namespace
 }  // namespace vantage::vision

@@ -46,6 +46,9 @@ struct DiscObstacle {
   /// 0.5 a t (t + dt) of position + velocity t (its reachable set under that bound, with the
   /// simulator's step-wise velocity updates); 0 trusts the constant-velocity prediction.
   double max_acceleration = 1.0;
+  /// Whether it makes way too (another robot running this layer) or keeps its course whatever
+  /// the robot does (a person walking): only the latter are stepped aside from (ServoStep).
+  bool gives_way = true;
 };
 
 /// Parameters of the navigation layer. Plain value; check with Validate().

@@ -24,9 +24,10 @@
 ///   the approach speed by sqrt(2 a d) so the base can stop at the goal, and go through the
 ///   navigation layer (navigation.h): a visibility-graph path when the straight way is blocked,
 ///   a right-hand sidestep near another robot that is in the way (so two robots wanting each
-///   other's place pass instead of stopping face to face), a step aside from any disc (a target
-///   or a robot) whose line passes closer than contact plus the clearance margin within 3 s (a
-///   target does not give way), then the safety filter. A released robot goes through the same
+///   other's place pass instead of stopping face to face), a step aside from a disc that does not
+///   give way (a target) whose line passes closer than contact plus the clearance margin within
+///   4 s, clearing it a second before the closest approach and never pulled back into its way by
+///   the goal, then the safety filter. A released robot goes through the same
 ///   layer with its waiting place as the goal.
 /// - Unicycle base: the desired planar velocity is projected on the heading (forward speed,
 ///   reversing when that is shorter) while the heading turns toward it; the pan feed-forward
@@ -131,7 +132,7 @@ void Validate(const ServoConfig& config);
 enum class ServoMode {
   kTrack,  ///< go to the goal and watch the goal's targets
   /// wait (at ServoInput::standby when given, else where it is); camera on at the released frame
-  /// rate, pan sweeping; steps aside from robots and targets coming at it
+  /// rate, pan sweeping; steps aside from targets coming at it
   kReleased,
   kIdle,  ///< stop; pan held; camera off
 };

@@ -11,6 +11,7 @@
 /// than a clear one. Frames (docs/notation.md): C camera optical, G target (x along its facing, z
 /// up), T tag, W world.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,14 @@ struct PlanarEstimate {
 /// camera at X_WC seeing the target at X_CG.
 /// @throws InputError when G's x axis is vertical in W.
 double FacingFromTarget(const Eigen::Isometry3d& X_WC, const Eigen::Isometry3d& X_CG);
+
+/// The observation with only the hypotheses in which the target stands: G's z axis within
+/// `max_tilt` (rad) of W's vertical, for a camera at X_WC. A small or distant tag's fit can put
+/// the body on its side (its x axis then has no direction on the floor, and no facing); such a
+/// hypothesis is no evidence of where a standing person is. No hypotheses when none stands.
+/// The default tolerates an error of a camera's mounting tilt far beyond any calibration's.
+TargetObservation UprightHypotheses(const TargetObservation& observation,
+                                    const Eigen::Isometry3d& X_WC, double max_tilt = M_PI / 3);
 
 /// The hypothesis as a planar pose in W: the target origin's (x, y) and its facing, with the
 /// covariance propagated through the exact map (numerical Jacobian).

@@ -71,6 +71,9 @@ struct TargetEstimate {
   int id = 0;                  ///< unique target id
   Pose2 pose;                  ///< X_WG: position (m) and facing phi (rad)
   Vector2 velocity{0.0, 0.0};  ///< estimated velocity in W (m/s)
+  /// Lost by the tracker and searched for where it was lost: it may not be there, so with more
+  /// groups than robots (balanced) it counts half as much as a target seen.
+  bool searched = false;
 };
 
 /// Scheduler configuration. Plain value; check with Validate().
