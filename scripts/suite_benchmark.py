@@ -7,6 +7,10 @@ coefficient, and contacts; then the suite means, the balanced/paper ratios and t
 
     scripts/suite_benchmark.py [--vantage build/bin/vantage] [--out out/suite]
                                [--modes images,oracle] [--threads 2] [--only NAME,...]
+                               [--seeds N]
+
+Single runs from images are chaotic (one decision taken differently changes the rest of the run);
+--seeds N runs every scenario with seeds 1..N instead of its own and reports the mean over them.
 """
 
 import argparse
@@ -27,7 +31,7 @@ def scenarios(only):
     return files
 
 
-def run_batch(vantage, files, modes, out, threads, preposition):
+def run_batch(vantage, files, modes, out, threads, preposition, seeds):
     out.mkdir(parents=True, exist_ok=True)
     batch = out / "runs.yaml"
     lines = ["runs:"]
@@ -35,8 +39,9 @@ def run_batch(vantage, files, modes, out, threads, preposition):
         for mode in modes:
             for policy in ("paper", "balanced"):
                 oracle = "true" if mode == "oracle" else "false"
+                seed = f", seeds: [{', '.join(str(k) for k in range(1, seeds + 1))}]" if seeds else ""
                 lines.append(f"  - {{scenario: {f}, policy: {policy}, oracle: {oracle}, "
-                             f"preposition: {preposition}}}")
+                             f"preposition: {preposition}{seed}}}")
     batch.write_text("\n".join(lines) + "\n")
     subprocess.run([str(vantage), "simulate", "--batch", str(batch), "--out", str(out / "runs"),
                     "--no-video", "--no-plots", "--threads", str(threads)], check=True,
@@ -45,12 +50,24 @@ def run_batch(vantage, files, modes, out, threads, preposition):
         return list(csv.DictReader(f))
 
 
+def mean_row(runs):
+    """The runs of one scenario and policy (several seeds) as one row of their means."""
+    row = dict(runs[0])
+    for k, v in runs[0].items():
+        try:
+            row[k] = str(sum(float(r[k]) for r in runs) / len(runs))
+        except ValueError:
+            pass
+    return row
+
+
 def table(rows, files, mode):
-    by = {}
+    groups = {}
     for r in rows:
         if (r["oracle"] == "1") != (mode == "oracle"):
             continue
-        by[(pathlib.Path(r["scenario"]).stem, r["policy"])] = r
+        groups.setdefault((pathlib.Path(r["scenario"]).stem, r["policy"]), []).append(r)
+    by = {key: mean_row(runs) for key, runs in groups.items()}
     cols = ["mean E", "above", "gap s", "handoffs", "reversals", "energy J", "Gini", "contacts",
             "1st obs s"]
     keys = ["mean_evaluation", "fraction_above", "longest_gap_s", "handoffs",
@@ -85,8 +102,8 @@ def table(rows, files, mode):
         energy_b += float(b["total_energy_j"])
         duration += float(p["duration_s"])
         for pol, r in (("paper", p), ("balanced", b)):
-            reversals[pol] += int(r["camera_count_reversals"])
-            contacts[pol] += int(r["contacts"])
+            reversals[pol] += float(r["camera_count_reversals"])
+            contacts[pol] += float(r["contacts"])
         out.append(f"| {f.stem} | " + " | ".join(cells) + f" | {ratio:.2f} |")
     if not ratios:
         return "\n".join(out)
@@ -100,7 +117,7 @@ def table(rows, files, mode):
             f"(ratio {energy_b / energy_p:.2f}).",
             f"Camera-count reversals per 10 s: paper {10 * reversals['paper'] / duration:.2f}, "
             f"balanced {10 * reversals['balanced'] / duration:.2f}. Contacts: paper "
-            f"{contacts['paper']}, balanced {contacts['balanced']}.",
+            f"{contacts['paper']:g}, balanced {contacts['balanced']:g}.",
             f"Mean delay from a target's entry to its first observation: paper "
             f"{sum(d_p) / len(d_p):.2f} s, balanced {sum(d_b) / len(d_b):.2f} s "
             f"(worst {max(d_p):.1f} s and {max(d_b):.1f} s).", ""]
@@ -114,6 +131,8 @@ def main():
     parser.add_argument("--modes", default="images,oracle")
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--only", default="")
+    parser.add_argument("--seeds", type=int, default=0,
+                        help="run every scenario with seeds 1..N and report the means")
     parser.add_argument("--preposition", action="store_true",
                         help="balanced with prepositioning (released robots drive to standby "
                              "points)")
@@ -126,7 +145,7 @@ def main():
     if not files:
         sys.exit("suite_benchmark: no scenario matches --only")
     rows = run_batch(args.vantage, files, modes, pathlib.Path(args.out), args.threads,
-                     "true" if args.preposition else "false")
+                     "true" if args.preposition else "false", args.seeds)
     for m in modes:
         print(table(rows, files, m))
 
