@@ -269,7 +269,7 @@ Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2&
     // The pull toward the goal must not hold the robot in the walker's way.
     const double against = desired.dot(away);
     if (against < 0.0) desired -= against * away;
-    // Clear by half a second before the closest approach: braking and the safety filter's own
+    // Clear kEvadeLead before the closest approach: braking and the safety filter's own
     // look-ahead need that much.
     desired += std::min(spec.max_speed, (clear - miss) / std::max(t - kEvadeLead, 0.25)) * away;
   }

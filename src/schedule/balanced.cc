@@ -131,32 +131,23 @@ Vector2 GoalOf(bool meet, const Vector2& p_R, double speed, const TargetGroup& g
 }
 
 ViewPlan Simulate(bool meet, const RobotState& robot, const TargetGroup& group,
-                  const std::vector<TargetEstimate>& targets, const Region& region,
+                  const GroupForecast& forecast, const Region& region,
                   const SchedulerConfig& config) {
-  constexpr double kPlanStep = 0.25;  // s; the evaluation's scale (sigma) is crossed in ~1 step
-  const double good = std::min(config.threshold, 0.9 * group.placement.value);
-  const Vector2 velocity = MeanVelocity(group, targets);
   const double speed = robot.max_speed;
+  const double dt = forecast.dt;
+  const size_t steps = forecast.poses.size() - 1;
   ViewPlan plan;
   plan.meet = meet;
   Vector2 p_R = robot.pose.position();
-  const int steps = std::max(1, static_cast<int>(std::ceil(config.plan_horizon / kPlanStep)));
-  const double dt = config.plan_horizon / steps;
-  for (int k = 0; k <= steps; ++k) {
-    const double t = k * dt;
-    const std::vector<Pose2> poses =
-        PredictedPoses(group.members, targets, std::min(t, config.max_prediction), region);
-    const double e = EvaluateInRegion(p_R, poses, config.evaluation, region);
-    // What a camera at the moving optimum would see: a group coming apart loses view whoever
-    // serves it, and that is not the robot's loss.
-    const double ideal =
-        EvaluateInRegion(OptimumAt(group, velocity, t), poses, config.evaluation, region);
+  for (size_t k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    const double e = EvaluateInRegion(p_R, forecast.poses[k], config.evaluation, region);
     const double weight = (k == 0 || k == steps ? 0.5 : 1.0) * dt;  // trapezoid rule
     plan.view += weight * e;
-    plan.lost += weight * std::max(ideal - e, 0.0);
-    if (e >= good && !std::isfinite(plan.first_good)) plan.first_good = t;
+    plan.lost += weight * std::max(forecast.ideal[k] - e, 0.0);
+    if (e >= forecast.good && !std::isfinite(plan.first_good)) plan.first_good = t;
     if (k == steps) break;
-    const Vector2 to = GoalOf(meet, p_R, speed, group, velocity, t, config) - p_R;
+    const Vector2 to = GoalOf(meet, p_R, speed, group, forecast.velocity, t, config) - p_R;
     const double move = std::min(speed * dt, to.norm());
     if (move > 0.0) {
       const Vector2 next = p_R + move * to.normalized();
@@ -170,12 +161,32 @@ ViewPlan Simulate(bool meet, const RobotState& robot, const TargetGroup& group,
 
 }  // namespace
 
-ViewPlan PlanView(const RobotState& robot, const TargetGroup& group,
-                  const std::vector<TargetEstimate>& targets, const Region& region,
-                  const SchedulerConfig& config) {
-  const ViewPlan pursue = Simulate(false, robot, group, targets, region, config);
+GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
+                       const Region& region, const SchedulerConfig& config) {
+  constexpr double kPlanStep = 0.25;  // s; the evaluation's scale (sigma) is crossed in ~1 step
+  GroupForecast forecast;
+  forecast.good = std::min(config.threshold, 0.9 * group.placement.value);
+  forecast.velocity = MeanVelocity(group, targets);
+  const int steps = std::max(1, static_cast<int>(std::ceil(config.plan_horizon / kPlanStep)));
+  forecast.dt = config.plan_horizon / steps;
+  for (int k = 0; k <= steps; ++k) {
+    const double t = k * forecast.dt;
+    std::vector<Pose2> poses =
+        PredictedPoses(group.members, targets, std::min(t, config.max_prediction), region);
+    // What a camera at the moving optimum would see: a group coming apart loses view whoever
+    // serves it, and that is not the robot's loss.
+    forecast.ideal.push_back(
+        EvaluateInRegion(OptimumAt(group, forecast.velocity, t), poses, config.evaluation, region));
+    forecast.poses.push_back(std::move(poses));
+  }
+  return forecast;
+}
+
+ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const GroupForecast& forecast,
+                  const Region& region, const SchedulerConfig& config) {
+  const ViewPlan pursue = Simulate(false, robot, group, forecast, region, config);
   if (config.max_prediction <= 0.0) return pursue;
-  const ViewPlan meet = Simulate(true, robot, group, targets, region, config);
+  const ViewPlan meet = Simulate(true, robot, group, forecast, region, config);
   // Meeting the group ahead must earn its longer drive.
   return meet.lost < pursue.lost - 1e-9 ? meet : pursue;
 }

@@ -53,9 +53,20 @@ struct ViewPlan {
   double travel = 0.0;  // distance driven (m)
   bool meet = false;    // the law: meet ahead (true) or pursue the optimum
 };
-ViewPlan PlanView(const RobotState& robot, const TargetGroup& group,
-                  const std::vector<TargetEstimate>& targets, const Region& region,
-                  const SchedulerConfig& config);
+// What a plan needs of a group, the same for every robot: per plan step (dt apart, over
+// plan_horizon) the members' predicted poses and what a camera at the moving optimum sees.
+struct GroupForecast {
+  double dt = 0.0;                        // s
+  Vector2 velocity{0.0, 0.0};             // the members' mean velocity (m/s)
+  double good = 0.0;                      // the E that counts as a good view
+  std::vector<std::vector<Pose2>> poses;  // steps + 1 entries
+  std::vector<double> ideal;              // E at the moving optimum, steps + 1 entries
+};
+GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
+                       const Region& region, const SchedulerConfig& config);
+
+ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const GroupForecast& forecast,
+                  const Region& region, const SchedulerConfig& config);
 
 // How far ahead (s) a robot meeting `group` aims: the intercept of the group's optimum moving
 // with the group's mean velocity, or the straight drive to it when it cannot catch up, at most

@@ -337,13 +337,15 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
 }
 
 // Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
-// robot.
+// robot. `meet` gets, per group, the law of its robot's plan.
 std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                               const std::vector<TargetGroup>& groups,
                               const std::vector<std::vector<int>>& group_ids,
                               const std::vector<TargetEstimate>& targets, const Region& region,
-                              const SchedulerConfig& config, const SchedulerMemory& memory) {
+                              const SchedulerConfig& config, const SchedulerMemory& memory,
+                              std::vector<bool>& meet) {
   std::vector<int> robot_of_group(groups.size(), -1);
+  meet.assign(groups.size(), false);
   if (available.empty()) return robot_of_group;
   // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
   // robots left idle, or of a large cost for groups that get no robot.
@@ -353,11 +355,14 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   const bool groups_are_rows = n_groups <= n_robots;
   const int cols = std::max(n_groups, n_robots);
   std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
+  std::vector<bool> meets(static_cast<size_t>(n_groups) * n_robots, false);
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
+    const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
     for (int r = 0; r < n_robots; ++r) {
       const balanced::ViewPlan plan =
-          balanced::PlanView(available[r], groups[g], targets, region, config);
+          balanced::PlanView(available[r], groups[g], forecast, region, config);
+      meets[static_cast<size_t>(g) * n_robots + r] = plan.meet;
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit =
           n_groups > n_robots
@@ -381,14 +386,19 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
       robot_of_group[match[i]] = i;
     }
   }
+  for (int g = 0; g < n_groups; ++g) {
+    if (robot_of_group[g] >= 0)
+      meet[g] = meets[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
+  }
   return robot_of_group;
 }
 
 // The job of `robot` observing `group` (target ids `ids`): the group's optimum, or for the
-// balanced policy the optimum where the group will be when the robot gets there.
+// balanced policy, when its plan meets the group (`meet`), the optimum where the group will be
+// when the robot gets there.
 Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
                           const std::vector<int>& ids, const std::vector<TargetEstimate>& targets,
-                          const Region& region, const SchedulerConfig& config) {
+                          const Region& region, const SchedulerConfig& config, bool meet) {
   Assignment a;
   a.robot_id = robot.id;
   a.target_ids = ids;
@@ -397,7 +407,6 @@ Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
     // Aim where the group will be when the robot intercepts it, when meeting it there sees more
     // than pursuing its optimum (PlanView). Skipped when the group would move less than the
     // search resolution.
-    const bool meet = balanced::PlanView(robot, group, targets, region, config).meet;
     const double arrival = meet ? balanced::MeetLead(robot, group, targets, config) : 0.0;
     const double horizon = std::min(config.max_prediction, arrival);
     double drift = 0.0;
@@ -546,10 +555,12 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
 
   // Step 3: which robot observes which group.
   std::vector<int> robot_of_group(groups.size(), -1);
+  std::vector<bool> meet_of_group(groups.size(), false);
   if (config.policy == Policy::kPaper) {
     robot_of_group = AssignClosest(available, goals);
   } else {
-    robot_of_group = AssignByCost(available, groups, group_ids, targets, region, config, memory);
+    robot_of_group =
+        AssignByCost(available, groups, group_ids, targets, region, config, memory, meet_of_group);
   }
 
   std::vector<bool> robot_assigned(available.size(), false);
@@ -561,7 +572,8 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
     }
     robot_assigned[r] = true;
     const RobotState& robot = available[r];
-    Assignment a = MakeAssignment(robot, groups[g], group_ids[g], targets, region, config);
+    Assignment a =
+        MakeAssignment(robot, groups[g], group_ids[g], targets, region, config, meet_of_group[g]);
     for (int id : a.target_ids) {
       auto it = memory.observer_of_target.find(id);
       if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
