@@ -23,19 +23,35 @@ std::vector<servo::DiscObstacle> OtherRobots(const LoopSetup& setup, const LoopS
   return others;
 }
 
-// The estimated targets as moving discs: robots keep out of their bodies plus a margin.
+// A body that keeps its course as a moving disc: robots keep out of it plus a margin.
+servo::DiscObstacle Walker(const LoopSetup& setup, const Vector2& p_W, const Vector2& v_W,
+                           double footprint_radius) {
+  servo::DiscObstacle walker;
+  walker.position = p_W;
+  walker.radius = footprint_radius + setup.config.target_margin;
+  walker.velocity = v_W;
+  walker.max_acceleration = setup.config.target_acceleration;
+  walker.gives_way = false;
+  return walker;
+}
+
+// The bodies robot i's navigation keeps out of: what its proximity sensor reports, and the
+// estimated targets it does not report (out of its range or behind a wall), whose discs let the
+// robot step aside from walkers early.
 void AddTargets(const LoopSetup& setup, const std::vector<TargetEstimate>& estimates,
+                const std::vector<sim::ProximityDetection>& near,
                 std::vector<servo::DiscObstacle>& others) {
+  for (const sim::ProximityDetection& d : near)
+    others.push_back(Walker(setup, d.p_W, d.v_W, d.radius));
   for (const TargetEstimate& e : estimates) {
     for (const TargetSpec& spec : setup.scenario.targets) {
       if (spec.id != e.id) continue;
-      servo::DiscObstacle target;
-      target.position = e.pose.position();
-      target.radius = FootprintRadius(spec.body) + setup.config.target_margin;
-      target.velocity = e.velocity;
-      target.max_acceleration = setup.config.target_acceleration;
-      target.gives_way = false;
-      others.push_back(target);
+      const double radius = FootprintRadius(spec.body);
+      const Vector2 p_W = e.pose.position();
+      bool reported = false;
+      for (const sim::ProximityDetection& d : near)
+        reported |= (d.p_W - p_W).norm() < d.radius + radius;
+      if (!reported) others.push_back(Walker(setup, p_W, e.velocity, radius));
     }
   }
 }
@@ -120,12 +136,14 @@ sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& comman
 }
 
 ActOutput Act(const LoopSetup& setup, const LoopState& state,
-              const std::vector<TargetEstimate>& estimates, const std::vector<CameraFrame>& frames,
+              const std::vector<TargetEstimate>& estimates, const SenseOutput& sensed,
               const std::vector<Eigen::Isometry3d>& X_WC) {
   const size_t n = setup.scenario.robots.size();
-  VANTAGE_THROW_UNLESS(frames.size() == n && X_WC.size() == n,
-                       "act: " << frames.size() << " frames and " << X_WC.size()
-                               << " camera poses for " << n << " robots");
+  const std::vector<CameraFrame>& frames = sensed.frames;
+  VANTAGE_THROW_UNLESS(frames.size() == n && X_WC.size() == n && sensed.proximity.size() == n,
+                       "act: " << frames.size() << " frames, " << sensed.proximity.size()
+                               << " proximity scans and " << X_WC.size() << " camera poses for "
+                               << n << " robots");
   ActOutput out;
   out.servo = state.servo;
   out.command = state.command;
@@ -138,7 +156,7 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     in.velocity_W = r.velocity_W;
     in.forward_speed = r.forward_speed;
     in.others = OtherRobots(setup, state, i);
-    AddTargets(setup, estimates, in.others);
+    AddTargets(setup, estimates, sensed.proximity[i], in.others);
     const Assignment* job = state.decided ? AssignmentOf(state.decision, spec.id) : nullptr;
     if (r.charge <= 0.0 || !state.decided) {
       in.mode = servo::ServoMode::kIdle;  // empty, or surveying until the first decision

@@ -40,6 +40,7 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
                        "roi_margin_px is " << config.roi_margin_px << " px, expected >= 0");
   VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
                        "robot_radius is " << config.robot_radius << " m, expected > 0");
+  sim::Validate(config.proximity);
   VANTAGE_THROW_UNLESS(std::isfinite(config.search_time) && config.search_time >= 0.0,
                        "search_time is " << config.search_time << " s, expected >= 0");
 
@@ -171,7 +172,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.cost.scheduler = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();
-  ActOutput acted = Act(setup, next, estimated.estimates, sensed.frames, sense_in.X_WC);
+  ActOutput acted = Act(setup, next, estimated.estimates, sensed, sense_in.X_WC);
   next.servo = std::move(acted.servo);
   next.command = acted.command;
   record.cost.servo = Seconds(Clock::now() - t0);

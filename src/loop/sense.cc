@@ -7,7 +7,9 @@
 
 #include "vantage/core/error.h"
 #include "vantage/core/frames.h"
+#include "vantage/core/random.h"
 #include "vantage/loop/stages.h"
+#include "vantage/sim/proximity.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
 
@@ -135,6 +137,12 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
   out.frames.resize(n);
   out.since_full = state.since_full;
   out.missed = state.missed;
+  for (size_t i = 0; i < n; ++i) {
+    const std::uint64_t seed = Mix64(setup.scenario.parameters.seed) ^
+                               Mix64((static_cast<std::uint64_t>(state.step) << 16) + i);
+    out.proximity.push_back(
+        sim::SenseProximity(setup.scenario, *input.truth, i, setup.config.proximity, seed));
+  }
   const bool oracle = setup.config.oracle;
   std::optional<sim::RenderScene> scene;  // made on the first frame rendered this step
   for (size_t i = 0; i < n; ++i) {

@@ -197,6 +197,61 @@ TEST(Navigation, ZeroCollisionsInSeededRandomScenes) {
   }
 }
 
+// The closest a walker (a disc that keeps its course, radius = body + margin) comes to the centre
+// of a robot holding its goal at its start, the walker starting `start` m away on a line that
+// passes `miss` m from the robot, at `speed`.
+double WalkerClosest(Kinematics kinematics, double start, double miss, double heading,
+                     double speed) {
+  const Region region = Room({});
+  const RobotSpec spec = Spec(kinematics);
+  const ServoConfig config;
+  const double body = 0.29, margin = 0.15;
+  Robot robot;
+  robot.base = {0.0, 0.0, 0.3};
+  ControllerState state;
+  const Vector2 v = speed * UnitVector(heading);
+  const Vector2 across(-std::sin(heading), std::cos(heading));
+  Vector2 walker = -start * UnitVector(heading) + miss * across;
+  const double dt = 0.05;
+  double closest = 10.0;
+  for (int k = 0; k * dt < 2.0 * start / speed; ++k) {
+    ServoInput in;
+    in.base = robot.base;
+    in.velocity_W = robot.velocity_W;
+    in.forward_speed = robot.forward_speed;
+    in.goal.camera_goal = {0.0, 0.0, 0.3};
+    DiscObstacle o{walker, body + margin, v, 0.5};
+    o.gives_way = false;
+    in.others.push_back(o);
+    const ServoOutput out = ServoStep(config, spec, region, state, in, dt);
+    state = out.next;
+    Integrate(robot, spec, out.command, dt);
+    walker += v * dt;
+    closest = std::min(closest, (walker - robot.base.position()).norm() - body);
+  }
+  return closest;
+}
+
+TEST(Navigation, StepsOutOfTheWayOfWalkers) {
+  // Walkers that do not stop, from every side, straight at the robot or just past it, seen 3 m
+  // away (a proximity sensor's range) or 1.5 m away (coming round a corner): at 1 m/s^2 and
+  // 0.6 m/s the robot needs about 1.3 s to clear a walker's body, which covers 0.8 m by then.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> heading(-M_PI, M_PI), miss(-0.4, 0.4), speed(0.3, 0.6);
+  for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
+    double worst = 10.0;
+    for (int i = 0; i < 24; ++i) {
+      const double start = i % 4 == 0 ? 1.5 : 3.0;
+      worst =
+          std::min(worst, WalkerClosest(kinematics, start, miss(rng), heading(rng), speed(rng)));
+    }
+    // The robot's disc never touches a body (0.3 m from its centre).
+    EXPECT_GE(worst, 0.3) << "kinematics " << static_cast<int>(kinematics);
+    RecordProperty(kinematics == Kinematics::kHolonomic ? "holonomic_closest" : "unicycle_closest",
+                   std::to_string(worst));
+  }
+}
+
 TEST(Navigation, PassesABoxBetweenTheRobotAndItsGoal) {
   const Region region = Room({Box(-0.5, -1.5, 0.5, 1.5)});
   for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {

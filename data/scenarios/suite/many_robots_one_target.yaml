@@ -33,12 +33,14 @@ targets:
       speed: 0.5
 
 # Eight robots on a ring of radius ~5 m, facing the middle; robot 7 looks at the target's start.
+# Robot 6 stands 1.2 m behind that start, out of the target's way: on the ring it would stand
+# 0.1 m from contact on the target's first leg, which no robot can dodge at 1 m/s^2.
 robots:
   - {id: 1, start: [5.0, 0.0, 3.141592653589793], max_speed: 0.6, mount_height: 0.5}
   - {id: 2, start: [3.5, 3.5, -2.356194490192345], max_speed: 0.6, mount_height: 0.5}
   - {id: 3, start: [0.0, 5.0, -1.5707963267948966], max_speed: 0.6, mount_height: 0.5}
   - {id: 4, start: [-3.5, 3.5, -0.7853981633974483], max_speed: 0.6, mount_height: 0.5}
   - {id: 5, start: [-5.0, 0.0, 0.0], max_speed: 0.6, mount_height: 0.5}
-  - {id: 6, start: [-3.5, -3.5, 0.7853981633974483], max_speed: 0.6, mount_height: 0.5}
+  - {id: 6, start: [-4.2, -4.2, 0.7853981633974483], max_speed: 0.6, mount_height: 0.5}
   - {id: 7, start: [0.0, -5.0, 2.68], max_speed: 0.6, mount_height: 0.5}
   - {id: 8, start: [3.5, -3.5, 2.356194490192345], max_speed: 0.6, mount_height: 0.5}

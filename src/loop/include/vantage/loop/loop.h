@@ -31,6 +31,7 @@
 #include "vantage/schedule/metrics.h"
 #include "vantage/schedule/scheduler.h"
 #include "vantage/servo/servo.h"
+#include "vantage/sim/proximity.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
 #include "vantage/vision/observe.h"
@@ -63,6 +64,10 @@ struct LoopConfig {
   /// The acceleration (m/s^2) the navigation layer allows an estimated target, which bounds
   /// where it can be by the time a robot has braked. Larger: more berth in front of walkers.
   double target_acceleration = 0.5;
+  /// Each robot's proximity sensor, whose detections navigation keeps out of besides the
+  /// estimated targets: the camera alone misses the walkers it does not look at. Range 0 leaves
+  /// navigation with the camera's estimates only.
+  sim::ProximityConfig proximity;
   /// balanced: released robots drive to where targets are likely to come, by the density of
   /// where targets have been (SchedulerConfig::preposition). The density (learned from the
   /// estimates, the entrances as a prior) always decides which released cameras keep watching.

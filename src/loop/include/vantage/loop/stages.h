@@ -40,9 +40,11 @@ struct SenseOutput {
   std::vector<vision::TargetMeasurement> measurements;  ///< for the tracker, every camera
   std::vector<int> since_full;                          ///< next LoopState::since_full
   std::vector<bool> missed;                             ///< next LoopState::missed
-  long frames_rendered = 0;                             ///< images rendered
-  long frames_processed = 0;                            ///< images through vision
-  double render_s = 0.0, vision_s = 0.0;                ///< wall time (s)
+  /// Per robot, what its proximity sensor reports (LoopConfig::proximity).
+  std::vector<std::vector<sim::ProximityDetection>> proximity;
+  long frames_rendered = 0;               ///< images rendered
+  long frames_processed = 0;              ///< images through vision
+  double render_s = 0.0, vision_s = 0.0;  ///< wall time (s)
 };
 
 /// Renders the due cameras (when vision needs them or images are kept) and runs vision on them:
@@ -119,10 +121,11 @@ struct ActOutput {
 
 /// One servo step per robot: idle before the first decision or with an empty battery, released
 /// without targets, tracking its group otherwise, aimed from the estimates and measured in its
-/// own camera's view (`frames`, with the camera poses X_WC (m)).
+/// own camera's view (`sensed.frames`, with the camera poses X_WC (m)). Navigation keeps out of
+/// the other robots, the estimated targets and what each robot's proximity sensor reports.
 /// @throws InputError as servo::ServoStep.
 ActOutput Act(const LoopSetup& setup, const LoopState& state,
-              const std::vector<TargetEstimate>& estimates, const std::vector<CameraFrame>& frames,
+              const std::vector<TargetEstimate>& estimates, const SenseOutput& sensed,
               const std::vector<Eigen::Isometry3d>& X_WC);
 
 /// The image measurement of a robot's group: the mean normalised image point and depth of the
