@@ -11,12 +11,12 @@ namespace vantage::sim {
 void Validate(const ProximityConfig& config) {
   VANTAGE_THROW_UNLESS(std::isfinite(config.range) && config.range >= 0.0,
                        "proximity range is " << config.range << " m, must be >= 0");
-  VANTAGE_THROW_UNLESS(std::isfinite(config.position_sigma) && config.position_sigma >= 0.0,
-                       "proximity position_sigma is " << config.position_sigma
-                                                      << " m, must be >= 0");
-  VANTAGE_THROW_UNLESS(std::isfinite(config.velocity_sigma) && config.velocity_sigma >= 0.0,
-                       "proximity velocity_sigma is " << config.velocity_sigma
-                                                      << " m/s, must be >= 0");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(config.position_sigma) && config.position_sigma >= 0.0,
+      "proximity position_sigma is " << config.position_sigma << " m, must be >= 0");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(config.velocity_sigma) && config.velocity_sigma >= 0.0,
+      "proximity velocity_sigma is " << config.velocity_sigma << " m/s, must be >= 0");
 }
 
 std::vector<ProximityDetection> SenseProximity(const Scenario& scenario, const GroundTruth& truth,
@@ -25,11 +25,10 @@ std::vector<ProximityDetection> SenseProximity(const Scenario& scenario, const G
   Validate(config);
   VANTAGE_THROW_UNLESS(truth.robots.size() == scenario.robots.size() &&
                            truth.targets.size() == scenario.targets.size(),
-                       "proximity: the truth has " << truth.robots.size() << " robots and "
-                                                   << truth.targets.size()
-                                                   << " targets, the scenario "
-                                                   << scenario.robots.size() << " and "
-                                                   << scenario.targets.size());
+                       "proximity: the truth has "
+                           << truth.robots.size() << " robots and " << truth.targets.size()
+                           << " targets, the scenario " << scenario.robots.size() << " and "
+                           << scenario.targets.size());
   VANTAGE_THROW_UNLESS(robot < truth.robots.size(), "proximity: no robot at index " << robot);
   std::vector<ProximityDetection> detections;
   if (config.range <= 0.0) return detections;

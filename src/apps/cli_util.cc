@@ -55,16 +55,39 @@ std::vector<std::string> JoinNegativeValues(int argc, char** argv,
   return out;
 }
 
+CLI::Validator DecimalNumber(bool integer) {
+  return CLI::Validator(
+      [integer](std::string& value) {
+        return IsDecimalNumber(value, integer)
+                   ? std::string()
+                   : "'" + value + "' is not " + (integer ? "an integer" : "a decimal number");
+      },
+      integer ? "INT" : "NUMBER");
+}
+
+CLI::Validator Within(double lo, double hi, bool above) {
+  return CLI::Validator(
+      [lo, hi, above](std::string& value) {
+        const double v = std::strtod(value.c_str(), nullptr);
+        if ((above ? v > lo : v >= lo) && v <= hi) return std::string();
+        const std::string upper = std::isinf(hi) ? "" : ", " + FormatNumber(hi) + "]";
+        const std::string range =
+            std::isinf(hi) ? (above ? "> " : ">= ") + FormatNumber(lo)
+                           : "in " + std::string(above ? "(" : "[") + FormatNumber(lo) + upper;
+        return "must be " + range + ", got " + value;
+      },
+      "RANGE");
+}
+
 std::vector<double> ParseNumberList(const std::string& text, size_t count,
                                     const std::string& flag) {
   std::vector<double> values;
   std::stringstream stream(text);
   std::string item;
   while (std::getline(stream, item, ',')) {
-    char* end = nullptr;
-    const double value = std::strtod(item.c_str(), &end);
-    VANTAGE_THROW_UNLESS(!item.empty() && end != item.c_str() && *end == '\0',
-                         flag << " '" << text << "': '" << item << "' is not a number");
+    VANTAGE_THROW_UNLESS(IsDecimalNumber(item),
+                         flag << " '" << text << "': '" << item << "' is not a decimal number");
+    const double value = std::strtod(item.c_str(), nullptr);
     VANTAGE_THROW_UNLESS(std::isfinite(value),
                          flag << " '" << text << "': " << item << " is not finite");
     values.push_back(value);

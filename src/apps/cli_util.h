@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "vantage/core/numbers.h"
 #include "vantage/io/output_files.h"
 #include "vantage/report/progress.h"
@@ -23,6 +25,13 @@ std::string DataDir();
 /// starting with a minus sign are not taken for options.
 std::vector<std::string> JoinNegativeValues(int argc, char** argv,
                                             const std::vector<std::string>& value_flags);
+
+/// A CLI11 check that a numeric flag's value is written in decimal (IsDecimalNumber; `integer`:
+/// digits only). CLI11 itself also reads 0x10 as 16 and 0b11 as 3.
+CLI::Validator DecimalNumber(bool integer = false);
+
+/// A CLI11 check that a number is in [lo, hi] ((lo, hi] when `above`): "must be in [1, 64], got 0".
+CLI::Validator Within(double lo, double hi, bool above = false);
 
 /// Parses "a,b,c" into exactly `count` finite numbers.
 /// @throws InputError naming `flag` and the text when it does not parse.

@@ -97,10 +97,11 @@ std::vector<double> ParseList(const std::string& text, const std::string& flag) 
   std::stringstream in(text);
   std::string item;
   while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    VANTAGE_THROW_UNLESS(!item.empty() && end && *end == '\0' && std::isfinite(v),
-                         flag << " '" << text << "': '" << item << "' is not a number");
+    VANTAGE_THROW_UNLESS(IsDecimalNumber(item),
+                         flag << " '" << text << "': '" << item << "' is not a decimal number");
+    const double v = std::strtod(item.c_str(), nullptr);
+    VANTAGE_THROW_UNLESS(std::isfinite(v),
+                         flag << " '" << text << "': " << item << " is too large");
     values.push_back(v);
   }
   VANTAGE_THROW_UNLESS(!values.empty(), flag << " is empty");
@@ -584,10 +585,14 @@ void AddEvalFacingCommand(CLI::App& app) {
                   "Image sizes WxH (fx = 600 px per 640 px); the first is the reference "
                   "[default 640x480,1280x960]");
   cmd->add_option("--bodies", flags->bodies, "single, bundle or both [default single,bundle]");
-  cmd->add_option("--frames", flags->frames, "Frames per cell (30 Hz) [default 12]");
-  cmd->add_option("--tag-size", flags->tag_size, "Tag size across the black border (m) [0.2]");
-  cmd->add_option("--threads", flags->threads, "Worker threads [default 2]");
-  cmd->add_option("--seed", flags->seed, "Seed of the jitter and noise [default 1]");
+  cmd->add_option("--frames", flags->frames, "Frames per cell (30 Hz) [default 12]")
+      ->check(DecimalNumber(true));
+  cmd->add_option("--tag-size", flags->tag_size, "Tag size across the black border (m) [0.2]")
+      ->check(DecimalNumber());
+  cmd->add_option("--threads", flags->threads, "Worker threads [default 2]")
+      ->check(DecimalNumber(true));
+  cmd->add_option("--seed", flags->seed, "Seed of the jitter and noise [default 1]")
+      ->check(DecimalNumber(true));
   cmd->add_flag("--quick", flags->quick,
                 "A small sweep (1 and 3 m; -60, 0, 60 deg; 640x480; 10 frames) for a smoke test");
   cmd->callback([flags] { Run(*flags); });

@@ -25,6 +25,7 @@
 #include "vantage/core/numbers.h"
 #include "vantage/io/bundle_io.h"
 #include "vantage/io/calibration_io.h"
+#include "vantage/io/image_pattern.h"
 #include "vantage/model/tag_bundle.h"
 #include "vantage/placement/evaluation.h"
 #include "vantage/vision/detector.h"
@@ -39,6 +40,8 @@ namespace {
 // A video whose reads keep failing for this many frames in a row has ended (or is beyond
 // repair); isolated failures are reported and skipped.
 constexpr int kMaxFailuresInRow = 25;
+// Frames an input may hold (docs/limits.md): ten hours at 30 Hz.
+constexpr long kMaxFrames = 1'080'000;
 // Region-of-interest mode searches around the last detections (vision::RegionAroundDetection).
 
 struct FootageFlags {
@@ -84,9 +87,10 @@ class FrameSource {
       std::sort(files_.begin(), files_.end());
       VANTAGE_THROW_UNLESS(!files_.empty(), "INPUT '" << input << "' is a folder with no images");
       kind_ = Kind::kFiles;
-    } else if (input.find('%') != std::string::npos) {
-      // A printf pattern: frames from index 0 (or 1, if 0 is missing) until 25 in a row are
-      // missing, so a gap of a few lost frames is reported, not taken for the end.
+    } else if (io::IsImagePattern(input)) {
+      // Frames from index 0 (or 1, if 0 is missing) until 25 in a row are missing, so a gap of a
+      // few lost frames is reported, not taken for the end.
+      pattern_ = io::ParseImagePattern(input, "INPUT");
       int first = -1;
       for (int i = 0; i < 2 && first < 0; ++i) {
         if (fs::exists(Format(i))) first = i;
@@ -94,7 +98,9 @@ class FrameSource {
       VANTAGE_THROW_UNLESS(
           first >= 0, "INPUT '" << input << "': no file for index 0 or 1 (" << Format(0) << ")");
       int missing = 0;
-      for (int i = first; missing < kMaxFailuresInRow; ++i) {
+      for (long i = first; missing < kMaxFailuresInRow; ++i) {
+        VANTAGE_THROW_UNLESS(i < kMaxFrames,
+                             "INPUT '" << input << "' has more than " << kMaxFrames << " frames");
         const std::string path = Format(i);
         if (fs::exists(path)) {
           for (; missing > 0; --missing) files_.push_back("");  // gaps become missing frames
@@ -132,7 +138,12 @@ class FrameSource {
         error = "missing file for this index of '" + input_ + "'";
         return cv::Mat();
       }
-      cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
+      cv::Mat image;
+      try {  // OpenCV throws for a header it refuses (e.g. more than 2^30 pixels)
+        image = cv::imread(path, cv::IMREAD_UNCHANGED);
+      } catch (const cv::Exception&) {
+        image.release();
+      }
       if (image.empty()) error = "cannot decode '" + path + "'";
       return image;
     }
@@ -164,13 +175,10 @@ class FrameSource {
  private:
   enum class Kind { kVideo, kFiles };
 
-  std::string Format(int i) const {
-    char buffer[4096];
-    std::snprintf(buffer, sizeof(buffer), input_.c_str(), i);
-    return buffer;
-  }
+  std::string Format(long i) const { return io::FormatImagePattern(pattern_, i); }
 
   std::string input_;
+  io::ImagePattern pattern_;
   Kind kind_ = Kind::kFiles;
   std::vector<std::string> files_;
   cv::VideoCapture video_;
@@ -639,9 +647,13 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) 
   WriteFileAtomically(f.out + "/summary.json", summary.dump(2) + "\n");
   std::printf(
       "footage: %ld frames (%ld processed, %ld skipped), %ld tag detections, %ld target "
-      "estimates; %.1f frames/s through detection + pose + facing (%.3fx bare detection)\n",
-      frames, tally.processed, tally.skipped, tally.tag_rows, tally.target_rows, processing_fps,
-      ratio);
+      "estimates",
+      frames, tally.processed, tally.skipped, tally.tag_rows, tally.target_rows);
+  if (std::isfinite(ratio)) {
+    std::printf("; %.1f frames/s through detection + pose + facing (%.3fx bare detection)",
+                processing_fps, ratio);
+  }
+  std::printf("\n");
   std::printf("wrote %s/detections.csv, targets.csv, summary.json%s%s\n", f.out.c_str(),
               f.annotate.empty() ? "" : ", ", f.annotate.c_str());
 }
@@ -673,6 +685,10 @@ void Run(const FootageFlags& f) {
   if (video) video->Finish();
   VANTAGE_THROW_UNLESS(tally.frame >= 0, "INPUT '" << f.input << "' has no frames");
   WriteSummary(f, tally, fps);
+  // The summary says what happened to each frame; a run that used none of them failed.
+  VANTAGE_THROW_UNLESS(tally.processed > 0,
+                       "INPUT '" << f.input << "': none of its " << tally.frame + 1
+                                 << " frames could be used (" << tally.problems.front() << ")");
 }
 
 }  // namespace
@@ -694,24 +710,32 @@ void AddFootageCommand(CLI::App& app) {
       ->required();
   cmd->add_option("--tag-size", flags->tag_size,
                   "Tag size across the black border (m), for tags in no bundle")
-      ->required();
+      ->required()
+      ->check(DecimalNumber());
   cmd->add_option("--family", flags->family, "libapriltag family [default tag36h11]");
   cmd->add_option("--bundle", flags->bundle, "Tag bundle YAML (docs/bundles.md)");
   cmd->add_option("--out", flags->out, "Output folder")->required();
   cmd->add_option("--annotate", flags->annotate,
                   "Also write the footage with tag outlines, axes and E drawn (MP4)");
   cmd->add_option("--fps", flags->fps,
-                  "Frame rate (Hz) for times; default the video's, or 30 for images");
-  cmd->add_option("--decimate", flags->decimate, "libapriltag quad decimation [default 1]");
-  cmd->add_option("--threads", flags->threads, "libapriltag threads [default 1]");
+                  "Frame rate (Hz) for times; default the video's, or 30 for images")
+      ->check(DecimalNumber());
+  cmd->add_option("--decimate", flags->decimate, "libapriltag quad decimation [default 1]")
+      ->check(DecimalNumber());
+  cmd->add_option("--threads", flags->threads, "libapriltag threads [default 1]")
+      ->check(DecimalNumber(true) & Within(1, 64));
   cmd->add_flag("--roi", flags->roi,
                 "Search only near the last frame's detections, with a full-frame pass every "
                 "--full-every frames and whenever nothing was found");
-  cmd->add_option("--full-every", flags->full_every, "With --roi: full-frame period [default 10]");
-  cmd->add_option("--limit", flags->limit, "Stop after this many frames");
+  cmd->add_option("--full-every", flags->full_every, "With --roi: full-frame period [default 10]")
+      ->check(DecimalNumber(true));
+  cmd->add_option("--limit", flags->limit, "Stop after this many frames")
+      ->check(DecimalNumber(true) & Within(0, HUGE_VAL));
   cmd->add_flag("--no-track", flags->no_track, "Do not track (facing_rel_tracked_deg empty)");
-  cmd->add_option("--d-opt", flags->d_opt, "d_opt of the evaluation E (m) [default 2]");
-  cmd->add_option("--sigma", flags->sigma, "sigma of the evaluation E (m) [default 0.4]");
+  cmd->add_option("--d-opt", flags->d_opt, "d_opt of the evaluation E (m) [default 2]")
+      ->check(DecimalNumber());
+  cmd->add_option("--sigma", flags->sigma, "sigma of the evaluation E (m) [default 0.4]")
+      ->check(DecimalNumber());
   cmd->callback([flags] { Run(*flags); });
 }
 

@@ -1,5 +1,5 @@
-// The vantage command-line tool. Exit codes: 0 success, 2 bad input (flags, files, values),
-// 3 an internal error, 1 anything else.
+// The vantage command-line tool. Exit codes (README): 0 success, 2 bad input or no usable input
+// (flags, files, values), 1 an internal fault.
 
 #include <cstdio>
 #include <cstdlib>
@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const vantage::InvariantError& e) {
     std::fprintf(stderr, "vantage: %s\n", e.what());
-    return 3;
+    return 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "vantage: error: %s\n", e.what());
+    std::fprintf(stderr, "vantage: internal error: %s\n", e.what());
     return 1;
   }
   return 0;

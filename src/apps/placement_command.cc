@@ -175,10 +175,12 @@ void AddPlacementCommand(CLI::App& app) {
       ->take_all();
   cmd->add_option("--d-opt", flags->d_opt,
                   "Optimal camera-target distance d_opt (m), eq. 1 "
-                  "[default 2, or the scenario's]");
+                  "[default 2, or the scenario's]")
+      ->check(DecimalNumber());
   cmd->add_option("--sigma", flags->sigma,
                   "Distance tolerance sigma (m), eq. 1 "
-                  "[default 0.4, or the scenario's]");
+                  "[default 0.4, or the scenario's]")
+      ->check(DecimalNumber());
   cmd->add_option("--bounds", flags->bounds,
                   "Region S as xmin,ymin,xmax,ymax (m) [default: the targets' box grown by "
                   "d_opt + 4 sigma]");
@@ -187,14 +189,17 @@ void AddPlacementCommand(CLI::App& app) {
                   "(docs/scenario.md)");
   cmd->add_option("--view-angle", flags->view_angle,
                   "Desired viewing angle (rad) counter-clockwise from the target's facing "
-                  "direction: 0 frontal, 1.5708 left profile [default 0]");
+                  "direction: 0 frontal, 1.5708 left profile [default 0]")
+      ->check(DecimalNumber());
   cmd->add_option("--fov", flags->fov,
                   "Horizontal field of view (rad) that must hold every target; 0 turns the FOV "
-                  "term off [default: the scenario camera's, else 0]");
+                  "term off [default: the scenario camera's, else 0]")
+      ->check(DecimalNumber());
   cmd->add_flag("--json", flags->json, "Print exactly one JSON object instead of text");
   cmd->add_option("--heatmap", flags->heatmap, "Write the evaluation over the plane as a PNG");
   cmd->add_option("--heatmap-step", flags->heatmap_step,
-                  "Heatmap grid spacing (m) [default: 1/400 of the region's longer side]");
+                  "Heatmap grid spacing (m) [default: 1/400 of the region's longer side]")
+      ->check(DecimalNumber() & Within(0, HUGE_VAL, true));
   cmd->callback([flags] { Run(*flags); });
 }
 

@@ -105,11 +105,12 @@ void AddRenderCommand(CLI::App& app) {
       "Render a robot camera's view (OSMesa) or a top-down map of a scenario at a time. Robots "
       "stay at their start poses; targets follow their trajectories.");
   cmd->add_option("scenario", flags->scenario, "Scenario YAML (docs/scenario.md)")->required();
-  cmd->add_option("--robot", flags->robot, "Render this robot's camera view (robot id)");
+  cmd->add_option("--robot", flags->robot, "Render this robot's camera view (robot id)")
+      ->check(DecimalNumber(true));
   cmd->add_flag("--topdown", flags->topdown,
                 "Render a top-down map: region, obstacles, targets with facing arrows, robots "
                 "with their fields of view");
-  cmd->add_option("--time", flags->time, "Simulated time (s) [default 0]");
+  cmd->add_option("--time", flags->time, "Simulated time (s) [default 0]")->check(DecimalNumber());
   cmd->add_option("--out", flags->out, "Output PNG")->required();
   cmd->add_flag("--rgb", flags->rgb, "Colour image instead of grey");
   cmd->add_flag("--clean", flags->clean, "Skip the scenario's image degradations");

@@ -191,12 +191,15 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");
   cmd->add_flag("--no-plots", flags->no_plots, "Skip the PNG figures");
   cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]")
-      ->check(NumberAtLeast(0.0, /*strict=*/true, "s"));
+      ->check(NumberAtLeast(0.0, /*strict=*/true, "s"))
+      ->check(DecimalNumber());
   cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]")
-      ->check(NumberAtLeast(0.0, /*strict=*/false, ""));
+      ->check(NumberAtLeast(0.0, /*strict=*/false, ""))
+      ->check(DecimalNumber(true));
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
-  cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]");
+  cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]")
+      ->check(DecimalNumber(true));
   cmd->add_flag("--no-roi", flags->no_roi,
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");
@@ -204,7 +207,8 @@ void AddSimulateCommand(CLI::App& app) {
                 "balanced: released robots drive to where targets are likely to come (learned "
                 "from where targets have been, doors first) instead of stopping where they are");
   cmd->add_option("--snapshot", flags->snapshot,
-                  "Also write the video frame at this simulated time (s) as snapshot.png");
+                  "Also write the video frame at this simulated time (s) as snapshot.png")
+      ->check(DecimalNumber());
   cmd->callback([flags] { Run(*flags); });
 }
 

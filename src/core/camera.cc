@@ -7,12 +7,18 @@
 #include <opencv2/calib3d.hpp>
 
 #include "vantage/core/error.h"
+#include "vantage/core/limits.h"
 
 namespace vantage {
 
 void ValidateIntrinsics(const CameraIntrinsics& k, const char* name) {
-  VANTAGE_THROW_UNLESS(k.width > 0, name << " width is " << k.width << " px");
-  VANTAGE_THROW_UNLESS(k.height > 0, name << " height is " << k.height << " px");
+  VANTAGE_THROW_UNLESS(k.width > 0 && k.width <= kMaxImageSide,
+                       name << " width is " << k.width << " px, expected 1 to " << kMaxImageSide);
+  VANTAGE_THROW_UNLESS(k.height > 0 && k.height <= kMaxImageSide,
+                       name << " height is " << k.height << " px, expected 1 to " << kMaxImageSide);
+  VANTAGE_THROW_UNLESS(static_cast<long>(k.width) * k.height <= kMaxImagePixels,
+                       name << " is " << k.width << " x " << k.height << " px, more than "
+                            << kMaxImagePixels << " pixels");
   VANTAGE_THROW_UNLESS(std::isfinite(k.fx) && k.fx > 0.0, name << " fx is " << k.fx << " px");
   VANTAGE_THROW_UNLESS(std::isfinite(k.fy) && k.fy > 0.0, name << " fy is " << k.fy << " px");
   VANTAGE_THROW_UNLESS(std::isfinite(k.cx) && k.cx > -0.5 && k.cx < k.width - 0.5,

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "vantage/core/error.h"
+#include "yaml_reading.h"
 
 namespace vantage {
 
@@ -45,18 +46,18 @@ std::vector<BatchRun> LoadBatch(const std::string& path) {
       if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
       if (n["preposition"].IsDefined()) run.preposition = n["preposition"].as<bool>();
       if (n["duration"].IsDefined()) {
-        run.duration = n["duration"].as<double>();
+        run.duration = detail::AsDecimal(n["duration"]);
         VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,
                              "duration is " << run.duration << " s, expected > 0");
       }
       if (n["seed"].IsDefined()) {
-        run.seed = n["seed"].as<long long>();
+        run.seed = detail::AsInteger(n["seed"]);
         VANTAGE_THROW_UNLESS(run.seed >= 0, "seed is " << run.seed << ", expected >= 0");
       }
       if (n["seeds"].IsDefined()) {
         for (const auto& seed : n["seeds"]) {
           BatchRun copy = run;
-          copy.seed = seed.as<long long>();
+          copy.seed = detail::AsInteger(seed);
           VANTAGE_THROW_UNLESS(copy.seed >= 0, "seeds: " << copy.seed << " is negative");
           runs.push_back(copy);
         }

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "vantage/core/error.h"
+#include "vantage/core/limits.h"
 #include "vantage/core/numbers.h"
 
 namespace vantage {
@@ -53,8 +55,9 @@ std::string Trim(const std::string& s) {
 }
 
 // Whole-string conversions: "640px" or "" are errors, not 640 or 0.
+// Decimal only: strtod also takes hex ("0x267"), which in a calibration is a typing mistake.
 bool ToDouble(const std::string& text, double* value) {
-  if (text.empty()) return false;
+  if (!IsDecimalNumber(text)) return false;
   errno = 0;
   char* end = nullptr;
   *value = std::strtod(text.c_str(), &end);
@@ -71,6 +74,21 @@ bool ToInt(const std::string& text, int* value) {
   }
   *value = static_cast<int>(v);
   return true;
+}
+
+// The image size against docs/limits.md, before anything is allocated for it.
+void CheckImageSize(const CameraIntrinsics& k, const std::string& source, int line,
+                    const std::string& width_field, const std::string& height_field) {
+  const std::string limit = ", more than " + std::to_string(kMaxImageSide) + " (docs/limits.md)";
+  if (k.width > kMaxImageSide)
+    Fail(source, line, width_field, "is " + std::to_string(k.width) + limit);
+  if (k.height > kMaxImageSide)
+    Fail(source, line, height_field, "is " + std::to_string(k.height) + limit);
+  if (static_cast<long>(k.width) * k.height > kMaxImagePixels) {
+    Fail(source, line, width_field,
+         std::to_string(k.width) + " x " + std::to_string(k.height) + " is more than " +
+             std::to_string(kMaxImagePixels) + " pixels (docs/limits.md)");
+  }
 }
 
 // Checks shared by both file formats, with the file's own field names.
@@ -347,6 +365,8 @@ CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& s
   model.intrinsics.height =
       XmlPositiveInt(Require(fields, "image_height", camera, camera_path, source),
                      camera_path + "/image_height", source);
+  CheckImageSize(model.intrinsics, source, Line(camera), camera_path + "/image_width",
+                 camera_path + "/image_height");
 
   const VispModels models = FindVispModels(camera, camera_path, source);
   const ChosenModel chosen = ChooseVispModel(models, projection, camera, camera_path, source);
@@ -366,6 +386,25 @@ CameraModel LoadVispCameraXml(const std::string& path, const std::string& camera
 namespace {
 
 int YamlLine(const YAML::Node& node) { return node.Mark().line >= 0 ? node.Mark().line + 1 : 0; }
+
+// yaml-cpp keeps both entries of a repeated key and lookups see only the first, so a second
+// `camera_matrix` would be silently ignored: reject it, at any depth.
+void RejectDuplicateKeys(const YAML::Node& node, const std::string& path,
+                         const std::string& source) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      RejectDuplicateKeys(node[i], path + "[" + std::to_string(i) + "]", source);
+    }
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
+    const std::string where = path.empty() ? key : path + "." + key;
+    if (!seen.insert(key).second) Fail(source, YamlLine(entry.first), where, "duplicate key");
+    RejectDuplicateKeys(entry.second, where, source);
+  }
+}
 
 YAML::Node RequireKey(const YAML::Node& map, const std::string& key, const std::string& path,
                       const std::string& source) {
@@ -431,11 +470,13 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
     Fail(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(document)", "malformed YAML: " + e.msg);
   }
   if (!root.IsMap()) Fail(source, YamlLine(root), "(document)", "is not a mapping");
+  RejectDuplicateKeys(root, "", source);
 
   CameraModel model;
   CameraIntrinsics& k = model.intrinsics;
   k.width = YamlPositiveInt(RequireKey(root, "image_width", "", source), "image_width", source);
   k.height = YamlPositiveInt(RequireKey(root, "image_height", "", source), "image_height", source);
+  CheckImageSize(k, source, YamlLine(root["image_width"]), "image_width", "image_height");
 
   const YAML::Node matrix_node = RequireKey(root, "camera_matrix", "", source);
   int rows = 0, cols = 0;

@@ -38,7 +38,7 @@ std::optional<Polygon> ReadPolygon(const YAML::Node& node, const std::string& pa
     const std::string where = Index(path, i);
     try {
       if (!vertex.IsSequence() || vertex.size() != 2) throw YAML::Exception(vertex.Mark(), "");
-      polygon.vertices.emplace_back(vertex[0].as<double>(), vertex[1].as<double>());
+      polygon.vertices.emplace_back(AsDecimal(vertex[0]), AsDecimal(vertex[1]));
     } catch (const YAML::Exception&) {
       problems.Add(vertex, where, "expected [x, y] in metres, got " + YAML::Dump(vertex));
       return std::nullopt;
@@ -164,6 +164,21 @@ void ReadRegion(const YAML::Node& node, Context& context) {
   Scenario& scenario = context.scenario;
   Problems& problems = context.problems;
   if (!CheckKeys(node, "region", {"boundary", "obstacles", "wall_height", "entrances"}, problems)) {
+    return;
+  }
+  // Counted before anything is read: validation and navigation are quadratic and cubic in it.
+  size_t vertices =
+      node["boundary"].IsDefined() && node["boundary"].IsSequence() ? node["boundary"].size() : 0;
+  if (node["obstacles"].IsDefined() && node["obstacles"].IsSequence()) {
+    for (const YAML::Node& o : node["obstacles"]) {
+      if (o.IsMap() && o["polygon"].IsDefined() && o["polygon"].IsSequence())
+        vertices += o["polygon"].size();
+    }
+  }
+  if (vertices > static_cast<size_t>(kMaxRegionVertices)) {
+    problems.Add(node, "region",
+                 "has " + std::to_string(vertices) + " vertices, at most " +
+                     std::to_string(kMaxRegionVertices) + " (docs/limits.md)");
     return;
   }
   bool ok = true;  // the boundary is good and obstacles, if any, are a list
@@ -307,16 +322,33 @@ void ReadParameters(const YAML::Node& node, Context& context) {
     return;
   }
   ScenarioParameters& p = context.scenario.parameters;
-  ReadNumber(node, "parameters", "d_opt", p.evaluation.d_opt, problems, Positive);
-  ReadNumber(node, "parameters", "sigma", p.evaluation.sigma, problems, Positive);
-  ReadNumber(node, "parameters", "view_angle", p.evaluation.view_angle, problems);
-  ReadNumber(node, "parameters", "threshold", p.threshold, problems,
-             [](double v) { return v >= 0.0 && v <= 1.0 ? "" : "must be in [0, 1]"; });
-  ReadNumber(node, "parameters", "period", p.period, problems, Positive);
-  ReadNumber(node, "parameters", "rate", p.rate, problems, Positive);
+  // Ranges: docs/limits.md.
+  ReadNumber(node, "parameters", "d_opt", p.evaluation.d_opt, problems, Within(0.05, 100.0, "m"));
+  ReadNumber(node, "parameters", "sigma", p.evaluation.sigma, problems, Within(0.01, 100.0, "m"));
+  ReadNumber(node, "parameters", "view_angle", p.evaluation.view_angle, problems,
+             Within(-2.0 * M_PI, 2.0 * M_PI, "rad"));
+  ReadNumber(node, "parameters", "threshold", p.threshold, problems, Within(0.0, 1.0, ""));
+  const bool rate_ok =
+      ReadNumber(node, "parameters", "rate", p.rate, problems, Within(1.0, 1000.0, "Hz"));
+  if (ReadNumber(node, "parameters", "period", p.period, problems,
+                 [](double v) {
+                   return v > 0.0 && v <= 3600.0 ? std::string()
+                                                 : std::string("must be in (0, 3600] s");
+                 }) &&
+      rate_ok && p.period < 1.0 / p.rate - 1e-12) {
+    // A decision period shorter than a step would be taken as one step without saying so.
+    problems.Add(node["period"], "parameters.period",
+                 "must be >= 1 / parameters.rate = " + Format(1.0 / p.rate) + " s, got " +
+                     YAML::Dump(node["period"]));
+  }
   if (node["duration"].IsDefined()) {
-    context.duration_ok =
-        ReadNumber(node, "parameters", "duration", p.duration, problems, Positive);
+    context.duration_ok = ReadNumber(node, "parameters", "duration", p.duration, problems,
+                                     Within(1e-3, 86400.0, "s"));
+    if (context.duration_ok && rate_ok && p.duration * p.rate > kMaxSteps) {
+      problems.Add(node["duration"], "parameters.duration",
+                   "times parameters.rate is more than " + std::to_string(kMaxSteps) + " steps");
+      context.duration_ok = false;
+    }
   }
   long long seed = 0;
   if (ReadInteger(node, "parameters", "seed", 0, UINT32_MAX, seed, problems)) {
@@ -331,8 +363,8 @@ void ReadDegradations(const YAML::Node& node, Scenario& scenario, Problems& prob
     return;
   }
   Degradations& d = scenario.degradations;
-  ReadNumber(node, path, "noise_sigma", d.noise_sigma, problems, NonNegative);
-  ReadNumber(node, path, "defocus_sigma_px", d.defocus_sigma_px, problems, NonNegative);
+  ReadNumber(node, path, "noise_sigma", d.noise_sigma, problems, Within(0.0, 255.0, "grey levels"));
+  ReadNumber(node, path, "defocus_sigma_px", d.defocus_sigma_px, problems, Within(0.0, 50.0, "px"));
   const double frame_period = 1.0 / scenario.frame_rate;
   ReadNumber(node, path, "exposure_time", d.exposure_time, problems, [frame_period](double v) {
     if (v < 0.0) return std::string("must be >= 0");
@@ -341,7 +373,9 @@ void ReadDegradations(const YAML::Node& node, Scenario& scenario, Problems& prob
     }
     return std::string();
   });
-  ReadNumber(node, path, "gain", d.gain, problems, Positive);
+  ReadNumber(node, path, "gain", d.gain, problems, [](double v) {
+    return v > 0.0 && v <= 100.0 ? std::string() : std::string("must be in (0, 100]");
+  });
 }
 
 void ReadBody(const YAML::Node& node, const std::string& path, TargetBody& body,
@@ -622,7 +656,7 @@ void ReadWaypointSpeedList(const TrajectoryNode& in, TrajectorySpec& trajectory,
   for (size_t k = 0; k < speeds.size(); ++k) {
     double v = 0.0;
     try {
-      v = speeds[k].as<double>();
+      v = AsDecimal(speeds[k]);
     } catch (const YAML::Exception&) {
       problems.Add(speeds[k], Index(speeds_path, k),
                    "expected a number, got '" + YAML::Dump(speeds[k]) + "'");
@@ -702,6 +736,12 @@ void ReadTargets(const YAML::Node& node, Context& context) {
   Problems& problems = context.problems;
   if (!node.IsSequence()) {
     problems.Add(node, "targets", "expected a list");
+    return;
+  }
+  if (node.size() > static_cast<size_t>(kMaxTargets)) {
+    problems.Add(node, "targets",
+                 "has " + std::to_string(node.size()) + " entries, at most " +
+                     std::to_string(kMaxTargets) + " (docs/limits.md)");
     return;
   }
   std::map<int, std::string> ids;
@@ -785,6 +825,12 @@ void ReadRobots(const YAML::Node& node, Context& context) {
   Problems& problems = context.problems;
   if (!node.IsSequence()) {
     problems.Add(node, "robots", "expected a list");
+    return;
+  }
+  if (node.size() > static_cast<size_t>(kMaxRobots)) {
+    problems.Add(node, "robots",
+                 "has " + std::to_string(node.size()) + " entries, at most " +
+                     std::to_string(kMaxRobots) + " (docs/limits.md)");
     return;
   }
   std::map<int, std::string> ids;

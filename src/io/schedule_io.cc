@@ -23,6 +23,7 @@
 #include "key_path.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
+#include "vantage/core/limits.h"
 #include "vantage/core/numbers.h"
 #include "vantage/schedule/scheduler.h"
 
@@ -85,6 +86,16 @@ int AsInteger(const Json& value, const std::string& path) {
 
 const Json& AsList(const Json& value, const std::string& path) {
   if (!value.is_array()) Fail(path, "expected a list, got " + Describe(value));
+  return value;
+}
+
+// A list of at most `max` entries (docs/limits.md), checked before any entry is read.
+const Json& AsList(const Json& value, const std::string& path, size_t max) {
+  AsList(value, path);
+  if (value.size() > max) {
+    Fail(path, "has " + std::to_string(value.size()) + " entries, at most " + std::to_string(max) +
+                   " (docs/limits.md)");
+  }
   return value;
 }
 
@@ -309,6 +320,18 @@ Polygon ReadPolygon(const Json& value, const std::string& path) {
 std::optional<Region> ReadRegion(const Json* value) {
   if (!value) return std::nullopt;
   const Fields f(*value, "region", {"boundary", "obstacles"});
+  // Counted before anything is read: validation and navigation are quadratic and cubic in it.
+  size_t vertices = f.Get("boundary").is_array() ? f.Get("boundary").size() : 0;
+  if (const Json* obstacles = f.Find("obstacles"); obstacles && obstacles->is_array()) {
+    for (const Json& o : *obstacles) {
+      if (o.is_object() && o.contains("polygon") && o["polygon"].is_array())
+        vertices += o["polygon"].size();
+    }
+  }
+  if (vertices > static_cast<size_t>(kMaxRegionVertices)) {
+    Fail("region", "has " + std::to_string(vertices) + " vertices, at most " +
+                       std::to_string(kMaxRegionVertices) + " (docs/limits.md)");
+  }
   Region region;
   region.boundary = ReadPolygon(f.Get("boundary"), f.Path("boundary"));
   if (const Json* obstacles = f.Find("obstacles")) {
@@ -465,11 +488,11 @@ FileState ReadState(const Json& document) {
   FileState state;
   state.config = ReadConfig(f.Find("parameters"));
   state.region = ReadRegion(f.Find("region"));
-  const Json& robots = AsList(f.Get("robots"), "robots");
+  const Json& robots = AsList(f.Get("robots"), "robots", kMaxRobots);
   for (size_t i = 0; i < robots.size(); ++i) {
     state.robots.push_back(ReadRobot(robots[i], Index("robots", i)));
   }
-  const Json& targets = AsList(f.Get("targets"), "targets");
+  const Json& targets = AsList(f.Get("targets"), "targets", kMaxTargets);
   for (size_t i = 0; i < targets.size(); ++i) {
     state.targets.push_back(ReadTarget(targets[i], Index("targets", i)));
   }

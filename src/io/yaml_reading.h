@@ -20,6 +20,7 @@
 #include "key_path.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
+#include "vantage/core/limits.h"
 #include "vantage/core/numbers.h"
 
 namespace vantage::detail {
@@ -93,7 +94,9 @@ class Problems {
     std::ostringstream message;
     message << lines_.size() << (lines_.size() == 1 ? " problem" : " problems") << " in "
             << source_;
-    for (const std::string& line : lines_) message << "\n  " << line;
+    const size_t listed = std::min(lines_.size(), static_cast<size_t>(kMaxProblemsListed));
+    for (size_t i = 0; i < listed; ++i) message << "\n  " << lines_[i];
+    if (listed < lines_.size()) message << "\n  and " << lines_.size() - listed << " more";
     throw InputError(message.str());
   }
 
@@ -145,6 +148,21 @@ inline bool Require(const YAML::Node& map, const std::string& path, const std::s
   return false;
 }
 
+// A number written in decimal (IsDecimalNumber): yaml-cpp also converts 0x267, 0o17 and .inf.
+// @throws YAML::BadConversion otherwise.
+inline double AsDecimal(const YAML::Node& node) {
+  if (!node.IsScalar() || !IsDecimalNumber(node.Scalar())) throw YAML::BadConversion(node.Mark());
+  return node.as<double>();
+}
+
+// An integer written in decimal digits. @throws YAML::BadConversion otherwise (or out of range).
+inline long long AsInteger(const YAML::Node& node) {
+  if (!node.IsScalar() || !IsDecimalNumber(node.Scalar(), true)) {
+    throw YAML::BadConversion(node.Mark());
+  }
+  return node.as<long long>();
+}
+
 // Reads map[key] as a finite double into `out` when present; `check` names a range problem.
 // Returns whether a valid value was read.
 inline bool ReadNumber(const YAML::Node& map, const std::string& path, const std::string& key,
@@ -154,7 +172,7 @@ inline bool ReadNumber(const YAML::Node& map, const std::string& path, const std
   if (!node.IsDefined()) return false;
   double value = 0.0;
   try {
-    value = node.as<double>();
+    value = AsDecimal(node);
   } catch (const YAML::Exception&) {
     problems.Add(node, Join(path, key), "expected a number, got '" + YAML::Dump(node) + "'");
     return false;
@@ -179,7 +197,9 @@ inline void ReadInt(const YAML::Node& map, const std::string& path, const std::s
   const YAML::Node node = map[key];
   if (!node.IsDefined()) return;
   try {
-    out = node.as<int>();
+    const long long value = AsInteger(node);
+    if (value < INT_MIN || value > INT_MAX) throw YAML::BadConversion(node.Mark());
+    out = static_cast<int>(value);
   } catch (const YAML::Exception&) {
     problems.Add(node, Join(path, key), "expected an integer, got '" + YAML::Dump(node) + "'");
     return;
@@ -194,7 +214,7 @@ inline bool ReadInteger(const YAML::Node& map, const std::string& path, const st
   if (!node.IsDefined()) return false;
   long long value = 0;
   try {
-    value = node.as<long long>();
+    value = AsInteger(node);
   } catch (const YAML::Exception&) {
     problems.Add(node, Join(path, key), "expected an integer, got '" + YAML::Dump(node) + "'");
     return false;
@@ -237,6 +257,14 @@ inline std::optional<std::string> ReadChoice(const YAML::Node& map, const std::s
 }
 
 inline std::string Positive(double v) { return v > 0.0 ? "" : "must be > 0"; }
+// A range check for ReadNumber: "must be in [lo, hi] unit".
+inline std::function<std::string(double)> Within(double lo, double hi, const std::string& unit) {
+  return [lo, hi, unit](double v) {
+    return v >= lo && v <= hi ? std::string()
+                              : "must be in [" + Format(lo) + ", " + Format(hi) + "]" +
+                                    (unit.empty() ? "" : " " + unit);
+  };
+}
 inline std::string NonNegative(double v) { return v >= 0.0 ? "" : "must be >= 0"; }
 
 // Reads a list of `n` finite numbers; `what` describes it ("[x, y] in metres").
@@ -246,7 +274,7 @@ inline std::optional<std::vector<double>> ReadTuple(const YAML::Node& node, cons
   std::vector<double> values;
   try {
     if (!node.IsSequence() || node.size() != n) throw YAML::Exception(node.Mark(), "");
-    for (size_t i = 0; i < n; ++i) values.push_back(node[i].as<double>());
+    for (size_t i = 0; i < n; ++i) values.push_back(AsDecimal(node[i]));
   } catch (const YAML::Exception&) {
     problems.Add(node, path, "expected " + what + ", got " + YAML::Dump(node));
     return std::nullopt;

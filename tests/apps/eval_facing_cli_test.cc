@@ -42,7 +42,7 @@ TEST_F(EvalFacingCliTest, BadFlagsAreNamed) {
   };
   for (const Case& c : {Case{"--angles 0,95", "--angles: 95 deg is not in (-90, 90)"},
                         Case{"--distances 0.1", "--distances: 0.1 m is outside 0.3 .. 50 m"},
-                        Case{"--distances 1,x", "--distances '1,x': 'x' is not a number"},
+                        Case{"--distances 1,x", "--distances '1,x': 'x' is not a decimal number"},
                         Case{"--resolutions 640by480", "'640by480' is not WIDTHxHEIGHT"},
                         Case{"--bodies single,cube", "'cube' is not one of single, bundle"},
                         Case{"--frames 0", "--frames is 0"},

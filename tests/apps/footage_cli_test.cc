@@ -3,6 +3,7 @@
 // renderer's ground truth; a corrupt frame, a corrupt video, a wrong-size calibration and
 // missing flags.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -210,13 +211,54 @@ TEST_F(FootageCliTest, BadInputsExitTwoWithTheirName) {
   EXPECT_EQ(bad_size.exit_code, 2);
   EXPECT_THAT(bad_size.err, HasSubstr("--tag-size is -1 m"));
 
-  // Frames of another size than the calibration are skipped, each reported.
+  // Frames of another size than the calibration are skipped, each reported; with none left the
+  // run failed, though its summary says why.
   const fs::path small = WriteCalibration(320, 240);
   const auto wrong = Run("footage '" + (dir_ / "frames").string() + "' --camera '" +
                          small.string() + "' --tag-size 0.2 --out '" + (dir_ / "w").string() + "'");
-  EXPECT_EQ(wrong.exit_code, 0);
+  EXPECT_EQ(wrong.exit_code, 2);
   EXPECT_THAT(wrong.err, HasSubstr("frame 0: image is 640x480, the calibration 320x240, skipped"));
   EXPECT_THAT(wrong.out, HasSubstr("(0 processed, 12 skipped)"));
+  EXPECT_THAT(wrong.out, ::testing::Not(HasSubstr("nan")));
+  EXPECT_THAT(wrong.err, HasSubstr("none of its 12 frames could be used (frame 0: image is"));
+  EXPECT_TRUE(fs::exists(dir_ / "w/summary.json"));
+}
+
+// Patterns are parsed, never given to printf: only one integer conversion is a frame index.
+TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
+  WriteFrames(dir_ / "frames");
+  const fs::path calib = WriteCalibration();
+  const std::string tail =
+      "' --camera '" + calib.string() + "' --tag-size 0.2 --out '" + (dir_ / "p").string() + "'";
+  const std::string frames = (dir_ / "frames").string();
+  const struct {
+    std::string input, message;
+  } cases[] = {
+      {frames + "/%s%s%s%s%s%s.png", "'%s' is not a frame index"},
+      {frames + "/img_%n%04d.png", "'%n' is not a frame index"},
+      {frames + "/img_%04d_%d.png", "has more than one frame index"},
+      {frames + "/img_%5.2f.png", "'%5.2f' is not a frame index"},
+      {frames + "/img_%", "'%' is not a frame index"},
+      // No conversion: a literal name, which does not exist (it listed frames forever before).
+      {frames + "/good%%.png", "good%%.png' does not exist"},
+  };
+  for (const auto& c : cases) {
+    const auto r = Run("footage '" + c.input + tail);
+    EXPECT_EQ(r.exit_code, 2) << c.input << ": " << r.err;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.input;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+  // %% in a pattern is a percent sign.
+  fs::create_directories(dir_ / "pct");
+  fs::copy_file(dir_ / "frames/img_0000.png", dir_ / "pct/100%_0000.png");
+  const auto pct = Run("footage '" + (dir_ / "pct").string() + "/100%%_%04d.png" + tail);
+  EXPECT_EQ(pct.exit_code, 0) << pct.err;
+  EXPECT_THAT(pct.out, HasSubstr("1 frames (1 processed, 0 skipped)"));
+  for (const std::string flag : {"--limit -5", "--limit 0x10", "--threads 100000", "--fps nan"}) {
+    const auto r = Run("footage '" + frames + tail + " " + flag);
+    EXPECT_EQ(r.exit_code, 2) << flag;
+    EXPECT_THAT(r.err, HasSubstr(flag.substr(0, flag.find(' ')) + ": ")) << r.err;
+  }
 }
 
 // A video cut in half: whatever FFmpeg recovers is processed, the rest reported; never a crash.

@@ -299,6 +299,14 @@ TEST(CalibrationTest, YamlErrorsNameFileLineAndField) {
        "c.yaml:4: camera_matrix: is not a mapping {rows, cols, data}"},
       {"image_width: [640\n", "c.yaml:2: (document): malformed YAML"},
       {"- 1\n- 2\n", "c.yaml:1: (document): is not a mapping"},
+      // Hex is a typing mistake, not 615; a repeated key would hide one of the two values.
+      {Replace(s, "375.8541", "0x267"), "c.yaml:7: camera_matrix.data[2]: is not a number"},
+      {s + "camera_matrix: {rows: 3, cols: 3, data: [1, 0, 1, 0, 1, 1, 0, 0, 1]}\n",
+       "c.yaml:21: camera_matrix: duplicate key"},
+      {Replace(s, "  cols: 5\n", "  cols: 5\n  cols: 4\n"),
+       "c.yaml:12: distortion_coefficients.cols: duplicate key"},
+      {Replace(s, "image_width: 752", "image_width: 100000"),
+       "c.yaml:1: image_width: is 100000, more than 16384 (docs/limits.md)"},
   };
   for (const Case& c : cases) {
     EXPECT_THAT(InputErrorOf([&] { ParseCameraYaml(c.yaml, "c.yaml"); }), HasSubstr(c.expected));

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -195,13 +196,13 @@ TEST(ParseScenarioTest, WrongType) {
 
 TEST(ParseScenarioTest, OutOfRange) {
   const std::string sigma = ParseError(std::string(kRegion) + "parameters:\n  sigma: -1\n");
-  EXPECT_THAT(sigma, HasSubstr("bad.yaml:4: parameters.sigma: must be > 0, got -1"));
+  EXPECT_THAT(sigma, HasSubstr("bad.yaml:4: parameters.sigma: must be in [0.01, 100] m, got -1"));
   const std::string threshold = ParseError(std::string(kRegion) + "parameters:\n  threshold: 2\n");
   EXPECT_THAT(threshold, HasSubstr("bad.yaml:4: parameters.threshold: must be in [0, 1], got 2"));
   const std::string d_opt = ParseError(std::string(kRegion) + "parameters:\n  d_opt: 0\n");
-  EXPECT_THAT(d_opt, HasSubstr("bad.yaml:4: parameters.d_opt: must be > 0, got 0"));
+  EXPECT_THAT(d_opt, HasSubstr("bad.yaml:4: parameters.d_opt: must be in [0.05, 100] m, got 0"));
   const std::string nan = ParseError(std::string(kRegion) + "parameters:\n  view_angle: .nan\n");
-  EXPECT_THAT(nan, HasSubstr("bad.yaml:4: parameters.view_angle: must be finite"));
+  EXPECT_THAT(nan, HasSubstr("bad.yaml:4: parameters.view_angle: expected a number, got '.nan'"));
   const std::string height = ParseError(std::string(kRegion) +
                                         "  obstacles:\n"
                                         "    - polygon: [[1, 1], [2, 1], [2, 2]]\n"
@@ -216,6 +217,67 @@ TEST(ParseScenarioTest, OutOfRange) {
       ParseScenario(std::string(kRegion) + "parameters: {threshold: 1, view_angle: -3.5}\n", "e");
   EXPECT_NEAR(edge.parameters.threshold, 1.0, kTol);
   EXPECT_NEAR(edge.parameters.evaluation.view_angle, -3.5, kTol);
+}
+
+TEST(ParseScenarioTest, NumbersAreDecimal) {
+  // yaml-cpp reads 0x267 as 615 and 0o17 as 15: in a scenario those are typing mistakes.
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters:\n  d_opt: 0x2\n"),
+              HasSubstr("bad.yaml:4: parameters.d_opt: expected a number, got '0x2'"));
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters:\n  seed: 0x10\n"),
+              HasSubstr("bad.yaml:4: parameters.seed: expected an integer, got '0x10'"));
+  EXPECT_THAT(ParseError("region:\n  boundary: [[0, 0], [0x4, 0], [4, 3], [0, 3]]\n"),
+              HasSubstr("region.boundary[1]: expected [x, y] in metres"));
+  const Scenario ok = ParseScenario(
+      std::string(kRegion) + "parameters: {d_opt: 2., sigma: .5, threshold: 5e-1, seed: +7}\n",
+      "ok.yaml");
+  EXPECT_NEAR(ok.parameters.evaluation.d_opt, 2.0, kTol);
+  EXPECT_NEAR(ok.parameters.evaluation.sigma, 0.5, kTol);
+  EXPECT_NEAR(ok.parameters.threshold, 0.5, kTol);
+  EXPECT_EQ(ok.parameters.seed, 7u);
+}
+
+TEST(ParseScenarioTest, SizesAndRatesAreBounded) {
+  // Counted before anything is read or allocated for them.
+  std::string boundary = "region:\n  boundary: [";
+  for (int i = 0; i < 600; ++i) {
+    const double a = 2.0 * M_PI * i / 600;
+    boundary += (i ? ", [" : "[") + std::to_string(5 * std::cos(a)) + ", " +
+                std::to_string(5 * std::sin(a)) + "]";
+  }
+  boundary += "]\n";
+  EXPECT_THAT(ParseError(boundary),
+              HasSubstr("bad.yaml:2: region: has 600 vertices, at most 512 (docs/limits.md)"));
+  std::string targets = std::string(kRegion) + "targets:\n";
+  for (int i = 0; i < 300; ++i) targets += "  - {id: " + std::to_string(i) + "}\n";
+  EXPECT_THAT(ParseError(targets),
+              HasSubstr("bad.yaml:4: targets: has 300 entries, at most 256 (docs/limits.md)"));
+  // A decision period shorter than a step, a run of more steps than the limit.
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters: {rate: 30, period: 1e-9}\n"),
+              HasSubstr("parameters.period: must be >= 1 / parameters.rate = 0.0333333 s"));
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters: {rate: 1000, duration: 86400}\n"),
+              HasSubstr("parameters.duration: times parameters.rate is more than 8640000 steps"));
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters: {sigma: 1e-308}\n"),
+              HasSubstr("parameters.sigma: must be in [0.01, 100] m, got 1e-308"));
+  EXPECT_THAT(ParseError(std::string(kRegion) + "parameters: {rate: 1e9}\n"),
+              HasSubstr("parameters.rate: must be in [1, 1000] Hz, got 1e9"));
+  EXPECT_THAT(ParseError(std::string(kRegion) + "degradations: {defocus_sigma_px: 5000}\n"),
+              HasSubstr("degradations.defocus_sigma_px: must be in [0, 50] px, got 5000"));
+  EXPECT_THAT(
+      ParseError(std::string(kRegion) + "camera: {width: 100000, height: 480, fx: 600, fy: 600}\n"),
+      HasSubstr("camera width is 100000 px, expected 1 to 16384"));
+  EXPECT_THAT(ParseError(std::string(kRegion) +
+                         "camera: {width: 16000, height: 16000, fx: 600, fy: 600}\n"),
+              HasSubstr("camera is 16000 x 16000 px, more than 40000000 pixels"));
+}
+
+TEST(ParseScenarioTest, ManyProblemsAreListedUpToACap) {
+  std::string yaml = std::string(kRegion) + "targets:\n";
+  for (int i = 0; i < 30; ++i) yaml += "  - {id: " + std::to_string(i) + ", colour: red}\n";
+  const std::string message = ParseError(yaml);
+  // Three each (the unknown key, no tags, no trajectory): 20 listed, 70 counted.
+  EXPECT_THAT(message, ::testing::StartsWith("90 problems in bad.yaml"));
+  EXPECT_THAT(message, ::testing::EndsWith("\n  and 70 more"));
+  EXPECT_EQ(std::count(message.begin(), message.end(), '\n'), 21);
 }
 
 TEST(ParseScenarioTest, NonSimpleObstaclePolygon) {
@@ -582,15 +644,19 @@ TEST(ParseScenarioTest, ParameterAndDegradationRanges) {
                  "  blur: 3\n");                                                         // 13
   EXPECT_THAT(msg, StartsWith("9 problems in bad.yaml"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:3: camera.frame_rate: must be > 0, got 0"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:5: parameters.period: must be > 0, got 0"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:6: parameters.rate: must be > 0, got -30"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:5: parameters.period: must be in (0, 3600] s, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:6: parameters.rate: must be in [1, 1000] Hz, got -30"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:7: parameters.duration: expected a number, got 'abc'"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:8: parameters.seed: must be >= 0, got -1"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:13: degradations.blur: unknown key (known: "
                              "defocus_sigma_px, exposure_time, gain, noise_sigma)"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:10: degradations.noise_sigma: must be >= 0, got -2"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: degradations.defocus_sigma_px: must be >= 0"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: degradations.gain: must be > 0, got 0"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("bad.yaml:10: degradations.noise_sigma: must be in [0, 255] grey levels, got -2"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("bad.yaml:11: degradations.defocus_sigma_px: must be in [0, 50] px, got -0.5"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: degradations.gain: must be in (0, 100], got 0"));
   const std::string seed = ParseError(std::string(kRegion) + "parameters: {seed: 4294967296}\n");
   EXPECT_THAT(seed, HasSubstr("bad.yaml:3: parameters.seed: must be <= 4294967295"));
   const std::string real = ParseError(std::string(kRegion) + "parameters: {seed: 1.5}\n");

@@ -22,8 +22,9 @@ struct CameraIntrinsics {
   double cy = 239.5;  ///< principal point v (px), pixel-centre convention
 };
 
-/// Throws InputError unless width, height > 0, fx, fy > 0 and the principal point is finite and
-/// inside the image. `name` (e.g. "camera") starts the message.
+/// Throws InputError unless width and height are 1 to kMaxImageSide with at most kMaxImagePixels
+/// pixels (vantage/core/limits.h), fx, fy > 0 and the principal point is finite and inside the
+/// image. `name` (e.g. "camera") starts the message.
 /// @throws InputError naming the field and its value.
 void ValidateIntrinsics(const CameraIntrinsics& intrinsics, const char* name);
 

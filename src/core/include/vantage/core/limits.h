@@ -1,0 +1,29 @@
+#pragma once
+
+/// @file
+/// The sizes and counts vantage accepts, checked where input is read, before anything is
+/// allocated or looped over for them. docs/limits.md is the table of every limit, with why.
+
+namespace vantage {
+
+/// Longest image side (px): libapriltag's images take sides below 32768, and the renderer's
+/// OSMesa buffer is allocated whole.
+constexpr int kMaxImageSide = 16384;
+/// Most pixels in one image: 8K video (7680 x 4320) is 33.2 million; one 8-bit frame of this size
+/// is 40 MB, an RGBA render 160 MB.
+constexpr long kMaxImagePixels = 40'000'000;
+
+/// Most vertices of a region, boundary and obstacles together: the navigation layer's visibility
+/// graph has a node per vertex and tests its edges against every wall, cubic in this number.
+constexpr int kMaxRegionVertices = 512;
+/// Most targets in a scenario or a schedule state.
+constexpr int kMaxTargets = 256;
+/// Most robots in a scenario or a schedule state.
+constexpr int kMaxRobots = 256;
+/// Most steps in a run (parameters.duration times parameters.rate): a day at 100 Hz.
+constexpr long kMaxSteps = 8'640'000;
+
+/// Problems listed in one error message; the rest are counted ("and 12 more").
+constexpr int kMaxProblemsListed = 20;
+
+}  // namespace vantage
