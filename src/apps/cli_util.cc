@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,29 @@
 #include "vantage/core/error.h"
 
 namespace vantage::cli {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void OnInterrupt(int signal) {
+  if (g_signal != 0) _exit(128 + signal);  // the second: at once (async-signal-safe)
+  g_signal = signal;
+}
+
+}  // namespace
+
+void InstallInterruptHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnInterrupt;
+  // Writes and reads in progress go on (no EINTR): the command stops at its next step.
+  action.sa_flags = SA_RESTART;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int InterruptSignal() { return g_signal; }
 
 std::string DataDir() {
   std::error_code error;

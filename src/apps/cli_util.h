@@ -3,6 +3,7 @@
 // Helpers shared by the vantage subcommands: argument pre-processing and flag checks.
 
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,25 @@ std::string DataDir();
 /// starting with a minus sign are not taken for options.
 std::vector<std::string> JoinNegativeValues(int argc, char** argv,
                                             const std::vector<std::string>& value_flags);
+
+/// Handlers for SIGINT and SIGTERM, for a command that stops cleanly: the first signal is only
+/// recorded (InterruptSignal), and the command ends its current step, writes what it has and
+/// throws Interrupted; a second signal ends the process at once with 128 + the signal.
+void InstallInterruptHandlers();
+
+/// The first SIGINT or SIGTERM received since InstallInterruptHandlers, or 0.
+int InterruptSignal();
+
+/// Thrown by a command that stopped for a signal after writing everything so far; main prints
+/// what() and exits with 128 + signal (130 for SIGINT, 143 for SIGTERM).
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int signal, const std::string& what) : std::runtime_error(what), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
 
 /// A CLI11 check that a numeric flag's value is written in decimal (IsDecimalNumber; `integer`:
 /// digits only). CLI11 itself also reads 0x10 as 16 and 0b11 as 3.

@@ -299,6 +299,7 @@ struct FootageTally {
   long processed = 0, skipped = 0, tag_rows = 0, target_rows = 0;
   double detect_time = 0.0, pipeline_time = 0.0;  // s
   std::vector<std::string> problems;              // one line per skipped frame
+  bool interrupted = false;                       // a signal ended the run early
 };
 
 // A frame's number (from 0) and time (s).
@@ -597,6 +598,10 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
   Progress progress("footage", source.expected() > 0 ? source.expected() : 1);
   for (;;) {
     if (f.limit >= 0 && tally.frame + 1 >= f.limit) break;
+    if (InterruptSignal() != 0) {
+      tally.interrupted = true;
+      break;
+    }
     std::string error;
     const std::optional<cv::Mat> image = source.Next(error);
     if (!image) break;
@@ -630,6 +635,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) 
   const double ratio = tally.detect_time > 0 ? tally.pipeline_time / tally.detect_time : NAN;
   nlohmann::json summary = {
       {"input", f.input},
+      {"interrupted", tally.interrupted},
       {"frames", frames},
       {"processed", tally.processed},
       {"skipped", tally.skipped},
@@ -660,6 +666,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) 
 
 void Run(const FootageFlags& f) {
   CheckFrameFlags(f);
+  InstallInterruptHandlers();
   const CameraModel camera = LoadCalibration(f.camera);
   const vision::TagDetector detector = MakeDetector(f);
   const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
@@ -683,8 +690,14 @@ void Run(const FootageFlags& f) {
 
   const FootageTally tally = ProcessFrames(pipeline, source, fps, outputs);
   if (video) video->Finish();
-  VANTAGE_THROW_UNLESS(tally.frame >= 0, "INPUT '" << f.input << "' has no frames");
+  VANTAGE_THROW_UNLESS(tally.frame >= 0 || tally.interrupted,
+                       "INPUT '" << f.input << "' has no frames");
   WriteSummary(f, tally, fps);
+  if (tally.interrupted) {
+    throw Interrupted(InterruptSignal(), "footage interrupted after " +
+                                             std::to_string(tally.frame + 1) +
+                                             " frames; everything up to there is written");
+  }
   // The summary says what happened to each frame; a run that used none of them failed.
   VANTAGE_THROW_UNLESS(tally.processed > 0,
                        "INPUT '" << f.input << "': none of its " << tally.frame + 1

@@ -1,5 +1,6 @@
 // The vantage command-line tool. Exit codes (README): 0 success, 2 bad input or no usable input
-// (flags, files, values), 1 an internal fault.
+// (flags, files, values), 1 an internal fault, 130 / 143 after SIGINT / SIGTERM (what was done
+// so far written).
 
 #include <cstdio>
 #include <cstdlib>
@@ -56,6 +57,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "vantage: debug: %s\n", e.detail().c_str());
     }
     return 2;
+  } catch (const vantage::cli::Interrupted& e) {
+    std::fprintf(stderr, "vantage: %s\n", e.what());
+    return 128 + e.signal();
   } catch (const vantage::InvariantError& e) {
     std::fprintf(stderr, "vantage: %s\n", e.what());
     return 1;

@@ -47,22 +47,6 @@ struct SimulateFlags {
 // The bundled default: the paper's hallway (Fig. 6).
 std::string DefaultScenario() { return DataDir() + "/scenarios/paper_fig6_hallway.yaml"; }
 
-// A flag's check that names the value and the bound in the project's words (CLI11's own prints
-// the whole range of a double).
-CLI::Validator NumberAtLeast(double bound, bool strict, const std::string& unit) {
-  return CLI::Validator(
-      [=](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double value = std::strtod(text.c_str(), &end);
-        const bool ok = end != text.c_str() && *end == '\0' && std::isfinite(value) &&
-                        (strict ? value > bound : value >= bound);
-        if (ok) return "";
-        return "is " + text + (unit.empty() ? "" : " " + unit) + ", expected " +
-               (strict ? "> " : ">= ") + FormatNumber(bound);
-      },
-      strict ? "> " + FormatNumber(bound) : ">= " + FormatNumber(bound));
-}
-
 void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
   std::string files = "timeline.csv, events.csv, summary.json";
   if (o.plots) files += ", topdown.png, evaluation.png";
@@ -97,10 +81,12 @@ void RunBatch(const SimulateFlags& f) {
   std::string failure;
   long done = 0;
   Progress progress("simulate --batch", static_cast<long>(runs.size()));
+  long interrupted = 0;
   const auto work = [&] {
-    for (size_t i = next++; i < runs.size(); i = next++) {
+    for (size_t i = next++; i < runs.size() && InterruptSignal() == 0; i = next++) {
       try {
         SimulationOptions o;
+        o.stop = [] { return InterruptSignal() != 0; };
         o.out = f.out + "/run_" + std::to_string(i);
         o.loop.policy = runs[i].policy;
         o.loop.oracle = runs[i].oracle;
@@ -111,6 +97,11 @@ void RunBatch(const SimulateFlags& f) {
         o.plots = !f.no_plots;
         o.progress = false;
         const SimulationResult r = report::Simulate(scenarios[i], o);
+        if (r.interrupted) {  // its own summary.json says so; the table holds finished runs
+          std::lock_guard<std::mutex> guard(lock);
+          ++interrupted;
+          continue;
+        }
         char row[1024];
         std::snprintf(
             row, sizeof(row),
@@ -139,12 +130,20 @@ void RunBatch(const SimulateFlags& f) {
   for (std::thread& t : pool) t.join();
   progress.Finish();
   VANTAGE_THROW_UNLESS(failure.empty(), failure);
+  if (InterruptSignal() != 0) {
+    throw Interrupted(InterruptSignal(), "simulate --batch interrupted: " + std::to_string(done) +
+                                             " of " + std::to_string(runs.size()) +
+                                             " runs finished, " + std::to_string(interrupted) +
+                                             " stopped part-way; wrote " + f.out +
+                                             "/batch_summary.csv");
+  }
   std::printf("simulate --batch: %zu runs on %d threads; wrote %s/batch_summary.csv\n", runs.size(),
               threads, f.out.c_str());
 }
 
 void Run(const SimulateFlags& f) {
   VANTAGE_THROW_UNLESS(f.threads >= 1 && f.threads <= 64, "--threads is " << f.threads);
+  InstallInterruptHandlers();
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
     VANTAGE_THROW_UNLESS(f.policy == "paper" && !f.oracle && f.duration < 0.0 && f.seed < 0 &&
@@ -167,7 +166,14 @@ void Run(const SimulateFlags& f) {
   o.snapshot = f.snapshot;
   o.loop.no_roi = f.no_roi;
   o.loop.preposition = f.preposition;
-  PrintResult(report::Simulate(scenario, o), o);
+  o.stop = [] { return InterruptSignal() != 0; };
+  const SimulationResult result = report::Simulate(scenario, o);
+  PrintResult(result, o);
+  if (result.interrupted) {
+    throw Interrupted(InterruptSignal(),
+                      "simulate interrupted at t = " + FormatNumber(result.duration, 4) +
+                          " s; everything up to there is written");
+  }
 }
 
 }  // namespace
@@ -191,15 +197,13 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");
   cmd->add_flag("--no-plots", flags->no_plots, "Skip the PNG figures");
   cmd->add_option("--duration", flags->duration, "Simulated time (s) [default: the scenario's]")
-      ->check(NumberAtLeast(0.0, /*strict=*/true, "s"))
-      ->check(DecimalNumber());
+      ->check(DecimalNumber() & Within(0.0, HUGE_VAL, /*above=*/true));
   cmd->add_option("--seed", flags->seed, "Seed [default: the scenario's]")
-      ->check(NumberAtLeast(0.0, /*strict=*/false, ""))
-      ->check(DecimalNumber(true));
+      ->check(DecimalNumber(true) & Within(0.0, UINT32_MAX));
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
   cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]")
-      ->check(DecimalNumber(true));
+      ->check(DecimalNumber(true) & Within(1, 64));
   cmd->add_flag("--no-roi", flags->no_roi,
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");

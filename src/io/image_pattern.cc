@@ -48,7 +48,8 @@ ImagePattern ParseImagePattern(const std::string& text, const std::string& what)
     if (!integer) {
       // Name the conversion as written: up to its letter (%5.2f), or to where it broke off.
       size_t end = j;
-      while (end < text.size() && end < i + 12 && !std::isalpha(static_cast<unsigned char>(text[end])))
+      while (end < text.size() && end < i + 12 &&
+             !std::isalpha(static_cast<unsigned char>(text[end])))
         ++end;
       if (end >= text.size() || !std::isalpha(static_cast<unsigned char>(text[end]))) end = j;
       // Length modifiers (%ld, %hhd, %zu) belong to the conversion.
@@ -60,16 +61,16 @@ ImagePattern ParseImagePattern(const std::string& text, const std::string& what)
                             "(N 1-9), and %% for a percent sign");
     }
     ++conversions;
-    VANTAGE_THROW_UNLESS(conversions == 1,
-                         what << " '" << text
-                              << "' has more than one frame index; an image pattern takes one");
+    VANTAGE_THROW_UNLESS(
+        conversions == 1,
+        what << " '" << text << "' has more than one frame index; an image pattern takes one");
     pattern.width = width;
     pattern.zero_pad = zero;
     out = &pattern.suffix;
     i = j;
   }
-  VANTAGE_THROW_UNLESS(conversions == 1, what << " '" << text
-                                              << "' has no frame index (%d, %Nd or %0Nd)");
+  VANTAGE_THROW_UNLESS(conversions == 1,
+                       what << " '" << text << "' has no frame index (%d, %Nd or %0Nd)");
   return pattern;
 }
 

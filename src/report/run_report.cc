@@ -84,9 +84,14 @@ std::string EventRow(const loop::LoopEvent& e) {
          e.detail;
 }
 
-// `file` in `dir`, which is created first (the --out folder).
-std::string InMadeFolder(const std::string& dir, const std::string& file) {
+// `file` in `dir`, which is created first (the --out folder) and cleared of an earlier run's
+// files.
+std::string InClearedFolder(const std::string& dir, const std::string& file) {
   MakeOutputDir(dir, "--out");
+  for (const std::string& f : RunFiles()) {
+    std::error_code ignored;
+    std::filesystem::remove(std::filesystem::path(dir) / f, ignored);
+  }
   return dir + "/" + file;
 }
 
@@ -122,7 +127,7 @@ struct RunRecorder::Impl {
   Impl(const loop::LoopSetup& s, const SimulationOptions& o)
       : setup(s),
         options(o),
-        timeline(InMadeFolder(o.out, "timeline.csv"), TimelineHeader(s.scenario)),
+        timeline(InClearedFolder(o.out, "timeline.csv"), TimelineHeader(s.scenario)),
         events(o.out + "/events.csv", "time_s,event,robot,targets,detail") {}
 
   void Accumulate(const loop::StepRecord& r);
@@ -143,6 +148,13 @@ struct RunRecorder::Impl {
   nlohmann::json Summary(const MetricsSummary& summary, const SimulationResult& result,
                          const loop::LoopState& state) const;
 };
+
+const std::vector<std::string>& RunFiles() {
+  static const std::vector<std::string> kFiles = {
+      "timeline.csv",   "events.csv",     "summary.json", "topdown.png",
+      "evaluation.png", "simulation.mp4", "snapshot.png"};
+  return kFiles;
+}
 
 RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options) {
   const double rate = setup.scenario.parameters.rate;
@@ -330,6 +342,7 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["policy"] = result.policy;
   j["oracle"] = result.oracle;
   j["seed"] = scenario.parameters.seed;
+  j["interrupted"] = result.interrupted;
   j["duration_s"] = summary.duration;
   j["mean_evaluation"] = summary.mean_evaluation;
   nlohmann::json per_target = nlohmann::json::array();
@@ -377,7 +390,7 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   return j;
 }
 
-SimulationResult RunRecorder::Finish(const loop::LoopState& state) {
+SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrupted) {
   Impl& m = *impl_;
   if (m.video) m.video->Finish();
   const Scenario& scenario = m.setup.scenario;
@@ -427,6 +440,7 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state) {
   result.frames_rendered = m.frames_rendered;
   result.wall_time = wall;
   result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;
+  result.interrupted = interrupted;
   WriteFileAtomically(m.options.out + "/summary.json",
                       m.Summary(summary, result, state).dump(2) + "\n");
   return result;
@@ -440,7 +454,12 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
   loop::Perception perception(setup, render);
   loop::LoopState state = loop::StartLoop(setup);
   Progress progress("simulate", setup.steps, options.progress);
+  bool interrupted = false;
   while (!loop::Finished(setup, state)) {
+    if (options.stop && options.stop()) {
+      interrupted = true;
+      break;
+    }
     loop::StepRequest request;
     request.keep_images = recorder.WantsImages(state.step);
     loop::StepResult step = loop::Step(setup, perception, state, request);
@@ -451,7 +470,7 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     progress.Update(state.step, note);
   }
   progress.Finish();
-  return recorder.Finish(state);
+  return recorder.Finish(state, interrupted);
 }
 
 }  // namespace vantage::report

@@ -3,6 +3,8 @@
 // renderer's ground truth; a corrupt frame, a corrupt video, a wrong-size calibration and
 // missing flags.
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -259,6 +261,37 @@ TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
     EXPECT_EQ(r.exit_code, 2) << flag;
     EXPECT_THAT(r.err, HasSubstr(flag.substr(0, flag.find(' ')) + ": ")) << r.err;
   }
+}
+
+// Ctrl-C ends the run after the current frame with the rows so far, a summary that says so, and
+// exit 130.
+TEST_F(FootageCliTest, AnInterruptKeepsTheFramesDone) {
+  WriteFrames(dir_ / "frames");
+  const fs::path calib = WriteCalibration();
+  fs::create_directories(dir_ / "long");
+  for (int k = 0; k < 2000; ++k) {  // the same frames over and over, as hard links
+    char name[64];
+    std::snprintf(name, sizeof(name), "img_%05d.png", k);
+    fs::create_hard_link(dir_ / "frames" / ("img_000" + std::to_string(k % 10) + ".png"),
+                         dir_ / "long" / name);
+  }
+  const fs::path out = dir_ / "i";
+  const std::string command =
+      std::string("'") + VANTAGE_BINARY + "' footage '" + (dir_ / "long").string() +
+      "' --camera '" + calib.string() + "' --tag-size 0.2 --out '" + out.string() + "' > '" +
+      (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "' & pid=$!; until [ $(cat '" +
+      (out / "detections.csv").string() +
+      "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -INT $pid; wait $pid";
+  const int status = std::system(command.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << test::Slurp(dir_ / "err");
+  EXPECT_THAT(test::Slurp(dir_ / "err"), HasSubstr("footage interrupted after "));
+  const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  const long frames = summary["frames"].get<long>();
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, 2000);
+  EXPECT_EQ(static_cast<long>(ReadCsv(out / "detections.csv").size()), frames);  // a tag a frame
 }
 
 // A video cut in half: whatever FFmpeg recovers is processed, the rest reported; never a crash.

@@ -6,6 +6,8 @@
 // Runtime: each scenario is run once per TEST and the run reused for every assertion about it;
 // the whole file takes about 12 s in Release on a loaded 2-core machine, much longer under ASan.
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -313,6 +316,43 @@ TEST_F(SimulateCliTest, WritesTheVideoAndFiguresOrNoFigures) {
     files.insert(entry.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"events.csv", "summary.json", "timeline.csv"}));
   EXPECT_EQ(ReadCsv(dir_ / "quiet/timeline.csv").rows.size(), 30u);
+  // A second run into the first one's folder leaves none of the first one's files.
+  const auto again = Run("simulate --oracle --duration 1 --no-video --no-plots" + Out("video"));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_FALSE(fs::exists(dir_ / "video/simulation.mp4"));
+  EXPECT_FALSE(fs::exists(dir_ / "video/topdown.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "video/evaluation.png"));
+}
+
+// SIGINT and SIGTERM end the run at the next step with everything so far written, exit 130 and
+// 143; the summary says it was interrupted, and no partial file is left.
+TEST_F(SimulateCliTest, AnInterruptWritesWhatWasDoneAndExits130) {
+  for (const auto& [signal, code] : {std::pair<const char*, int>{"INT", 130}, {"TERM", 143}}) {
+    const fs::path out = dir_ / signal;
+    // A run far longer than the wait, signalled once it has written a few steps (its handlers
+    // are in place); the video keeps a partial file open until the end.
+    const std::string command = std::string("'") + VANTAGE_BINARY + "' simulate --oracle " +
+                                "--duration 3000 --no-plots --out '" + out.string() + "' > '" +
+                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() +
+                                "' & pid=$!; until [ $(cat '" + (out / "timeline.csv").string() +
+                                "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -" +
+                                signal + " $pid; wait $pid";
+    const int status = std::system(command.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), code) << test::Slurp(dir_ / "err");
+    EXPECT_THAT(test::Slurp(dir_ / "err"), HasSubstr("simulate interrupted at t = "));
+    const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));
+    EXPECT_TRUE(summary["interrupted"].get<bool>());
+    const double duration = summary["duration_s"].get<double>();
+    EXPECT_GT(duration, 0.0);
+    EXPECT_LT(duration, 3000.0);
+    const auto rows = ReadCsv(out / "timeline.csv").rows;
+    ASSERT_FALSE(rows.empty());
+    EXPECT_NEAR(std::stod(rows.back().at("time_s")), duration, 1e-6);
+    EXPECT_EQ(test::Slurp(out / "simulation.mp4").substr(4, 4), "ftyp");
+    for (const auto& entry : fs::directory_iterator(out))
+      EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr("partial")));
+  }
 }
 
 class SimulateBatchTest : public SimulateCliTest {

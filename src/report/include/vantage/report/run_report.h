@@ -6,6 +6,7 @@
 /// finished step), the video, and at the end the figures and summary.json; and `Simulate`, the
 /// one call behind `vantage simulate`. Formats: docs/simulate.md.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,9 @@ struct SimulationOptions {
   double video_fps = 10.0;  ///< video frames per simulated second (Hz), in (0, rate]
   /// Also write the video frame at this simulated time (s) as snapshot.png; < 0 writes none.
   double snapshot = -1.0;
+  /// Asked before every step; true ends the run there (an interrupt), with everything so far
+  /// written and the summary marked `interrupted`. Empty: the run goes to its end.
+  std::function<bool()> stop;
 };
 
 /// The headline numbers of a run, for batch tables. Plain value.
@@ -56,13 +60,20 @@ struct SimulationResult {
   long frames_rendered = 0;            ///< camera images rendered
   double wall_time = 0.0;              ///< s
   double realtime_factor = 0.0;        ///< simulated s / wall s
+  bool interrupted = false;            ///< SimulationOptions::stop ended the run early
 };
+
+/// The files a run writes into its folder (timeline.csv, events.csv, summary.json, the figures,
+/// the video and the snapshot), whichever of them a run was asked for.
+const std::vector<std::string>& RunFiles();
 
 /// Consumes a run's step records and writes its report into an output folder. Not copyable (it
 /// holds open files); one per run.
 class RunRecorder {
  public:
-  /// Creates `options.out` and opens timeline.csv, events.csv and (with options.video) the video.
+  /// Creates `options.out`, removes the files of an earlier run there (RunFiles), so the folder
+  /// never holds a mix of two runs, and opens timeline.csv, events.csv and (with options.video)
+  /// the video.
   /// @throws InputError naming the path when the folder or a file cannot be written, or a video
   /// frame rate outside (0, rate].
   RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options);
@@ -76,9 +87,10 @@ class RunRecorder {
   /// @throws InputError when a file cannot be written.
   void Record(const loop::StepRecord& record);
   /// Finishes the video, writes the figures and summary.json (with the final `state`'s frame
-  /// counts) and returns the headline numbers.
+  /// counts; `interrupted` when the run was stopped before its end) and returns the headline
+  /// numbers.
   /// @throws InputError when a file cannot be written.
-  SimulationResult Finish(const loop::LoopState& state);
+  SimulationResult Finish(const loop::LoopState& state, bool interrupted = false);
 
  private:
   struct Impl;
