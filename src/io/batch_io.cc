@@ -11,11 +11,10 @@
 namespace vantage {
 
 std::vector<BatchRun> LoadBatch(const std::string& path) {
+  const std::string text = detail::ReadInputFile(path, "--batch");
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    VANTAGE_THROW("--batch '" << path << "' cannot be read");
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     VANTAGE_THROW(path << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg);
   }

@@ -157,7 +157,7 @@ std::vector<TagBundle> ParseTagBundles(const std::string& yaml_text, const std::
 }
 
 std::vector<TagBundle> LoadTagBundles(const std::string& path) {
-  return ParseTagBundles(ReadFileText(path, "bundle"), path);
+  return ParseTagBundles(ReadInputFile(path, "bundle"), path);
 }
 
 }  // namespace vantage

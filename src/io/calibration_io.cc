@@ -18,6 +18,7 @@
 #include <libxml/tree.h>
 #include <yaml-cpp/yaml.h>
 
+#include "read_file.h"
 #include "vantage/core/error.h"
 #include "vantage/core/limits.h"
 #include "vantage/core/numbers.h"
@@ -33,15 +34,6 @@ namespace {
   if (line > 0) message << ":" << line;
   message << ": " << field << ": " << problem;
   throw InputError(message.str());
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  VANTAGE_THROW_UNLESS(in.good(), "cannot open camera file " << path);
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  VANTAGE_THROW_UNLESS(!in.bad(), "cannot read camera file " << path);
-  return contents.str();
 }
 
 // Numbers in messages: as written in the file where that matters (10 significant digits).
@@ -212,6 +204,12 @@ XmlDocument ParseVispXml(const std::string& xml_text, const std::string& source)
     std::string what = error != nullptr && error->message != nullptr ? error->message : "";
     Fail(source, error != nullptr ? error->line : 0, "(document)", "malformed XML: " + Trim(what));
   }
+  // vpXmlParserCamera writes no DOCTYPE; one here could only declare entities, which text
+  // reads would expand (2000 references to a 200 kB entity are 400 MB of text).
+  if (xml.doc->intSubset != nullptr) {
+    Fail(source, Line(reinterpret_cast<const xmlNode*>(xml.doc->intSubset)), "(document)",
+         "a DOCTYPE is not part of a ViSP camera file (entities are not expanded)");
+  }
   const xmlNode* root = xmlDocGetRootElement(xml.doc.get());
   if (root == nullptr || Name(root) != "root") {
     Fail(source, root != nullptr ? Line(root) : 0, root != nullptr ? Name(root) : "(document)",
@@ -377,7 +375,7 @@ CameraModel ParseVispCameraXml(const std::string& xml_text, const std::string& s
 
 CameraModel LoadVispCameraXml(const std::string& path, const std::string& camera_name,
                               VispProjection projection) {
-  return ParseVispCameraXml(ReadFile(path), path, camera_name, projection);
+  return ParseVispCameraXml(detail::ReadInputFile(path, "camera"), path, camera_name, projection);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -539,7 +537,7 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
 }
 
 CameraModel LoadCameraYaml(const std::string& path) {
-  return ParseCameraYaml(ReadFile(path), path);
+  return ParseCameraYaml(detail::ReadInputFile(path, "camera"), path);
 }
 
 CameraModel LoadCalibration(const std::string& path) {

@@ -909,7 +909,7 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
 }
 
 Scenario LoadScenario(const std::string& path) {
-  return ParseScenario(ReadFileText(path, "scenario"), path);
+  return ParseScenario(ReadInputFile(path, "scenario"), path);
 }
 
 }  // namespace vantage

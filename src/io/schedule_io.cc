@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "key_path.h"
+#include "read_file.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
 #include "vantage/core/limits.h"
@@ -157,15 +158,7 @@ std::string ReadText(const std::string& path) {
     text << std::cin.rdbuf();
     return text.str();
   }
-  std::error_code ec;
-  VANTAGE_THROW_UNLESS(!std::filesystem::is_directory(path, ec),
-                       "state file '" << path << "' is a directory");
-  std::ifstream file(path, std::ios::binary);
-  VANTAGE_THROW_UNLESS(file.good(),
-                       "state file '" << path << "' cannot be read: " << std::strerror(errno));
-  text << file.rdbuf();
-  VANTAGE_THROW_UNLESS(!file.bad(), "state file '" << path << "' cannot be read");
-  return text.str();
+  return detail::ReadInputFile(path, "state");
 }
 
 // Follows the parser through the document, so that what it finds while parsing (a repeated key,

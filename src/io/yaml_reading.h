@@ -18,6 +18,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "key_path.h"
+#include "read_file.h"
 #include "vantage/core/error.h"
 #include "vantage/core/geometry.h"
 #include "vantage/core/limits.h"
@@ -52,13 +53,6 @@ inline const TagFamilyInfo* FindTagFamily(const std::string& name) {
 }
 
 // The whole text of a file; `kind` names it in the message ("scenario file 'x' cannot be read").
-inline std::string ReadFileText(const std::string& path, const char* kind) {
-  std::ifstream file(path);
-  VANTAGE_THROW_UNLESS(file.good(), kind << " file '" << path << "' cannot be read");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
 
 // Parses YAML text; a syntax error is one InputError naming `source` and the line.
 inline YAML::Node LoadYaml(const std::string& text, const std::string& source) {

@@ -196,6 +196,7 @@ TEST_F(FootageCliTest, BadInputsExitTwoWithTheirName) {
                         calib.string() + "' --tag-size 0.2 --out '" + (dir_ / "j").string() + "'");
   EXPECT_EQ(junk.exit_code, 2);
   EXPECT_THAT(junk.err, HasSubstr("junk.mp4' cannot be opened as a video"));
+  EXPECT_EQ(std::count(junk.err.begin(), junk.err.end(), '\n'), 1) << junk.err;  // no FFmpeg lines
 
   const auto missing =
       Run("footage '" + (dir_ / "nope.mp4").string() + "' --camera '" + calib.string() +

@@ -341,11 +341,11 @@ INSTANTIATE_TEST_SUITE_P(
 TEST_F(ScheduleCliTest, UnreadableFileIsNamed) {
   const CliResult missing = Run("schedule /nonexistent/state.json");
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.err, HasSubstr("vantage: error: state file '/nonexistent/state.json' cannot "
-                                     "be read: No such file or directory"));
+  EXPECT_THAT(missing.err,
+              HasSubstr("vantage: error: state file '/nonexistent/state.json' does not exist"));
   const CliResult directory = Run("schedule '" + dir_.string() + "'");
   EXPECT_EQ(directory.exit_code, 2);
-  EXPECT_THAT(directory.err, HasSubstr("is a directory"));
+  EXPECT_THAT(directory.err, HasSubstr("is a folder, not a file"));
   const CliResult none = Run("schedule");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_THAT(none.err, HasSubstr("STATE is required"));

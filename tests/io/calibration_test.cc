@@ -173,6 +173,12 @@ TEST(CalibrationTest, VispErrorsNameFileLineAndField) {
       {Replace(s, "</camera>", "</kamera>"), "f.xml:31: (document): malformed XML"},
       {Replace(Replace(s, "<root>", "<cameras>"), "</root>", "</cameras>"),
        "f.xml:2: cameras: the top element must be <root>"},
+      // A billion laughs, small: entities are never expanded.
+      {Replace(Replace(s, "<root>",
+                       "<!DOCTYPE root [<!ENTITY a \"aaaaaaaaaa\"><!ENTITY b \"&a;&a;&a;&a;\">]>\n"
+                       "<root>"),
+               "<name>Camera</name>", "<name>&b;&b;</name>"),
+       "(document): a DOCTYPE is not part of a ViSP camera file"},
   };
   for (const Case& c : cases) {
     EXPECT_THAT(InputErrorOf([&] { ParseVispCameraXml(c.xml, "f.xml"); }), HasSubstr(c.expected));
@@ -190,9 +196,9 @@ TEST(CalibrationTest, VispKannalaBrandtIsRejectedClearly) {
 
 TEST(CalibrationTest, MissingFilesNameThePath) {
   EXPECT_THAT(InputErrorOf([] { LoadVispCameraXml("/nonexistent/camera.xml"); }),
-              HasSubstr("cannot open camera file /nonexistent/camera.xml"));
+              HasSubstr("camera file '/nonexistent/camera.xml' does not exist"));
   EXPECT_THAT(InputErrorOf([] { LoadCameraYaml("/nonexistent/camera.yaml"); }),
-              HasSubstr("cannot open camera file /nonexistent/camera.yaml"));
+              HasSubstr("camera file '/nonexistent/camera.yaml' does not exist"));
 }
 
 // ---------------------------------------------------------------------------------------------

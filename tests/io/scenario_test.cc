@@ -394,7 +394,7 @@ TEST(LoadScenarioTest, MissingFileNamesPath) {
     FAIL() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_THAT(std::string(e.what()), HasSubstr(path));
-    EXPECT_THAT(std::string(e.what()), HasSubstr("cannot be read"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("does not exist"));
   }
 }
 

@@ -114,8 +114,7 @@ TEST(ScheduleIoTest, LoadNamesTheFile) {
     LoadScheduleState("/nonexistent/state.json");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              "state file '/nonexistent/state.json' cannot be read: No such file or directory");
+    EXPECT_EQ(std::string(e.what()), "state file '/nonexistent/state.json' does not exist");
   }
   const ScheduleState state =
       LoadScheduleState(std::string(VANTAGE_SOURCE_DIR) + "/data/schedule/paper_fig5_start.json");

@@ -330,7 +330,7 @@ TEST(ParseTagBundlesErrorTest, YamlSyntaxErrorWithItsLine) {
 
 TEST(LoadTagBundlesTest, MissingFile) {
   const std::string e = InputErrorOf([] { LoadTagBundles("/nonexistent/bundles.yaml"); });
-  EXPECT_THAT(e, HasSubstr("bundle file '/nonexistent/bundles.yaml' cannot be read"));
+  EXPECT_THAT(e, HasSubstr("bundle file '/nonexistent/bundles.yaml' does not exist"));
 }
 
 // ---------------------------------------------------------------------------------------------

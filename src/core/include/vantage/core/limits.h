@@ -23,6 +23,10 @@ constexpr int kMaxRobots = 256;
 /// Most steps in a run (parameters.duration times parameters.rate): a day at 100 Hz.
 constexpr long kMaxSteps = 8'640'000;
 
+/// Largest input file read whole (scenario, bundle, calibration, schedule state, batch): the
+/// bundled ones are a few kB.
+constexpr long kMaxInputFileBytes = 64L << 20;
+
 /// Problems listed in one error message; the rest are counted ("and 12 more").
 constexpr int kMaxProblemsListed = 20;
 
