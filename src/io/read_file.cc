@@ -25,8 +25,8 @@ std::string ReadInputFile(const std::string& path, const std::string& kind) {
                               << kMaxInputFileBytes << " (docs/limits.md)");
   }
   std::ifstream file(path, std::ios::binary);
-  VANTAGE_THROW_UNLESS(file.good(), kind << " file '" << path
-                                         << "' cannot be read: " << std::strerror(errno));
+  VANTAGE_THROW_UNLESS(file.good(),
+                       kind << " file '" << path << "' cannot be read: " << std::strerror(errno));
   std::ostringstream text;
   text << file.rdbuf();
   VANTAGE_THROW_UNLESS(!file.bad(), kind << " file '" << path << "' cannot be read");

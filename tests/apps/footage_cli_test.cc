@@ -3,8 +3,6 @@
 // renderer's ground truth; a corrupt frame, a corrupt video, a wrong-size calibration and
 // missing flags.
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -277,16 +275,12 @@ TEST_F(FootageCliTest, AnInterruptKeepsTheFramesDone) {
                          dir_ / "long" / name);
   }
   const fs::path out = dir_ / "i";
-  const std::string command =
-      std::string("'") + VANTAGE_BINARY + "' footage '" + (dir_ / "long").string() +
-      "' --camera '" + calib.string() + "' --tag-size 0.2 --out '" + out.string() + "' > '" +
-      (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "' & pid=$!; until [ $(cat '" +
-      (out / "detections.csv").string() +
-      "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -INT $pid; wait $pid";
-  const int status = std::system(command.c_str());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130) << test::Slurp(dir_ / "err");
-  EXPECT_THAT(test::Slurp(dir_ / "err"), HasSubstr("footage interrupted after "));
+  const auto r =
+      RunInterrupted("footage '" + (dir_ / "long").string() + "' --camera '" + calib.string() +
+                         "' --tag-size 0.2 --out '" + out.string() + "'",
+                     out / "detections.csv", "INT");
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("footage interrupted after "));
   const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));
   EXPECT_TRUE(summary["interrupted"].get<bool>());
   const long frames = summary["frames"].get<long>();

@@ -6,8 +6,6 @@
 // Runtime: each scenario is run once per TEST and the run reused for every assertion about it;
 // the whole file takes about 12 s in Release on a loaded 2-core machine, much longer under ASan.
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -329,18 +327,11 @@ TEST_F(SimulateCliTest, WritesTheVideoAndFiguresOrNoFigures) {
 TEST_F(SimulateCliTest, AnInterruptWritesWhatWasDoneAndExits130) {
   for (const auto& [signal, code] : {std::pair<const char*, int>{"INT", 130}, {"TERM", 143}}) {
     const fs::path out = dir_ / signal;
-    // A run far longer than the wait, signalled once it has written a few steps (its handlers
-    // are in place); the video keeps a partial file open until the end.
-    const std::string command = std::string("'") + VANTAGE_BINARY + "' simulate --oracle " +
-                                "--duration 3000 --no-plots --out '" + out.string() + "' > '" +
-                                (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() +
-                                "' & pid=$!; until [ $(cat '" + (out / "timeline.csv").string() +
-                                "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -" +
-                                signal + " $pid; wait $pid";
-    const int status = std::system(command.c_str());
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), code) << test::Slurp(dir_ / "err");
-    EXPECT_THAT(test::Slurp(dir_ / "err"), HasSubstr("simulate interrupted at t = "));
+    // A run far longer than the wait; the video keeps a partial file open until the end.
+    const auto r = RunInterrupted("simulate --oracle --duration 3000 --no-plots" + Out(signal),
+                                  out / "timeline.csv", signal);
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("simulate interrupted at t = "));
     const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));
     EXPECT_TRUE(summary["interrupted"].get<bool>());
     const double duration = summary["duration_s"].get<double>();

@@ -84,15 +84,30 @@ class CliTest : public ::testing::Test {
   CliResult Run(const std::string& args) const {
     const std::string command = std::string("'") + VANTAGE_BINARY + "' " + args + " > '" +
                                 (dir_ / "out").string() + "' 2> '" + (dir_ / "err").string() + "'";
-    const int status = std::system(command.c_str());
+    return Collect(std::system(command.c_str()));
+  }
+
+  /// Runs `vantage <args>` and sends it `signal` ("INT", "TERM") once `progress` (a CSV it writes
+  /// row by row) has a few rows, so the command is well under way with its handlers in place.
+  CliResult RunInterrupted(const std::string& args, const std::filesystem::path& progress,
+                           const std::string& signal) const {
+    const std::string command =
+        std::string("'") + VANTAGE_BINARY + "' " + args + " > '" + (dir_ / "out").string() +
+        "' 2> '" + (dir_ / "err").string() + "' & pid=$!; until [ $(cat '" + progress.string() +
+        "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -" + signal + " $pid; wait $pid";
+    return Collect(std::system(command.c_str()));
+  }
+
+  std::filesystem::path dir_;
+
+ private:
+  CliResult Collect(int status) const {
     CliResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = Slurp(dir_ / "out");
     r.err = Slurp(dir_ / "err");
     return r;
   }
-
-  std::filesystem::path dir_;
 };
 
 }  // namespace vantage::test
