@@ -12,6 +12,14 @@ endif()
 option(VANTAGE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VANTAGE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ON)
 option(VANTAGE_WERROR "Treat warnings as errors (the test command and CI turn this on)" OFF)
+option(VANTAGE_FUZZ "Build the libFuzzer harnesses of the parsers (Clang; implies VANTAGE_SANITIZE)"
+       OFF)
+if(VANTAGE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VANTAGE_FUZZ needs Clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(VANTAGE_SANITIZE ON)
+endif()
 
 # Warnings and sanitizers go on an interface target that every vantage target links,
 # so nothing leaks into (or from) the dependencies' flags.
@@ -24,6 +32,10 @@ if(VANTAGE_SANITIZE)
   target_compile_options(vantage_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                                                    -fno-sanitize-recover=undefined)
   target_link_options(vantage_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(VANTAGE_FUZZ)
+  # Coverage for libFuzzer in every vantage target; only the harnesses link its main.
+  target_compile_options(vantage_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)
@@ -41,6 +53,9 @@ add_subdirectory(src/apps)
 add_subdirectory(tests)
 if(VANTAGE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(VANTAGE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 # The bundled data, found by the CLI beside its binary: <prefix>/bin/vantage reads

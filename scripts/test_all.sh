@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Quick start, command 2: set up, build and run the whole test suite: the format check, a
 # Release build (warnings are errors) with its tests and the install check (an installed,
-# moved prefix runs and a separate project builds against it), then an ASan+UBSan build with its
-# tests (separate build trees).
+# moved prefix runs and a separate project builds against it), an ASan+UBSan build with its
+# tests, then every file parser fuzzed for FUZZ_SECONDS (10 here) under Clang, ASan and UBSan
+# (scripts/fuzz.sh; separate build trees).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="$(nproc)"
@@ -23,3 +24,5 @@ for kind in release asan; do
     OMP_NUM_THREADS=1 OPENCV_FOR_THREADS_NUM=1 "$root/scripts/check_install.sh" "$build"
   fi
 done
+echo "== fuzz ==" >&2
+FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/scripts/fuzz.sh"

@@ -11,7 +11,10 @@
 namespace vantage {
 
 std::vector<BatchRun> LoadBatch(const std::string& path) {
-  const std::string text = detail::ReadInputFile(path, "--batch");
+  return ParseBatch(detail::ReadInputFile(path, "--batch"), path);
+}
+
+std::vector<BatchRun> ParseBatch(const std::string& text, const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::Load(text);

@@ -489,11 +489,13 @@ std::vector<Standby> Preposition(const std::vector<RobotState>& robots, const De
     // A robot sleeps only near a sentinel that also sees every place it would watch.
     std::vector<Vector2> sentinels;
     std::set<int> watched;
-    for (const auto& [value, k] : order) {
+    for (const auto& entry : order) {
+      const size_t k = entry.second;  // a structured binding cannot be captured in C++17
       const std::vector<int> mine =
           CellsInSight(density, region, out[k].p_W, config.sentinel_spacing);
+      const Vector2 here = out[k].p_W;
       const bool near = std::any_of(sentinels.begin(), sentinels.end(), [&](const Vector2& p) {
-        return (p - out[k].p_W).norm() < config.sentinel_spacing;
+        return (p - here).norm() < config.sentinel_spacing;
       });
       const bool seen =
           std::all_of(mine.begin(), mine.end(), [&](int cell) { return watched.count(cell) > 0; });

@@ -26,4 +26,9 @@ struct BatchRun {
 /// @throws InputError naming the file, line and key of the first problem.
 std::vector<BatchRun> LoadBatch(const std::string& path);
 
+/// LoadBatch of the text of a batch file at `path` (which names it in messages and resolves the
+/// scenario paths).
+/// @throws InputError naming the file, line and key of the first problem.
+std::vector<BatchRun> ParseBatch(const std::string& text, const std::string& path);
+
 }  // namespace vantage

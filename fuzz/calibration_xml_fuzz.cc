@@ -1,0 +1,8 @@
+// libFuzzer harness: ParseVispCameraXml on arbitrary bytes (fuzz/CMakeLists.txt).
+
+#include "harness.h"
+#include "vantage/io/calibration_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return vantage::fuzz::Run(data, size, [](const std::string& text) { (void)vantage::ParseVispCameraXml(text, "fuzz.xml"); });
+}
