@@ -4,5 +4,7 @@
 #include "vantage/io/batch_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return vantage::fuzz::Run(data, size, [](const std::string& text) { (void)vantage::ParseBatch(text, "fuzz/batch.yaml"); });
+  return vantage::fuzz::Run(data, size, [](const std::string& text) {
+    (void)vantage::ParseBatch(text, "fuzz/batch.yaml");
+  });
 }

@@ -4,5 +4,7 @@
 #include "vantage/io/calibration_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return vantage::fuzz::Run(data, size, [](const std::string& text) { (void)vantage::ParseVispCameraXml(text, "fuzz.xml"); });
+  return vantage::fuzz::Run(data, size, [](const std::string& text) {
+    (void)vantage::ParseVispCameraXml(text, "fuzz.xml");
+  });
 }

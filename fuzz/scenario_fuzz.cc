@@ -4,5 +4,6 @@
 #include "vantage/io/scenario_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return vantage::fuzz::Run(data, size, [](const std::string& text) { (void)vantage::ParseScenario(text, "fuzz.yaml"); });
+  return vantage::fuzz::Run(
+      data, size, [](const std::string& text) { (void)vantage::ParseScenario(text, "fuzz.yaml"); });
 }

@@ -4,5 +4,7 @@
 #include "vantage/io/schedule_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return vantage::fuzz::Run(data, size, [](const std::string& text) { (void)vantage::ParseScheduleState(text, "fuzz.json"); });
+  return vantage::fuzz::Run(data, size, [](const std::string& text) {
+    (void)vantage::ParseScheduleState(text, "fuzz.json");
+  });
 }
