@@ -117,8 +117,9 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
     values.push_back(value);
   }
   VANTAGE_THROW_UNLESS(
-      values.size() == count && !text.empty() && text.back() != ',',
-      flag << " '" << text << "' has " << values.size() << " numbers, expected " << count);
+      !text.empty() && text.back() != ',' && (count == 0 || values.size() == count),
+      flag << " '" << text << "' has " << values.size() << " numbers, expected "
+           << (count == 0 ? std::string("at least 1") : std::to_string(count)));
   return values;
 }
 

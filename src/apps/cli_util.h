@@ -53,7 +53,7 @@ CLI::Validator DecimalNumber(bool integer = false);
 /// A CLI11 check that a number is in [lo, hi] ((lo, hi] when `above`): "must be in [1, 64], got 0".
 CLI::Validator Within(double lo, double hi, bool above = false);
 
-/// Parses "a,b,c" into exactly `count` finite numbers.
+/// Parses "a,b,c" into exactly `count` finite decimal numbers (at least one when `count` is 0).
 /// @throws InputError naming `flag` and the text when it does not parse.
 std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& flag);
 

@@ -92,22 +92,6 @@ struct CellResult {
   int ambiguous = 0;                   // frames with two hypotheses over kFlipGap apart
 };
 
-std::vector<double> ParseList(const std::string& text, const std::string& flag) {
-  std::vector<double> values;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    VANTAGE_THROW_UNLESS(IsDecimalNumber(item),
-                         flag << " '" << text << "': '" << item << "' is not a decimal number");
-    const double v = std::strtod(item.c_str(), nullptr);
-    VANTAGE_THROW_UNLESS(std::isfinite(v),
-                         flag << " '" << text << "': " << item << " is too large");
-    values.push_back(v);
-  }
-  VANTAGE_THROW_UNLESS(!values.empty(), flag << " is empty");
-  return values;
-}
-
 std::vector<Resolution> ParseResolutions(const std::string& text) {
   std::vector<Resolution> out;
   std::stringstream in(text);
@@ -345,9 +329,9 @@ std::vector<std::string> ParseBodies(const std::string& text) {
 // Parses the sweep and checks it and the other flags.
 Sweep ParseSweep(const EvalFlags& flags) {
   Sweep sweep;
-  sweep.distances = ParseList(flags.distances, "--distances");
-  sweep.angles = ParseList(flags.angles, "--angles");
-  sweep.noises = ParseList(flags.noises, "--noise");
+  sweep.distances = ParseNumberList(flags.distances, 0, "--distances");
+  sweep.angles = ParseNumberList(flags.angles, 0, "--angles");
+  sweep.noises = ParseNumberList(flags.noises, 0, "--noise");
   sweep.resolutions = ParseResolutions(flags.resolutions);
   sweep.bodies = ParseBodies(flags.bodies);
   for (double d : sweep.distances) {
