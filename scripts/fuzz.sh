@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fuzzes every parser of user files: builds the libFuzzer harnesses of fuzz/ with Clang, ASan and
 # UBSan in build-fuzz/, then runs each for FUZZ_SECONDS (default 20) from a seed corpus of the
-# bundled files, two at a time. Fails on a crash, a leak, a timeout (10 s per input), more than
+# bundled files, two at a time. FUZZ_SEED fixes libFuzzer's random seed (default 0: a new one each
+# run), so that a CI run repeats what the same commit did before. Fails on a crash, a leak, a timeout (10 s per input), more than
 # 2 GB, or any exception but InputError; the input that did it is left in
 # build-fuzz/artifacts/ for a regression test.
 #   scripts/fuzz.sh
@@ -9,6 +10,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-fuzz"
 seconds="${FUZZ_SECONDS:-20}"
+fuzz_seed="${FUZZ_SEED:-0}"
 flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" -DVANTAGE_FUZZ=ON
        -DVANTAGE_BUILD_BENCHMARKS=OFF)
 [ -n "${VANTAGE_WERROR:-}" ] && flags+=("-DVANTAGE_WERROR=${VANTAGE_WERROR}")
@@ -41,7 +43,7 @@ mkdir -p "$build/artifacts"
 run() {  # harness
   local log="$build/artifacts/$1.log"
   if ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-      "$build/fuzz/$1" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+      "$build/fuzz/$1" -max_total_time="$seconds" -seed="$fuzz_seed" -timeout=10 -rss_limit_mb=2048 \
       -max_len=65536 -artifact_prefix="$build/artifacts/$1-" "$corpus/$1" > "$log" 2>&1; then
     echo "fuzz: $1 $(grep -E '^Done|stat::number_of_executed_units' "$log" | tail -1)"
   else
@@ -51,5 +53,5 @@ run() {  # harness
   fi
 }
 export -f run
-export build seconds corpus
+export build seconds fuzz_seed corpus
 printf '%s\n' "${harnesses[@]}" | xargs -P "$(nproc)" -I{} bash -c 'run {}'

@@ -25,4 +25,4 @@ for kind in release asan; do
   fi
 done
 echo "== fuzz ==" >&2
-FUZZ_SECONDS="${FUZZ_SECONDS:-10}" "$root/scripts/fuzz.sh"
+FUZZ_SECONDS="${FUZZ_SECONDS:-10}" FUZZ_SEED="${FUZZ_SEED:-1}" "$root/scripts/fuzz.sh"

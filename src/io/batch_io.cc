@@ -30,15 +30,12 @@ std::vector<BatchRun> ParseBatch(const std::string& text, const std::string& pat
     const std::string where =
         path + ":" + std::to_string(n.Mark().line + 1) + ": runs[" + std::to_string(i) + "]";
     VANTAGE_THROW_UNLESS(n.IsMap(), where << ": expected a mapping");
-    for (const auto& kv : n) {
-      const std::string key = kv.first.as<std::string>();
-      VANTAGE_THROW_UNLESS(key == "scenario" || key == "policy" || key == "seed" ||
-                               key == "seeds" || key == "oracle" || key == "duration" ||
-                               key == "preposition",
-                           where << "." << key
-                                 << ": unknown key (known: duration, oracle, policy, preposition, "
-                                    "scenario, seed, seeds)");
-    }
+    // Shared with the scenario reader: non-scalar and duplicate keys are errors too.
+    detail::Problems problems(path);
+    detail::CheckKeys(n, "runs[" + std::to_string(i) + "]",
+                      {"duration", "oracle", "policy", "preposition", "scenario", "seed", "seeds"},
+                      problems);
+    problems.ThrowIfAny();
     BatchRun run;
     VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
     try {
