@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -26,7 +27,55 @@ extern "C" void OnInterrupt(int signal) {
   g_signal = signal;
 }
 
+void WriteAll(int fd, const char* data, size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // nowhere left to report to
+    data += n;
+    size -= static_cast<size_t>(n);
+  }
+}
+
+// The filter behind FilterLibraryNoise (stdio holds the stream's lock around it). Line-buffered
+// stdio hands over each fprintf that ends a line whole (libapriltag's warnings are one call
+// each); text without a newline (a progress bar's "\r") is passed on at once.
+extern "C" ssize_t WriteFiltered(void* /*cookie*/, const char* data, size_t size) {
+  const std::string text(data, size);
+  size_t start = 0;
+  for (size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1) {
+    if (!IsLibraryNoise(text.substr(start, end - start)))
+      WriteAll(STDERR_FILENO, data + start, end - start + 1);
+  }
+  WriteAll(STDERR_FILENO, data + start, size - start);
+  return static_cast<ssize_t>(size);
+}
+
 }  // namespace
+
+bool IsLibraryNoise(const std::string& line) {
+  // libapriltag's debug_print: "<file>.c:<line>:<function>(): WRN: ..." (common/debug_print.h).
+  const size_t c = line.find(".c:");
+  if (c == std::string::npos || line.find(' ') < c) return false;
+  size_t i = c + 3;
+  const size_t digits = i;
+  while (i < line.size() && std::isdigit(static_cast<unsigned char>(line[i]))) ++i;
+  if (i == digits || i >= line.size() || line[i] != ':') return false;
+  const size_t call = line.find("(): ", i);
+  if (call == std::string::npos || line.find(' ', i) < call) return false;
+  return line.compare(call + 4, 5, "WRN: ") == 0;
+}
+
+void FilterLibraryNoise() {
+  cookie_io_functions_t io{};
+  io.write = WriteFiltered;
+  std::FILE* stream = fopencookie(nullptr, "w", io);
+  if (stream == nullptr) return;  // keep the unfiltered stream
+  std::setvbuf(stream, nullptr, _IOLBF, BUFSIZ);
+  std::fflush(stderr);
+  // glibc documents stdin, stdout and stderr as assignable variables.
+  stderr = stream;
+}
 
 void InstallInterruptHandlers() {
   struct sigaction action {};

@@ -46,6 +46,16 @@ class Interrupted : public std::runtime_error {
   int signal_;
 };
 
+/// Whether `line` (without its newline) is a library's debugging chatter, not for a user's
+/// terminal: libapriltag's debug_print warnings ("apriltag.c:457:homography_compute2(): WRN:
+/// Matrix is singular."), which the Debian build prints for a degenerate quad it then drops.
+bool IsLibraryNoise(const std::string& line);
+
+/// Points the C stream `stderr` (which libraries print to) at a line filter that drops
+/// IsLibraryNoise lines and passes everything else to file descriptor 2 unchanged. Writes to
+/// descriptor 2 itself (sanitizer reports) and std::cerr bypass it. Call once, early in main.
+void FilterLibraryNoise();
+
 /// A CLI11 check that a numeric flag's value is written in decimal (IsDecimalNumber; `integer`:
 /// digits only). CLI11 itself also reads 0x10 as 16 and 0b11 as 3.
 CLI::Validator DecimalNumber(bool integer = false);

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   // FFmpeg's own log lines ("[mov,mp4,... @ 0x55...] moov atom not found") are not for a user's
   // terminal: vantage says what failed in its own words. A user's setting is kept.
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
+  vantage::cli::FilterLibraryNoise();
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
   app.name("vantage");
   app.require_subcommand(1);
