@@ -379,20 +379,23 @@ std::vector<Cell> MakeCells(const Sweep& sweep) {
   return cells;
 }
 
-// The sweep's results, in cell order, and its wall time (s) including facing_cells.csv.
+// The sweep's results, in cell order (a cell not run for an interrupt has no frames), and its
+// wall time (s) including facing_cells.csv.
 struct SweepResults {
   std::vector<CellResult> results;
+  long cells_done = 0;
   double wall_time = 0.0;
 };
 
 // Runs the cells on --threads workers, writing each cell's row of facing_cells.csv as it
-// finishes (so in completion order).
+// finishes (so in completion order); after SIGINT or SIGTERM no new cell starts.
 SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags) {
   const auto start = std::chrono::steady_clock::now();
   CsvWriter csv(flags.out + "/facing_cells.csv", kCellHeader);
   SweepResults sweep;
   std::vector<CellResult>& results = sweep.results;
   results.resize(cells.size());
+  for (size_t i = 0; i < cells.size(); ++i) results[i].cell = cells[i];
   std::atomic<size_t> next{0};
   std::atomic<long> done{0};
   std::mutex output;
@@ -401,7 +404,7 @@ SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags) {
   const auto work = [&] {
     try {
       Worker worker;
-      for (size_t i = next++; i < cells.size(); i = next++) {
+      for (size_t i = next++; i < cells.size() && InterruptSignal() == 0; i = next++) {
         results[i] = RunCell(cells[i], flags, worker);
         std::lock_guard<std::mutex> lock(output);
         csv.Row(CellRow(results[i]));
@@ -420,6 +423,7 @@ SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags) {
   for (std::thread& t : pool) t.join();
   progress.Finish();
   VANTAGE_THROW_UNLESS(failure.empty(), "eval-facing: " << failure);
+  sweep.cells_done = done;
   sweep.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sweep;
 }
@@ -484,7 +488,7 @@ GoalVerdict JudgeGoal(const std::vector<CellResult>& results) {
 
 // facing_summary.json: the conditions, the goal's verdict, the flips and the wall time.
 nlohmann::json SummaryJson(const EvalFlags& flags, const Sweep& sweep, const GoalVerdict& goal,
-                           double wall_time) {
+                           const SweepResults& run) {
   nlohmann::json summary;
   summary["conditions"] = {
       {"target",
@@ -516,7 +520,10 @@ nlohmann::json SummaryJson(const EvalFlags& flags, const Sweep& sweep, const Goa
        std::isfinite(goal.worst) ? nlohmann::json(goal.worst) : nlohmann::json(nullptr)},
       {"worst_cell", goal.worst_cell}};
   summary["tracked_flips_total"] = goal.total_flips;
-  summary["wall_time_s"] = wall_time;
+  summary["cells"] = run.results.size();
+  summary["cells_done"] = run.cells_done;
+  summary["interrupted"] = run.cells_done < static_cast<long>(run.results.size());
+  summary["wall_time_s"] = run.wall_time;
   return summary;
 }
 
@@ -525,7 +532,18 @@ void Run(const EvalFlags& in) {
   const Sweep sweep = ParseSweep(flags);
   MakeOutputDir(flags.out, "--out");
   const std::vector<Cell> cells = MakeCells(sweep);
+  InstallInterruptHandlers();
   const SweepResults run = RunCells(cells, flags);
+  const GoalVerdict goal = JudgeGoal(run.results);
+  WriteFileAtomically(flags.out + "/facing_summary.json",
+                      SummaryJson(flags, sweep, goal, run).dump(2) + "\n");
+  WritePlot(run.results, sweep.bodies, sweep.distances, flags.out + "/facing_error.png");
+  if (InterruptSignal() != 0 && run.cells_done < static_cast<long>(cells.size())) {
+    throw Interrupted(InterruptSignal(),
+                      "eval-facing interrupted: " + std::to_string(run.cells_done) + " of " +
+                          std::to_string(cells.size()) + " cells done; wrote " + flags.out +
+                          "/facing_cells.csv, facing_summary.json, facing_error.png");
+  }
 
   std::printf(
       "eval-facing: %zu cells x %d frames in %.1f s; tracked facing RMS (deg), %dx%d, "
@@ -533,10 +551,6 @@ void Run(const EvalFlags& in) {
       cells.size(), flags.frames, run.wall_time, sweep.resolutions[0].width,
       sweep.resolutions[0].height, sweep.noises[0]);
   PrintTable(run.results, sweep);
-  const GoalVerdict goal = JudgeGoal(run.results);
-  WriteFileAtomically(flags.out + "/facing_summary.json",
-                      SummaryJson(flags, sweep, goal, run.wall_time).dump(2) + "\n");
-  WritePlot(run.results, sweep.bodies, sweep.distances, flags.out + "/facing_error.png");
   std::printf(
       "goal (tracked RMS <= %.0f deg, no flips, |angle| <= %.0f deg, d <= %.0f m): %s "
       "(%d of %d cells fail; worst %.2f deg: %s); flips in all cells: %d\n",

@@ -35,6 +35,28 @@ TEST_F(EvalFacingCliTest, SmallSweepMeetsTheGoal) {
   EXPECT_TRUE(std::filesystem::file_size(dir_ / "e/facing_error.png") > 1000);
 }
 
+TEST_F(EvalFacingCliTest, AnInterruptWritesTheCellsDoneAndExits130) {
+  const std::filesystem::path out = dir_ / "i";
+  // 2 bodies x 6 distances x 7 angles x 3 noises: far more cells than the wait for 3 rows.
+  const auto r = RunInterrupted(
+      "eval-facing --distances 1,2,3,4,5,6 --angles -60,-40,-20,0,20,40,60 --noise 0,2,4 "
+      "--resolutions 640x480 --frames 8 --threads 1 --out '" +
+          out.string() + "'",
+      out / "facing_cells.csv", "INT");
+  EXPECT_EQ(r.exit_code, 130) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("eval-facing interrupted: "));
+  const auto summary = nlohmann::json::parse(test::Slurp(out / "facing_summary.json"));
+  EXPECT_TRUE(summary["interrupted"].get<bool>());
+  EXPECT_EQ(summary["cells"], 2 * 6 * 7 * 3);
+  const long done = summary["cells_done"].get<long>();
+  EXPECT_GE(done, 3);
+  EXPECT_LT(done, 2 * 6 * 7 * 3);
+  const std::string csv = test::Slurp(out / "facing_cells.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + done);  // header + the cells done
+  EXPECT_FALSE(summary["goal"]["met"].get<bool>());  // goal cells not run count as failed
+  EXPECT_TRUE(std::filesystem::file_size(out / "facing_error.png") > 1000);
+}
+
 TEST_F(EvalFacingCliTest, BadFlagsAreNamed) {
   const std::string out = " --out '" + (dir_ / "x").string() + "'";
   struct Case {
