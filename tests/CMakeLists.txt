@@ -44,6 +44,7 @@ vantage_test(io calibration_test LIBS vantage::io)
 vantage_test(io tag_bundle_test LIBS vantage::io)
 vantage_test(io image_pattern_test LIBS vantage::io)
 vantage_test(io batch_io_test LIBS vantage::io)
+vantage_test(io output_files_test LIBS vantage::io)
 
 vantage_test(report plot_test LIBS vantage::report)
 vantage_test(report simulation_video_test LIBS vantage::report opencv_imgproc opencv_imgcodecs

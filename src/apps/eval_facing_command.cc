@@ -389,9 +389,10 @@ struct SweepResults {
 
 // Runs the cells on --threads workers, writing each cell's row of facing_cells.csv as it
 // finishes (so in completion order); after SIGINT or SIGTERM no new cell starts.
-SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags) {
+SweepResults RunCells(const std::vector<Cell>& cells, const EvalFlags& flags,
+                      const std::string& csv_path) {
   const auto start = std::chrono::steady_clock::now();
-  CsvWriter csv(flags.out + "/facing_cells.csv", kCellHeader);
+  CsvWriter csv(csv_path, kCellHeader);
   SweepResults sweep;
   std::vector<CellResult>& results = sweep.results;
   results.resize(cells.size());
@@ -530,14 +531,16 @@ nlohmann::json SummaryJson(const EvalFlags& flags, const Sweep& sweep, const Goa
 void Run(const EvalFlags& in) {
   const EvalFlags flags = WithQuickSweep(in);
   const Sweep sweep = ParseSweep(flags);
-  MakeOutputDir(flags.out, "--out");
+  OutputFolder folder(flags.out, "--out",
+                      {"facing_cells.csv", "facing_summary.json", "facing_error.png"});
   const std::vector<Cell> cells = MakeCells(sweep);
   InstallInterruptHandlers();
-  const SweepResults run = RunCells(cells, flags);
+  const SweepResults run = RunCells(cells, flags, folder.Path("facing_cells.csv"));
   const GoalVerdict goal = JudgeGoal(run.results);
-  WriteFileAtomically(flags.out + "/facing_summary.json",
+  WriteFileAtomically(folder.Path("facing_summary.json"),
                       SummaryJson(flags, sweep, goal, run).dump(2) + "\n");
-  WritePlot(run.results, sweep.bodies, sweep.distances, flags.out + "/facing_error.png");
+  WritePlot(run.results, sweep.bodies, sweep.distances, folder.Path("facing_error.png"));
+  folder.Publish();
   if (InterruptSignal() != 0 && run.cells_done < static_cast<long>(cells.size())) {
     throw Interrupted(InterruptSignal(),
                       "eval-facing interrupted: " + std::to_string(run.cells_done) + " of " +

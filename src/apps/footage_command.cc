@@ -628,7 +628,8 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
 
 // ---- The summary
 
-void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) {
+void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
+                  const std::string& path) {
   const long frames = tally.frame + 1;
   const double processing_fps =
       tally.pipeline_time > 0 ? tally.processed / tally.pipeline_time : 0.0;
@@ -650,7 +651,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps) 
       {"pipeline_over_detection",
        std::isfinite(ratio) ? nlohmann::json(ratio) : nlohmann::json(nullptr)},
   };
-  WriteFileAtomically(f.out + "/summary.json", summary.dump(2) + "\n");
+  WriteFileAtomically(path, summary.dump(2) + "\n");
   std::printf(
       "footage: %ld frames (%ld processed, %ld skipped), %ld tag detections, %ld target "
       "estimates",
@@ -675,13 +676,13 @@ void Run(const FootageFlags& f) {
 
   FrameSource source(f.input);
   const double fps = f.fps > 0.0 ? f.fps : (source.fps() > 0.0 ? source.fps() : 30.0);
-  MakeOutputDir(f.out, "--out");
+  OutputFolder folder(f.out, "--out", {"detections.csv", "targets.csv", "summary.json"});
   CsvWriter detections_csv(
-      f.out + "/detections.csv",
+      folder.Path("detections.csv"),
       "frame,time_s,tag_id,u0,v0,u1,v1,u2,v2,u3,v3,tx,ty,tz,qw,qx,qy,qz,yaw_deg,reproj_err_px,"
       "yaw2_deg,reproj_err2_px,decision_margin,hamming");
   CsvWriter targets_csv(
-      f.out + "/targets.csv",
+      folder.Path("targets.csv"),
       "frame,time_s,target_id,name,tags,hypotheses,tx,ty,tz,qw,qx,qy,qz,reproj_err_px,"
       "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation");
   std::optional<AnnotationVideo> video;
@@ -692,7 +693,8 @@ void Run(const FootageFlags& f) {
   if (video) video->Finish();
   VANTAGE_THROW_UNLESS(tally.frame >= 0 || tally.interrupted,
                        "INPUT '" << f.input << "' has no frames");
-  WriteSummary(f, tally, fps);
+  WriteSummary(f, tally, fps, folder.Path("summary.json"));
+  folder.Publish();
   if (tally.interrupted) {
     throw Interrupted(InterruptSignal(), "footage interrupted after " +
                                              std::to_string(tally.frame + 1) +

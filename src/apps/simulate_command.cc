@@ -69,8 +69,11 @@ void RunBatch(const SimulateFlags& f) {
   // Every scenario is read first, so a bad one fails the batch before any run.
   std::vector<Scenario> scenarios;
   for (const BatchRun& r : runs) scenarios.push_back(LoadScenario(r.scenario));
-  MakeOutputDir(f.out, "--out");
-  CsvWriter table(f.out + "/batch_summary.csv",
+  // The batch is one run: its table and run folders replace an earlier batch's at the end.
+  std::vector<std::string> owned = {"batch_summary.csv"};
+  for (size_t i = 0; i < runs.size(); ++i) owned.push_back("run_" + std::to_string(i));
+  OutputFolder folder(f.out, "--out", owned);
+  CsvWriter table(folder.Path("batch_summary.csv"),
                   "run,scenario,policy,oracle,seed,duration_s,mean_evaluation,fraction_above,"
                   "handoffs,total_distance_m,total_energy_j,collisions,facing_error_mean_deg,"
                   "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor,contacts,"
@@ -87,7 +90,7 @@ void RunBatch(const SimulateFlags& f) {
       try {
         SimulationOptions o;
         o.stop = [] { return InterruptSignal() != 0; };
-        o.out = f.out + "/run_" + std::to_string(i);
+        o.out = folder.Path("run_" + std::to_string(i));
         o.loop.policy = runs[i].policy;
         o.loop.oracle = runs[i].oracle;
         o.loop.preposition = runs[i].preposition;
@@ -129,6 +132,7 @@ void RunBatch(const SimulateFlags& f) {
   work();
   for (std::thread& t : pool) t.join();
   progress.Finish();
+  folder.Publish();
   VANTAGE_THROW_UNLESS(failure.empty(), failure);
   if (InterruptSignal() != 0) {
     throw Interrupted(InterruptSignal(), "simulate --batch interrupted: " + std::to_string(done) +

@@ -5,6 +5,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <system_error>
+#include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -64,6 +66,55 @@ void MakeOutputDir(const std::string& dir, const std::string& flag) {
   VANTAGE_THROW_UNLESS(std::filesystem::is_directory(dir),
                        flag << " '" << dir << "' is not a folder that can be made"
                             << (error ? ": " + error.message() : std::string()));
+}
+
+OutputFolder::OutputFolder(const std::string& dir, const std::string& flag,
+                           std::vector<std::string> owned)
+    : dir_(dir), owned_(std::move(owned)) {
+  MakeOutputDir(dir, flag);
+  staging_ = (std::filesystem::path(dir) / (".partial-" + std::to_string(::getpid()))).string();
+  std::error_code ignored;
+  std::filesystem::remove_all(staging_, ignored);  // a crashed run of an earlier process, same pid
+  MakeOutputDir(staging_, flag);
+}
+
+OutputFolder::~OutputFolder() {
+  try {
+    Publish();
+  } catch (const std::exception&) {
+    // Already unwinding or ending: the staged files stay in the staging folder.
+  }
+}
+
+std::string OutputFolder::Path(const std::string& name) const {
+  return (std::filesystem::path(staging_) / name).string();
+}
+
+void OutputFolder::Publish() {
+  if (published_) return;
+  published_ = true;
+  namespace fs = std::filesystem;
+  std::error_code error;
+  std::vector<fs::path> staged;
+  for (fs::directory_iterator it(staging_, error), end; !error && it != end; it.increment(error))
+    staged.push_back(it->path());
+  VANTAGE_THROW_UNLESS(!error, "cannot read '" << staging_ << "': " << error.message());
+  // A run that wrote nothing (it failed on its input) leaves an earlier run's files alone.
+  if (!staged.empty()) {
+    for (const std::string& name : owned_) {
+      fs::remove_all(fs::path(dir_) / name, error);
+      VANTAGE_THROW_UNLESS(!error, "cannot remove '" << (fs::path(dir_) / name).string()
+                                                     << "' of an earlier run: " << error.message());
+    }
+  }
+  for (const fs::path& from : staged) {
+    const fs::path to = fs::path(dir_) / from.filename();
+    fs::remove_all(to, error);  // one this run writes but did not list as owned
+    fs::rename(from, to, error);
+    VANTAGE_THROW_UNLESS(!error, "cannot move '" << from.string() << "' to '" << to.string()
+                                                 << "': " << error.message());
+  }
+  fs::remove(staging_, error);
 }
 
 CsvWriter::CsvWriter(const std::string& path, const std::string& header) : path_(path) {

@@ -84,17 +84,6 @@ std::string EventRow(const loop::LoopEvent& e) {
          e.detail;
 }
 
-// `file` in `dir`, which is created first (the --out folder) and cleared of an earlier run's
-// files.
-std::string InClearedFolder(const std::string& dir, const std::string& file) {
-  MakeOutputDir(dir, "--out");
-  for (const std::string& f : RunFiles()) {
-    std::error_code ignored;
-    std::filesystem::remove(std::filesystem::path(dir) / f, ignored);
-  }
-  return dir + "/" + file;
-}
-
 std::string RunTitle(const loop::LoopSetup& setup) {
   return PolicyName(setup.config.policy) + std::string(setup.config.oracle ? ", oracle" : "");
 }
@@ -104,6 +93,7 @@ std::string RunTitle(const loop::LoopSetup& setup) {
 struct RunRecorder::Impl {
   loop::LoopSetup setup;
   SimulationOptions options;
+  OutputFolder folder;  // first: published after the files below are closed
   CsvWriter timeline;
   CsvWriter events;
   std::optional<VideoSink> video;
@@ -127,8 +117,9 @@ struct RunRecorder::Impl {
   Impl(const loop::LoopSetup& s, const SimulationOptions& o)
       : setup(s),
         options(o),
-        timeline(InClearedFolder(o.out, "timeline.csv"), TimelineHeader(s.scenario)),
-        events(o.out + "/events.csv", "time_s,event,robot,targets,detail") {}
+        folder(o.out, "--out", RunFiles()),
+        timeline(folder.Path("timeline.csv"), TimelineHeader(s.scenario)),
+        events(folder.Path("events.csv"), "time_s,event,robot,targets,detail") {}
 
   void Accumulate(const loop::StepRecord& r);
   // A reversal is a change of the camera count against the direction of the change before it.
@@ -163,7 +154,7 @@ RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& 
       "video frame rate is " << options.video_fps << " Hz, expected in (0, " << rate << "]");
   impl_ = std::make_unique<Impl>(setup, options);
   Impl& m = *impl_;
-  if (options.video) m.video.emplace(options.out + "/simulation.mp4", options.video_fps);
+  if (options.video) m.video.emplace(m.folder.Path("simulation.mp4"), options.video_fps);
   m.video_every = std::max(1, static_cast<int>(std::lround(rate / options.video_fps)));
   if (options.snapshot >= 0.0)
     m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
@@ -263,7 +254,7 @@ void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, b
   scene.paths = Paths(/*with_optimum=*/false);
   const cv::Mat composed = ComposeVideoFrame(DrawTopDown(scene, 720, 480), images, 480);
   if (video_step) video->Write(composed);
-  if (snapshot) WriteImageAtomically(options.out + "/snapshot.png", composed);
+  if (snapshot) WriteImageAtomically(folder.Path("snapshot.png"), composed);
 }
 
 void RunRecorder::Record(const loop::StepRecord& record) {
@@ -292,7 +283,7 @@ void RunRecorder::Impl::WriteMap(const std::string& name) const {
     map.scene.robots.push_back({robot.id, robot.start.position(), 0.0, 0.0, false, {}});
   }
   map.scene.paths = Paths(/*with_optimum=*/true);
-  WriteMapPng(map, options.out + "/topdown.png");
+  WriteMapPng(map, folder.Path("topdown.png"));
 }
 
 void RunRecorder::Impl::WriteEvaluation(const std::string& name) const {
@@ -330,7 +321,7 @@ void RunRecorder::Impl::WriteEvaluation(const std::string& name) const {
     targets_panel.series.push_back(s);
   }
   figure.panels = {cameras, targets_panel};
-  WriteLineFigurePng(figure, options.out + "/evaluation.png");
+  WriteLineFigurePng(figure, folder.Path("evaluation.png"));
 }
 
 nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
@@ -441,8 +432,9 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrup
   result.wall_time = wall;
   result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;
   result.interrupted = interrupted;
-  WriteFileAtomically(m.options.out + "/summary.json",
+  WriteFileAtomically(m.folder.Path("summary.json"),
                       m.Summary(summary, result, state).dump(2) + "\n");
+  m.folder.Publish();
   return result;
 }
 

@@ -42,7 +42,7 @@ TEST_F(EvalFacingCliTest, AnInterruptWritesTheCellsDoneAndExits130) {
       "eval-facing --distances 1,2,3,4,5,6 --angles -60,-40,-20,0,20,40,60 --noise 0,2,4 "
       "--resolutions 640x480 --frames 8 --threads 1 --out '" +
           out.string() + "'",
-      out / "facing_cells.csv", "INT");
+      out, "facing_cells.csv", "INT");
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_THAT(r.err, HasSubstr("eval-facing interrupted: "));
   const auto summary = nlohmann::json::parse(test::Slurp(out / "facing_summary.json"));

@@ -278,7 +278,7 @@ TEST_F(FootageCliTest, AnInterruptKeepsTheFramesDone) {
   const auto r =
       RunInterrupted("footage '" + (dir_ / "long").string() + "' --camera '" + calib.string() +
                          "' --tag-size 0.2 --out '" + out.string() + "'",
-                     out / "detections.csv", "INT");
+                     out, "detections.csv", "INT");
   EXPECT_EQ(r.exit_code, 130) << r.err;
   EXPECT_THAT(r.err, HasSubstr("footage interrupted after "));
   const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));

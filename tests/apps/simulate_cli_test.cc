@@ -314,12 +314,17 @@ TEST_F(SimulateCliTest, WritesTheVideoAndFiguresOrNoFigures) {
     files.insert(entry.path().filename().string());
   EXPECT_EQ(files, (std::set<std::string>{"events.csv", "summary.json", "timeline.csv"}));
   EXPECT_EQ(ReadCsv(dir_ / "quiet/timeline.csv").rows.size(), 30u);
-  // A second run into the first one's folder leaves none of the first one's files.
+  // A second run into the first one's folder leaves none of the first one's files, and no
+  // file that is not a run's.
+  std::ofstream(dir_ / "video/notes.txt") << "the user's own\n";
   const auto again = Run("simulate --oracle --duration 1 --no-video --no-plots" + Out("video"));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_FALSE(fs::exists(dir_ / "video/simulation.mp4"));
   EXPECT_FALSE(fs::exists(dir_ / "video/topdown.png"));
   EXPECT_FALSE(fs::exists(dir_ / "video/evaluation.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "video/notes.txt"));
+  for (const auto& entry : fs::directory_iterator(dir_ / "video"))
+    EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr("partial")));
 }
 
 // SIGINT and SIGTERM end the run at the next step with everything so far written, exit 130 and
@@ -328,8 +333,8 @@ TEST_F(SimulateCliTest, AnInterruptWritesWhatWasDoneAndExits130) {
   for (const auto& [signal, code] : {std::pair<const char*, int>{"INT", 130}, {"TERM", 143}}) {
     const fs::path out = dir_ / signal;
     // A run far longer than the wait; the video keeps a partial file open until the end.
-    const auto r = RunInterrupted("simulate --oracle --duration 3000 --no-plots" + Out(signal),
-                                  out / "timeline.csv", signal);
+    const auto r = RunInterrupted("simulate --oracle --duration 3000 --no-plots" + Out(signal), out,
+                                  "timeline.csv", signal);
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_THAT(r.err, HasSubstr("simulate interrupted at t = "));
     const nlohmann::json summary = nlohmann::json::parse(test::Slurp(out / "summary.json"));

@@ -87,14 +87,16 @@ class CliTest : public ::testing::Test {
     return Collect(std::system(command.c_str()));
   }
 
-  /// Runs `vantage <args>` and sends it `signal` ("INT", "TERM") once `progress` (a CSV it writes
-  /// row by row) has a few rows, so the command is well under way with its handlers in place.
-  CliResult RunInterrupted(const std::string& args, const std::filesystem::path& progress,
-                           const std::string& signal) const {
+  /// Runs `vantage <args>` and sends it `signal` ("INT", "TERM") once `file` (a CSV it writes
+  /// row by row into the staging folder of `out`, OutputFolder) has a few rows, so the command is
+  /// well under way with its handlers in place.
+  CliResult RunInterrupted(const std::string& args, const std::filesystem::path& out,
+                           const std::string& file, const std::string& signal) const {
+    const std::string progress = "'" + out.string() + "'/.partial-*/'" + file + "'";
     const std::string command =
         std::string("'") + VANTAGE_BINARY + "' " + args + " > '" + (dir_ / "out").string() +
-        "' 2> '" + (dir_ / "err").string() + "' & pid=$!; until [ $(cat '" + progress.string() +
-        "' 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -" + signal + " $pid; wait $pid";
+        "' 2> '" + (dir_ / "err").string() + "' & pid=$!; until [ $(cat " + progress +
+        " 2>/dev/null | wc -l) -gt 3 ]; do sleep 0.05; done; kill -" + signal + " $pid; wait $pid";
     return Collect(std::system(command.c_str()));
   }
 

@@ -71,9 +71,10 @@ const std::vector<std::string>& RunFiles();
 /// holds open files); one per run.
 class RunRecorder {
  public:
-  /// Creates `options.out`, removes the files of an earlier run there (RunFiles), so the folder
-  /// never holds a mix of two runs, and opens timeline.csv, events.csv and (with options.video)
-  /// the video.
+  /// Creates `options.out` and writes the run into its staging folder (OutputFolder), so the
+  /// folder never holds a mix of two runs: Finish() (or, after an error, the destructor) replaces
+  /// an earlier run's files (RunFiles) with this run's. Opens timeline.csv, events.csv and (with
+  /// options.video) the video.
   /// @throws InputError naming the path when the folder or a file cannot be written, or a video
   /// frame rate outside (0, rate].
   RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& options);
@@ -87,8 +88,8 @@ class RunRecorder {
   /// @throws InputError when a file cannot be written.
   void Record(const loop::StepRecord& record);
   /// Finishes the video, writes the figures and summary.json (with the final `state`'s frame
-  /// counts; `interrupted` when the run was stopped before its end) and returns the headline
-  /// numbers.
+  /// counts; `interrupted` when the run was stopped before its end), moves the files into
+  /// options.out and returns the headline numbers.
   /// @throws InputError when a file cannot be written.
   SimulationResult Finish(const loop::LoopState& state, bool interrupted = false);
 
