@@ -79,6 +79,7 @@ if(VANTAGE_SANITIZE OR NOT CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 
 vantage_test(apps cli_util_test LIBS vantage_cli)
+vantage_test(apps robustness_cli_test LIBS opencv_core opencv_imgcodecs TIMEOUT 600)
 vantage_test(apps cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps schedule_cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps render_cli_test LIBS opencv_core opencv_imgcodecs)

@@ -54,6 +54,9 @@ extern "C" ssize_t WriteFiltered(void* /*cookie*/, const char* data, size_t size
 }  // namespace
 
 bool IsLibraryNoise(const std::string& line) {
+  // libpng's default handlers, which OpenCV's PNG reader leaves in place; the frame is reported
+  // as unreadable by vantage itself.
+  if (line.rfind("libpng error: ", 0) == 0 || line.rfind("libpng warning: ", 0) == 0) return true;
   // libapriltag's debug_print: "<file>.c:<line>:<function>(): WRN: ..." (common/debug_print.h).
   const size_t c = line.find(".c:");
   if (c == std::string::npos || line.find(' ') < c) return false;

@@ -48,7 +48,8 @@ class Interrupted : public std::runtime_error {
 
 /// Whether `line` (without its newline) is a library's debugging chatter, not for a user's
 /// terminal: libapriltag's debug_print warnings ("apriltag.c:457:homography_compute2(): WRN:
-/// Matrix is singular."), which the Debian build prints for a degenerate quad it then drops.
+/// Matrix is singular."), which the Debian build prints for a degenerate quad it then drops, and
+/// libpng's default error and warning lines ("libpng error: IEND: out of place").
 bool IsLibraryNoise(const std::string& line);
 
 /// Points the C stream `stderr` (which libraries print to) at a line filter that drops

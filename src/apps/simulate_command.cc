@@ -194,8 +194,8 @@ void AddSimulateCommand(CLI::App& app) {
       "scenario", flags->scenario,
       "Scenario YAML (docs/scenario.md) [default data/scenarios/paper_fig6_hallway.yaml]");
   cmd->add_option("--out", flags->out, "Output folder [default out/simulate]");
-  cmd->add_option("--policy", flags->policy,
-                  "Scheduling policy: paper or balanced [default paper]");
+  cmd->add_option("--policy", flags->policy, "Scheduling policy: paper or balanced [default paper]")
+      ->check(CLI::IsMember({"paper", "balanced"}));
   cmd->add_flag("--oracle", flags->oracle,
                 "Use ground-truth target estimates instead of vision (for comparison)");
   cmd->add_flag("--no-video", flags->no_video, "Skip simulation.mp4");

@@ -23,6 +23,16 @@ namespace {
 
 using namespace detail;  // NOLINT: the shared YAML readers
 
+// Physical ranges of the scenario's numbers (docs/limits.md, core/limits.h).
+const auto kLength = Within(kMinLength, kMaxLength, "m");
+const auto kSpeed = AboveZeroAtMost(kMaxSpeed, "m/s");
+const auto kTurnRate = AboveZeroAtMost(kMaxTurnRate, "rad/s");
+const auto kFocal = Within(1.0, kMaxFocalLength, "px");
+const auto kAngle = Within(-2.0 * M_PI, 2.0 * M_PI, "rad");
+std::function<std::string(double)> EnergyRate(const std::string& unit) {
+  return Within(0.0, 1e6, unit);
+}
+
 // How far an entrance's end may lie from the boundary (m).
 constexpr double kOnBoundaryTolerance = 1e-6;
 
@@ -41,6 +51,12 @@ std::optional<Polygon> ReadPolygon(const YAML::Node& node, const std::string& pa
       polygon.vertices.emplace_back(AsDecimal(vertex[0]), AsDecimal(vertex[1]));
     } catch (const YAML::Exception&) {
       problems.Add(vertex, where, "expected [x, y] in metres, got " + YAML::Dump(vertex));
+      return std::nullopt;
+    }
+    if (polygon.vertices.back().cwiseAbs().maxCoeff() > kMaxCoordinate) {
+      problems.Add(
+          vertex, where,
+          "each value must be within +-" + Format(kMaxCoordinate) + ", got " + YAML::Dump(vertex));
       return std::nullopt;
     }
   }
@@ -191,7 +207,7 @@ void ReadRegion(const YAML::Node& node, Context& context) {
   } else {
     ok = false;
   }
-  ReadNumber(node, "region", "wall_height", scenario.wall_height, problems, Positive);
+  ReadNumber(node, "region", "wall_height", scenario.wall_height, problems, kLength);
   const YAML::Node obstacles = node["obstacles"];
   // An absent key gives an invalid node, on which only IsDefined() may be called.
   const bool obstacle_list = obstacles.IsDefined() && obstacles.IsSequence();
@@ -204,7 +220,7 @@ void ReadRegion(const YAML::Node& node, Context& context) {
     const std::string path = Index("region.obstacles", i);
     if (!CheckKeys(entry, path, {"polygon", "height"}, problems)) continue;
     double height = 1.0;
-    ReadNumber(entry, path, "height", height, problems, Positive);
+    ReadNumber(entry, path, "height", height, problems, kLength);
     if (!entry["polygon"].IsDefined()) {
       problems.Add(entry, path + ".polygon", "missing");
       continue;
@@ -279,7 +295,8 @@ void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) 
                  problems)) {
     return;
   }
-  ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems, Positive);
+  ReadNumber(node, "camera", "frame_rate", scenario.frame_rate, problems,
+             Within(0.01, 1000.0, "Hz"));
   if (ReadNumber(node, "camera", "released_frame_rate", scenario.released_frame_rate, problems,
                  NonNegative) &&
       scenario.released_frame_rate > scenario.frame_rate) {
@@ -295,15 +312,19 @@ void ReadCamera(const YAML::Node& node, Scenario& scenario, Problems& problems) 
   for (const char* key : {"width", "height", "fx", "fy"}) {
     if (!node[key].IsDefined()) problems.Add(node, std::string("camera.") + key, "missing");
   }
-  ReadInt(node, "camera", "width", camera.width, problems);
-  ReadInt(node, "camera", "height", camera.height, problems);
-  ReadNumber(node, "camera", "fx", camera.fx, problems, Positive);
-  ReadNumber(node, "camera", "fy", camera.fy, problems, Positive);
+  long long width = 0, height = 0;
+  const bool width_ok = ReadInteger(node, "camera", "width", 1, kMaxImageSide, width, problems);
+  const bool height_ok = ReadInteger(node, "camera", "height", 1, kMaxImageSide, height, problems);
+  camera.width = static_cast<int>(width);
+  camera.height = static_cast<int>(height);
+  ReadNumber(node, "camera", "fx", camera.fx, problems, kFocal);
+  ReadNumber(node, "camera", "fy", camera.fy, problems, kFocal);
   // Without cx, cy the principal point is the image centre (pixel-centre convention).
   camera.cx = 0.5 * (camera.width - 1);
   camera.cy = 0.5 * (camera.height - 1);
   ReadNumber(node, "camera", "cx", camera.cx, problems);
   ReadNumber(node, "camera", "cy", camera.cy, problems);
+  if (!width_ok || !height_ok) return;  // reported above
   try {
     ValidateIntrinsics(camera, "camera");
   } catch (const InputError& e) {
@@ -384,9 +405,9 @@ void ReadBody(const YAML::Node& node, const std::string& path, TargetBody& body,
   if (auto shape = ReadChoice(node, path, "shape", {"box", "cylinder"}, problems)) {
     body.shape = *shape == "box" ? BodyShape::kBox : BodyShape::kCylinder;
   }
-  ReadNumber(node, path, "length", body.length, problems, Positive);
-  ReadNumber(node, path, "width", body.width, problems, Positive);
-  ReadNumber(node, path, "height", body.height, problems, Positive);
+  ReadNumber(node, path, "length", body.length, problems, kLength);
+  ReadNumber(node, path, "width", body.width, problems, kLength);
+  ReadNumber(node, path, "height", body.height, problems, kLength);
   if (body.shape == BodyShape::kCylinder && node["length"].IsDefined()) {
     problems.Add(node["length"], Join(path, "length"),
                  "not used by a cylinder (its diameter is width)");
@@ -427,9 +448,9 @@ void ReadTags(const YAML::Node& node, const std::string& path, TargetBody& body,
   double size = 0.2;
   double center_height = 1.2;
   const bool size_ok =
-      !node["size"].IsDefined() || ReadNumber(node, path, "size", size, problems, Positive);
+      !node["size"].IsDefined() || ReadNumber(node, path, "size", size, problems, kLength);
   const bool height_ok = !node["height"].IsDefined() ||
-                         ReadNumber(node, path, "height", center_height, problems, Positive);
+                         ReadNumber(node, path, "height", center_height, problems, kLength);
   Require(node, path, "front", problems);
   body.tags.clear();
   std::vector<Face> faces;  // the faces given a tag, valid id or not
@@ -588,8 +609,8 @@ void ReadConstantVelocity(const TrajectoryNode& in, TrajectorySpec& trajectory, 
   Problems& problems = context.problems;
   trajectory.kind = TrajectoryKind::kConstantVelocity;
   if (!Require(in.node, in.path, "velocity", problems)) return;
-  const auto velocity =
-      ReadPoint(in.node["velocity"], Join(in.path, "velocity"), problems, "[vx, vy] in m/s");
+  const auto velocity = ReadPoint(in.node["velocity"], Join(in.path, "velocity"), problems,
+                                  "[vx, vy] in m/s", kMaxSpeed);
   if (!velocity) return;
   trajectory.velocity = *velocity;
   if (in.start_free && context.duration_ok) {
@@ -687,7 +708,7 @@ void ReadWaypointSpeeds(const TrajectoryNode& in, TrajectorySpec& trajectory, Pr
     problems.Add(in.node, Join(in.path, "speed"), "missing (give speed, or speeds: one per leg)");
   } else if (has_speed) {
     double speed = 0.0;
-    if (ReadNumber(in.node, in.path, "speed", speed, problems, Positive)) {
+    if (ReadNumber(in.node, in.path, "speed", speed, problems, kSpeed)) {
       trajectory.speeds = {speed};
     }
   } else {
@@ -706,11 +727,11 @@ void ReadWaypoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Context
 void ReadRandomWalk(const TrajectoryNode& in, TrajectorySpec& trajectory, Problems& problems) {
   trajectory.kind = TrajectoryKind::kRandom;
   if (Require(in.node, in.path, "speed", problems)) {
-    ReadNumber(in.node, in.path, "speed", trajectory.speed, problems, Positive);
+    ReadNumber(in.node, in.path, "speed", trajectory.speed, problems, kSpeed);
   }
-  ReadNumber(in.node, in.path, "heading", trajectory.heading, problems);
+  ReadNumber(in.node, in.path, "heading", trajectory.heading, problems, kAngle);
   ReadNumber(in.node, in.path, "manoeuvre_index", trajectory.manoeuvre_index, problems,
-             NonNegative);
+             Within(0.0, kMaxTurnRate, "rad/s^0.5"));
 }
 
 void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectorySpec& trajectory,
@@ -721,7 +742,8 @@ void ReadTrajectory(const YAML::Node& node, const std::string& path, TrajectoryS
   }
   const std::optional<std::string> type = ReadTrajectoryType(node, path, context.problems);
   const TrajectoryNode in{node, path, ReadTrajectoryStart(node, path, trajectory, context)};
-  ReadNumber(node, path, "enter_time", trajectory.enter_time, context.problems, NonNegative);
+  ReadNumber(node, path, "enter_time", trajectory.enter_time, context.problems,
+             Within(0.0, 86400.0, "s"));
   if (!type) return;
   if (*type == "constant_velocity") {
     ReadConstantVelocity(in, trajectory, context);
@@ -770,7 +792,8 @@ void ReadTargets(const YAML::Node& node, Context& context) {
       ReadTrajectory(entry["trajectory"], Join(path, "trajectory"), target.trajectory, context);
     }
     double facing = 0.0;
-    if (ReadNumber(entry, path, "facing", facing, problems)) target.trajectory.facing = facing;
+    if (ReadNumber(entry, path, "facing", facing, problems, kAngle))
+      target.trajectory.facing = facing;
     context.scenario.targets.push_back(std::move(target));
   }
 }
@@ -778,9 +801,9 @@ void ReadTargets(const YAML::Node& node, Context& context) {
 void ReadPan(const YAML::Node& node, const std::string& path, RobotSpec& robot,
              Problems& problems) {
   if (!CheckKeys(node, path, {"start", "min", "max", "max_rate"}, problems)) return;
-  ReadNumber(node, path, "min", robot.pan_min, problems);
-  ReadNumber(node, path, "max", robot.pan_max, problems);
-  ReadNumber(node, path, "max_rate", robot.pan_max_rate, problems, Positive);
+  ReadNumber(node, path, "min", robot.pan_min, problems, kAngle);
+  ReadNumber(node, path, "max", robot.pan_max, problems, kAngle);
+  ReadNumber(node, path, "max_rate", robot.pan_max_rate, problems, kTurnRate);
   if (robot.pan_max <= robot.pan_min) {
     problems.Add(node["max"].IsDefined() ? node["max"] : node, Join(path, "max"),
                  "must be > pan.min = " + Format(robot.pan_min) + ", got " + Format(robot.pan_max));
@@ -808,11 +831,11 @@ void ReadBattery(const YAML::Node& node, const std::string& path, RobotSpec& rob
     return;
   }
   EnergyModel& energy = robot.energy;
-  ReadNumber(node, path, "capacity", energy.capacity, problems, Positive);
-  ReadNumber(node, path, "per_metre", energy.per_metre, problems, NonNegative);
-  ReadNumber(node, path, "per_radian", energy.per_radian, problems, NonNegative);
-  ReadNumber(node, path, "idle_power", energy.idle_power, problems, NonNegative);
-  ReadNumber(node, path, "camera_power", energy.camera_power, problems, NonNegative);
+  ReadNumber(node, path, "capacity", energy.capacity, problems, AboveZeroAtMost(1e9, "J"));
+  ReadNumber(node, path, "per_metre", energy.per_metre, problems, EnergyRate("J/m"));
+  ReadNumber(node, path, "per_radian", energy.per_radian, problems, EnergyRate("J/rad"));
+  ReadNumber(node, path, "idle_power", energy.idle_power, problems, EnergyRate("W"));
+  ReadNumber(node, path, "camera_power", energy.camera_power, problems, EnergyRate("W"));
   const double capacity = energy.capacity;
   ReadNumber(node, path, "charge", robot.charge, problems, [capacity](double v) {
     return v >= 0.0 && v <= capacity
@@ -856,9 +879,15 @@ void ReadRobots(const YAML::Node& node, Context& context) {
       if (auto start = ReadTuple(entry["start"], Join(path, "start"), 3,
                                  "[x, y, theta] (m, m, rad)", problems)) {
         robot.start = {(*start)[0], (*start)[1], (*start)[2]};
-        const std::string why =
-            context.region_ok ? WhyNotFree(context, robot.start.position()) : "";
-        if (!why.empty()) problems.Add(entry["start"], Join(path, "start"), why);
+        if (robot.start.position().cwiseAbs().maxCoeff() > kMaxCoordinate ||
+            std::abs(robot.start.theta) > 2.0 * M_PI) {
+          problems.Add(entry["start"], Join(path, "start"),
+                       "x and y must be within +-" + Format(kMaxCoordinate) +
+                           " m and theta within +-2 pi rad, got " + YAML::Dump(entry["start"]));
+        } else if (context.region_ok) {
+          const std::string why = WhyNotFree(context, robot.start.position());
+          if (!why.empty()) problems.Add(entry["start"], Join(path, "start"), why);
+        }
       }
     }
     if (auto kinematics =
@@ -866,10 +895,11 @@ void ReadRobots(const YAML::Node& node, Context& context) {
       robot.kinematics =
           *kinematics == "holonomic" ? Kinematics::kHolonomic : Kinematics::kUnicycle;
     }
-    ReadNumber(entry, path, "max_speed", robot.max_speed, problems, Positive);
-    ReadNumber(entry, path, "max_acceleration", robot.max_acceleration, problems, Positive);
-    ReadNumber(entry, path, "max_turn_rate", robot.max_turn_rate, problems, Positive);
-    ReadNumber(entry, path, "mount_height", robot.mount_height, problems, Positive);
+    ReadNumber(entry, path, "max_speed", robot.max_speed, problems, kSpeed);
+    ReadNumber(entry, path, "max_acceleration", robot.max_acceleration, problems,
+               AboveZeroAtMost(kMaxAcceleration, "m/s^2"));
+    ReadNumber(entry, path, "max_turn_rate", robot.max_turn_rate, problems, kTurnRate);
+    ReadNumber(entry, path, "mount_height", robot.mount_height, problems, kLength);
     if (entry["pan"].IsDefined()) ReadPan(entry["pan"], Join(path, "pan"), robot, problems);
     if (entry["battery"].IsDefined()) {
       ReadBattery(entry["battery"], Join(path, "battery"), robot, problems);

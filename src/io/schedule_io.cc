@@ -55,11 +55,6 @@ std::string Describe(const Json& value) {
   return text;
 }
 
-// Positions, velocities, angles, d_opt and sigma beyond this magnitude are rejected: JSON has no
-// NaN or infinity, but 1e300 is finite and would overflow squared distances (near 1e154) or drown
-// the search resolution (sigma / 32) in rounding; no floor the robots drive on is 1000 km across.
-constexpr double kMaxCoordinate = 1e6;
-
 // `coordinate`: a length or angle, bounded by kMaxCoordinate.
 double AsNumber(const Json& value, const std::string& path, bool coordinate = false) {
   if (!value.is_number()) Fail(path, "expected a number, got " + Describe(value));

@@ -186,21 +186,6 @@ inline bool ReadNumber(const YAML::Node& map, const std::string& path, const std
   return true;
 }
 
-inline void ReadInt(const YAML::Node& map, const std::string& path, const std::string& key,
-                    int& out, Problems& problems) {
-  const YAML::Node node = map[key];
-  if (!node.IsDefined()) return;
-  try {
-    const long long value = AsInteger(node);
-    if (value < INT_MIN || value > INT_MAX) throw YAML::BadConversion(node.Mark());
-    out = static_cast<int>(value);
-  } catch (const YAML::Exception&) {
-    problems.Add(node, Join(path, key), "expected an integer, got '" + YAML::Dump(node) + "'");
-    return;
-  }
-  if (out <= 0) problems.Add(node, Join(path, key), "must be > 0, got " + YAML::Dump(node));
-}
-
 // Reads map[key] as an integer in [min, max] into `out` when present; returns whether it did.
 inline bool ReadInteger(const YAML::Node& map, const std::string& path, const std::string& key,
                         long long min, long long max, long long& out, Problems& problems) {
@@ -260,6 +245,14 @@ inline std::function<std::string(double)> Within(double lo, double hi, const std
   };
 }
 inline std::string NonNegative(double v) { return v >= 0.0 ? "" : "must be >= 0"; }
+// A range check for ReadNumber: "must be in (0, hi] unit".
+inline std::function<std::string(double)> AboveZeroAtMost(double hi, const std::string& unit) {
+  return [hi, unit](double v) {
+    return v > 0.0 && v <= hi
+               ? std::string()
+               : "must be in (0, " + Format(hi) + "]" + (unit.empty() ? "" : " " + unit);
+  };
+}
 
 // Reads a list of `n` finite numbers; `what` describes it ("[x, y] in metres").
 inline std::optional<std::vector<double>> ReadTuple(const YAML::Node& node, const std::string& path,
@@ -282,11 +275,18 @@ inline std::optional<std::vector<double>> ReadTuple(const YAML::Node& node, cons
   return values;
 }
 
+// Reads [x, y]; each |value| at most `max_abs` (kMaxCoordinate m for a point).
 inline std::optional<Vector2> ReadPoint(const YAML::Node& node, const std::string& path,
                                         Problems& problems,
-                                        const std::string& what = "[x, y] in metres") {
+                                        const std::string& what = "[x, y] in metres",
+                                        double max_abs = kMaxCoordinate) {
   const auto values = ReadTuple(node, path, 2, what, problems);
   if (!values) return std::nullopt;
+  if (std::abs((*values)[0]) > max_abs || std::abs((*values)[1]) > max_abs) {
+    problems.Add(node, path,
+                 "each value must be within +-" + Format(max_abs) + ", got " + YAML::Dump(node));
+    return std::nullopt;
+  }
   return Vector2((*values)[0], (*values)[1]);
 }
 

@@ -21,6 +21,9 @@ TEST(LibraryNoise, IsLibapriltagsWarningsOnly) {
   EXPECT_FALSE(IsLibraryNoise("vantage: error: a.c:3:f(): WRN: in a message of ours"));
   EXPECT_FALSE(IsLibraryNoise("apriltag.c:457:homography_compute2(): ERR: other"));
   EXPECT_FALSE(IsLibraryNoise("apriltag.c:x:f(): WRN: no line number"));
+  EXPECT_TRUE(IsLibraryNoise("libpng error: IEND: out of place"));
+  EXPECT_TRUE(IsLibraryNoise("libpng warning: iCCP: known incorrect sRGB profile"));
+  EXPECT_FALSE(IsLibraryNoise("vantage footage: frame 3: libpng error: x, skipped"));
   EXPECT_FALSE(IsLibraryNoise(""));
 }
 

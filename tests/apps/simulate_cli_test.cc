@@ -428,7 +428,7 @@ TEST_F(SimulateBatchTest, AnUnknownKeyOrAMissingScenarioNamesTheLine) {
 TEST_F(SimulateCliTest, BadInputExitsWithTwo) {
   const auto policy = Run("simulate --policy greedy --duration 1" + Out("p"));
   EXPECT_EQ(policy.exit_code, 2);
-  EXPECT_THAT(policy.err, HasSubstr("'greedy'"));
+  EXPECT_THAT(policy.err, HasSubstr("--policy: greedy not in {paper,balanced}"));
 
   // A scenario without a camera section (docs/scenario.md: `camera` is optional there).
   const fs::path nocam = dir_ / "nocam.yaml";

@@ -207,7 +207,9 @@ TEST(ParseScenarioTest, OutOfRange) {
                                         "  obstacles:\n"
                                         "    - polygon: [[1, 1], [2, 1], [2, 2]]\n"
                                         "      height: -0.5\n");
-  EXPECT_THAT(height, HasSubstr("bad.yaml:5: region.obstacles[0].height: must be > 0, got -0.5"));
+  EXPECT_THAT(
+      height,
+      HasSubstr("bad.yaml:5: region.obstacles[0].height: must be in [0.001, 100] m, got -0.5"));
   const std::string cx = ParseError(std::string(kRegion) +
                                     "camera: {width: 640, height: 480, fx: 600, fy: 600, "
                                     "cx: 700}\n");
@@ -264,7 +266,7 @@ TEST(ParseScenarioTest, SizesAndRatesAreBounded) {
               HasSubstr("degradations.defocus_sigma_px: must be in [0, 50] px, got 5000"));
   EXPECT_THAT(
       ParseError(std::string(kRegion) + "camera: {width: 100000, height: 480, fx: 600, fy: 600}\n"),
-      HasSubstr("camera width is 100000 px, expected 1 to 16384"));
+      HasSubstr("bad.yaml:3: camera.width: must be <= 16384, got 100000"));
   EXPECT_THAT(ParseError(std::string(kRegion) +
                          "camera: {width: 16000, height: 16000, fx: 600, fy: 600}\n"),
               HasSubstr("camera is 16000 x 16000 px, more than 40000000 pixels"));
@@ -377,10 +379,12 @@ TEST(ParseScenarioTest, SeveralProblemsAllListed) {
   EXPECT_THAT(msg, StartsWith("8 problems in many.yaml\n"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:16: trajectories: unknown key"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:4: region.obstacles[0].polygon: "));
-  EXPECT_THAT(msg, HasSubstr("\n  many.yaml:6: region.obstacles[1].height: must be > 0, got 0"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("\n  many.yaml:6: region.obstacles[1].height: must be in [0.001, 100] m, got 0"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:5: region.obstacles[1].polygon: a vertex lies"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:12: camera.lens: unknown key"));
-  EXPECT_THAT(msg, HasSubstr("\n  many.yaml:10: camera.fx: must be > 0, got -600"));
+  EXPECT_THAT(msg, HasSubstr("\n  many.yaml:10: camera.fx: must be in [1, 1e+06] px, got -600"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:14: parameters.sigma: expected a number, got 'abc'"));
   EXPECT_THAT(msg, HasSubstr("\n  many.yaml:15: parameters.threshold: must be in [0, 1], got 2"));
   // The summary, then one line per problem: 9 lines, 8 line breaks.
@@ -625,7 +629,7 @@ TEST(ParseScenarioTest, EntrancesLieAlongTheBoundary) {
   EXPECT_THAT(msg, HasSubstr("bad.yaml:5: region.entrances[1]: has zero length"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:6: region.entrances[2]: its ends lie on different edges"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:7: region.entrances[3][1]: expected [x, y] in metres"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:9: region.wall_height: must be > 0, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:9: region.wall_height: must be in [0.001, 100] m, got 0"));
 }
 
 TEST(ParseScenarioTest, ParameterAndDegradationRanges) {
@@ -643,7 +647,7 @@ TEST(ParseScenarioTest, ParameterAndDegradationRanges) {
                  "  gain: 0\n"                                                           // 12
                  "  blur: 3\n");                                                         // 13
   EXPECT_THAT(msg, StartsWith("9 problems in bad.yaml"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:3: camera.frame_rate: must be > 0, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:3: camera.frame_rate: must be in [0.01, 1000] Hz, got 0"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:5: parameters.period: must be in (0, 3600] s, got 0"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:6: parameters.rate: must be in [1, 1000] Hz, got -30"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:7: parameters.duration: expected a number, got 'abc'"));
@@ -719,8 +723,9 @@ TEST(ParseScenarioTest, TargetProblems) {
               HasSubstr("bad.yaml:10: targets[0].trajectory.velocity: unknown key "
                         "(known: enter_time, heading, manoeuvre_index, speed, start, type)"));
   EXPECT_THAT(random, HasSubstr("bad.yaml:10: targets[0].trajectory.speed: missing"));
-  EXPECT_THAT(random, HasSubstr("bad.yaml:11: targets[0].trajectory.manoeuvre_index: must be >= "
-                                "0, got -0.1"));
+  EXPECT_THAT(random,
+              HasSubstr("bad.yaml:11: targets[0].trajectory.manoeuvre_index: must be in [0, 100] "
+                        "rad/s^0.5, got -0.1"));
   EXPECT_THAT(random, HasSubstr("bad.yaml:12: targets[1].tags: missing"));
   EXPECT_THAT(random, HasSubstr("bad.yaml:12: targets[1].trajectory.velocity: missing"));
   const std::string front = ParseError(std::string(kRoom) +
@@ -729,7 +734,8 @@ TEST(ParseScenarioTest, TargetProblems) {
                                        "    tags: {back: 0}\n"  // 9
                                        "    trajectory: {type: random, start: [1, 3], speed: 0}\n");
   EXPECT_THAT(front, HasSubstr("bad.yaml:9: targets[0].tags.front: missing"));
-  EXPECT_THAT(front, HasSubstr("bad.yaml:10: targets[0].trajectory.speed: must be > 0, got 0"));
+  EXPECT_THAT(
+      front, HasSubstr("bad.yaml:10: targets[0].trajectory.speed: must be in (0, 100] m/s, got 0"));
 }
 
 TEST(ParseScenarioTest, TagsMustFitOnTheirFaces) {
@@ -873,8 +879,9 @@ TEST(ParseScenarioTest, EnterTimeIsReadAndChecked) {
                                      "    trajectory: {type: random, start: [1, 3],\n"   // 17
                                      "                 speed: 1, enter_time: soon}\n");  // 18
   EXPECT_THAT(msg, StartsWith("2 problems in bad.yaml"));
-  EXPECT_THAT(msg,
-              HasSubstr("bad.yaml:14: targets[0].trajectory.enter_time: must be >= 0, got -1"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("bad.yaml:14: targets[0].trajectory.enter_time: must be in [0, 86400] s, got -1"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:18: targets[1].trajectory.enter_time: expected a number, "
                              "got 'soon'"));
 }
@@ -962,9 +969,11 @@ TEST(ParseScenarioTest, RobotProblems) {
                              "got [2.5, 1.5]"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:10: robots[0].kinematics: expected one of holonomic, "
                              "unicycle, got 'omni'"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: robots[0].max_speed: must be > 0, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: robots[0].max_speed: must be in (0, 100] m/s, got 0"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:12: robots[0].pan.max: must be > pan.min = 1, got 0.5"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:13: robots[0].battery.per_metre: must be >= 0, got -1"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("bad.yaml:13: robots[0].battery.per_metre: must be in [0, 1e+06] J/m, got -1"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:13: robots[0].battery.charge: must be in [0, "
                              "battery.capacity] = [0, 100], got 200"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:15: robots[1].id: duplicate robot id 1 (also robots[0])"));
@@ -974,7 +983,8 @@ TEST(ParseScenarioTest, RobotProblems) {
                              "[pan.min, pan.max] = [0.5, 1]; give start"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:20: robots[2].pan.start: must be in [pan.min, pan.max] = "
                              "[-1, 1], got 2"));
-  EXPECT_THAT(msg, HasSubstr("bad.yaml:21: robots[2].mount_height: must be > 0, got -0.5"));
+  EXPECT_THAT(
+      msg, HasSubstr("bad.yaml:21: robots[2].mount_height: must be in [0.001, 100] m, got -0.5"));
   const std::string list = ParseError(std::string(kRoom) + "robots: {id: 1}\ntargets: 3\n");
   EXPECT_THAT(list, HasSubstr("bad.yaml:7: robots: expected a list"));
   EXPECT_THAT(list, HasSubstr("bad.yaml:8: targets: expected a list"));

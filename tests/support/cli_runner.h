@@ -87,6 +87,15 @@ class CliTest : public ::testing::Test {
     return Collect(std::system(command.c_str()));
   }
 
+  /// Run(), ended by SIGTERM (then SIGKILL 5 s later) after `seconds`: exit code 124 then says
+  /// the command hung.
+  CliResult RunWithin(int seconds, const std::string& args) const {
+    const std::string command = "timeout -k 5 " + std::to_string(seconds) + " '" + VANTAGE_BINARY +
+                                "' " + args + " > '" + (dir_ / "out").string() + "' 2> '" +
+                                (dir_ / "err").string() + "'";
+    return Collect(std::system(command.c_str()));
+  }
+
   /// Runs `vantage <args>` and sends it `signal` ("INT", "TERM") once `file` (a CSV it writes
   /// row by row into the staging folder of `out`, OutputFolder) has a few rows, so the command is
   /// well under way with its handlers in place.

@@ -27,6 +27,23 @@ constexpr long kMaxSteps = 8'640'000;
 /// bundled ones are a few kB.
 constexpr long kMaxInputFileBytes = 64L << 20;
 
+/// Largest |x| or |y| of a point in the world frame (m), and |value| of any coordinate-like number
+/// of a schedule state: no floor the robots drive on is 1000 km across, and beyond it 1e300
+/// (finite) would overflow squared distances or drown centimetre tolerances in rounding.
+constexpr double kMaxCoordinate = 1e6;
+/// The range of a physical length (m): a body's sides, a tag's size and height, a wall, a camera
+/// mount. Vehicles and rooms fit; below a millimetre nothing renders or detects.
+constexpr double kMinLength = 1e-3;
+constexpr double kMaxLength = 100.0;
+/// Fastest target or robot (m/s), a highway vehicle.
+constexpr double kMaxSpeed = 100.0;
+/// Largest robot acceleration (m/s^2).
+constexpr double kMaxAcceleration = 1000.0;
+/// Fastest turn of a base or a pan head (rad/s).
+constexpr double kMaxTurnRate = 100.0;
+/// Largest focal length (px): a telephoto lens on a 16384 px sensor is about 1e5.
+constexpr double kMaxFocalLength = 1e6;
+
 /// Problems listed in one error message; the rest are counted ("and 12 more").
 constexpr int kMaxProblemsListed = 20;
 
