@@ -27,7 +27,7 @@ void ReadBundleTag(const YAML::Node& node, const std::string& path, double defau
     tag.id = static_cast<int>(id);
   }
   tag.size = default_size;
-  ReadNumber(node, path, "size", tag.size, problems, Positive);
+  ReadNumber(node, path, "size", tag.size, problems, Within(kMinLength, kMaxLength, "m"));
   const bool by_face =
       node["face"].IsDefined() || node["distance"].IsDefined() || node["height"].IsDefined();
   const bool by_pose = node["position"].IsDefined() || node["normal"].IsDefined();
@@ -43,10 +43,12 @@ void ReadBundleTag(const YAML::Node& node, const std::string& path, double defau
             ? ReadChoice(node, path, "face", {"front", "back", "left", "right"}, problems)
             : std::nullopt;
     double distance = 0.0, height = 0.0;
-    const bool ok = Require(node, path, "distance", problems) &&
-                    ReadNumber(node, path, "distance", distance, problems, NonNegative);
-    const bool height_ok = Require(node, path, "height", problems) &&
-                           ReadNumber(node, path, "height", height, problems);
+    const bool ok =
+        Require(node, path, "distance", problems) &&
+        ReadNumber(node, path, "distance", distance, problems, Within(0.0, kMaxLength, "m"));
+    const bool height_ok =
+        Require(node, path, "height", problems) &&
+        ReadNumber(node, path, "height", height, problems, Within(-kMaxLength, kMaxLength, "m"));
     if (!face || !ok || !height_ok) return;
     const Face f = *face == "front"  ? Face::kFront
                    : *face == "back" ? Face::kBack
@@ -64,6 +66,13 @@ void ReadBundleTag(const YAML::Node& node, const std::string& path, double defau
   const auto n = ReadTuple(node["normal"], Join(path, "normal"), 3,
                            "[nx, ny, nz], the outward normal in G", problems);
   if (!p || !n) return;
+  if (std::abs((*p)[0]) > kMaxLength || std::abs((*p)[1]) > kMaxLength ||
+      std::abs((*p)[2]) > kMaxLength) {
+    problems.Add(node["position"], Join(path, "position"),
+                 "each value must be within +-" + Format(kMaxLength) + " m, got " +
+                     YAML::Dump(node["position"]));
+    return;
+  }
   const Eigen::Vector3d p_G((*p)[0], (*p)[1], (*p)[2]);
   const Eigen::Vector3d n_G((*n)[0], (*n)[1], (*n)[2]);
   if (n_G.norm() < 1e-9 || !UprightTagPose(p_G, n_G, tag.X_GT)) {
@@ -85,6 +94,12 @@ std::vector<TagBundle> ParseTagBundles(const std::string& yaml_text, const std::
   const YAML::Node list = root["bundles"];
   if (!list.IsSequence() || list.size() == 0) {
     problems.Add(list, "bundles", "expected a non-empty list of bundles");
+    problems.ThrowIfAny();
+  }
+  if (list.size() > static_cast<size_t>(kMaxTargets)) {  // one bundle per target
+    problems.Add(list, "bundles",
+                 "has " + std::to_string(list.size()) + " bundles, at most " +
+                     std::to_string(kMaxTargets) + " (docs/limits.md)");
     problems.ThrowIfAny();
   }
   std::vector<std::string> families;
@@ -119,11 +134,17 @@ std::vector<TagBundle> ParseTagBundles(const std::string& yaml_text, const std::
       bundle.family = *family;
     }
     double size = 0.2;
-    ReadNumber(node, path, "size", size, problems, Positive);
+    ReadNumber(node, path, "size", size, problems, Within(kMinLength, kMaxLength, "m"));
     const YAML::Node tags = node["tags"];
     if (!Require(node, path, "tags", problems)) continue;
     if (!tags.IsSequence() || tags.size() == 0) {
       problems.Add(tags, Join(path, "tags"), "expected a non-empty list of tags");
+      continue;
+    }
+    if (tags.size() > static_cast<size_t>(kMaxBundleTags)) {
+      problems.Add(tags, Join(path, "tags"),
+                   "has " + std::to_string(tags.size()) + " tags, at most " +
+                       std::to_string(kMaxBundleTags) + " (docs/limits.md)");
       continue;
     }
     const TagFamilyInfo* family = FindTagFamily(bundle.family);

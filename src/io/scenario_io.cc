@@ -129,6 +129,12 @@ void ReadEntrances(const YAML::Node& node, Context& context) {
     problems.Add(node, "region.entrances", "expected a list of [[x, y], [x, y]] segments");
     return;
   }
+  if (node.size() > static_cast<size_t>(kMaxEntrances)) {
+    problems.Add(node, "region.entrances",
+                 "has " + std::to_string(node.size()) + " entrances, at most " +
+                     std::to_string(kMaxEntrances) + " (docs/limits.md)");
+    return;
+  }
   const Polygon& boundary = context.scenario.region.boundary;
   for (size_t i = 0; i < node.size(); ++i) {
     const YAML::Node entry = node[i];
@@ -626,6 +632,12 @@ void ReadWaypointPoints(const TrajectoryNode& in, TrajectorySpec& trajectory, Co
   const std::string points_path = Join(in.path, "points");
   if (!points.IsSequence() || points.size() == 0) {
     problems.Add(points, points_path, "expected a non-empty list of [x, y] points");
+    return;
+  }
+  if (points.size() > static_cast<size_t>(kMaxWaypoints)) {
+    problems.Add(points, points_path,
+                 "has " + std::to_string(points.size()) + " points, at most " +
+                     std::to_string(kMaxWaypoints) + " (docs/limits.md)");
     return;
   }
   bool all_read = true;

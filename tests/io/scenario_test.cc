@@ -253,6 +253,19 @@ TEST(ParseScenarioTest, SizesAndRatesAreBounded) {
   for (int i = 0; i < 300; ++i) targets += "  - {id: " + std::to_string(i) + "}\n";
   EXPECT_THAT(ParseError(targets),
               HasSubstr("bad.yaml:4: targets: has 300 entries, at most 256 (docs/limits.md)"));
+  std::string entrances =
+      std::string(kRegion).substr(0, std::string(kRegion).size() - 1) + "\n  entrances: [";
+  for (int i = 0; i < 600; ++i) entrances += (i ? ", " : "") + std::string("[[0, 0], [1, 0]]");
+  entrances += "]\n";
+  EXPECT_THAT(ParseError(entrances),
+              HasSubstr("region.entrances: has 600 entrances, at most 512 (docs/limits.md)"));
+  std::string points;
+  for (int i = 0; i < 5000; ++i) points += (i ? ", " : "") + std::string("[1, 1]");
+  EXPECT_THAT(ParseError(std::string(kRegion) +
+                         "targets:\n  - id: 1\n    tags: {front: 0}\n    trajectory: {type: "
+                         "waypoints, start: [1, 1], speed: 1, points: [" +
+                         points + "]}\n"),
+              HasSubstr("targets[0].trajectory.points: has 5000 points, at most 4096"));
   // A decision period shorter than a step, a run of more steps than the limit.
   EXPECT_THAT(ParseError(std::string(kRegion) + "parameters: {rate: 30, period: 1e-9}\n"),
               HasSubstr("parameters.period: must be >= 1 / parameters.rate = 0.0333333 s"));

@@ -289,6 +289,23 @@ TEST(ParseTagBundlesErrorTest, IdOutOfTheFamilysRange) {
   EXPECT_THAT(e, HasSubstr("b.yaml:6: bundles[0].tags[1].id: must be >= 0, got -1"));
 }
 
+TEST(ParseTagBundlesErrorTest, CountsAreBounded) {
+  std::string tags;
+  for (int i = 0; i < 65; ++i)
+    tags += "      - {id: " + std::to_string(i) + ", face: front, distance: 0.15, height: 1}\n";
+  EXPECT_THAT(ParseError("bundles:\n  - target: 1\n    family: tag36h11\n    tags:\n" + tags),
+              HasSubstr("b.yaml:5: bundles[0].tags: has 65 tags, at most 64 (docs/limits.md)"));
+  std::string bundles = "bundles:\n";
+  for (int i = 0; i < 257; ++i)
+    bundles += "  - {target: " + std::to_string(i) +
+               ", tags: [{id: 0, face: front, distance: 0.1, height: 1}]}\n";
+  EXPECT_THAT(ParseError(bundles),
+              HasSubstr("bundles: has 257 bundles, at most 256 (docs/limits.md)"));
+  EXPECT_THAT(ParseError("bundles:\n  - target: 1\n    tags:\n      - {id: 0, position: [1e9, "
+                         "0, 1], normal: [1, 0, 0]}\n"),
+              HasSubstr("bundles[0].tags[0].position: each value must be within +-100 m"));
+}
+
 TEST(ParseTagBundlesErrorTest, ValuesOutOfRange) {
   const std::string e = ParseError(
       "bundles:\n"
@@ -299,10 +316,11 @@ TEST(ParseTagBundlesErrorTest, ValuesOutOfRange) {
       "      - {id: 0, face: top, distance: -0.1, height: 1.2}\n"
       "      - {id: 1, position: [0, 0], normal: [1, 0, 0]}\n");
   EXPECT_THAT(e, HasSubstr("b.yaml:3: bundles[0].family: expected one of tag36h11"));
-  EXPECT_THAT(e, HasSubstr("b.yaml:4: bundles[0].size: must be > 0, got 0"));
+  EXPECT_THAT(e, HasSubstr("b.yaml:4: bundles[0].size: must be in [0.001, 100] m, got 0"));
   EXPECT_THAT(e, HasSubstr("b.yaml:6: bundles[0].tags[0].face: expected one of front, back, "
                            "left, right, got 'top'"));
-  EXPECT_THAT(e, HasSubstr("b.yaml:6: bundles[0].tags[0].distance: must be >= 0, got -0.1"));
+  EXPECT_THAT(e,
+              HasSubstr("b.yaml:6: bundles[0].tags[0].distance: must be in [0, 100] m, got -0.1"));
   EXPECT_THAT(e, HasSubstr("b.yaml:7: bundles[0].tags[1].position: expected [x, y, z] in metres"));
 }
 

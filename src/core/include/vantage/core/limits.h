@@ -16,10 +16,17 @@ constexpr long kMaxImagePixels = 40'000'000;
 /// Most vertices of a region, boundary and obstacles together: the navigation layer's visibility
 /// graph has a node per vertex and tests its edges against every wall, cubic in this number.
 constexpr int kMaxRegionVertices = 512;
+/// Most entrances of a region: each is matched against every boundary edge.
+constexpr int kMaxEntrances = 512;
+/// Most points of one waypoint trajectory: each leg is checked against every wall.
+constexpr int kMaxWaypoints = 4096;
 /// Most targets in a scenario or a schedule state.
 constexpr int kMaxTargets = 256;
 /// Most robots in a scenario or a schedule state.
 constexpr int kMaxRobots = 256;
+/// Most tags in one bundle (docs/bundles.md): a body's pose is fitted to all of its tags' corners
+/// every frame; a cube with a 3 x 3 grid on each side has 54.
+constexpr int kMaxBundleTags = 64;
 /// Most steps in a run (parameters.duration times parameters.rate): a day at 100 Hz.
 constexpr long kMaxSteps = 8'640'000;
 
