@@ -13,6 +13,7 @@
 #include "vantage/core/error.h"
 #include "vantage/io/scenario_io.h"
 #include "vantage/report/plot.h"
+#include "vantage/sim/exposure.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
 
@@ -47,14 +48,20 @@ void RenderCamera(const Scenario& scenario, const sim::WorldState& world, const 
   const size_t index = RobotIndex(scenario, f.robot);
   const sim::GroundTruth truth = sim::MakeGroundTruth(scenario, world);
   sim::Renderer renderer(*scenario.camera);
-  cv::Mat image =
-      renderer.Render(sim::MakeRenderScene(scenario, world), truth.robots[index].X_WC, f.rgb);
-  if (!f.clean) {
-    // The robots stand still in a world without commands, so there is no motion blur here.
+  cv::Mat image;
+  if (f.clean) {
+    image = renderer.Render(sim::MakeRenderScene(scenario, world), truth.robots[index].X_WC, f.rgb);
+  } else {
+    // As the loop's cameras see it: the targets blur by their motion over the exposure (the
+    // robots stand still in a world without commands), then the other degradations.
+    image = sim::RenderExposure(renderer, scenario, world, index,
+                                scenario.degradations.exposure_time, f.rgb);
+    Degradations rest = scenario.degradations;
+    rest.exposure_time = 0.0;
     const std::uint32_t seed =
         scenario.parameters.seed * 7919u + static_cast<std::uint32_t>(f.robot) * 104729u +
         static_cast<std::uint32_t>(std::lround(f.time * scenario.frame_rate));
-    image = sim::Degrade(image, scenario.degradations, Eigen::Vector2d::Zero(), seed);
+    image = sim::Degrade(image, rest, Eigen::Vector2d::Zero(), seed);
   }
   WriteImageAtomically(f.out, image);
   std::printf("wrote %s: robot %d's camera at t = %.3f s (%dx%d, %s%s)\n", f.out.c_str(), f.robot,

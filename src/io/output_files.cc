@@ -46,13 +46,16 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
 }
 
 void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
+  const std::string extension = std::filesystem::path(path).extension().string();
+  VANTAGE_THROW_UNLESS(!extension.empty() && cv::haveImageWriter(path),
+                       "cannot write '" << path << "': '" << extension
+                                        << "' is not an image format (use .png or .jpg)");
   const std::string temp = TempPath(path);
   bool written = false;
   try {
     written = cv::imwrite(temp, image);
-  } catch (const cv::Exception& e) {
-    std::remove(temp.c_str());
-    VANTAGE_THROW("cannot write '" << path << "': " << e.what());
+  } catch (const cv::Exception&) {  // OpenCV's text names its own source lines, not the problem
+    written = false;
   }
   if (!written) std::remove(temp.c_str());
   VANTAGE_THROW_UNLESS(written, "cannot write '" << path << "'");

@@ -9,6 +9,7 @@
 #include "vantage/core/frames.h"
 #include "vantage/core/random.h"
 #include "vantage/loop/stages.h"
+#include "vantage/sim/exposure.h"
 #include "vantage/sim/proximity.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
@@ -19,8 +20,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-// The scenario's degradations for a frame, seeded per run, robot and step. Motion blur needs the
-// image motion, which the loop does not compute, so exposure is left out.
+// The scenario's degradations for a frame, seeded per run, robot and step, but for motion blur,
+// which the exposure's rendering made (sim::RenderExposure).
 cv::Mat DegradeFrame(const Scenario& scenario, cv::Mat image, size_t robot, int step) {
   const Degradations& d = scenario.degradations;
   if (d.noise_sigma <= 0.0 && d.defocus_sigma_px <= 0.0 && d.gain == 1.0) return image;
@@ -155,9 +156,16 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
       if (!input.keep_images) continue;
     }
     const auto r0 = Clock::now();
-    if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
-    const cv::Mat image = DegradeFrame(
-        setup.scenario, perception.renderer().Render(*scene, X_WC_true), i, state.step);
+    const double exposure = setup.scenario.degradations.exposure_time;
+    cv::Mat rendered;
+    if (exposure > 0.0) {
+      rendered =
+          sim::RenderExposure(perception.renderer(), setup.scenario, state.world, i, exposure);
+    } else {
+      if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
+      rendered = perception.renderer().Render(*scene, X_WC_true);
+    }
+    const cv::Mat image = DegradeFrame(setup.scenario, rendered, i, state.step);
     ++out.frames_rendered;
     const auto r1 = Clock::now();
     out.render_s += Seconds(r1 - r0);

@@ -93,7 +93,9 @@ class RobustnessCliTest : public test::CliTest {
 
   // `args` with an --out into the test's folder for the commands that write one.
   std::string WithOut(const std::string& args) const {
-    for (const char* command : {"render ", "footage ", "simulate ", "eval-facing"}) {
+    if (args.find(" --out ") != std::string::npos) return args;
+    if (args.rfind("render ", 0) == 0) return args + " --out '" + (dir_ / "o.png").string() + "'";
+    for (const char* command : {"footage ", "simulate ", "eval-facing"}) {
       if (args.rfind(command, 0) == 0) return args + " --out '" + (dir_ / "o").string() + "'";
     }
     return args;
@@ -268,6 +270,8 @@ TEST_F(RobustnessCliTest, FlagsOutOfRangeAndHostileStatesExitTwo) {
       {"render --topdown " + fig4 + " --heatmap-step -1", "--heatmap-step"},
       {"render --topdown " + fig4 + " --heatmap-step nan", "--heatmap-step"},
       {"render --robot 9 " + fig4, "9"},
+      {"render --robot 1 " + fig4 + " --out '" + (dir_ / "view").string() + "'",
+       "is not an image format (use .png or .jpg)"},
       {"simulate " + fig4 + " --threads 100000", "--threads"},
       {"simulate " + fig4 + " --duration -1", "--duration"},
       {"simulate " + fig4 + " --policy fastest", "--policy: fastest"},
