@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -169,6 +170,15 @@ void Draw(const OsMesaApi& gl, const std::vector<Vertex>& vertices) {
   gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(vertices.size()));
 }
 
+// Held while a context is made and while a renderer draws its first frames of each kind (with
+// tags, without): llvmpipe compiles its shader variants with LLVM then, and ThreadSanitizer saw
+// two threads race inside LLVM doing so. Later frames reuse the compiled variants and run in
+// parallel.
+std::mutex& SetupLock() {
+  static std::mutex lock;
+  return lock;
+}
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -187,6 +197,8 @@ struct Renderer::Impl {
   GLuint tag_program = 0;
   GLint tag_cells_uniform = -1;
   std::map<std::pair<std::string, int>, TagTexture> tag_textures;
+  bool drawn_with_tags = false;     // a frame with tags has been drawn (its variants compiled)
+  bool drawn_without_tags = false;  // likewise without
 
   // Binds the context to the buffer for one call and unbinds it afterwards, so a renderer never
   // stays current: destroying it, or it moving to another thread, leaves no dangling binding.
@@ -245,6 +257,7 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const CameraIntrinsics& intrinsics) : impl_(std::make_unique<Impl>()) {
   ValidateIntrinsics(intrinsics, "renderer camera");
+  const std::lock_guard<std::mutex> setup(SetupLock());
   impl_->gl = &internal::LoadOsMesa();
   const OsMesaApi& gl = *impl_->gl;
   impl_->intrinsics = intrinsics;
@@ -297,6 +310,15 @@ cv::Mat Renderer::Render(const RenderScene& scene, const Eigen::Isometry3d& X_WC
   const OsMesaApi& gl = *impl.gl;
   const CameraIntrinsics& k = impl.intrinsics;
 
+  const bool with_tags = [&] {
+    for (const RenderTarget& t : scene.targets)
+      if (!t.body.tags.empty()) return true;
+    return false;
+  }();
+  bool& drawn = with_tags ? impl.drawn_with_tags : impl.drawn_without_tags;
+  std::unique_lock<std::mutex> setup(SetupLock(), std::defer_lock);
+  if (!drawn) setup.lock();
+  drawn = true;
   Impl::Binding binding(impl);
   const SceneMesh mesh = internal::BuildSceneMesh(
       scene,
