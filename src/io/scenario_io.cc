@@ -63,7 +63,10 @@ std::optional<Polygon> ReadPolygon(const YAML::Node& node, const std::string& pa
   try {
     ValidatePolygon(polygon, path);
   } catch (const InputError& e) {
-    problems.Add(node, path, e.what());
+    // The message starts with the path it was given; the problem line names it already.
+    std::string what = e.what();
+    if (what.rfind(path + " ", 0) == 0) what.erase(0, path.size() + 1);
+    problems.Add(node, path, what);
     return std::nullopt;
   }
   return polygon;
