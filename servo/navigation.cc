@@ -42,6 +42,7 @@ Vector2 MotionAt(const Motion& m, double t, double a, double dt) {
 
 struct Assessment {
   bool admissible = false;
+  bool walls_ok = false;   // clear of the walls and obstacles (the discs aside)
   double clearance = 0.0;  // static clearance of the whole motion (m)
   double penalty = 0.0;    // margin penalty (m^2)
 };
@@ -58,6 +59,7 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
   // A robot already inside its radius (placed there) may move, but never closer.
   const double required = std::min(r, clearance_now - 1e-9);
   if (!(c >= required) || c <= 0.0) return result;
+  result.walls_ok = true;
   const double deficit = std::max(0.0, r + config.clearance_margin - c);
   result.penalty = deficit * deficit;
 
@@ -89,6 +91,48 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
   result.admissible = true;
   return result;
 }
+
+// How far (m) motion `m` comes inside what the discs require at its worst, over the first
+// `horizon` seconds (the robot at rest once it has braked): Assess's requirement, over one
+// horizon for every candidate so that a slow one is not favoured for being looked at briefly,
+// and for a disc already too close as well, so that the least violation opens the gap.
+double Violation(const std::vector<DiscObstacle>& others, const NavigationConfig& config, double a,
+                 double dt, const Motion& m, double horizon) {
+  const int samples = static_cast<int>(std::ceil(horizon / dt)) + 1;
+  double violation = 0.0;
+  for (size_t i = 0; i < others.size(); ++i) {
+    const DiscObstacle& o = others[i];
+    const double sum = config.robot_radius + o.radius;
+    for (int k = 0; k <= samples; ++k) {
+      const double t = std::min(horizon, k * dt);
+      const double d = (MotionAt(m, t, a, dt) - (o.position + t * o.velocity)).norm();
+      const double slack = 0.5 * (m.speed + o.velocity.norm() + o.max_acceleration * t) * dt;
+      violation = std::max(violation, sum + slack + 0.5 * o.max_acceleration * t * (t + dt) - d);
+    }
+  }
+  return violation;
+}
+
+// The fallback when no motion is admissible: of the motions clear of the walls, the one that
+// violates the discs least (nearest the preferred velocity among near-equals). A robot that a
+// walker (who does not give way) is closing in on then backs away from it instead of braking to a
+// stop in its path.
+struct Fallback {
+  // Violations within this (m) are equal, and the preferred velocity decides between them: it
+  // comes from a longer look ahead (Evade) than this filter's.
+  static constexpr double kTie = 0.01;
+  double violation = kInf;
+  double error = kInf;
+  size_t index = 0;
+  void Offer(double candidate_violation, double candidate_error, size_t candidate) {
+    if (candidate_violation < violation - kTie ||
+        (candidate_violation <= violation + kTie && candidate_error < error)) {
+      violation = candidate_violation;
+      error = candidate_error;
+      index = candidate;
+    }
+  }
+};
 
 void CheckFinite(const Vector2& v, const char* name) {
   VANTAGE_THROW_UNLESS(v.allFinite(), name << " is not finite: (" << v.x() << ", " << v.y() << ")");
@@ -238,12 +282,7 @@ SafeCommand SafeHolonomic(const Region& region, const std::vector<DiscObstacle>&
 
   const double clearance_now = PointClearance(region, position);
   const std::vector<double> distance_now = DistancesNow(others, position);
-  SafeCommand best;
-  double best_cost = kInf;
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    const Vector2& v = candidates[i];
-    // The penalty only adds: a candidate whose velocity error alone loses needs no check.
-    if ((v - preferred_W).squaredNorm() >= best_cost) continue;
+  const auto motion = [&](const Vector2& v) {
     Motion m;
     m.p0 = position;
     m.p1 = position + v * dt;
@@ -251,8 +290,21 @@ SafeCommand SafeHolonomic(const Region& region, const std::vector<DiscObstacle>&
     m.speed = v.norm();
     m.direction = m.speed > 1e-12 ? Vector2(v / m.speed) : Vector2::Zero();
     m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
+    return m;
+  };
+  SafeCommand best;
+  double best_cost = kInf;
+  std::vector<size_t> clear_of_walls;
+  std::vector<double> wall_clearance(candidates.size(), clearance_now);
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    const Vector2& v = candidates[i];
+    // The penalty only adds: a candidate whose velocity error alone loses needs no check.
+    if ((v - preferred_W).squaredNorm() >= best_cost) continue;
+    const Motion m = motion(v);
     const Assessment assessment =
         Assess(region, others, config, a, dt, m, clearance_now, distance_now);
+    wall_clearance[i] = assessment.clearance;
+    if (assessment.walls_ok && !assessment.admissible) clear_of_walls.push_back(i);
     if (!assessment.admissible) continue;
     const double cost = (v - preferred_W).squaredNorm() + config.margin_weight * assessment.penalty;
     if (cost < best_cost) {
@@ -262,8 +314,19 @@ SafeCommand SafeHolonomic(const Region& region, const std::vector<DiscObstacle>&
       best.modified = i != 0;
     }
   }
-  if (best_cost == kInf) {
-    // Nothing admissible: brake along the path checked on the previous step.
+  if (best_cost == kInf && !clear_of_walls.empty()) {
+    Fallback fallback;
+    const double horizon = dt + spec.max_speed / a;
+    for (size_t i : clear_of_walls) {
+      fallback.Offer(Violation(others, config, a, dt, motion(candidates[i]), horizon),
+                     (candidates[i] - preferred_W).squaredNorm(), i);
+    }
+    best.velocity_W = candidates[fallback.index];
+    best.braking = true;
+    best.modified = true;
+    best.clearance = wall_clearance[fallback.index];
+  } else if (best_cost == kInf) {
+    // Nothing clear of the walls: brake along the path checked on the previous step.
     best.velocity_W = reachable(Vector2::Zero());
     best.braking = true;
     best.modified = true;
@@ -306,6 +369,23 @@ SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& 
   double best_cost = kInf;
   // Turn-rate errors cost as much as speed errors 0.2 times their size (m/s per rad/s).
   constexpr double kTurnWeight = 0.04;
+  const auto motion = [&](double v, double w) {
+    Motion m;
+    m.p0 = pose.position();
+    m.p1 = ArcEnd(pose, v, w, dt);
+    m.speed = std::abs(v);
+    const double heading = pose.theta + w * dt;
+    m.v1 = v * UnitVector(heading);
+    m.direction =
+        m.speed > 1e-12 ? Vector2((v > 0.0 ? 1.0 : -1.0) * UnitVector(heading)) : Vector2::Zero();
+    m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
+    m.bulge = m.speed * dt * std::abs(w * dt) / 8.0;  // sagitta of the step's arc
+    return m;
+  };
+  struct Candidate {
+    double v, w, error, clearance;
+  };
+  std::vector<Candidate> clear_of_walls;
   for (size_t i = 0; i < speeds.size(); ++i) {
     for (size_t j = 0; j < turns.size(); ++j) {
       const double v = speeds[i];
@@ -313,18 +393,11 @@ SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& 
       const double error = (v - preferred_speed) * (v - preferred_speed) +
                            kTurnWeight * (w - preferred_turn_rate) * (w - preferred_turn_rate);
       if (error >= best_cost) continue;  // the penalty only adds
-      Motion m;
-      m.p0 = pose.position();
-      m.p1 = ArcEnd(pose, v, w, dt);
-      m.speed = std::abs(v);
-      const double heading = pose.theta + w * dt;
-      m.v1 = v * UnitVector(heading);
-      m.direction =
-          m.speed > 1e-12 ? Vector2((v > 0.0 ? 1.0 : -1.0) * UnitVector(heading)) : Vector2::Zero();
-      m.brake = m.speed * m.speed / (2.0 * a) + 1e-4;
-      m.bulge = m.speed * dt * std::abs(w * dt) / 8.0;  // sagitta of the step's arc
+      const Motion m = motion(v, w);
       const Assessment assessment =
           Assess(region, others, config, a, dt, m, clearance_now, distance_now);
+      if (assessment.walls_ok && !assessment.admissible)
+        clear_of_walls.push_back({v, w, error, assessment.clearance});
       if (!assessment.admissible) continue;
       const double cost = error + config.margin_weight * assessment.penalty;
       if (cost < best_cost) {
@@ -337,7 +410,21 @@ SafeCommand SafeUnicycle(const Region& region, const std::vector<DiscObstacle>& 
       }
     }
   }
-  if (best_cost == kInf) {
+  if (best_cost == kInf && !clear_of_walls.empty()) {
+    Fallback fallback;
+    const double horizon = dt + spec.max_speed / a;
+    for (size_t k = 0; k < clear_of_walls.size(); ++k) {
+      const Candidate& c = clear_of_walls[k];
+      fallback.Offer(Violation(others, config, a, dt, motion(c.v, c.w), horizon), c.error, k);
+    }
+    const Candidate& c = clear_of_walls[fallback.index];
+    best.forward_speed = c.v;
+    best.turn_rate = c.w;
+    best.velocity_W = c.v * UnitVector(pose.theta + c.w * dt);
+    best.braking = true;
+    best.modified = true;
+    best.clearance = c.clearance;
+  } else if (best_cost == kInf) {
     best.forward_speed = reachable(0.0);
     best.turn_rate = 0.0;
     best.velocity_W = best.forward_speed * UnitVector(pose.theta);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <visp3/core/vpColVector.h>
@@ -16,6 +17,7 @@
 
 #include "vantage/core/error.h"
 #include "vantage/core/frames.h"
+#include "vantage/core/geometry.h"
 
 namespace vantage::servo {
 namespace {
@@ -243,38 +245,73 @@ Vector2 GiveWay(const NavigationConfig& nav, const RobotSpec& spec, const Vector
 }
 
 // Stepping aside: the safety filter only forbids what would touch within its short look-ahead,
-// so a robot standing in the path of a walker that does not give way (a target) waits until
-// nothing is admissible. A disc moving at `o.velocity` that would pass closer than contact plus
-// the clearance margin within kEvadeHorizon adds a velocity away from its line, as fast as
-// needed to clear it kEvadeLead before the closest approach. Other robots give way themselves
-// (GiveWay and the safety filter): stepping aside from them as well makes pairs dodge each
-// other off their goals.
-Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Vector2& p, Vector2 desired,
+// so a robot standing in the path of walkers that do not give way (targets) waits until nothing
+// is admissible. When a disc moving at `o.velocity` would pass closer than contact plus the
+// clearance margin within kEvadeHorizon, the velocity is chosen jointly against every walker:
+// among the desired one and kEvadeDirections directions at full and half speed, each held
+// (reached at max_acceleration from `velocity`) over kEvadeHorizon with the walkers on their
+// lines, the one that intrudes least into any walker's clearance and stays off the walls, then
+// nearest the desired velocity. Summing a push from each walker instead cancels out between two
+// walkers closing from opposite sides. Other robots give way themselves (GiveWay and the safety
+// filter): stepping aside from them as well makes pairs dodge each other off their goals.
+Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Region& region,
+              const Vector2& p, const Vector2& velocity, const Vector2& desired,
               const std::vector<DiscObstacle>& others) {
-  constexpr double kEvadeHorizon = 4.0;  // s
-  constexpr double kEvadeLead = 1.0;     // s
+  constexpr double kEvadeHorizon = 3.0;  // s
+  constexpr double kEvadeStep = 0.1;     // s between the samples of a held velocity
+  constexpr int kEvadeDirections = 24;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<const DiscObstacle*> walkers;
   for (const DiscObstacle& o : others) {
     const double speed = o.velocity.norm();
-    if (o.gives_way || speed < 0.05) continue;
+    if (o.gives_way) continue;
     const Vector2 d = p - o.position;
-    const double t = d.dot(o.velocity) / (speed * speed);  // time of closest approach
-    if (t <= 0.0 || t > kEvadeHorizon) continue;
-    const Vector2 closest = d - t * o.velocity;
-    const double miss = closest.norm();
     const double clear = nav.robot_radius + o.radius + nav.clearance_margin;
-    if (miss >= clear) continue;
-    // Away from its line; straight across it to its right when the robot is on the line.
-    const Vector2 away = miss > 1e-6 ? Vector2(closest / miss)
-                                     : Vector2(o.velocity.y() / speed, -o.velocity.x() / speed);
-    // The pull toward the goal must not hold the robot in the walker's way.
-    const double against = desired.dot(away);
-    if (against < 0.0) desired -= against * away;
-    // Clear kEvadeLead before the closest approach: braking and the safety filter's own
-    // look-ahead need that much.
-    desired += std::min(spec.max_speed, (clear - miss) / std::max(t - kEvadeLead, 0.25)) * away;
+    // Closest approach to the robot standing still, over the horizon.
+    const double t =
+        speed < 1e-9 ? 0.0 : std::clamp(d.dot(o.velocity) / (speed * speed), 0.0, kEvadeHorizon);
+    if ((d - t * o.velocity).norm() < clear && (speed >= 0.05 || d.norm() < clear))
+      walkers.push_back(&o);
   }
-  if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-  return desired;
+  if (walkers.empty()) return desired;
+
+  // Largest intrusion (m) into a walker's clearance while holding `u`, or infinity when the
+  // robot's disc would meet a wall or obstacle.
+  const auto intrusion = [&](const Vector2& u) {
+    Vector2 q = p, v = velocity;
+    double worst = 0.0;
+    for (double t = 0.0; t <= kEvadeHorizon + 1e-9; t += kEvadeStep) {
+      for (const DiscObstacle* o : walkers) {
+        const double clear = nav.robot_radius + o->radius + nav.clearance_margin;
+        worst = std::max(worst, clear - (q - (o->position + t * o->velocity)).norm());
+      }
+      if (t > 0.0 && PointClearance(region, q) < nav.robot_radius) return kInf;
+      Vector2 dv = u - v;
+      const double reach = spec.max_acceleration * kEvadeStep;
+      if (dv.norm() > reach) dv *= reach / dv.norm();
+      q += (v + 0.5 * dv) * kEvadeStep;
+      v += dv;
+    }
+    return worst;
+  };
+  std::vector<Vector2> candidates{desired};
+  for (double speed : {spec.max_speed, 0.5 * spec.max_speed}) {
+    for (int k = 0; k < kEvadeDirections; ++k)
+      candidates.push_back(speed * UnitVector(2.0 * M_PI * k / kEvadeDirections));
+  }
+  Vector2 best = desired;
+  double best_intrusion = kInf, best_error = kInf;
+  for (const Vector2& u : candidates) {
+    const double into = intrusion(u);
+    const double error = (u - desired).squaredNorm();
+    // A centimetre of intrusion is worth more than any velocity error.
+    if (into < best_intrusion - 0.01 || (into <= best_intrusion + 0.01 && error < best_error)) {
+      best = u;
+      best_intrusion = into;
+      best_error = error;
+    }
+  }
+  return std::isfinite(best_intrusion) ? best : desired;
 }
 
 // The base command toward the goal, through the navigation layer.
@@ -331,7 +368,7 @@ BaseResult TrackBase(const ServoConfig& config, const RobotSpec& spec, const Reg
   }
   Vector2 desired = feedback + goal.velocity;
   if (desired.norm() > spec.max_speed) desired *= spec.max_speed / desired.norm();
-  desired = Evade(config.navigation, spec, p,
+  desired = Evade(config.navigation, spec, region, p, in.velocity_W,
                   GiveWay(config.navigation, spec, p, desired, in.others), in.others);
 
   if (spec.kinematics == Kinematics::kHolonomic) {

@@ -197,39 +197,48 @@ TEST(Navigation, ZeroCollisionsInSeededRandomScenes) {
   }
 }
 
-// The closest a walker (a disc that keeps its course, radius = body + margin) comes to the centre
-// of a robot holding its goal at its start, the walker starting `start` m away on a line that
-// passes `miss` m from the robot, at `speed`.
-double WalkerClosest(Kinematics kinematics, double start, double miss, double heading,
-                     double speed) {
+// The closest `walkers` (start, velocity; discs that keep their course, radius = body + margin)
+// come to the centre of a robot holding its goal at its start pose (0, 0, `heading`), over
+// `duration` s in steps of `dt`, less their 0.29 m bodies (m).
+double WalkersClosest(Kinematics kinematics, std::vector<std::pair<Vector2, Vector2>> walkers,
+                      double duration, double dt, double heading) {
   const Region region = Room({});
   const RobotSpec spec = Spec(kinematics);
   const ServoConfig config;
   const double body = 0.29, margin = 0.15;
   Robot robot;
-  robot.base = {0.0, 0.0, 0.3};
+  robot.base = {0.0, 0.0, heading};
   ControllerState state;
-  const Vector2 v = speed * UnitVector(heading);
-  const Vector2 across(-std::sin(heading), std::cos(heading));
-  Vector2 walker = -start * UnitVector(heading) + miss * across;
-  const double dt = 0.05;
   double closest = 10.0;
-  for (int k = 0; k * dt < 2.0 * start / speed; ++k) {
+  for (int k = 0; k * dt < duration; ++k) {
     ServoInput in;
     in.base = robot.base;
     in.velocity_W = robot.velocity_W;
     in.forward_speed = robot.forward_speed;
-    in.goal.camera_goal = {0.0, 0.0, 0.3};
-    DiscObstacle o{walker, body + margin, v, 0.5};
-    o.gives_way = false;
-    in.others.push_back(o);
+    in.goal.camera_goal = {0.0, 0.0, heading};
+    for (const auto& [p, v] : walkers) {
+      DiscObstacle o{p, body + margin, v, 0.5};
+      o.gives_way = false;
+      in.others.push_back(o);
+    }
     const ServoOutput out = ServoStep(config, spec, region, state, in, dt);
     state = out.next;
     Integrate(robot, spec, out.command, dt);
-    walker += v * dt;
-    closest = std::min(closest, (walker - robot.base.position()).norm() - body);
+    for (auto& [p, v] : walkers) {
+      p += v * dt;
+      closest = std::min(closest, (p - robot.base.position()).norm() - body);
+    }
   }
   return closest;
+}
+
+// One walker starting `start` m away on a line that passes `miss` m from the robot, at `speed`.
+double WalkerClosest(Kinematics kinematics, double start, double miss, double heading,
+                     double speed) {
+  const Vector2 v = speed * UnitVector(heading);
+  const Vector2 across(-std::sin(heading), std::cos(heading));
+  return WalkersClosest(kinematics, {{-start * UnitVector(heading) + miss * across, v}},
+                        2.0 * start / speed, 0.05, 0.3);
 }
 
 TEST(Navigation, StepsOutOfTheWayOfWalkers) {
@@ -249,6 +258,23 @@ TEST(Navigation, StepsOutOfTheWayOfWalkers) {
     EXPECT_GE(worst, 0.3) << "kinematics " << static_cast<int>(kinematics);
     RecordProperty(kinematics == Kinematics::kHolonomic ? "holonomic_closest" : "unicycle_closest",
                    std::to_string(worst));
+  }
+}
+
+TEST(Navigation, BacksAwayFromWalkersClosingFromTwoSides) {
+  // Two walkers at 0.3 m/s converge on a robot at rest from north and south, 0.9 m and 1.0 m
+  // away: inside what the safety filter asks of bodies that may speed up, from the first step.
+  // No motion is admissible, and pushes away from each walker cancel out. Braking to a stop in
+  // their path (the old fallback) let both walk into the robot by 0.27 m; the escape chosen
+  // against both at once, which the safety filter's least violation keeps to, takes it out
+  // sideways (0.6 m in the 2 s before they pass).
+  for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
+    const double closest = WalkersClosest(
+        kinematics, {{{0.05, 0.9}, {0.0, -0.3}}, {{-0.05, -1.0}, {0.0, 0.3}}}, 5.0, 1.0 / 30, 0.0);
+    RecordProperty(
+        kinematics == Kinematics::kHolonomic ? "holonomic_sandwich" : "unicycle_sandwich",
+        std::to_string(closest));
+    EXPECT_GE(closest, 0.3) << "kinematics " << static_cast<int>(kinematics);  // the disc
   }
 }
 
