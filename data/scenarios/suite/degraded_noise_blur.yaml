@@ -1,5 +1,5 @@
 # Suite: image degradations, noise and blur. Strong Gaussian noise (8 grey levels), a defocus
-# blur of 1.2 px and an exposure of 20 ms (motion blur, where the renderer applies it) on every
+# blur of 1.2 px and an exposure of 20 ms (motion blur, rendered over the exposure) on every
 # image; three targets walk at different distances from the robots. Detection gets flaky with
 # distance, so tracks drop out and come back (`target_lost` / `target_found`). A good team keeps
 # its cameras close to d_opt (where the tags are large enough), rides out short detection gaps on
