@@ -94,6 +94,7 @@ void Run(const RenderFlags& f) {
                        "--time is " << f.time << " s, expected a finite time >= 0");
   VANTAGE_THROW_UNLESS(f.topdown != (f.robot >= 0),
                        "pass exactly one of --robot N (a camera view) and --topdown (a map)");
+  CheckImagePath(f.out);  // before the scenario is read and rendered
   const Scenario scenario = LoadScenario(f.scenario);
   const sim::WorldState world = sim::WorldAt(scenario, f.time);
   if (f.topdown) {

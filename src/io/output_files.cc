@@ -45,11 +45,15 @@ void WriteFileAtomically(const std::string& path, const std::string& text) {
   RenameInto(temp, path);
 }
 
-void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
+void CheckImagePath(const std::string& path) {
   const std::string extension = std::filesystem::path(path).extension().string();
   VANTAGE_THROW_UNLESS(!extension.empty() && cv::haveImageWriter(path),
                        "cannot write '" << path << "': '" << extension
                                         << "' is not an image format (use .png or .jpg)");
+}
+
+void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
+  CheckImagePath(path);
   const std::string temp = TempPath(path);
   bool written = false;
   try {

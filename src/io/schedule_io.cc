@@ -156,32 +156,48 @@ std::string ReadText(const std::string& path) {
   return detail::ReadInputFile(path, "state");
 }
 
-// Follows the parser through the document, so that what it finds while parsing (a repeated key,
-// which nlohmann would silently resolve to the last value, or a number too large for a double)
-// can be reported with its JSON path.
+// A SAX pass over the document that reports, with its JSON path, what the DOM parse would
+// resolve silently: a repeated key (nlohmann keeps the last value) or a number too large for a
+// double. Linear in the document (nlohmann's DOM parse with a callback is quadratic in the length
+// of an array of objects).
 class PathTracker {
  public:
-  bool Handle(Json::parse_event_t event, const Json& parsed) {
-    using Event = Json::parse_event_t;
-    switch (event) {
-      case Event::object_start:
-      case Event::array_start:
-        frames_.push_back({event == Event::object_start, {}, {}, 0});
-        break;
-      case Event::key:
-        frames_.back().key = parsed.get<std::string>();
-        if (!frames_.back().keys.insert(frames_.back().key).second) Fail(Path(), "repeated key");
-        break;
-      case Event::object_end:
-      case Event::array_end:
-        frames_.pop_back();
-        ElementDone();
-        break;
-      case Event::value:
-        ElementDone();
-        break;
-    }
+  using number_integer_t = Json::number_integer_t;
+  using number_unsigned_t = Json::number_unsigned_t;
+  using number_float_t = Json::number_float_t;
+  using string_t = Json::string_t;
+  using binary_t = Json::binary_t;
+
+  bool null() { return Value(); }
+  bool boolean(bool) { return Value(); }
+  bool number_integer(number_integer_t) { return Value(); }
+  bool number_unsigned(number_unsigned_t) { return Value(); }
+  bool number_float(number_float_t value, const string_t&) {
+    if (!std::isfinite(value)) Fail(Path(), "number out of range (too large for a double)");
+    return Value();
+  }
+  bool string(string_t&) { return Value(); }
+  bool binary(binary_t&) { return Value(); }
+  bool start_object(std::size_t) {
+    frames_.push_back({true, {}, {}, 0});
     return true;
+  }
+  bool key(string_t& key) {
+    frames_.back().key = key;
+    if (!frames_.back().keys.insert(key).second) Fail(Path(), "repeated key");
+    return true;
+  }
+  bool end_object() { return End(); }
+  bool start_array(std::size_t) {
+    frames_.push_back({false, {}, {}, 0});
+    return true;
+  }
+  bool end_array() { return End(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    // nlohmann reports a float that overflows (1e400) as an out_of_range parse error.
+    if (dynamic_cast<const Json::out_of_range*>(&e) != nullptr)
+      Fail(Path(), "number out of range (too large for a double)");
+    throw InputError(SyntaxMessage(e));
   }
 
   // The path of the value being parsed.
@@ -201,8 +217,15 @@ class PathTracker {
     size_t index = 0;            // the current element (arrays)
   };
 
-  void ElementDone() {
+  static std::string SyntaxMessage(const nlohmann::detail::exception& e);
+
+  bool Value() {
     if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+    return true;
+  }
+  bool End() {
+    frames_.pop_back();
+    return Value();
   }
 
   std::vector<Frame> frames_;
@@ -217,17 +240,19 @@ std::string SyntaxDetail(const std::string& what) {
   return "(" + what.substr(at + 4, colon - at - 4) + "): " + what.substr(colon + 2);
 }
 
+std::string PathTracker::SyntaxMessage(const nlohmann::detail::exception& e) {
+  const auto* parse = dynamic_cast<const Json::parse_error*>(&e);
+  return "JSON syntax error" + (parse ? " at byte " + std::to_string(parse->byte) : std::string()) +
+         " " + SyntaxDetail(e.what());
+}
+
 Json ParseJson(const std::string& text) {
   PathTracker tracker;
+  Json::sax_parse(text, &tracker);  // throws InputError for what it finds
   try {
-    return Json::parse(text, [&tracker](int /*depth*/, Json::parse_event_t event, Json& parsed) {
-      return tracker.Handle(event, parsed);
-    });
-  } catch (const Json::parse_error& e) {
-    throw InputError("JSON syntax error at byte " + std::to_string(e.byte) + " " +
-                     SyntaxDetail(e.what()));
-  } catch (const Json::out_of_range&) {  // nlohmann's number overflow, e.g. 1e400
-    Fail(tracker.Path(), "number out of range (too large for a double)");
+    return Json::parse(text);
+  } catch (const Json::exception& e) {  // the SAX pass saw the same document: not expected
+    throw InputError("JSON: " + std::string(e.what()));
   }
 }
 

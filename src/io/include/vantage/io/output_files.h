@@ -17,6 +17,11 @@ namespace vantage {
 /// @throws InputError naming the path when it cannot be written.
 void WriteFileAtomically(const std::string& path, const std::string& text);
 
+/// Checks that `path` names an image format OpenCV writes (by its extension), before any work
+/// is done for it.
+/// @throws InputError naming the path and its extension otherwise.
+void CheckImagePath(const std::string& path);
+
 /// cv::imwrite through a temporary file and a rename (PNG by the path's extension).
 /// @throws InputError naming the path when it cannot be written.
 void WriteImageAtomically(const std::string& path, const cv::Mat& image);
