@@ -47,7 +47,7 @@ parameters:
 degradations:
   noise_sigma: 2.0        # grey levels (0-255)
   defocus_sigma_px: 0.5   # px
-  exposure_time: 0.01     # s, motion blur
+  exposure_time: 0.0      # s; motion blur off: see tests/data/golden/README
   gain: 1.0
 
 targets:
