@@ -101,6 +101,15 @@ class RobustnessCliTest : public test::CliTest {
     return args;
   }
 
+  // Each case within 60 s, with one report of the shape ExpectOneReport checks.
+  template <typename Cases>
+  void RunCases(const Cases& cases) const {
+    for (const auto& c : cases) {
+      SCOPED_TRACE(c.args.substr(0, 160));
+      ExpectOneReport(RunWithin(60, WithOut(c.args)), c);
+    }
+  }
+
   std::string scenario_, state_;
   fs::path calibration_;
 };
@@ -195,10 +204,7 @@ TEST_F(RobustnessCliTest, HostileScenariosExitTwoNamingTheKey) {
       {"simulate '" + (dir_ / "a_folder.yaml").string() + "'", "is a folder, not a file"},
       {"simulate '" + (dir_ / "missing.yaml").string() + "'", "missing.yaml"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.args.substr(0, 160));
-    ExpectOneReport(RunWithin(60, WithOut(c.args)), c);
-  }
+  RunCases(cases);
 }
 
 TEST_F(RobustnessCliTest, HostileFootageAndCalibrationsExitTwo) {
@@ -245,10 +251,7 @@ TEST_F(RobustnessCliTest, HostileFootageAndCalibrationsExitTwo) {
        "hex.yaml"},
       {"footage " + frames + " --camera '" + dir_.string() + "' --tag-size 0.2", "is a folder"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.args.substr(0, 160));
-    ExpectOneReport(RunWithin(60, WithOut(c.args)), c);
-  }
+  RunCases(cases);
 }
 
 TEST_F(RobustnessCliTest, FlagsOutOfRangeAndHostileStatesExitTwo) {
@@ -286,10 +289,7 @@ TEST_F(RobustnessCliTest, FlagsOutOfRangeAndHostileStatesExitTwo) {
       {"schedule " + File("truncated.json", state_.substr(0, state_.size() / 2)), "truncated.json"},
       {"schedule '" + dir_.string() + "'", "is a folder"},
   };
-  for (const Case& c : cases) {
-    SCOPED_TRACE(c.args.substr(0, 160));
-    ExpectOneReport(RunWithin(60, WithOut(c.args)), c);
-  }
+  RunCases(cases);
 }
 
 }  // namespace
