@@ -2,8 +2,9 @@
 """Runs the scenario suite (data/scenarios/suite) under both policies, from images and with the
 oracle, through `vantage simulate --batch`, and prints a Markdown table per mode with, per
 scenario and policy: mean E, the fraction of present time at or above the threshold, the longest
-gap of any target (E < 0.1 while present), handoffs, camera-count reversals, energy and its Gini
-coefficient, and contacts; then the suite means, the balanced/paper ratios and the worst case.
+gap of any target (E < 0.1 while present), handoffs, the longest handoff gap (E < 0.1 during a
+handoff made while the old camera saw the target) and the broken handoffs (such gaps longer than one
+period), camera-count reversals, energy and its Gini coefficient, and contacts; then the suite means, the balanced/paper ratios and the worst case.
 
     scripts/suite_benchmark.py [--vantage build/bin/vantage] [--out out/suite]
                                [--modes images,oracle] [--threads 2] [--only NAME,...]
@@ -68,17 +69,19 @@ def table(rows, files, mode):
             continue
         groups.setdefault((pathlib.Path(r["scenario"]).stem, r["policy"]), []).append(r)
     by = {key: mean_row(runs) for key, runs in groups.items()}
-    cols = ["mean E", "above", "gap s", "handoffs", "reversals", "energy J", "Gini", "contacts",
-            "1st obs s"]
+    cols = ["mean E", "above", "gap s", "handoffs", "handoff gap s", "broken handoffs",
+            "reversals", "energy J", "Gini", "contacts", "1st obs s"]
     keys = ["mean_evaluation", "fraction_above", "longest_gap_s", "handoffs",
-            "camera_count_reversals", "total_energy_j", "energy_gini", "contacts",
-            "first_observation_delay_s"]
+            "longest_handoff_gap_s", "broken_handoffs", "camera_count_reversals",
+            "total_energy_j", "energy_gini", "contacts", "first_observation_delay_s"]
     out = [f"### {'from images' if mode == 'images' else 'oracle'}", "",
            "| scenario | " + " | ".join(f"{c} paper | {c} balanced" for c in cols) +
            " | E ratio |",
            "|---" * (2 + 2 * len(cols)) + "|"]
     ratios, energy_p, energy_b, e_p, e_b, d_p, d_b = [], 0.0, 0.0, [], [], [], []
     reversals, duration, contacts = {"paper": 0, "balanced": 0}, 0.0, {"paper": 0, "balanced": 0}
+    broken = {"paper": 0, "balanced": 0}
+    worst_reversals = {"paper": (0.0, ""), "balanced": (0.0, "")}
     for f in files:
         p, b = by.get((f.stem, "paper")), by.get((f.stem, "balanced"))
         if not p or not b:
@@ -89,7 +92,8 @@ def table(rows, files, mode):
                 v = float(r[k])
                 cells.append(f"{v:.3f}" if k in ("mean_evaluation", "fraction_above",
                                                   "energy_gini") else f"{v:.1f}"
-                             if k in ("longest_gap_s", "first_observation_delay_s")
+                             if k in ("longest_gap_s", "first_observation_delay_s",
+                                      "longest_handoff_gap_s", "broken_handoffs")
                              else f"{v:.0f}")
         ep, eb = float(p["mean_evaluation"]), float(b["mean_evaluation"])
         ratio = eb / ep if ep > 0 else float("inf")
@@ -104,6 +108,9 @@ def table(rows, files, mode):
         for pol, r in (("paper", p), ("balanced", b)):
             reversals[pol] += float(r["camera_count_reversals"])
             contacts[pol] += float(r["contacts"])
+            broken[pol] += float(r["broken_handoffs"])
+            per_10s = 10 * float(r["camera_count_reversals"]) / float(r["duration_s"])
+            worst_reversals[pol] = max(worst_reversals[pol], (per_10s, f.stem))
         out.append(f"| {f.stem} | " + " | ".join(cells) + f" | {ratio:.2f} |")
     if not ratios:
         return "\n".join(out)
@@ -118,6 +125,11 @@ def table(rows, files, mode):
             f"Camera-count reversals per 10 s: paper {10 * reversals['paper'] / duration:.2f}, "
             f"balanced {10 * reversals['balanced'] / duration:.2f}. Contacts: paper "
             f"{contacts['paper']:g}, balanced {contacts['balanced']:g}.",
+            f"Worst scenario's reversals per 10 s: paper {worst_reversals['paper'][0]:.2f} "
+            f"({worst_reversals['paper'][1]}), balanced {worst_reversals['balanced'][0]:.2f} "
+            f"({worst_reversals['balanced'][1]}). Broken handoffs (a gap longer than one period "
+            f"while the old camera could see the target): paper {broken['paper']:g}, balanced "
+            f"{broken['balanced']:g}.",
             f"Mean delay from a target's entry to its first observation: paper "
             f"{sum(d_p) / len(d_p):.2f} s, balanced {sum(d_b) / len(d_b):.2f} s "
             f"(worst {max(d_p):.1f} s and {max(d_b):.1f} s).", ""]

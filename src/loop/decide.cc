@@ -128,7 +128,10 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
   for (const Assignment& a : decision.assignments) {
     for (int id : a.target_ids) out.observer[id] = a.robot_id;
   }
-  for (const LoopEvent& e : out.events) out.handoffs += e.kind == "handoff" ? 1 : 0;
+  for (const auto& [target, robot] : out.observer) {
+    const auto old = state.observer.find(target);
+    if (old != state.observer.end() && old->second != robot) out.handed_over[target] = old->second;
+  }
   out.decision = decision;
   return out;
 }

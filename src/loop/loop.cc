@@ -184,8 +184,9 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
 
   MeasureOutput measured =
       Measure(setup, state, next.world, record.truth_before, truth, next.decision,
-              estimated.estimates, acted.robot_commands, decided.handoffs);
+              estimated.estimates, acted.robot_commands, decided.handed_over);
   next.blocked = measured.blocked;
+  next.open_handoffs = std::move(measured.open_handoffs);
   next.step = state.step + 1;
 
   record.time = next.world.time;

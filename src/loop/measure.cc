@@ -1,6 +1,8 @@
 // The measure stage: what a step achieved, against the truth.
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 
 #include "vantage/core/error.h"
@@ -120,12 +122,68 @@ RobotRecord GroupEvaluation(const LoopSetup& setup, const Assignment& job,
   return record;
 }
 
+// E of the target with truth `target` from the camera at X_WC; 0 out of its view.
+double ViewOf(const LoopSetup& setup, const Eigen::Isometry3d& X_WC,
+              const sim::TargetTruth& target) {
+  if (!InView(setup.scenario.region, X_WC, setup.fov, target.pose.position())) return 0.0;
+  return ETotal(X_WC.translation().head<2>(), target.pose, setup.scheduler.evaluation);
+}
+
+size_t RobotIndex(const LoopSetup& setup, int id) {
+  for (size_t i = 0; i < setup.scenario.robots.size(); ++i) {
+    if (setup.scenario.robots[i].id == id) return i;
+  }
+  VANTAGE_THROW("measure: no robot " << id);
+}
+
+// Handoffs in progress: opened when a target changes robots while its old camera still sees it,
+// closed once the new camera sees it too, the target leaves, or it is no longer the new robot's.
+// Marks the targets of the open ones in the sample.
+std::map<int, int> OpenHandoffs(const LoopSetup& setup, const LoopState& state,
+                                const sim::GroundTruth& truth_before,
+                                const sim::GroundTruth& truth_after, const Decision& decision,
+                                const std::map<int, int>& handed_over, MetricsSample& sample) {
+  std::map<int, int> open = state.open_handoffs;
+  for (const auto& [id, from] : handed_over) {
+    open.erase(id);
+    for (const sim::TargetTruth& t : truth_before.targets) {
+      if (t.id != id || !t.present) continue;
+      const Eigen::Isometry3d& X_WC = truth_before.robots[RobotIndex(setup, from)].X_WC;
+      if (ViewOf(setup, X_WC, t) < kGapLevel) continue;
+      for (const Assignment& a : decision.assignments) {
+        for (int target : a.target_ids) {
+          if (target == id) open[id] = a.robot_id;
+        }
+      }
+    }
+  }
+  sample.target_in_handoff.assign(truth_after.targets.size(), false);
+  for (size_t k = 0; k < truth_after.targets.size(); ++k) {
+    const sim::TargetTruth& t = truth_after.targets[k];
+    const auto it = open.find(t.id);
+    if (it == open.end()) continue;
+    const Assignment* job = AssignmentOf(decision, it->second);
+    const bool still_its =
+        job != nullptr &&
+        std::find(job->target_ids.begin(), job->target_ids.end(), t.id) != job->target_ids.end();
+    if (!t.present || !still_its) {
+      open.erase(it);
+      continue;
+    }
+    sample.target_in_handoff[k] = true;
+    const Eigen::Isometry3d& X_WC = truth_after.robots[RobotIndex(setup, it->second)].X_WC;
+    if (ViewOf(setup, X_WC, t) >= kGapLevel) open.erase(it);
+  }
+  return open;
+}
+
 }  // namespace
 
 MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
                       const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
                       const Decision& decision, const std::vector<TargetEstimate>& estimates,
-                      const std::vector<sim::RobotCommand>& commands, int handoffs) {
+                      const std::vector<sim::RobotCommand>& commands,
+                      const std::map<int, int>& handed_over) {
   const sim::WorldState& before = state.world;
   const size_t n_robots = after.robots.size();
   const size_t n_targets = truth_after.targets.size();
@@ -136,7 +194,7 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
   sample.dt = setup.dt;
   sample.target_value.assign(n_targets, 0.0);
   sample.target_observed.assign(n_targets, false);
-  sample.handoffs = handoffs;
+  sample.handoffs = static_cast<int>(handed_over.size());
   for (const sim::TargetState& t : after.targets) sample.target_present.push_back(t.present);
   PresenceEvents(before, after, out.events);
   out.robots.resize(n_robots);
@@ -152,6 +210,8 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
     out.robots[i] =
         GroupEvaluation(setup, *job, truth_after.robots[i].X_WC, truth_after, estimates, sample);
   }
+  out.open_handoffs =
+      OpenHandoffs(setup, state, truth_before, truth_after, decision, handed_over, sample);
   if (!setup.config.oracle) {
     // The estimate is of the step's start: compare with the truth then.
     for (const sim::TargetTruth& tt : truth_after.targets) {

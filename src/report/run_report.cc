@@ -160,7 +160,7 @@ RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& 
     m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
   const size_t n_robots = setup.scenario.robots.size(), n_targets = setup.scenario.targets.size();
   m.totals = MakeTotals(static_cast<int>(n_targets), static_cast<int>(n_robots),
-                        setup.scenario.parameters.threshold);
+                        setup.scenario.parameters.threshold, setup.scenario.parameters.period);
   m.robot_paths.resize(n_robots);
   m.robot_evaluation.resize(n_robots);
   m.target_paths.resize(n_targets);
@@ -346,6 +346,7 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
                           {"fraction_above_threshold", summary.fraction_above[k]},
                           {"time_unobserved_s", summary.time_unobserved[k]},
                           {"longest_gap_s", summary.longest_gap[k]},
+                          {"longest_handoff_gap_s", summary.longest_handoff_gap[k]},
                           {"first_observation_delay_s",
                            std::isnan(delay) ? nlohmann::json() : nlohmann::json(delay)}});
   }
@@ -359,6 +360,7 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   }
   j["robots"] = per_robot;
   j["handoffs"] = summary.handoffs;
+  j["broken_handoffs"] = summary.broken_handoffs;
   j["collisions"] = collisions;
   j["contacts"] = {{"robots", robot_contacts}, {"targets", target_contacts}};
   j["depleted"] = depletions;
@@ -410,6 +412,10 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrup
   result.contacts = m.robot_contacts + m.target_contacts;
   result.camera_count_reversals = m.count_reversals;
   for (double gap : summary.longest_gap) result.longest_gap = std::max(result.longest_gap, gap);
+  for (double gap : summary.longest_handoff_gap) {
+    result.longest_handoff_gap = std::max(result.longest_handoff_gap, gap);
+  }
+  result.broken_handoffs = summary.broken_handoffs;
   result.energy_gini = summary.energy_gini;
   double delays = 0.0;
   int observed = 0;

@@ -134,7 +134,7 @@ KinematicRun RunKinematic(const KinematicScene& scene) {
   KinematicRun run;
   MetricsTotals totals =
       MakeTotals(static_cast<int>(scene.targets.size()), static_cast<int>(scene.robots.size()),
-                 scene.scheduler.threshold);
+                 scene.scheduler.threshold, scene.scheduler.period);
   const int steps = static_cast<int>(std::round(scene.duration / scene.dt));
   for (int i = 0; i < steps; ++i) {
     auto [next, record] = StepKinematic(state, scene);

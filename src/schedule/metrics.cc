@@ -8,9 +8,14 @@
 
 namespace vantage {
 
-MetricsTotals MakeTotals(int targets, int robots, double threshold) {
+MetricsTotals MakeTotals(int targets, int robots, double threshold, double handoff_allowance) {
+  VANTAGE_THROW_UNLESS(std::isfinite(handoff_allowance) && handoff_allowance > 0.0,
+                       "metrics handoff allowance is " << handoff_allowance << " s, not > 0");
   MetricsTotals t;
   t.threshold = threshold;
+  t.handoff_allowance = handoff_allowance;
+  t.handoff_gap.assign(targets, 0.0);
+  t.longest_handoff_gap.assign(targets, 0.0);
   t.value_integral.assign(targets, 0.0);
   t.time_above.assign(targets, 0.0);
   t.time_unobserved.assign(targets, 0.0);
@@ -38,11 +43,16 @@ MetricsTotals Accumulate(MetricsTotals totals, const MetricsSample& s) {
                        "metrics sample has presence for " << s.target_present.size()
                                                           << " targets, expected "
                                                           << s.target_value.size());
+  VANTAGE_THROW_UNLESS(
+      s.target_in_handoff.empty() || s.target_in_handoff.size() == s.target_value.size(),
+      "metrics sample has handoffs for " << s.target_in_handoff.size() << " targets, expected "
+                                         << s.target_value.size());
   const double start = totals.duration;
   totals.duration += s.dt;
   for (size_t k = 0; k < s.target_value.size(); ++k) {
     if (!s.target_present.empty() && !s.target_present[k]) {
       totals.gap[k] = 0.0;
+      totals.handoff_gap[k] = 0.0;
       continue;
     }
     if (std::isnan(totals.entered[k])) totals.entered[k] = start;
@@ -55,6 +65,16 @@ MetricsTotals Accumulate(MetricsTotals totals, const MetricsSample& s) {
     }
     totals.gap[k] = s.target_value[k] < kGapLevel ? totals.gap[k] + s.dt : 0.0;
     totals.longest_gap[k] = std::max(totals.longest_gap[k], totals.gap[k]);
+    const bool in_handoff = !s.target_in_handoff.empty() && s.target_in_handoff[k];
+    const double handoff_gap =
+        in_handoff && s.target_value[k] < kGapLevel ? totals.handoff_gap[k] + s.dt : 0.0;
+    // Counted once, as the gap grows past the allowance.
+    if (totals.handoff_gap[k] <= totals.handoff_allowance &&
+        handoff_gap > totals.handoff_allowance) {
+      ++totals.broken_handoffs;
+    }
+    totals.handoff_gap[k] = handoff_gap;
+    totals.longest_handoff_gap[k] = std::max(totals.longest_handoff_gap[k], handoff_gap);
   }
   for (size_t r = 0; r < s.robot_distance.size(); ++r) {
     totals.distance[r] += s.robot_distance[r];
@@ -86,6 +106,8 @@ MetricsSummary Summarize(const MetricsTotals& t) {
   s.handoffs = t.handoffs;
   s.time_present = t.time_present;
   s.longest_gap = t.longest_gap;
+  s.longest_handoff_gap = t.longest_handoff_gap;
+  s.broken_handoffs = t.broken_handoffs;
   double integral = 0.0;
   double present = 0.0;
   for (size_t k = 0; k < t.value_integral.size(); ++k) {

@@ -369,7 +369,7 @@ TEST(StagesTest, MeasureReportsContactWithAPresentTargetsBody) {
     commands[1].robot_id = 2;
     const MeasureOutput out =
         Measure(setup, state, after, sim::MakeGroundTruth(setup.scenario, state.world),
-                sim::MakeGroundTruth(setup.scenario, after), Decision{}, {}, commands, 0);
+                sim::MakeGroundTruth(setup.scenario, after), Decision{}, {}, commands, {});
     std::vector<LoopEvent> found;
     for (const LoopEvent& e : out.events) {
       if (e.kind == "contact") found.push_back(e);

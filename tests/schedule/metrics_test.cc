@@ -16,7 +16,7 @@ TEST(GiniTest, KnownValues) {
 }
 
 TEST(MetricsTest, AccumulatesTheObjectiveAndTheEnergySpread) {
-  MetricsTotals totals = MakeTotals(2, 2, 0.5);
+  MetricsTotals totals = MakeTotals(2, 2, 0.5, 1.0);
   MetricsSample a;
   a.dt = 1.0;
   a.target_value = {1.0, 0.2};
@@ -48,7 +48,7 @@ TEST(MetricsTest, AccumulatesTheObjectiveAndTheEnergySpread) {
 
 TEST(MetricsTest, CountsATargetOnlyWhilePresent) {
   // Target 1 enters at t = 1 s, is unseen for 2 s, seen at E = 0.8 for 1 s and leaves at 4 s.
-  MetricsTotals totals = MakeTotals(2, 0, 0.5);
+  MetricsTotals totals = MakeTotals(2, 0, 0.5, 1.0);
   auto sample = [](bool present, double value) {
     MetricsSample s;
     s.dt = 1.0;
@@ -72,14 +72,46 @@ TEST(MetricsTest, CountsATargetOnlyWhilePresent) {
   EXPECT_DOUBLE_EQ(s.mean_evaluation, (6.0 + 0.85) / 9.0);
 }
 
+// A handoff gap is E < 0.1 while a handoff is open; it is broken once it outlasts the
+// allowance, counted once however long it goes on.
+TEST(MetricsTest, MeasuresHandoffGapsAndCountsTheBrokenOnes) {
+  MetricsTotals totals = MakeTotals(2, 0, 0.5, 1.0);
+  auto sample = [](double value, bool in_handoff) {
+    MetricsSample s;
+    s.dt = 0.5;
+    s.target_value = {value, 0.0};
+    s.target_observed = {value > 0.0, false};
+    s.target_in_handoff = {in_handoff, false};
+    return s;
+  };
+  // Target 0: a 1 s gap in a handoff (within the allowance), a view, then a 2 s gap in another.
+  // Target 1 is never seen and never handed over: a gap, but no handoff gap.
+  for (const MetricsSample& s :
+       {sample(0.8, true), sample(0.0, true), sample(0.05, true), sample(0.6, true),
+        sample(0.0, false), sample(0.0, true), sample(0.0, true), sample(0.0, true),
+        sample(0.0, true), sample(0.7, true)}) {
+    totals = Accumulate(totals, s);
+  }
+  const MetricsSummary s = Summarize(totals);
+  EXPECT_DOUBLE_EQ(s.longest_handoff_gap[0], 2.0);
+  EXPECT_DOUBLE_EQ(s.longest_gap[0], 2.5);  // the gap began before the handoff did
+  EXPECT_DOUBLE_EQ(s.longest_handoff_gap[1], 0.0);
+  EXPECT_DOUBLE_EQ(s.longest_gap[1], 5.0);
+  EXPECT_EQ(s.broken_handoffs, 1);
+  EXPECT_THROW(MakeTotals(1, 0, 0.5, 0.0), InputError);
+  MetricsSample wrong = sample(0.5, true);
+  wrong.target_in_handoff = {true};
+  EXPECT_THROW(Accumulate(MakeTotals(2, 0, 0.5, 1.0), wrong), InputError);
+}
+
 TEST(MetricsTest, RejectsMismatchedSamples) {
   MetricsSample s;
   s.dt = 1.0;
   s.target_value = {1.0};
   s.target_observed = {true};
-  EXPECT_THROW(Accumulate(MakeTotals(2, 0, 0.5), s), InputError);
+  EXPECT_THROW(Accumulate(MakeTotals(2, 0, 0.5, 1.0), s), InputError);
   s.dt = 0.0;
-  EXPECT_THROW(Accumulate(MakeTotals(1, 0, 0.5), s), InputError);
+  EXPECT_THROW(Accumulate(MakeTotals(1, 0, 0.5, 1.0), s), InputError);
 }
 
 }  // namespace

@@ -122,6 +122,9 @@ struct LoopState {
   std::map<int, Pose2> predicted;             ///< estimates predicted to this step (m, rad)
   std::vector<bool> blocked;                  ///< robot stopped by an obstacle last step
   TransitDensity density;                     ///< where targets have been (balanced)
+  /// target id -> the robot taking it over, for handoffs made while the old camera still saw the
+  /// target (E >= kGapLevel), until the new camera sees it as well (MetricsSample)
+  std::map<int, int> open_handoffs;
 };
 
 /// The state at t = 0: the world at its start, every camera surveying at the full frame rate

@@ -79,14 +79,14 @@ EstimateOutput Estimate(const LoopSetup& setup, const LoopState& state,
 
 /// The scheduler's part of a step.
 struct DecideOutput {
-  bool decided_now = false;       ///< the period came round
-  Decision decision;              ///< in force after the stage
-  SchedulerMemory memory;         ///< next memory
-  double next_schedule = 0.0;     ///< next decision time (s)
-  std::map<int, int> observer;    ///< target id -> robot id
-  std::vector<LoopEvent> events;  ///< the diff against the previous decision
-  int handoffs = 0;               ///< targets that changed robots
-  TransitDensity density;         ///< next LoopState::density: the estimates of this step added
+  bool decided_now = false;        ///< the period came round
+  Decision decision;               ///< in force after the stage
+  SchedulerMemory memory;          ///< next memory
+  double next_schedule = 0.0;      ///< next decision time (s)
+  std::map<int, int> observer;     ///< target id -> robot id
+  std::vector<LoopEvent> events;   ///< the diff against the previous decision
+  std::map<int, int> handed_over;  ///< target id -> its old robot, for targets that changed robots
+  TransitDensity density;          ///< next LoopState::density: the estimates of this step added
 };
 
 /// Every period dT, and at once when a robot of the decision in force has run out of charge:
@@ -148,6 +148,7 @@ struct MeasureOutput {
   /// blocked, contact (with a robot or a target), target_entered, target_left, depleted
   std::vector<LoopEvent> events;
   std::vector<double> facing_errors;  ///< vision only (rad)
+  std::map<int, int> open_handoffs;   ///< next LoopState::open_handoffs
 };
 
 /// Compares the world before and after the step and the estimates with the truth: each camera's
@@ -157,6 +158,7 @@ struct MeasureOutput {
 MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
                       const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
                       const Decision& decision, const std::vector<TargetEstimate>& estimates,
-                      const std::vector<sim::RobotCommand>& commands, int handoffs);
+                      const std::vector<sim::RobotCommand>& commands,
+                      const std::map<int, int>& handed_over);
 
 }  // namespace vantage::loop

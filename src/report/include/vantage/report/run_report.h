@@ -51,7 +51,11 @@ struct SimulationResult {
   int contacts = 0;                ///< robot discs touching another robot or a target's body
   int camera_count_reversals = 0;  ///< camera-count changes against the direction of the last
   double longest_gap = 0.0;        ///< longest time a present target had E < kGapLevel (s)
-  double energy_gini = 0.0;        ///< Gini coefficient of the robots' energy use, [0, 1)
+  /// longest time a target had E < kGapLevel during a handoff made while its old camera still
+  /// saw it (s)
+  double longest_handoff_gap = 0.0;
+  int broken_handoffs = 0;   ///< such handoff gaps longer than one scheduling period
+  double energy_gini = 0.0;  ///< Gini coefficient of the robots' energy use, [0, 1)
   /// mean over the targets observed of the delay from entry to first observation (s); 0 if none
   double first_observation_delay = 0.0;
   int never_observed = 0;              ///< targets present at some time but never observed

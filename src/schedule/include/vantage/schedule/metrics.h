@@ -23,6 +23,10 @@ struct MetricsSample {
   std::vector<double> robot_distance;  ///< per robot: distance moved in the step (m)
   std::vector<double> robot_energy;    ///< per robot: energy drawn in the step (J)
   int handoffs = 0;                    ///< targets that changed observer in the step
+  /// per target: a handoff is in progress, made while the old camera still saw the target
+  /// (E >= kGapLevel) and open until the new camera sees it (E >= kGapLevel from there), the
+  /// target changes hands again or leaves; empty means none is.
+  std::vector<bool> target_in_handoff;
 };
 
 /// E below which a present target counts as not watched in MetricsTotals::longest_gap.
@@ -30,7 +34,10 @@ constexpr double kGapLevel = 0.1;
 
 /// Running totals. Plain value; start from MakeTotals and fold samples in with Accumulate.
 struct MetricsTotals {
-  double threshold = 0.5;               ///< the "good view" level, in [0, 1]
+  double threshold = 0.5;  ///< the "good view" level, in [0, 1]
+  /// The longest handoff gap (s) that does not count as a broken handoff: the scheduling period,
+  /// within which a decision can put things right. > 0.
+  double handoff_allowance = 1.0;
   double duration = 0.0;                ///< time covered (s)
   std::vector<double> value_integral;   ///< per target: integral of E over time (s)
   std::vector<double> time_above;       ///< per target: time with E >= threshold (s)
@@ -38,15 +45,21 @@ struct MetricsTotals {
   std::vector<double> time_present;     ///< per target: time in the region (s)
   std::vector<double> gap;              ///< per target: present time with E < kGapLevel so far (s)
   std::vector<double> longest_gap;      ///< per target: longest such stretch (s)
-  std::vector<double> entered;          ///< per target: first time present (s), NaN before
-  std::vector<double> first_observed;   ///< per target: first time observed (s), NaN before
-  std::vector<double> distance;         ///< per robot: distance moved (m)
-  std::vector<double> energy;           ///< per robot: energy drawn (J)
-  int handoffs = 0;                     ///< total handoffs
+  /// per target: time with E < kGapLevel so far during the open handoff (s)
+  std::vector<double> handoff_gap;
+  std::vector<double> longest_handoff_gap;  ///< per target: longest such stretch (s)
+  /// handoff gaps that grew longer than handoff_allowance: handoffs broken before made
+  int broken_handoffs = 0;
+  std::vector<double> entered;         ///< per target: first time present (s), NaN before
+  std::vector<double> first_observed;  ///< per target: first time observed (s), NaN before
+  std::vector<double> distance;        ///< per robot: distance moved (m)
+  std::vector<double> energy;          ///< per robot: energy drawn (J)
+  int handoffs = 0;                    ///< total handoffs
 };
 
-/// Empty totals for `targets` targets and `robots` robots.
-MetricsTotals MakeTotals(int targets, int robots, double threshold);
+/// Empty totals for `targets` targets and `robots` robots; `handoff_allowance` (s) as in
+/// MetricsTotals.
+MetricsTotals MakeTotals(int targets, int robots, double threshold, double handoff_allowance);
 
 /// Folds one sample into the totals.
 /// @throws InputError when the sample's sizes differ from the totals' or dt is not > 0.
@@ -62,6 +75,10 @@ struct MetricsSummary {
   std::vector<double> time_unobserved;  ///< per target, while present (s)
   std::vector<double> time_present;     ///< per target (s)
   std::vector<double> longest_gap;      ///< per target: longest stretch with E < kGapLevel (s)
+  /// per target: longest stretch with E < kGapLevel during a handoff made while the old camera
+  /// still saw it (s): what make-before-break is to keep short
+  std::vector<double> longest_handoff_gap;
+  int broken_handoffs = 0;  ///< handoff gaps longer than the allowance (one period)
   /// per target: time from its entry to its first observation (s); NaN when never observed
   std::vector<double> first_observation_delay;
   std::vector<double> distance;       ///< per robot (m)
