@@ -68,23 +68,34 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
   // close in by at most (relative speed) * dt / 2.
   const double horizon = dt + m.speed / a;
   const int samples = static_cast<int>(std::ceil(horizon / dt)) + 1;
-  for (size_t i = 0; i < others.size(); ++i) {
+  // The smallest distance (m) beyond the requirement of disc i, following the motion braked
+  // (`keep_going` false) or held at v1; -infinity when it comes too close.
+  const auto worst_of = [&](size_t i, bool keep_going) {
     const DiscObstacle& o = others[i];
     const double sum = r + o.radius;
     const bool overlapping = distance_now[i] < sum;  // placed so: only never closer
-    double worst = kInf;                             // smallest distance beyond the requirement (m)
+    double worst = kInf;
     for (int k = 0; k <= samples; ++k) {
       const double t = std::min(horizon, k * dt);
-      const double d = (MotionAt(m, t, a, dt) - (o.position + t * o.velocity)).norm();
+      const Vector2 q = keep_going ? Vector2(m.p0 + m.v1 * t) : MotionAt(m, t, a, dt);
+      const double d = (q - (o.position + t * o.velocity)).norm();
       if (overlapping) {
-        if (d < distance_now[i] - 1e-9) return result;
+        if (d < distance_now[i] - 1e-9) return -kInf;
         continue;
       }
       const double slack = 0.5 * (m.speed + o.velocity.norm() + o.max_acceleration * t) * dt;
       const double need = sum + slack + 0.5 * o.max_acceleration * t * (t + dt);
-      if (d < need) return result;
+      if (d < need) return -kInf;
       worst = std::min(worst, d - need);
     }
+    return worst;
+  };
+  for (size_t i = 0; i < others.size(); ++i) {
+    double worst = worst_of(i, false);
+    // Braking is no escape from a walker who keeps their course: the robot may keep going past
+    // them instead (the walls are checked on the braked path, which the next step keeps).
+    if (!others[i].gives_way) worst = std::max(worst, worst_of(i, true));
+    if (worst == -kInf) return result;
     const double gap = std::max(0.0, config.clearance_margin - worst);
     result.penalty += gap * gap;
   }

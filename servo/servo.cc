@@ -275,43 +275,65 @@ Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Region& 
   }
   if (walkers.empty()) return desired;
 
-  // Largest intrusion (m) into a walker's clearance while holding `u`, or infinity when the
-  // robot's disc would meet a wall or obstacle.
-  const auto intrusion = [&](const Vector2& u) {
+  // Holding `u`: the largest intrusion (m) into a walker's clearance, infinite when the robot's
+  // disc would meet a wall or obstacle, and the smallest distance (m) to any walker's clearance
+  // (negative inside it).
+  struct Outcome {
+    double intrusion = 0.0;
+    double margin = kInf;
+  };
+  const auto hold = [&](const Vector2& u) {
     Vector2 q = p, v = velocity;
-    double worst = 0.0;
+    Outcome outcome;
     for (double t = 0.0; t <= kEvadeHorizon + 1e-9; t += kEvadeStep) {
       for (const DiscObstacle* o : walkers) {
         const double clear = nav.robot_radius + o->radius + nav.clearance_margin;
-        worst = std::max(worst, clear - (q - (o->position + t * o->velocity)).norm());
+        const double margin = (q - (o->position + t * o->velocity)).norm() - clear;
+        outcome.intrusion = std::max(outcome.intrusion, -margin);
+        outcome.margin = std::min(outcome.margin, margin);
       }
-      if (t > 0.0 && PointClearance(region, q) < nav.robot_radius) return kInf;
+      if (t > 0.0 && PointClearance(region, q) < nav.robot_radius) {
+        outcome.intrusion = kInf;
+        return outcome;
+      }
       Vector2 dv = u - v;
       const double reach = spec.max_acceleration * kEvadeStep;
       if (dv.norm() > reach) dv *= reach / dv.norm();
       q += (v + 0.5 * dv) * kEvadeStep;
       v += dv;
     }
-    return worst;
+    return outcome;
   };
   std::vector<Vector2> candidates{desired};
   for (double speed : {spec.max_speed, 0.5 * spec.max_speed}) {
     for (int k = 0; k < kEvadeDirections; ++k)
       candidates.push_back(speed * UnitVector(2.0 * M_PI * k / kEvadeDirections));
   }
-  Vector2 best = desired;
-  double best_intrusion = kInf, best_error = kInf;
+  std::vector<Outcome> outcomes;
+  double least = kInf;
   for (const Vector2& u : candidates) {
-    const double into = intrusion(u);
-    const double error = (u - desired).squaredNorm();
-    // A centimetre of intrusion is worth more than any velocity error.
-    if (into < best_intrusion - 0.01 || (into <= best_intrusion + 0.01 && error < best_error)) {
-      best = u;
-      best_intrusion = into;
-      best_error = error;
+    outcomes.push_back(hold(u));
+    least = std::min(least, outcomes.back().intrusion);
+  }
+  if (!std::isfinite(least)) return desired;
+  // A centimetre of intrusion is worth more than any velocity error: of the candidates within 1 cm
+  // of the least intrusion (measured from the least, so that the choice cannot drift a centimetre
+  // at a time through the candidates' order), the nearest to the desired velocity; between equally
+  // near ones (every direction at one speed is as far from a desired standstill), the one that
+  // keeps farthest from the walkers.
+  size_t best = 0;
+  double best_error = kInf, best_margin = -kInf;
+  for (size_t k = 0; k < candidates.size(); ++k) {
+    if (outcomes[k].intrusion > least + 0.01) continue;
+    const double error = (candidates[k] - desired).squaredNorm();
+    if (error < best_error - 1e-9 ||
+        (error <= best_error + 1e-9 && outcomes[k].margin > best_margin)) {
+      best = k;
+      best_error = std::min(best_error, error);
+      best_margin = outcomes[k].margin;
     }
   }
-  return std::isfinite(best_intrusion) ? best : desired;
+  return candidates[best];
 }
 
 // The base command toward the goal, through the navigation layer.

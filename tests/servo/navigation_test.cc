@@ -105,7 +105,8 @@ SceneResult RunScene(std::mt19937& rng, Kinematics kinematics, int robot_count, 
   std::vector<Obstacle> boxes;
   for (int i = 0; i < 4; ++i) {
     const double x = u(rng), y = u(rng);
-    boxes.push_back(Box(x, y, std::min(x + size(rng), 4.8), std::min(y + size(rng), 4.8)));
+    const double w = size(rng), h = size(rng);
+    boxes.push_back(Box(x, y, std::min(x + w, 4.8), std::min(y + h, 4.8)));
   }
   const Region region = Room(boxes);
   ServoConfig config;
@@ -113,7 +114,7 @@ SceneResult RunScene(std::mt19937& rng, Kinematics kinematics, int robot_count, 
   const double need = r + config.navigation.clearance_margin;
   auto free_point = [&](const std::vector<Vector2>& taken) {
     for (;;) {
-      const Vector2 p(u(rng), u(rng));
+      const Vector2 p{u(rng), u(rng)};
       bool ok = PointClearance(region, p) > need;
       for (const Vector2& q : taken) ok = ok && (p - q).norm() > 2.0 * need;
       if (ok) return p;
@@ -251,8 +252,9 @@ TEST(Navigation, StepsOutOfTheWayOfWalkers) {
     double worst = 10.0;
     for (int i = 0; i < 24; ++i) {
       const double start = i % 4 == 0 ? 1.5 : 3.0;
-      worst =
-          std::min(worst, WalkerClosest(kinematics, start, miss(rng), heading(rng), speed(rng)));
+      // Drawn in this order (the order of a call's arguments is the compiler's).
+      const double m = miss(rng), h = heading(rng), v = speed(rng);
+      worst = std::min(worst, WalkerClosest(kinematics, start, m, h, v));
     }
     // The robot's disc never touches a body (0.3 m from its centre).
     EXPECT_GE(worst, 0.3) << "kinematics " << static_cast<int>(kinematics);
