@@ -37,8 +37,9 @@ std::vector<ProximityDetection> SenseProximity(const Scenario& scenario, const G
   for (size_t k = 0; k < truth.targets.size(); ++k) {
     const TargetTruth& t = truth.targets[k];
     // Draw for every target, seen or not, so one target's errors do not depend on the others.
-    const Vector2 dp(NextGaussian(state), NextGaussian(state));
-    const Vector2 dv(NextGaussian(state), NextGaussian(state));
+    // Braces: x before y whichever the compiler (the order of a call's arguments is its own).
+    const Vector2 dp{NextGaussian(state), NextGaussian(state)};
+    const Vector2 dv{NextGaussian(state), NextGaussian(state)};
     if (!t.present) continue;
     const Vector2 p_WG = t.pose.position();
     if ((p_WG - p_WB).norm() > config.range) continue;

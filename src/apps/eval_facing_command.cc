@@ -184,7 +184,8 @@ CellResult RunCell(const Cell& cell, const EvalFlags& flags, Worker& worker) {
   for (int f = 0; f < flags.frames; ++f) {
     const double bearing = kTargetFacing + cell.angle;
     Vector2 p_WC = p_WT.head<2>() + cell.distance * UnitVector(bearing);
-    p_WC += kPositionJitter * Vector2(2.0 * NextUniform(rng) - 1.0, 2.0 * NextUniform(rng) - 1.0);
+    // Braces: the two draws in this order whichever the compiler.
+    p_WC += kPositionJitter * Vector2{2.0 * NextUniform(rng) - 1.0, 2.0 * NextUniform(rng) - 1.0};
     const Vector2 to_tag = p_WT.head<2>() - p_WC;
     const double aim =
         std::atan2(to_tag.y(), to_tag.x()) + kAimJitter * (2.0 * NextUniform(rng) - 1.0);

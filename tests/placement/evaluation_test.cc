@@ -38,7 +38,7 @@ TEST(EFacingTest, MatchesThePaperFormulaOnRandomPoints) {
   std::uniform_real_distribution<double> coord(-5.0, 5.0);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI);
   for (int i = 0; i < 500; ++i) {
-    const Vector2 p(coord(rng), coord(rng));
+    const Vector2 p{coord(rng), coord(rng)};
     const Pose2 t{coord(rng), coord(rng), angle(rng)};
     const double alpha = i % 2 ? angle(rng) : 0.0;
     EXPECT_NEAR(EFacing(p, t, alpha), PaperEFacing(p, t, alpha), 1e-12);

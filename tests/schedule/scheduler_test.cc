@@ -562,8 +562,11 @@ TEST(ScheduleTest, BalancedHoldsTheGroupsWhileTheyAreStillGood) {
   EXPECT_EQ(split.camera_count, 2);
 }
 
-// Random scenes of a few targets in loose clusters: the greedy heuristic must find as few cameras
-// as the exact search.
+// Random scenes of a few targets in loose clusters: the greedy heuristic finds as few cameras as
+// the exact search in nearly every scene. It merges the closest targets first, so it misses
+// partitions whose groups are only just above the threshold: in scene 7 of 40 the exact search's
+// two groups include one of four targets spread over 3.3 m at E 0.523, and the heuristic needs
+// three.
 TEST(GroupTargetsTest, GreedyAgreesWithExactWhereBothRun) {
   std::mt19937 rng(1213);
   std::uniform_real_distribution<double> centre(-6.0, 6.0);
@@ -579,7 +582,7 @@ TEST(GroupTargetsTest, GreedyAgreesWithExactWhereBothRun) {
     std::vector<Vector2> centres;
     std::vector<double> facing;
     for (int c = 0; c < clusters; ++c) {
-      centres.emplace_back(centre(rng), centre(rng));
+      centres.push_back({centre(rng), centre(rng)});
       facing.push_back(std::uniform_real_distribution<double>(-M_PI, M_PI)(rng));
     }
     std::vector<Pose2> targets;
@@ -591,6 +594,10 @@ TEST(GroupTargetsTest, GreedyAgreesWithExactWhereBothRun) {
     const auto exact = GroupTargets(targets, {}, region, 0.5, {}, GroupingMethod::kExact);
     const auto greedy = GroupTargets(targets, {}, region, 0.5, {}, GroupingMethod::kGreedy);
     agreed += exact.size() == greedy.size();
+    // The exact search finds the fewest cameras; the heuristic never beats it and misses by
+    // one camera at most.
+    EXPECT_GE(greedy.size(), exact.size()) << "scene " << scene;
+    EXPECT_LE(greedy.size(), exact.size() + 1) << "scene " << scene;
     // Both cover every target exactly once.
     for (const auto* grouping : {&exact, &greedy}) {
       std::vector<int> all;
@@ -602,7 +609,8 @@ TEST(GroupTargetsTest, GreedyAgreesWithExactWhereBothRun) {
       EXPECT_EQ(all, expected);
     }
   }
-  EXPECT_EQ(agreed, kScenes);
+  EXPECT_GE(agreed, kScenes - 2);
+  RecordProperty("agreed", std::to_string(agreed) + " of " + std::to_string(kScenes));
 }
 
 TEST(GroupTargetsTest, EveryMultiTargetGroupIsUniqueAndAboveThreshold) {

@@ -202,7 +202,7 @@ NoiseStats NoisyYaw(double distance, double yaw, double sigma_px, int trials, un
   int true_first = 0;
   for (int t = 0; t < trials; ++t) {
     auto corners = exact;
-    for (auto& c : corners) c += Eigen::Vector2d(noise(rng), noise(rng));
+    for (auto& c : corners) c += Eigen::Vector2d{noise(rng), noise(rng)};
     const auto poses = EstimateTagPoses(corners, kTagSize, camera);
     const double e0 = RotationError(poses[0].X_CT.linear(), X_CT.linear());
     const double e1 = RotationError(poses[1].X_CT.linear(), X_CT.linear());

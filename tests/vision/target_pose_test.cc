@@ -65,7 +65,7 @@ std::vector<TagDetection> ProjectTags(const TagBundle& bundle, const Eigen::Isom
     for (int c = 0; c < 4; ++c) {
       d.corners_px[c] = Project(camera, X_CT * corners[c]);
       if (rng)
-        d.corners_px[c] += noise_px * Eigen::Vector2d(NextGaussian(*rng), NextGaussian(*rng));
+        d.corners_px[c] += noise_px * Eigen::Vector2d{NextGaussian(*rng), NextGaussian(*rng)};
     }
     d.decision_margin = 50;
     out.push_back(d);

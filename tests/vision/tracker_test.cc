@@ -177,9 +177,10 @@ TEST(TrackerTest, CovarianceIsConsistent) {
         }
       }
       const double t = k * kDt;
+      const double nx = NextGaussian(rng), ny = NextGaussian(rng), nphi = NextGaussian(rng);
       const PlanarHypothesis h =
-          Hypothesis(s[0][0] + sigma_p * NextGaussian(rng), s[1][0] + sigma_p * NextGaussian(rng),
-                     WrapAngle(s[2][0] + sigma_phi * NextGaussian(rng)), sigma_p, sigma_phi);
+          Hypothesis(s[0][0] + sigma_p * nx, s[1][0] + sigma_p * ny,
+                     WrapAngle(s[2][0] + sigma_phi * nphi), sigma_p, sigma_phi);
       if (!Apply(state, Measurement(1, t, {h}), config).accepted) ++rejected;
       const TrackedTarget tracked = TrackedTargets(state, t, config).at(0);
       const Eigen::Vector3d e(tracked.pose.x - s[0][0], tracked.pose.y - s[1][0],
@@ -420,10 +421,11 @@ TEST(TrackerTest, AmbiguousHypothesesFollowTheTrack) {
   TrackerState state;
   int k = 0;
   for (; k < 60; ++k) {
+    const double nx = NextGaussian(rng), ny = NextGaussian(rng), nphi = NextGaussian(rng);
     Apply(state,
           Measurement(5, k * kDt,
-                      {Hypothesis(2.0 + sigma_p * NextGaussian(rng), sigma_p * NextGaussian(rng),
-                                  phi + sigma_phi * NextGaussian(rng), sigma_p, sigma_phi)}),
+                      {Hypothesis(2.0 + sigma_p * nx, sigma_p * ny, phi + sigma_phi * nphi, sigma_p,
+                                  sigma_phi)}),
           config);
   }
   TrackerState alone = state;  // fed only the true hypothesis
