@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -71,10 +72,13 @@ inline Csv ReadCsv(const std::filesystem::path& path) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("vantage_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_suite()->name() + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // Parameterised tests name their suite "Prefix/Suite" and their test "Name/N": a '/' would
+    // nest folders that TearDown's remove_all would leave behind.
+    std::string name = std::string("vantage_cli_") + std::to_string(::getpid()) + "_" +
+                       ::testing::UnitTest::GetInstance()->current_test_suite()->name() + "_" +
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = std::filesystem::temp_directory_path() / name;
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }
