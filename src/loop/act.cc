@@ -90,36 +90,47 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
 
 }  // namespace
 
-std::optional<servo::VisualMeasurement> GroupMeasurement(const LoopSetup& setup,
-                                                         const std::vector<int>& group,
-                                                         const CameraFrame& frame) {
+std::optional<servo::VisualMeasurement> GroupMeasurement(
+    const LoopSetup& setup, const std::vector<int>& group, const CameraFrame& frame,
+    const std::vector<TargetEstimate>& estimates, const Eigen::Isometry3d& X_WC) {
   if (!frame.captured) return std::nullopt;
   Vector2 sum = Vector2::Zero();
-  int seen = 0;
+  int points = 0;
   double depth = 0.0;
   std::optional<Eigen::Isometry3d> X_CG;
   int seen_id = 0;
+  const Eigen::Isometry3d X_CW = X_WC.inverse();
   for (int id : group) {
     std::optional<Eigen::Isometry3d> pose;
     for (const auto& [target_id, X] : frame.seen) {
       if (target_id == id) pose = X;
     }
-    if (!pose) continue;
-    const Eigen::Vector3d p_C = *pose * Eigen::Vector3d(0.0, 0.0, setup.aim_height.at(id));
-    if (p_C.z() <= 0.05) continue;
+    const double height = setup.aim_height.at(id);
+    Eigen::Vector3d p_C;
+    if (pose) {
+      p_C = *pose * Eigen::Vector3d(0.0, 0.0, height);
+      if (p_C.z() <= 0.05) continue;
+      if (!X_CG) {
+        X_CG = *pose;
+        seen_id = id;
+      }
+    } else {
+      // Out of the frame or hidden: the estimate keeps it in the aim, so that centring the
+      // members in view does not turn the others out of it for good.
+      const Pose2* estimate = EstimateOf(estimates, id);
+      if (estimate == nullptr) continue;
+      p_C = X_CW * Eigen::Vector3d(estimate->x, estimate->y, height);
+      if (p_C.z() <= 0.05) return std::nullopt;  // behind: turn toward the estimates (search)
+    }
     sum += Vector2(p_C.x() / p_C.z(), p_C.y() / p_C.z());
     depth += p_C.z();
-    if (!X_CG) {
-      X_CG = *pose;
-      seen_id = id;
-    }
-    ++seen;
+    ++points;
   }
-  if (seen == 0) return std::nullopt;
+  if (!X_CG) return std::nullopt;
   servo::VisualMeasurement m;
   m.target_id = seen_id;
-  m.center = sum / seen;
-  m.depth = depth / seen;
+  m.center = sum / points;
+  m.depth = depth / points;
   if (seen_id == group[0]) m.X_CG = X_CG;
   return m;
 }
@@ -167,7 +178,7 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     } else {
       in.mode = servo::ServoMode::kTrack;
       in.goal = TrackingGoal(setup, *job, estimates);
-      in.measurement = GroupMeasurement(setup, WatchList(*job), frames[i]);
+      in.measurement = GroupMeasurement(setup, WatchList(*job), frames[i], estimates, X_WC[i]);
     }
     const servo::ServoOutput step =
         servo::ServoStep(setup.servo, spec, setup.scenario.region, state.servo[i], in, setup.dt);

@@ -131,7 +131,8 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
   CameraFrame frame;
   frame.captured = true;
   frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}, {1, Facing(0.5, 0.5, 3.0)}};
-  const auto m = GroupMeasurement(setup, {1, 2}, frame);
+  const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  const auto m = GroupMeasurement(setup, {1, 2}, frame, {}, X_WC);
   ASSERT_TRUE(m.has_value());
   const Vector2 c1(0.5 / 3.0, (0.5 - h1) / 3.0), c2(-0.5 / 2.0, (0.5 - h2) / 2.0);
   EXPECT_NEAR((m->center - 0.5 * (c1 + c2)).norm(), 0.0, 1e-12);
@@ -142,16 +143,34 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
 
   // Only the second target seen: no pose for the servo's base (it is not the group's first).
   frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}};
-  const auto second = GroupMeasurement(setup, {1, 2}, frame);
+  const auto second = GroupMeasurement(setup, {1, 2}, frame, {}, X_WC);
   ASSERT_TRUE(second.has_value());
   EXPECT_EQ(second->target_id, 2);
   EXPECT_FALSE(second->X_CG.has_value());
+  EXPECT_NEAR((second->center - c2).norm(), 0.0, 1e-12);
+  // Target 1 not seen but estimated: its estimate is projected with X_WC and counts in the aim.
+  // The camera at the origin of W looking along z: a target estimated at (x, y) = (0.5, 3) on
+  // the floor plane of W is at p_C = (0.5, 3, h1) with X_WC the identity, so the points are
+  // compared in C directly.
+  TargetEstimate estimate;
+  estimate.id = 1;
+  estimate.pose = {0.5, 3.0, 0.0};
+  const auto both = GroupMeasurement(setup, {1, 2}, frame, {estimate}, X_WC);
+  ASSERT_TRUE(both.has_value());
+  const Vector2 e1(0.5 / h1, 3.0 / h1);
+  EXPECT_NEAR((both->center - 0.5 * (e1 + c2)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(both->depth, 0.5 * (h1 + 2.0), 1e-12);
+  EXPECT_EQ(both->target_id, 2);
+  // An estimate behind the camera: no measurement (the servo turns toward the estimates).
+  estimate.pose = {0.5, 3.0, 0.0};
+  const Eigen::Isometry3d X_WC_back(Eigen::Translation3d(0.0, 0.0, 2.0 * h1));
+  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame, {estimate}, X_WC_back).has_value());
   // Behind the camera, or a frame not captured: no measurement.
   frame.seen = {{1, Facing(0.0, 0.5, -1.0)}};
-  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame).has_value());
+  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame, {}, X_WC).has_value());
   frame.seen = {{1, Facing(0.5, 0.5, 3.0)}};
   frame.captured = false;
-  EXPECT_FALSE(GroupMeasurement(setup, {1}, frame).has_value());
+  EXPECT_FALSE(GroupMeasurement(setup, {1}, frame, {}, X_WC).has_value());
 }
 
 // Perception puts what it sees into the world with the camera pose it is given, while the

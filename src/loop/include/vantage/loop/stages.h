@@ -129,11 +129,13 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
               const std::vector<Eigen::Isometry3d>& X_WC);
 
 /// The image measurement of a robot's group: the mean normalised image point and depth of the
-/// group's targets that its camera sees, with the pose of the first seen one; none when it sees
-/// none of them.
-std::optional<servo::VisualMeasurement> GroupMeasurement(const LoopSetup& setup,
-                                                         const std::vector<int>& group,
-                                                         const CameraFrame& frame);
+/// group's aim points, measured in the image for the targets its camera sees and projected from
+/// their estimates (m, in W) with the camera pose X_WC for the others, with the pose of the first
+/// seen one; none when it sees none of them, or when a member not seen is behind the camera (the
+/// servo then turns toward the estimates).
+std::optional<servo::VisualMeasurement> GroupMeasurement(
+    const LoopSetup& setup, const std::vector<int>& group, const CameraFrame& frame,
+    const std::vector<TargetEstimate>& estimates, const Eigen::Isometry3d& X_WC);
 
 /// The robot commands the world executes for the servo commands.
 sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& command);
