@@ -1,5 +1,18 @@
 include(GoogleTest)
 
+# One precompiled header for every test: GoogleTest, GoogleMock and Eigen are most of each test
+# file's compile time. The tests reuse it, so they share its definitions (below) and flags.
+add_library(vantage_test_pch OBJECT pch.cc)
+target_link_libraries(vantage_test_pch PRIVATE GTest::gmock GTest::gtest vantage_options
+                                               Eigen3::Eigen)
+target_compile_definitions(vantage_test_pch PRIVATE
+  VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  VANTAGE_BINARY="$<TARGET_FILE:vantage>")
+target_precompile_headers(vantage_test_pch PRIVATE
+  <algorithm> <cmath> <filesystem> <fstream> <map> <sstream> <string> <vector>
+  <Eigen/Core> <Eigen/Geometry> <gmock/gmock.h> <gtest/gtest.h>)
+
 # Tests sit by module (tests/<module>/<unit>_test.cc), each labelled with its module
 # (`ctest -L vision`). They find the bundled data, the copied real data (tests/data/) and the
 # vantage binary through these definitions.
@@ -11,6 +24,7 @@ function(vantage_test module name)
   add_executable(${name} ${module}/${name}.cc)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gmock GTest::gtest_main vantage_options)
+  target_precompile_headers(${name} REUSE_FROM vantage_test_pch)
   target_compile_definitions(${name} PRIVATE
     VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VANTAGE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
