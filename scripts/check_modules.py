@@ -68,7 +68,7 @@ GROUPS = {"apps": "src/apps", "tests": "tests", "bench": "bench"}
 UNRESTRICTED = {"apps", "tests", "bench"}
 
 # CMake targets that belong to a group other than their name says, or to none.
-TARGET_OWNERS = {"vantage_cli": "apps", "vantage": "apps"}
+TARGET_OWNERS = {"vantage_cli": "apps", "vantage": "apps", "vantage_test_pch": "tests"}
 IGNORED_TARGETS = {"vantage_options"}  # the warning flags, a build-only interface target
 
 SOURCE_EXTENSIONS = (".h", ".hh", ".hpp", ".cc", ".cpp", ".cxx")
