@@ -4,6 +4,8 @@
 
 #include "vantage/io/calibration_io.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,9 +26,13 @@ using ::testing::HasSubstr;
 
 using vantage::test::InputErrorOf;
 
-// Writes `text` to a file in the test temp folder; returns its path.
+// Writes `text` to a file in the test temp folder; returns its path. The name holds the process
+// and the test, so that tests run in parallel (ctest -j) never read each other's half-written
+// files.
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "vantage_calibration_test_" + name;
+  const std::string path =
+      ::testing::TempDir() + "vantage_calibration_test_" + std::to_string(::getpid()) + "_" +
+      ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
