@@ -1,5 +1,7 @@
 // The act stage: servo inputs from the estimates and each camera's own view, robot commands.
 
+#include <cmath>
+
 #include "vantage/core/error.h"
 #include "vantage/loop/stages.h"
 #include "vantage/model/body_frames.h"
@@ -71,67 +73,127 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
   servo::ServoGoal goal;
   goal.camera_goal = job.goal;
   goal.meet = job.meet;
-  const std::vector<int> watch = WatchList(job);
-  Vector2 centroid = Vector2::Zero();
-  int n = 0;
-  for (int id : watch) {
-    for (const TargetEstimate& e : estimates) {
-      if (e.id != id) continue;
-      if (!job.target_ids.empty())
-        goal.targets.push_back(servo::GoalTarget{id, e.pose, e.velocity});
-      centroid += e.pose.position();
+  for (int id : WatchList(job)) {
+    const TargetEstimate* e = nullptr;
+    for (const TargetEstimate& candidate : estimates) {
+      if (candidate.id == id) e = &candidate;
+    }
+    if (e != nullptr && !job.target_ids.empty())
+      goal.targets.push_back(servo::GoalTarget{id, e->pose, e->velocity});
+  }
+  // The group's own members decide the aim; targets watched during a handover only when none of
+  // the group is estimated (in the image they join the aim where they fit, GroupMeasurement).
+  const auto centroid_of = [&](const std::vector<int>& ids, int& n) {
+    Vector2 sum = Vector2::Zero();
+    for (int id : ids) {
+      const Pose2* e = EstimateOf(estimates, id);
+      if (e == nullptr) continue;
+      sum += e->position();
       ++n;
     }
-  }
-  goal.aim_W = n > 0 ? Vector2(centroid / n) : job.goal.position();
+    return n > 0 ? Vector2(sum / n) : Vector2(job.goal.position());
+  };
+  int n = 0;
+  Vector2 centroid = centroid_of(job.target_ids, n);
+  if (n == 0) centroid = centroid_of(job.watching, n);
+  goal.aim_W = centroid;
+  const std::vector<int> watch = WatchList(job);
   goal.aim_height = watch.empty() ? 1.0 : setup.aim_height.at(watch[0]);
   return goal;
+}
+
+// A target's aim point in the camera frame C: measured when the camera sees it, else projected
+// from its estimate with the camera pose.
+struct AimPoint {
+  Eigen::Vector3d p_C;                    // m, in C
+  std::optional<Eigen::Isometry3d> X_CG;  // the measured pose, when seen
+};
+
+// Where `id`'s aim point is in C: none when it is neither seen nor estimated, or seen behind
+// the camera. `behind` is set when only its estimate is known and that lies behind the camera.
+std::optional<AimPoint> AimPointOf(const LoopSetup& setup, int id, const CameraFrame& frame,
+                                   const std::vector<TargetEstimate>& estimates,
+                                   const Eigen::Isometry3d& X_CW, bool& behind) {
+  const double height = setup.aim_height.at(id);
+  for (const auto& [target_id, X] : frame.seen) {
+    if (target_id != id) continue;
+    AimPoint a{X * Eigen::Vector3d(0.0, 0.0, height), X};
+    if (a.p_C.z() <= 0.05) return std::nullopt;
+    return a;
+  }
+  const Pose2* estimate = EstimateOf(estimates, id);
+  if (estimate == nullptr) return std::nullopt;
+  AimPoint a{X_CW * Eigen::Vector3d(estimate->x, estimate->y, height), std::nullopt};
+  if (a.p_C.z() <= 0.05) {
+    behind = true;
+    return std::nullopt;
+  }
+  return a;
+}
+
+// Whether the camera can centre `points` (their mean on the axis) and keep each inside the
+// horizontal field of view, with a margin so that a tag at the edge stays whole.
+bool FitsTheView(const std::vector<AimPoint>& points, double fov) {
+  constexpr double kUsableFraction = 0.8;  // of the half-width: a 0.2 m tag at 2 m is 10% of it
+  const double half = kUsableFraction * std::tan(0.5 * fov);
+  double mean = 0.0;
+  for (const AimPoint& a : points) mean += a.p_C.x() / a.p_C.z();
+  mean /= static_cast<double>(points.size());
+  for (const AimPoint& a : points) {
+    if (std::abs(a.p_C.x() / a.p_C.z() - mean) > half) return false;
+  }
+  return true;
 }
 
 }  // namespace
 
 std::optional<servo::VisualMeasurement> GroupMeasurement(
-    const LoopSetup& setup, const std::vector<int>& group, const CameraFrame& frame,
-    const std::vector<TargetEstimate>& estimates, const Eigen::Isometry3d& X_WC) {
+    const LoopSetup& setup, const std::vector<int>& group, const std::vector<int>& watching,
+    const CameraFrame& frame, const std::vector<TargetEstimate>& estimates,
+    const Eigen::Isometry3d& X_WC) {
   if (!frame.captured) return std::nullopt;
-  Vector2 sum = Vector2::Zero();
-  int points = 0;
-  double depth = 0.0;
-  std::optional<Eigen::Isometry3d> X_CG;
-  int seen_id = 0;
   const Eigen::Isometry3d X_CW = X_WC.inverse();
+  std::vector<AimPoint> points;
+  std::vector<int> ids;
+  bool behind = false;
   for (int id : group) {
-    std::optional<Eigen::Isometry3d> pose;
-    for (const auto& [target_id, X] : frame.seen) {
-      if (target_id == id) pose = X;
+    // Members out of the frame or hidden count through their estimates, so that centring the
+    // members in view does not turn the others out of it for good.
+    const std::optional<AimPoint> a = AimPointOf(setup, id, frame, estimates, X_CW, behind);
+    if (behind) return std::nullopt;  // turn toward the estimates (search)
+    if (a) {
+      points.push_back(*a);
+      ids.push_back(id);
     }
-    const double height = setup.aim_height.at(id);
-    Eigen::Vector3d p_C;
-    if (pose) {
-      p_C = *pose * Eigen::Vector3d(0.0, 0.0, height);
-      if (p_C.z() <= 0.05) continue;
-      if (!X_CG) {
-        X_CG = *pose;
-        seen_id = id;
-      }
-    } else {
-      // Out of the frame or hidden: the estimate keeps it in the aim, so that centring the
-      // members in view does not turn the others out of it for good.
-      const Pose2* estimate = EstimateOf(estimates, id);
-      if (estimate == nullptr) continue;
-      p_C = X_CW * Eigen::Vector3d(estimate->x, estimate->y, height);
-      if (p_C.z() <= 0.05) return std::nullopt;  // behind: turn toward the estimates (search)
-    }
-    sum += Vector2(p_C.x() / p_C.z(), p_C.y() / p_C.z());
-    depth += p_C.z();
-    ++points;
   }
-  if (!X_CG) return std::nullopt;
+  for (int id : watching) {
+    // A target handed over is kept in view only where that keeps the group in view.
+    bool ignored = false;
+    const std::optional<AimPoint> a = AimPointOf(setup, id, frame, estimates, X_CW, ignored);
+    if (!a) continue;
+    points.push_back(*a);
+    if (!FitsTheView(points, setup.fov)) {
+      points.pop_back();
+      continue;
+    }
+    ids.push_back(id);
+  }
+  size_t first_seen = points.size();
+  for (size_t k = 0; k < points.size() && first_seen == points.size(); ++k) {
+    if (points[k].X_CG) first_seen = k;
+  }
+  if (first_seen == points.size()) return std::nullopt;
   servo::VisualMeasurement m;
-  m.target_id = seen_id;
-  m.center = sum / points;
-  m.depth = depth / points;
-  if (seen_id == group[0]) m.X_CG = X_CG;
+  m.target_id = ids[first_seen];
+  Vector2 sum = Vector2::Zero();
+  double depth = 0.0;
+  for (const AimPoint& a : points) {
+    sum += Vector2(a.p_C.x() / a.p_C.z(), a.p_C.y() / a.p_C.z());
+    depth += a.p_C.z();
+  }
+  m.center = sum / static_cast<double>(points.size());
+  m.depth = depth / static_cast<double>(points.size());
+  if (!group.empty() && m.target_id == group[0]) m.X_CG = points[first_seen].X_CG;
   return m;
 }
 
@@ -178,7 +240,8 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
     } else {
       in.mode = servo::ServoMode::kTrack;
       in.goal = TrackingGoal(setup, *job, estimates);
-      in.measurement = GroupMeasurement(setup, WatchList(*job), frames[i], estimates, X_WC[i]);
+      in.measurement =
+          GroupMeasurement(setup, job->target_ids, job->watching, frames[i], estimates, X_WC[i]);
     }
     const servo::ServoOutput step =
         servo::ServoStep(setup.servo, spec, setup.scenario.region, state.servo[i], in, setup.dt);

@@ -132,7 +132,7 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
   frame.captured = true;
   frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}, {1, Facing(0.5, 0.5, 3.0)}};
   const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
-  const auto m = GroupMeasurement(setup, {1, 2}, frame, {}, X_WC);
+  const auto m = GroupMeasurement(setup, {1, 2}, {}, frame, {}, X_WC);
   ASSERT_TRUE(m.has_value());
   const Vector2 c1(0.5 / 3.0, (0.5 - h1) / 3.0), c2(-0.5 / 2.0, (0.5 - h2) / 2.0);
   EXPECT_NEAR((m->center - 0.5 * (c1 + c2)).norm(), 0.0, 1e-12);
@@ -143,7 +143,7 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
 
   // Only the second target seen: no pose for the servo's base (it is not the group's first).
   frame.seen = {{2, Facing(-0.5, 0.5, 2.0)}};
-  const auto second = GroupMeasurement(setup, {1, 2}, frame, {}, X_WC);
+  const auto second = GroupMeasurement(setup, {1, 2}, {}, frame, {}, X_WC);
   ASSERT_TRUE(second.has_value());
   EXPECT_EQ(second->target_id, 2);
   EXPECT_FALSE(second->X_CG.has_value());
@@ -155,7 +155,7 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
   TargetEstimate estimate;
   estimate.id = 1;
   estimate.pose = {0.5, 3.0, 0.0};
-  const auto both = GroupMeasurement(setup, {1, 2}, frame, {estimate}, X_WC);
+  const auto both = GroupMeasurement(setup, {1, 2}, {}, frame, {estimate}, X_WC);
   ASSERT_TRUE(both.has_value());
   const Vector2 e1(0.5 / h1, 3.0 / h1);
   EXPECT_NEAR((both->center - 0.5 * (e1 + c2)).norm(), 0.0, 1e-12);
@@ -164,13 +164,53 @@ TEST(StagesTest, GroupMeasurementAveragesTheSeenTargetsAimPoints) {
   // An estimate behind the camera: no measurement (the servo turns toward the estimates).
   estimate.pose = {0.5, 3.0, 0.0};
   const Eigen::Isometry3d X_WC_back(Eigen::Translation3d(0.0, 0.0, 2.0 * h1));
-  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame, {estimate}, X_WC_back).has_value());
+  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, {}, frame, {estimate}, X_WC_back).has_value());
   // Behind the camera, or a frame not captured: no measurement.
   frame.seen = {{1, Facing(0.0, 0.5, -1.0)}};
-  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, frame, {}, X_WC).has_value());
+  EXPECT_FALSE(GroupMeasurement(setup, {1, 2}, {}, frame, {}, X_WC).has_value());
   frame.seen = {{1, Facing(0.5, 0.5, 3.0)}};
   frame.captured = false;
-  EXPECT_FALSE(GroupMeasurement(setup, {1}, frame, {}, X_WC).has_value());
+  EXPECT_FALSE(GroupMeasurement(setup, {1}, {}, frame, {}, X_WC).has_value());
+}
+
+// The old camera of a handover keeps the target handed over in its aim only while that keeps
+// its own group in view: here the watched target is 45 degrees off the group's, beyond the
+// hallway camera's field of view of about 56 degrees once both are centred at their mean.
+TEST(StagesTest, GroupMeasurementKeepsAWatchedTargetOnlyWhereTheGroupStaysInView) {
+  const LoopSetup setup = Hallway(false);
+  ASSERT_NEAR(setup.fov, 2.0 * std::atan(320.0 / 600.0), 0.01);
+  const double h2 = setup.aim_height.at(2);
+  CameraFrame frame;
+  frame.captured = true;
+  frame.seen = {{2, Facing(0.0, 0.5, 2.0)}};  // the group, on the optical axis
+  const Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  const Vector2 c2(0.0, (0.5 - h2) / 2.0);
+  // Target 1 watched, estimated 45 degrees off the axis: left out. With X_WC the identity an
+  // estimate at (x, y) on the floor plane of W is at p_C = (x, y, h1).
+  const double h1 = setup.aim_height.at(1);
+  TargetEstimate far;
+  far.id = 1;
+  far.pose = {h1, 0.0, 0.0};  // x / z = 1
+  const auto alone = GroupMeasurement(setup, {2}, {1}, frame, {far}, X_WC);
+  ASSERT_TRUE(alone.has_value());
+  EXPECT_NEAR((alone->center - c2).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(alone->depth, 2.0, 1e-12);
+  // Seen 0.3 m to the side of the group at 3 m: it fits and joins the aim.
+  frame.seen = {{2, Facing(0.0, 0.5, 2.0)}, {1, Facing(0.3, 0.5, 3.0)}};
+  const auto both = GroupMeasurement(setup, {2}, {1}, frame, {}, X_WC);
+  ASSERT_TRUE(both.has_value());
+  const Vector2 c1(0.3 / 3.0, (0.5 - h1) / 3.0);
+  EXPECT_NEAR((both->center - 0.5 * (c1 + c2)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(both->target_id, 2);
+  ASSERT_TRUE(both->X_CG.has_value());  // the group's first target is seen
+  // Only the watched target seen, the group not estimated: the aim is the watched target's, with
+  // no pose for the base (it is not the group's).
+  frame.seen = {{1, Facing(0.3, 0.5, 3.0)}};
+  const auto watched = GroupMeasurement(setup, {2}, {1}, frame, {}, X_WC);
+  ASSERT_TRUE(watched.has_value());
+  EXPECT_EQ(watched->target_id, 1);
+  EXPECT_FALSE(watched->X_CG.has_value());
+  EXPECT_NEAR((watched->center - c1).norm(), 0.0, 1e-12);
 }
 
 // Perception puts what it sees into the world with the camera pose it is given, while the

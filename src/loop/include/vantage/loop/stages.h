@@ -132,10 +132,13 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
 /// group's aim points, measured in the image for the targets its camera sees and projected from
 /// their estimates (m, in W) with the camera pose X_WC for the others, with the pose of the first
 /// seen one; none when it sees none of them, or when a member not seen is behind the camera (the
-/// servo then turns toward the estimates).
+/// servo then turns toward the estimates). The targets it keeps `watching` during a handover join
+/// the aim, in order, only while every aim point stays within 0.8 of the half field of view
+/// (LoopSetup::fov) of their mean: the old camera of a handover keeps its new group in view first.
 std::optional<servo::VisualMeasurement> GroupMeasurement(
-    const LoopSetup& setup, const std::vector<int>& group, const CameraFrame& frame,
-    const std::vector<TargetEstimate>& estimates, const Eigen::Isometry3d& X_WC);
+    const LoopSetup& setup, const std::vector<int>& group, const std::vector<int>& watching,
+    const CameraFrame& frame, const std::vector<TargetEstimate>& estimates,
+    const Eigen::Isometry3d& X_WC);
 
 /// The robot commands the world executes for the servo commands.
 sim::RobotCommand ToRobotCommand(int robot_id, const servo::ServoCommand& command);
