@@ -191,10 +191,31 @@ ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const Group
   return meet.lost < pursue.lost - 1e-9 ? meet : pursue;
 }
 
+double ArrivalTime(const TargetGroup& group, const std::vector<RobotState>& robots,
+                   const SchedulerConfig& config, size_t rank) {
+  std::vector<double> times;
+  for (const RobotState& r : robots) {
+    times.push_back((r.pose.position() - group.placement.p_WC).norm() / r.max_speed);
+  }
+  if (rank >= times.size()) return config.max_prediction;
+  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(rank), times.end());
+  return std::min(times[rank], config.max_prediction);
+}
+
+bool LastsUntil(const TargetGroup& group, const std::vector<TargetEstimate>& targets, double t,
+                double floor, const Region& region, const SchedulerConfig& config) {
+  PlacementOptions options = config.placement;
+  options.value_floor = floor;
+  const Placement later = OptimalPlacement(PredictedPoses(group.members, targets, t, region),
+                                           config.evaluation, region, options);
+  return later.unique && later.value >= floor;
+}
+
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
-                                    const std::vector<TargetEstimate>& targets, int robots,
-                                    const Region& region, const SchedulerConfig& config,
-                                    const SchedulerMemory& memory) {
+                                    const std::vector<TargetEstimate>& targets,
+                                    const std::vector<RobotState>& available, const Region& region,
+                                    const SchedulerConfig& config, const SchedulerMemory& memory) {
+  const int robots = static_cast<int>(available.size());
   if (memory.groups.empty() || config.hold_time <= 0.0) return groups;
   std::vector<std::vector<int>> now;
   for (const TargetGroup& g : groups) now.push_back(IdsOf(g.members, targets));
@@ -225,7 +246,14 @@ std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
     }
     g.placement =
         OptimalPlacement(PosesOf(g.members, targets), config.evaluation, region, config.placement);
-    if (g.placement.value < config.threshold - config.hold_margin) return groups;
+    const double floor = config.threshold - config.hold_margin;
+    if (g.placement.value < floor) return groups;
+    // A group that will have come apart by the time a second camera could get there is not
+    // held: the split must start now for that camera to arrive in time.
+    if (g.members.size() > 1 && config.max_prediction > 0.0 &&
+        !LastsUntil(g, targets, ArrivalTime(g, available, config, 1), floor, region, config)) {
+      return groups;
+    }
     kept.push_back(std::move(g));
   }
   return kept;
@@ -277,18 +305,26 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
   return groups;
 }
 
-double ServeBenefit(const TargetGroup& group, double good_view_time,
+double ServeBenefit(const TargetGroup& group, const ViewPlan& plan,
                     const std::vector<TargetEstimate>& targets, const Region& region,
                     const SchedulerConfig& config, const SchedulerMemory& memory) {
-  const bool in_reach = good_view_time <= config.max_unserved;
-  return std::max(GroupValue(group, targets, region, config, memory, in_reach), 0.0) *
+  const bool in_reach = plan.first_good <= config.max_unserved;
+  const double ideal = plan.view + plan.lost;  // the view of a camera at the moving optimum (s)
+  const double share = ideal > 0.0 ? std::min(plan.view / ideal, 1.0) : 0.0;
+  return std::max(GroupValue(group, targets, region, config, memory, in_reach), 0.0) * share *
          config.max_unserved / config.period;
 }
 
 double MeetLead(const RobotState& robot, const TargetGroup& group,
                 const std::vector<TargetEstimate>& targets, const SchedulerConfig& config) {
-  return LeadFrom(robot.pose.position(), robot.max_speed, group.placement.p_WC,
-                  MeanVelocity(group, targets), config);
+  // A robot within sigma of an optimum that moves away from it already has most of the
+  // optimum's view and pursues it (the servo then carries the goal along with the group). Met
+  // ahead instead, it would wait at rest for the group at a point just ahead, or, at nearly equal
+  // speeds, at an intercept far off, and fall behind once the group gets there.
+  const Vector2 velocity = MeanVelocity(group, targets);
+  const Vector2 d = group.placement.p_WC - robot.pose.position();
+  if (d.dot(velocity) > 0.0 && d.norm() <= config.evaluation.sigma) return 0.0;
+  return LeadFrom(robot.pose.position(), robot.max_speed, group.placement.p_WC, velocity, config);
 }
 
 double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,

@@ -17,12 +17,23 @@ std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
                                   const std::vector<TargetEstimate>& targets, double t,
                                   const Region& region);
 
+// How long (s) the `rank`-th nearest of `robots` (0: the nearest) needs to drive straight to the
+// group's optimum, at most max_prediction (also when there are not that many robots).
+double ArrivalTime(const TargetGroup& group, const std::vector<RobotState>& robots,
+                   const SchedulerConfig& config, size_t rank);
+
+// Whether one camera still sees the group's members (predicted `t` seconds ahead) with a single
+// best position worth at least `floor`.
+bool LastsUntil(const TargetGroup& group, const std::vector<TargetEstimate>& targets, double t,
+                double floor, const Region& region, const SchedulerConfig& config);
+
 // The groups to use: the last decision's groups on the current estimates while they are held
-// (SchedulerConfig::hold_time) and still good enough, else `groups`.
+// (SchedulerConfig::hold_time) and still good enough (threshold - hold_margin), now and
+// predicted to when a second of `robots` could get to a group's optimum, else `groups`.
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
-                                    const std::vector<TargetEstimate>& targets, int robots,
-                                    const Region& region, const SchedulerConfig& config,
-                                    const SchedulerMemory& memory);
+                                    const std::vector<TargetEstimate>& targets,
+                                    const std::vector<RobotState>& robots, const Region& region,
+                                    const SchedulerConfig& config, const SchedulerMemory& memory);
 
 // With more groups than `robots`: merges groups while one camera sees a merged group better (in
 // summed, weighted E) than either group's camera sees its own. The assignment leaves out what
@@ -31,15 +42,6 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
                                    const std::vector<TargetEstimate>& targets, int robots,
                                    const Region& region, const SchedulerConfig& config,
                                    const SchedulerMemory& memory);
-
-// What `robot` serving `group` is worth over max_unserved, in periods of full view: the
-// members' E from the group's optimum, each weighted (the targets served keep their cameras; a
-// target left out for max_unserved outweighs the rest when the robot can get it a good view
-// within max_unserved). With more groups than robots the assignment subtracts it from the
-// cost, so the robots serve what is worth most for their travel.
-double ServeBenefit(const TargetGroup& group, double good_view_time,
-                    const std::vector<TargetEstimate>& targets, const Region& region,
-                    const SchedulerConfig& config, const SchedulerMemory& memory);
 
 // What `robot` serving `group` would see over SchedulerConfig::plan_horizon, simulated in
 // steps of 0.25 s with the group moving at its estimated velocities (for at most max_prediction)
@@ -62,6 +64,17 @@ struct GroupForecast {
   std::vector<std::vector<Pose2>> poses;  // steps + 1 entries
   std::vector<double> ideal;              // E at the moving optimum, steps + 1 entries
 };
+
+// What a robot serving `group` under `plan` is worth over max_unserved, in periods of full view:
+// the members' E from the group's optimum, each weighted (the targets served keep their cameras;
+// a target left out for max_unserved outweighs the rest when the robot gets it a good view within
+// max_unserved), times the share of the optimum's view the robot gets over its plan (a group
+// the robot cannot keep up with is worth little to it). With more groups than robots the
+// assignment subtracts it from the cost, so the robots serve what is worth most for their travel.
+double ServeBenefit(const TargetGroup& group, const ViewPlan& plan,
+                    const std::vector<TargetEstimate>& targets, const Region& region,
+                    const SchedulerConfig& config, const SchedulerMemory& memory);
+
 GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimate>& targets,
                        const Region& region, const SchedulerConfig& config);
 
@@ -70,7 +83,7 @@ ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const Group
 
 // How far ahead (s) a robot meeting `group` aims: the intercept of the group's optimum moving
 // with the group's mean velocity, or the straight drive to it when it cannot catch up, at most
-// max_prediction.
+// max_prediction; 0 (pursue) when the robot is within sigma of an optimum moving away from it.
 double MeetLead(const RobotState& robot, const TargetGroup& group,
                 const std::vector<TargetEstimate>& targets, const SchedulerConfig& config);
 

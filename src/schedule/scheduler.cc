@@ -302,24 +302,15 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
                                          const std::vector<RobotState>& robots,
                                          const Region& region, const SchedulerConfig& config) {
   std::vector<TargetGroup> out;
-  PlacementOptions floor_options = config.placement;
-  floor_options.value_floor = config.threshold;
   for (const TargetGroup& g : groups) {
-    if (g.members.size() < 2) {
+    const double arrival = balanced::ArrivalTime(g, robots, config, 0);
+    if (g.members.size() < 2 ||
+        balanced::LastsUntil(g, targets, arrival, config.threshold, region, config)) {
       out.push_back(g);
       continue;
-    }
-    double arrival = config.max_prediction;
-    for (const RobotState& r : robots) {
-      arrival = std::min(arrival, (r.pose.position() - g.placement.p_WC).norm() / r.max_speed);
     }
     const std::vector<Pose2> predicted =
         balanced::PredictedPoses(g.members, targets, arrival, region);
-    const Placement later = OptimalPlacement(predicted, config.evaluation, region, floor_options);
-    if (later.unique && later.value >= config.threshold) {
-      out.push_back(g);
-      continue;
-    }
     for (const TargetGroup& sub :
          GroupTargets(predicted, config.evaluation, region, config.threshold, config.placement,
                       GroupingMethod::kAuto, config.exact_partition_limit)) {
@@ -364,10 +355,9 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
           balanced::PlanView(available[r], groups[g], forecast, region, config);
       meets[static_cast<size_t>(g) * n_robots + r] = plan.meet;
       // With more groups than robots, which groups are served matters as much as by whom.
-      const double benefit =
-          n_groups > n_robots
-              ? balanced::ServeBenefit(groups[g], plan.first_good, targets, region, config, memory)
-              : 0.0;
+      const double benefit = n_groups > n_robots ? balanced::ServeBenefit(groups[g], plan, targets,
+                                                                          region, config, memory)
+                                                 : 0.0;
       const double c = balanced::InterceptCost(available[r], groups[g], plan, targets, region,
                                                available[r].id == incumbent, config) -
                        benefit;
@@ -540,7 +530,7 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
       groups = SplitForArrival(groups, targets, available, region, config);
     }
     const int team = static_cast<int>(available.size());
-    groups = balanced::HoldGroups(groups, targets, team, region, config, memory);
+    groups = balanced::HoldGroups(groups, targets, available, region, config, memory);
     groups = balanced::FitToTeam(groups, targets, team, region, config, memory);
   }
   std::vector<std::vector<int>> group_ids;

@@ -560,6 +560,54 @@ TEST(ScheduleTest, BalancedHoldsTheGroupsWhileTheyAreStillGood) {
   together.since_change = 0.0;
   const Decision split = Schedule(robots, apart, region, config, together).decision;
   EXPECT_EQ(split.camera_count, 2);
+  // Nor is a group that is good now but will have come apart before a second camera gets there:
+  // walking +x at 0.6 and 0.2 m/s, the targets are 2.5 m apart along the view when a second
+  // robot, 4 m off, arrives (6.4 s).
+  const std::vector<TargetEstimate> parting = {Walker(1, 0.0, 0.0, 0.0, 0.6),
+                                               Walker(2, 0.3, 0.3, 0.0, 0.2)};
+  const std::vector<RobotState> far = {Robot(1, 2.0, 4.0), Robot(2, 4.0, 4.0)};
+  ASSERT_EQ(Schedule(far, parting, region, config).decision.camera_count, 2);
+  const Decision parted = Schedule(far, parting, region, config, together).decision;
+  EXPECT_EQ(parted.camera_count, 2);
+  // With the second camera close the split can wait.
+  const std::vector<RobotState> near = {Robot(1, 2.0, 4.0), Robot(2, 2.0, 0.6)};
+  EXPECT_EQ(Schedule(near, parting, region, config, together).decision.camera_count, 1);
+}
+
+// One robot for two targets: the one it serves crosses in front of it at twice its speed (it
+// would see it for a moment), the other stands 1.4 m from where the robot sees it well. The robot
+// takes the one standing: what a group is worth to a robot is what the robot would see of it,
+// not what a camera at its optimum would.
+TEST(ScheduleTest, BalancedServesWhatTheRobotCanSeeWhenGroupsOutnumberRobots) {
+  const std::vector<TargetEstimate> targets = {Walker(1, -3.0, 2.0, 0.0, 1.2),
+                                               Walker(2, 3.0, -1.0, M_PI, 0.0)};
+  const std::vector<RobotState> robots = {Robot(1, 0.0, 0.0)};
+  const Region region = MakeBoxRegion(-20, -10, 20, 10);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  config.period = 0.5;
+  SchedulerMemory memory;
+  memory.groups = {{1}, {2}};
+  memory.since_change = config.hold_time;
+  memory.observer_of_target = {{1, 1}};
+  const Decision d = Schedule(robots, targets, region, config, memory).decision;
+  ASSERT_EQ(d.assignments.size(), 1u);
+  EXPECT_THAT(d.assignments[0].target_ids, ElementsAre(2));
+}
+
+// A robot close behind a group that walks away from it at nearly its own speed pursues the
+// group's optimum: the intercept of a point fleeing at 0.58 m/s from a robot at 0.6 m/s lies
+// beyond the 8 s look-ahead, and a robot sent 8 s ahead would wait there at rest.
+TEST(ScheduleTest, BalancedPursuesAGroupThatWalksAway) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, 0.0, 0.58)};  // walks +x
+  const std::vector<RobotState> robots = {Robot(1, 1.7, 0.2)};  // 0.36 m behind its optimum
+  const Region region = MakeBoxRegion(-10, -10, 30, 10);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  const Assignment chase = Schedule(robots, targets, region, config).decision.assignments.at(0);
+  EXPECT_FALSE(chase.meet);
+  EXPECT_NEAR(chase.goal.x, 2.0, 0.03);
+  EXPECT_NEAR(chase.goal.y, 0.0, 0.03);
 }
 
 // Random scenes of a few targets in loose clusters: the greedy heuristic finds as few cameras as
