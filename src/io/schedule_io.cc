@@ -462,9 +462,10 @@ SchedulerMemory ReadMemory(const Json* value) {
   if (!value) return memory;
   const Fields f(*value, "memory",
                  {"groups", "handovers", "last_count_change", "observer_of_target", "since_change",
-                  "since_count_change", "unserved"});
+                  "since_count_change", "since_handoff", "unserved"});
   ReadById(f, "observer_of_target", memory.observer_of_target, AsInteger);
   ReadById(f, "unserved", memory.unserved, ReadNonNegative);
+  ReadById(f, "since_handoff", memory.since_handoff, ReadNonNegative);
   ReadById(f, "handovers", memory.handovers, [](const Json& v, const std::string& path) {
     const Fields h(v, path, {"elapsed", "from_robot"});
     return Handover{h.Integer("from_robot"), ReadNonNegative(h.Get("elapsed"), h.Path("elapsed"))};
@@ -571,6 +572,9 @@ OrderedJson MemoryJson(const SchedulerMemory& memory) {
   }
   OrderedJson unserved = OrderedJson::object();
   for (const auto& [target, time] : memory.unserved) unserved[std::to_string(target)] = time;
+  OrderedJson since_handoff = OrderedJson::object();
+  for (const auto& [target, time] : memory.since_handoff)
+    since_handoff[std::to_string(target)] = time;
   OrderedJson handovers = OrderedJson::object();
   for (const auto& [target, h] : memory.handovers) {
     handovers[std::to_string(target)] = {{"from_robot", h.from_robot}, {"elapsed", h.elapsed}};
@@ -584,6 +588,7 @@ OrderedJson MemoryJson(const SchedulerMemory& memory) {
   if (memory.last_count_change != 0) out["last_count_change"] = memory.last_count_change;
   if (!handovers.empty()) out["handovers"] = handovers;
   if (!unserved.empty()) out["unserved"] = unserved;
+  if (!since_handoff.empty()) out["since_handoff"] = since_handoff;
   return out;
 }
 

@@ -220,24 +220,40 @@ std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
   std::vector<std::vector<int>> now;
   for (const TargetGroup& g : groups) now.push_back(IdsOf(g.members, targets));
   std::sort(now.begin(), now.end());
-  if (now == memory.groups) return groups;
-  // Held only over the same targets, and not when the new groups fit the team and the old did
-  // not.
+  // A target that is dropped or found does not undo the other groups: the last groups are held
+  // over the targets still here, and the new targets are grouped among themselves as `groups`
+  // groups them.
   std::set<int> ids_now, ids_before;
   for (const TargetEstimate& t : targets) ids_now.insert(t.id);
   for (const auto& g : memory.groups) ids_before.insert(g.begin(), g.end());
-  const bool fits_now = static_cast<int>(groups.size()) <= robots;
-  if (ids_now != ids_before || (fits_now && static_cast<int>(memory.groups.size()) > robots)) {
-    return groups;
+  std::vector<std::vector<int>> before;
+  for (const std::vector<int>& g : memory.groups) {
+    std::vector<int> here;
+    for (int id : g) {
+      if (ids_now.count(id) > 0) here.push_back(id);
+    }
+    if (!here.empty()) before.push_back(std::move(here));
   }
-  const int change = static_cast<int>(groups.size()) - static_cast<int>(memory.groups.size());
+  for (const std::vector<int>& g : now) {
+    std::vector<int> fresh;
+    for (int id : g) {
+      if (ids_before.count(id) == 0) fresh.push_back(id);
+    }
+    if (!fresh.empty()) before.push_back(std::move(fresh));
+  }
+  std::sort(before.begin(), before.end());
+  if (now == before) return groups;
+  // Not held when the new groups fit the team and the old did not.
+  const bool fits_now = static_cast<int>(groups.size()) <= robots;
+  if (fits_now && static_cast<int>(before.size()) > robots) return groups;
+  const int change = static_cast<int>(groups.size()) - static_cast<int>(before.size());
   const bool reversal = change != 0 && memory.last_count_change != 0 &&
                         (change > 0 ? 1 : -1) != memory.last_count_change;
   const bool held = memory.since_change < config.hold_time - 1e-9 ||
                     (reversal && memory.since_count_change < 2.0 * config.hold_time - 1e-9);
   if (!held) return groups;
   std::vector<TargetGroup> kept;
-  for (const std::vector<int>& ids : memory.groups) {
+  for (const std::vector<int>& ids : before) {
     TargetGroup g;
     for (size_t k = 0; k < targets.size(); ++k) {
       if (std::binary_search(ids.begin(), ids.end(), targets[k].id)) {
@@ -325,6 +341,15 @@ double MeetLead(const RobotState& robot, const TargetGroup& group,
   const Vector2 d = group.placement.p_WC - robot.pose.position();
   if (d.dot(velocity) > 0.0 && d.norm() <= config.evaluation.sigma) return 0.0;
   return LeadFrom(robot.pose.position(), robot.max_speed, group.placement.p_WC, velocity, config);
+}
+
+bool RecentlyHandedOver(const std::vector<int>& ids, const SchedulerMemory& memory,
+                        const SchedulerConfig& config) {
+  for (int id : ids) {
+    const auto it = memory.since_handoff.find(id);
+    if (it != memory.since_handoff.end() && it->second < config.hold_time - 1e-9) return true;
+  }
+  return false;
 }
 
 double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,

@@ -29,7 +29,9 @@ bool LastsUntil(const TargetGroup& group, const std::vector<TargetEstimate>& tar
 
 // The groups to use: the last decision's groups on the current estimates while they are held
 // (SchedulerConfig::hold_time) and still good enough (threshold - hold_margin), now and
-// predicted to when a second of `robots` could get to a group's optimum, else `groups`.
+// predicted to when a second of `robots` could get to a group's optimum, else `groups`. Targets
+// dropped since leave their groups; targets found since are grouped among themselves as in
+// `groups`.
 std::vector<TargetGroup> HoldGroups(const std::vector<TargetGroup>& groups,
                                     const std::vector<TargetEstimate>& targets,
                                     const std::vector<RobotState>& robots, const Region& region,
@@ -86,6 +88,10 @@ ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const Group
 // max_prediction; 0 (pursue) when the robot is within sigma of an optimum moving away from it.
 double MeetLead(const RobotState& robot, const TargetGroup& group,
                 const std::vector<TargetEstimate>& targets, const SchedulerConfig& config);
+
+// Whether any of the targets (ids) changed cameras less than hold_time ago.
+bool RecentlyHandedOver(const std::vector<int>& ids, const SchedulerMemory& memory,
+                        const SchedulerConfig& config);
 
 // The cost of `robot` taking `group`, in periods of lost full view (see Schedule).
 double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,

@@ -350,9 +350,20 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
+    std::vector<balanced::ViewPlan> plans;
+    for (int r = 0; r < n_robots; ++r)
+      plans.push_back(balanced::PlanView(available[r], groups[g], forecast, region, config));
+    // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
+    // a good view: the others pay that much more.
+    double held = 0.0;
     for (int r = 0; r < n_robots; ++r) {
-      const balanced::ViewPlan plan =
-          balanced::PlanView(available[r], groups[g], forecast, region, config);
+      if (available[r].id == incumbent && std::isfinite(plans[r].first_good) &&
+          balanced::RecentlyHandedOver(group_ids[g], memory, config)) {
+        held = config.hold_time / config.period;
+      }
+    }
+    for (int r = 0; r < n_robots; ++r) {
+      const balanced::ViewPlan& plan = plans[r];
       meets[static_cast<size_t>(g) * n_robots + r] = plan.meet;
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit = n_groups > n_robots ? balanced::ServeBenefit(groups[g], plan, targets,
@@ -360,7 +371,7 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                                                  : 0.0;
       const double c = balanced::InterceptCost(available[r], groups[g], plan, targets, region,
                                                available[r].id == incumbent, config) -
-                       benefit;
+                       benefit + (available[r].id == incumbent ? 0.0 : held);
       if (groups_are_rows) {
         cost[static_cast<size_t>(g) * cols + r] = c;
       } else {
@@ -566,8 +577,16 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
         MakeAssignment(robot, groups[g], group_ids[g], targets, region, config, meet_of_group[g]);
     for (int id : a.target_ids) {
       auto it = memory.observer_of_target.find(id);
-      if (it != memory.observer_of_target.end() && it->second != robot.id) a.handoff = true;
+      const bool handed = it != memory.observer_of_target.end() && it->second != robot.id;
+      if (handed) a.handoff = true;
       result.memory.observer_of_target[id] = robot.id;
+      const auto since = memory.since_handoff.find(id);
+      if (config.policy != Policy::kBalanced) continue;
+      if (handed) {
+        result.memory.since_handoff[id] = 0.0;
+      } else if (since != memory.since_handoff.end()) {
+        result.memory.since_handoff[id] = since->second + config.period;
+      }
     }
     const double trip_energy = TripEnergy(robot, a.goal.position());
     if (trip_energy >= robot.charge) {

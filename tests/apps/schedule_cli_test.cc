@@ -216,6 +216,13 @@ TEST_F(ScheduleCliTest, MemoryGivesHysteresisAndReportsHandoffs) {
   EXPECT_EQ(moved.at("camera_count"), 1);
   EXPECT_EQ(moved.at("memory").at("observer_of_target"), Json::parse(R"({"1": 2})"));
   EXPECT_EQ(moved.at("memory").at("handovers").at("1").at("from_robot"), 1);
+  EXPECT_EQ(moved.at("memory").at("since_handoff"), Json::parse(R"({"1": 0.0})"));
+  // Fed back, the handoff's age goes on.
+  battery["memory"] = moved.at("memory");
+  const Json next = Decide(Write(battery.dump()));
+  EXPECT_EQ(AssignmentOf(next, 2).at("targets"), Json::parse("[1]"));
+  EXPECT_DOUBLE_EQ(next.at("memory").at("since_handoff").at("1").get<double>(),
+                   battery.at("parameters").value("period", 1.0));
 }
 
 TEST_F(ScheduleCliTest, DefaultRegionAndNoTargets) {

@@ -235,7 +235,20 @@ TEST(ScheduleTest, HysteresisKeepsTheObserverWhenAnotherIsBarelyCloser) {
   // A large gain still hands off.
   const std::vector<RobotState> far = {Robot(1, 4.0, -4.0), Robot(2, 0.2, 2.0)};
   memory.observer_of_target[1] = 1;
-  EXPECT_EQ(Schedule(far, targets, region, config, memory).decision.assignments.at(0).robot_id, 2);
+  const ScheduleResult handed = Schedule(far, targets, region, config, memory);
+  EXPECT_EQ(handed.decision.assignments.at(0).robot_id, 2);
+  EXPECT_EQ(handed.memory.since_handoff.at(1), 0.0);
+  // But a handoff is not undone within hold_time while the new camera gets a good view in its
+  // plan: robot 2, handed the target a second ago and 3 m (5 s) from the goal, keeps it although
+  // robot 1 stands next to the goal.
+  const std::vector<RobotState> back = {Robot(1, 0.2, 2.0), Robot(2, 3.0, 2.0)};
+  memory.observer_of_target[1] = 2;
+  memory.since_handoff[1] = 1.0;
+  const ScheduleResult kept = Schedule(back, targets, region, config, memory);
+  EXPECT_EQ(kept.decision.assignments.at(0).robot_id, 2);
+  EXPECT_NEAR(kept.memory.since_handoff.at(1), 1.0 + config.period, 1e-12);
+  memory.since_handoff[1] = config.hold_time;
+  EXPECT_EQ(Schedule(back, targets, region, config, memory).decision.assignments.at(0).robot_id, 1);
 }
 
 TEST(ScheduleTest, BalancedSparesARobotLowOnCharge) {
@@ -546,6 +559,13 @@ TEST(ScheduleTest, BalancedHoldsTheGroupsWhileTheyAreStillGood) {
   EXPECT_THAT(JobOf(held.decision, 2)->target_ids, ElementsAre(2));
   EXPECT_EQ(held.memory.groups, memory.groups);
   EXPECT_NEAR(held.memory.since_change, config.period, 1e-12);  // unchanged: time runs on
+  // A target found meanwhile does not undo the split: it is grouped on its own.
+  const std::vector<TargetEstimate> with_third = {targets[0], targets[1],
+                                                  Walker(3, 4.0, -4.0, M_PI / 2, 0.0)};
+  const std::vector<RobotState> three = {robots[0], robots[1], Robot(3, 4.0, -2.0)};
+  const ScheduleResult found = Schedule(three, with_third, region, config, memory);
+  EXPECT_EQ(found.decision.camera_count, 3);
+  EXPECT_EQ(found.memory.groups, (std::vector<std::vector<int>>{{1}, {2}, {3}}));
   // Once hold_time has passed they are regrouped.
   memory.since_change = config.hold_time;
   const ScheduleResult regrouped = Schedule(robots, targets, region, config, memory);

@@ -113,7 +113,9 @@ struct SchedulerConfig {
   double plan_horizon = 8.0;
   /// balanced: the groups are kept for at least this long (s) after a change, and a change of the
   /// camera count against the last one's direction for twice this long, unless a kept group's E
-  /// falls below threshold - hold_margin. Larger: calmer teams, slower to regroup. >= 0.
+  /// falls below threshold - hold_margin; a group whose targets changed cameras less than this
+  /// long ago keeps its new camera while that camera's plan reaches a good view. Larger: calmer
+  /// teams, slower to regroup. >= 0.
   double hold_time = 5.0;
   /// balanced: how far below the threshold a kept group may fall before it is regrouped anyway,
   /// in [0, threshold].
@@ -161,6 +163,8 @@ struct SchedulerMemory {
   int last_count_change = 0;          ///< balanced: +1 or -1, the direction of that change; 0 none
   std::map<int, Handover> handovers;  ///< balanced: target id -> its handover in progress
   std::map<int, double> unserved;     ///< balanced: target id -> time left out so far (s)
+  /// balanced: target id -> time since its observer last changed (s); absent before any change
+  std::map<int, double> since_handoff;
 };
 
 /// Where a released robot waits, and whether its camera watches (balanced prepositioning).
