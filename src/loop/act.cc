@@ -66,14 +66,16 @@ const Standby* StandbyOf(const Decision& decision, int robot_id) {
 }
 
 // The goal of a robot tracking `job`: the scheduler's camera goal, the estimates of its group
-// and of the targets it keeps watching during a handover, and the aim point at their centroid
-// (the goal's position when none is estimated). A robot that only watches holds its goal.
+// and of the targets it keeps watching during a handover, and the aim point at the centroid of
+// its group's estimates (of the watched targets' when none of the group is estimated, the
+// goal's position when none is). A robot that only watches holds its goal.
 servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
                               const std::vector<TargetEstimate>& estimates) {
   servo::ServoGoal goal;
   goal.camera_goal = job.goal;
   goal.meet = job.meet;
-  for (int id : WatchList(job)) {
+  const std::vector<int> watch = WatchList(job);
+  for (int id : watch) {
     const TargetEstimate* e = nullptr;
     for (const TargetEstimate& candidate : estimates) {
       if (candidate.id == id) e = &candidate;
@@ -81,8 +83,7 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
     if (e != nullptr && !job.target_ids.empty())
       goal.targets.push_back(servo::GoalTarget{id, e->pose, e->velocity});
   }
-  // The group's own members decide the aim; targets watched during a handover only when none of
-  // the group is estimated (in the image they join the aim where they fit, GroupMeasurement).
+  // In the image the watched targets join the aim where they fit (GroupMeasurement).
   const auto centroid_of = [&](const std::vector<int>& ids, int& n) {
     Vector2 sum = Vector2::Zero();
     for (int id : ids) {
@@ -97,7 +98,6 @@ servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
   Vector2 centroid = centroid_of(job.target_ids, n);
   if (n == 0) centroid = centroid_of(job.watching, n);
   goal.aim_W = centroid;
-  const std::vector<int> watch = WatchList(job);
   goal.aim_height = watch.empty() ? 1.0 : setup.aim_height.at(watch[0]);
   return goal;
 }

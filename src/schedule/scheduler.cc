@@ -356,10 +356,10 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
     // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
     // a good view: the others pay that much more.
     double held = 0.0;
-    for (int r = 0; r < n_robots; ++r) {
-      if (available[r].id == incumbent && std::isfinite(plans[r].first_good) &&
-          balanced::RecentlyHandedOver(group_ids[g], memory, config)) {
-        held = config.hold_time / config.period;
+    if (balanced::RecentlyHandedOver(group_ids[g], memory, config)) {
+      for (int r = 0; r < n_robots; ++r) {
+        if (available[r].id == incumbent && std::isfinite(plans[r].first_good))
+          held = config.hold_time / config.period;
       }
     }
     for (int r = 0; r < n_robots; ++r) {
