@@ -296,14 +296,24 @@ double TripEnergy(const RobotState& robot, const Vector2& goal) {
 }
 
 // Balanced: a group whose shared view will have fallen below the threshold (or lost its single
-// maximum) by the time the nearest robot gets there is split now, on the predicted poses.
+// maximum) by the time the nearest robot gets there is split now, on the predicted poses. A group
+// that the last decision did not have (a merge) must also last hold_time: a merge that would
+// have to be undone within it is not made.
 std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
                                          const std::vector<TargetEstimate>& targets,
                                          const std::vector<RobotState>& robots,
-                                         const Region& region, const SchedulerConfig& config) {
+                                         const Region& region, const SchedulerConfig& config,
+                                         const SchedulerMemory& memory) {
   std::vector<TargetGroup> out;
   for (const TargetGroup& g : groups) {
-    const double arrival = balanced::ArrivalTime(g, robots, config, 0);
+    double arrival = balanced::ArrivalTime(g, robots, config, 0);
+    std::vector<int> ids;
+    for (int m : g.members) ids.push_back(targets[m].id);
+    std::sort(ids.begin(), ids.end());
+    if (!memory.groups.empty() &&
+        std::find(memory.groups.begin(), memory.groups.end(), ids) == memory.groups.end()) {
+      arrival = std::max(arrival, std::min(config.hold_time, config.max_prediction));
+    }
     if (g.members.size() < 2 ||
         balanced::LastsUntil(g, targets, arrival, config.threshold, region, config)) {
       out.push_back(g);
@@ -538,7 +548,7 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
                    GroupingMethod::kAuto, config.exact_partition_limit);
   if (config.policy == Policy::kBalanced) {
     if (config.max_prediction > 0.0 && !available.empty()) {
-      groups = SplitForArrival(groups, targets, available, region, config);
+      groups = SplitForArrival(groups, targets, available, region, config, memory);
     }
     const int team = static_cast<int>(available.size());
     groups = balanced::HoldGroups(groups, targets, available, region, config, memory);

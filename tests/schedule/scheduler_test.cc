@@ -615,6 +615,28 @@ TEST(ScheduleTest, BalancedServesWhatTheRobotCanSeeWhenGroupsOutnumberRobots) {
   EXPECT_THAT(d.assignments[0].target_ids, ElementsAre(2));
 }
 
+// Two targets side by side, one standing and one walking off at 0.6 m/s: one camera sees both
+// now, not in 5 s. Two cameras that watch them are not merged into one that would have to be
+// split again within hold_time; a first decision, with nothing to undo, takes one camera.
+TEST(ScheduleTest, BalancedDoesNotMergeWhatWillPartWithinTheHoldTime) {
+  const std::vector<TargetEstimate> targets = {Walker(1, 0.0, 0.0, M_PI / 2, 0.6),
+                                               Walker(2, 0.3, 0.0, M_PI / 2, 0.0)};
+  const std::vector<RobotState> robots = {Robot(1, 0.15, 2.0), Robot(2, 1.0, 2.0)};
+  const Region region = MakeBoxRegion(-10, -10, 10, 10);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  EXPECT_EQ(Schedule(robots, targets, region, config).decision.camera_count, 1);
+  SchedulerMemory memory;
+  memory.groups = {{1}, {2}};
+  memory.since_change = config.hold_time;  // the split may be undone, by a merge that lasts
+  memory.observer_of_target = {{1, 1}, {2, 2}};
+  EXPECT_EQ(Schedule(robots, targets, region, config, memory).decision.camera_count, 2);
+  // Both standing: the merge lasts and is made.
+  const std::vector<TargetEstimate> standing = {Walker(1, 0.0, 0.0, M_PI / 2, 0.0),
+                                                Walker(2, 0.3, 0.0, M_PI / 2, 0.0)};
+  EXPECT_EQ(Schedule(robots, standing, region, config, memory).decision.camera_count, 1);
+}
+
 // A robot close behind a group that walks away from it at nearly its own speed pursues the
 // group's optimum: the intercept of a point fleeing at 0.58 m/s from a robot at 0.6 m/s lies
 // beyond the 8 s look-ahead, and a robot sent 8 s ahead would wait there at rest.
