@@ -36,14 +36,6 @@ double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0,
 namespace balanced {
 namespace {
 
-std::vector<int> IdsOf(const std::vector<int>& members,
-                       const std::vector<TargetEstimate>& targets) {
-  std::vector<int> ids;
-  for (int m : members) ids.push_back(targets[m].id);
-  std::sort(ids.begin(), ids.end());
-  return ids;
-}
-
 std::vector<Pose2> PosesOf(const std::vector<int>& members,
                            const std::vector<TargetEstimate>& targets) {
   std::vector<Pose2> poses;
@@ -88,6 +80,14 @@ Vector2 MeanVelocity(const TargetGroup& group, const std::vector<TargetEstimate>
 }
 
 }  // namespace
+
+std::vector<int> IdsOf(const std::vector<int>& members,
+                       const std::vector<TargetEstimate>& targets) {
+  std::vector<int> ids;
+  for (int m : members) ids.push_back(targets[m].id);
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
 
 std::vector<Pose2> PredictedPoses(const std::vector<int>& members,
                                   const std::vector<TargetEstimate>& targets, double t,

@@ -307,9 +307,7 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
   std::vector<TargetGroup> out;
   for (const TargetGroup& g : groups) {
     double arrival = balanced::ArrivalTime(g, robots, config, 0);
-    std::vector<int> ids;
-    for (int m : g.members) ids.push_back(targets[m].id);
-    std::sort(ids.begin(), ids.end());
+    const std::vector<int> ids = balanced::IdsOf(g.members, targets);
     if (!memory.groups.empty() &&
         std::find(memory.groups.begin(), memory.groups.end(), ids) == memory.groups.end()) {
       arrival = std::max(arrival, std::min(config.hold_time, config.max_prediction));
@@ -557,10 +555,7 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
   std::vector<std::vector<int>> group_ids;
   std::vector<Vector2> goals;
   for (const TargetGroup& g : groups) {
-    std::vector<int> ids;
-    for (int m : g.members) ids.push_back(targets[m].id);
-    std::sort(ids.begin(), ids.end());
-    group_ids.push_back(ids);
+    group_ids.push_back(balanced::IdsOf(g.members, targets));
     goals.push_back(g.placement.p_WC);
   }
 
@@ -590,8 +585,8 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
       const bool handed = it != memory.observer_of_target.end() && it->second != robot.id;
       if (handed) a.handoff = true;
       result.memory.observer_of_target[id] = robot.id;
-      const auto since = memory.since_handoff.find(id);
       if (config.policy != Policy::kBalanced) continue;
+      const auto since = memory.since_handoff.find(id);
       if (handed) {
         result.memory.since_handoff[id] = 0.0;
       } else if (since != memory.since_handoff.end()) {
