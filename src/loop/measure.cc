@@ -136,14 +136,24 @@ size_t RobotIndex(const LoopSetup& setup, int id) {
   VANTAGE_THROW("measure: no robot " << id);
 }
 
+// E of the target with truth `target` from a camera at p_WC that turned toward it: 0 where a
+// wall or an obstacle hides it.
+double ViewFrom(const LoopSetup& setup, const Vector2& p_WC, const sim::TargetTruth& target) {
+  EvaluationParams evaluation = setup.scheduler.evaluation;
+  evaluation.clearance = 0.0;  // where the robot stands is where it stands
+  return EvaluateInRegion(p_WC, {target.pose}, evaluation, setup.scenario.region);
+}
+
 // Handoffs in progress: opened when a target changes robots while its old camera still sees it,
 // closed once the new camera sees it too, the target leaves, or it is no longer the new robot's.
-// Marks the targets of the open ones in the sample.
-std::map<int, int> OpenHandoffs(const LoopSetup& setup, const LoopState& state,
-                                const sim::GroundTruth& truth_before,
-                                const sim::GroundTruth& truth_after, const Decision& decision,
-                                const std::map<int, int>& handed_over, MetricsSample& sample) {
-  std::map<int, int> open = state.open_handoffs;
+// Marks the targets of the open ones in the sample while the old camera could still see them
+// from where it stands (E >= kGapLevel turned toward them, its battery not empty): a gap then is
+// the handoff's, not the target's walking out of every view the old camera had.
+std::map<int, OpenHandoff> OpenHandoffs(
+    const LoopSetup& setup, const LoopState& state, const sim::WorldState& after,
+    const sim::GroundTruth& truth_before, const sim::GroundTruth& truth_after,
+    const Decision& decision, const std::map<int, int>& handed_over, MetricsSample& sample) {
+  std::map<int, OpenHandoff> open = state.open_handoffs;
   for (const auto& [id, from] : handed_over) {
     open.erase(id);
     for (const sim::TargetTruth& t : truth_before.targets) {
@@ -152,7 +162,7 @@ std::map<int, int> OpenHandoffs(const LoopSetup& setup, const LoopState& state,
       if (ViewOf(setup, X_WC, t) < kGapLevel) continue;
       for (const Assignment& a : decision.assignments) {
         for (int target : a.target_ids) {
-          if (target == id) open[id] = a.robot_id;
+          if (target == id) open[id] = OpenHandoff{a.robot_id, from};
         }
       }
     }
@@ -162,7 +172,7 @@ std::map<int, int> OpenHandoffs(const LoopSetup& setup, const LoopState& state,
     const sim::TargetTruth& t = truth_after.targets[k];
     const auto it = open.find(t.id);
     if (it == open.end()) continue;
-    const Assignment* job = AssignmentOf(decision, it->second);
+    const Assignment* job = AssignmentOf(decision, it->second.to_robot);
     const bool still_its =
         job != nullptr &&
         std::find(job->target_ids.begin(), job->target_ids.end(), t.id) != job->target_ids.end();
@@ -170,8 +180,11 @@ std::map<int, int> OpenHandoffs(const LoopSetup& setup, const LoopState& state,
       open.erase(it);
       continue;
     }
-    sample.target_in_handoff[k] = true;
-    const Eigen::Isometry3d& X_WC = truth_after.robots[RobotIndex(setup, it->second)].X_WC;
+    const size_t from = RobotIndex(setup, it->second.from_robot);
+    sample.target_in_handoff[k] =
+        after.robots[from].charge > 0.0 &&
+        ViewFrom(setup, truth_after.robots[from].X_WC.translation().head<2>(), t) >= kGapLevel;
+    const Eigen::Isometry3d& X_WC = truth_after.robots[RobotIndex(setup, it->second.to_robot)].X_WC;
     if (ViewOf(setup, X_WC, t) >= kGapLevel) open.erase(it);
   }
   return open;
@@ -211,7 +224,7 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
         GroupEvaluation(setup, *job, truth_after.robots[i].X_WC, truth_after, estimates, sample);
   }
   out.open_handoffs =
-      OpenHandoffs(setup, state, truth_before, truth_after, decision, handed_over, sample);
+      OpenHandoffs(setup, state, after, truth_before, truth_after, decision, handed_over, sample);
   if (!setup.config.oracle) {
     // The estimate is of the step's start: compare with the truth then.
     for (const sim::TargetTruth& tt : truth_after.targets) {

@@ -5,6 +5,7 @@
 #include "vantage/loop/stages.h"
 
 #include <cmath>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -445,6 +446,48 @@ TEST(StagesTest, MeasureReportsContactWithAPresentTargetsBody) {
   // absent target 2 waits to enter.
   EXPECT_TRUE(contacts({4.6, 2.0}, {7.0, 5.0}).empty());
   EXPECT_TRUE(contacts({4.0, 2.5}, {0.1, 3.0}).empty());
+}
+
+TEST(StagesTest, AHandoffGapCountsOnlyWhileTheOldCameraCouldStillSeeTheTarget) {
+  const LoopSetup setup = DoorRoom();  // d_opt 2 m, sigma 0.4 m
+  // Target 1 stands at (4, 2) facing +y; robot 1 looks at it from (4, 4): E = 1. Robot 2, at
+  // (7, 5), 4.2 m from it, takes it over.
+  LoopState state = StartLoop(setup);
+  state.world.robots[0].base = {4.0, 4.0, -M_PI / 2};
+  Decision decision;
+  Assignment job;
+  job.robot_id = 2;
+  job.target_ids = {1};
+  decision.assignments.push_back(job);
+  std::vector<sim::RobotCommand> commands(2);
+  commands[0].robot_id = 1;
+  commands[1].robot_id = 2;
+  // One step: robot 1 stands where it was, then where it has moved to.
+  auto measure = [&](const LoopState& from, const Vector2& robot1,
+                     const std::map<int, int>& handed) {
+    sim::WorldState after = from.world;
+    after.time = from.world.time + setup.dt;
+    after.robots[0].base.x = robot1.x();
+    after.robots[0].base.y = robot1.y();
+    return Measure(setup, from, after, sim::MakeGroundTruth(setup.scenario, from.world),
+                   sim::MakeGroundTruth(setup.scenario, after), decision, {}, commands, handed);
+  };
+  const MeasureOutput opened = measure(state, {4.0, 4.0}, {{1, 1}});
+  ASSERT_EQ(opened.open_handoffs.count(1), 1u);
+  EXPECT_EQ(opened.open_handoffs.at(1).to_robot, 2);
+  EXPECT_EQ(opened.open_handoffs.at(1).from_robot, 1);
+  EXPECT_TRUE(opened.sample.target_in_handoff[0]);      // robot 1 could still see it: E = 1
+  EXPECT_LT(opened.sample.target_value[0], kGapLevel);  // nobody looks at it: a handoff gap
+
+  // Robot 1 drives off to 3.5 m from the target: E 0.0009 from there, whichever way it looked.
+  // The handoff stays open (robot 2 does not see the target yet), but a gap is not its.
+  LoopState next = state;
+  next.open_handoffs = opened.open_handoffs;
+  const MeasureOutput away = measure(next, {4.0, 5.5}, {});
+  EXPECT_EQ(away.open_handoffs.count(1), 1u);
+  EXPECT_FALSE(away.sample.target_in_handoff[0]);
+  // 2.5 m away (E 0.46 turned toward it) it still could.
+  EXPECT_TRUE(measure(next, {4.0, 4.5}, {}).sample.target_in_handoff[0]);
 }
 
 TEST(StagesTest, SetupRejectsWhatTheLoopCannotRun) {

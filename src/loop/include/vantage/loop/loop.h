@@ -103,6 +103,12 @@ struct LoopSetup {
 LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, double duration = -1.0,
                         long long seed = -1);
 
+/// A handoff the metrics follow: the robots it goes between (ids).
+struct OpenHandoff {
+  int to_robot = 0;    ///< the robot taking the target over
+  int from_robot = 0;  ///< the robot whose camera saw the target when it was handed over
+};
+
 /// The loop's state between steps. Plain value.
 struct LoopState {
   int step = 0;                               ///< steps taken
@@ -122,9 +128,9 @@ struct LoopState {
   std::map<int, Pose2> predicted;             ///< estimates predicted to this step (m, rad)
   std::vector<bool> blocked;                  ///< robot stopped by an obstacle last step
   TransitDensity density;                     ///< where targets have been (balanced)
-  /// target id -> the robot taking it over, for handoffs made while the old camera still saw the
+  /// target id -> the handoff in progress, for handoffs made while the old camera still saw the
   /// target (E >= kGapLevel), until the new camera sees it as well (MetricsSample)
-  std::map<int, int> open_handoffs;
+  std::map<int, OpenHandoff> open_handoffs;
 };
 
 /// The state at t = 0: the world at its start, every camera surveying at the full frame rate

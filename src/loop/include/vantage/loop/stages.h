@@ -152,8 +152,8 @@ struct MeasureOutput {
   std::vector<bool> blocked;        ///< next LoopState::blocked
   /// blocked, contact (with a robot or a target), target_entered, target_left, depleted
   std::vector<LoopEvent> events;
-  std::vector<double> facing_errors;  ///< vision only (rad)
-  std::map<int, int> open_handoffs;   ///< next LoopState::open_handoffs
+  std::vector<double> facing_errors;         ///< vision only (rad)
+  std::map<int, OpenHandoff> open_handoffs;  ///< next LoopState::open_handoffs
 };
 
 /// Compares the world before and after the step and the estimates with the truth: each camera's
