@@ -106,38 +106,60 @@ Assessment Assess(const Region& region, const std::vector<DiscObstacle>& others,
 // How far (m) motion `m` comes inside what the discs require at its worst, over the first
 // `horizon` seconds (the robot at rest once it has braked): Assess's requirement, over one
 // horizon for every candidate so that a slow one is not favoured for being looked at briefly,
-// and for a disc already too close as well, so that the least violation opens the gap.
-double Violation(const std::vector<DiscObstacle>& others, const NavigationConfig& config, double a,
-                 double dt, const Motion& m, double horizon) {
+// and for a disc already too close as well, so that the least violation opens the gap. Kept
+// apart for the discs that give way (robots) and those that do not (walkers).
+struct Violations {
+  double robots = 0.0;
+  double walkers = 0.0;
+};
+
+Violations Violation(const std::vector<DiscObstacle>& others, const NavigationConfig& config,
+                     double a, double dt, const Motion& m, double horizon) {
   const int samples = static_cast<int>(std::ceil(horizon / dt)) + 1;
-  double violation = 0.0;
+  Violations violation;
   for (size_t i = 0; i < others.size(); ++i) {
     const DiscObstacle& o = others[i];
     const double sum = config.robot_radius + o.radius;
+    // Against a robot, contact on its present course: its reachable set grows alike for every
+    // candidate and would hide which of them runs into it.
+    const double spread = o.gives_way ? 0.0 : o.max_acceleration;
+    double& worst = o.gives_way ? violation.robots : violation.walkers;
     for (int k = 0; k <= samples; ++k) {
       const double t = std::min(horizon, k * dt);
       const double d = (MotionAt(m, t, a, dt) - (o.position + t * o.velocity)).norm();
-      const double slack = 0.5 * (m.speed + o.velocity.norm() + o.max_acceleration * t) * dt;
-      violation = std::max(violation, sum + slack + 0.5 * o.max_acceleration * t * (t + dt) - d);
+      const double slack = 0.5 * (m.speed + o.velocity.norm() + spread * t) * dt;
+      worst = std::max(worst, sum + slack + 0.5 * spread * t * (t + dt) - d);
     }
   }
   return violation;
 }
 
 // The fallback when no motion is admissible: of the motions clear of the walls, the one that
-// violates the discs least (nearest the preferred velocity among near-equals). A robot that a
-// walker (who does not give way) is closing in on then backs away from it instead of braking to a
-// stop in its path.
+// violates the other robots' reachable sets least, then the walkers' (nearest the preferred
+// velocity among near-equals). A robot that a walker (who does not give way) is closing in on
+// then backs away from it instead of braking to a stop in its path, but not into another robot:
+// a walker's disc carries a berth beyond its body (its margin), a robot's is its body, and a
+// robot squeezed between walkers and a robot would otherwise trade the walkers' berth for contact
+// with the robot.
 struct Fallback {
   // Violations within this (m) are equal, and the preferred velocity decides between them: it
   // comes from a longer look ahead (Evade) than this filter's.
   static constexpr double kTie = 0.01;
-  double violation = kInf;
+  // Against robots the candidates of one step differ by millimetres (their velocities by
+  // max_acceleration * dt): a centimetre would tie them all.
+  static constexpr double kRobotTie = 1e-4;
+  Violations violation{kInf, kInf};
   double error = kInf;
   size_t index = 0;
-  void Offer(double candidate_violation, double candidate_error, size_t candidate) {
-    if (candidate_violation < violation - kTie ||
-        (candidate_violation <= violation + kTie && candidate_error < error)) {
+  void Offer(const Violations& candidate_violation, double candidate_error, size_t candidate) {
+    const auto better = [&] {
+      if (candidate_violation.robots < violation.robots - kRobotTie) return true;
+      if (candidate_violation.robots > violation.robots + kRobotTie) return false;
+      if (candidate_violation.walkers < violation.walkers - kTie) return true;
+      if (candidate_violation.walkers > violation.walkers + kTie) return false;
+      return candidate_error < error;
+    };
+    if (better()) {
       violation = candidate_violation;
       error = candidate_error;
       index = candidate;

@@ -280,6 +280,81 @@ TEST(Navigation, BacksAwayFromWalkersClosingFromTwoSides) {
   }
 }
 
+// Two robots ahead of a row of four walkers abreast (0.6 m apart, at `speed` along +x until they
+// stop at x = 2), each robot driving to a goal ahead of the row, both stepped together: the
+// closest the robots come to each other (centre to centre) and to a walker's body (m).
+struct PairClosest {
+  double robots = 10.0;
+  double walkers = 10.0;
+};
+
+PairClosest FleeingPairClosest(const Vector2& a, const Vector2& b, const Vector2& goal_a,
+                               const Vector2& goal_b, double speed) {
+  const Region region = Room({});
+  const RobotSpec spec = Spec(Kinematics::kHolonomic);
+  const ServoConfig config;
+  const double r = config.navigation.robot_radius, body = 0.29, margin = 0.15, dt = 1.0 / 30;
+  std::vector<Robot> robots(2);
+  robots[0].base = {a.x(), a.y(), M_PI};
+  robots[1].base = {b.x(), b.y(), M_PI};
+  const std::vector<Vector2> goals{goal_a, goal_b};
+  std::vector<ControllerState> states(2);
+  std::vector<Vector2> walkers{{1.25, 0.9}, {1.25, 0.3}, {1.25, -0.3}, {1.25, -0.9}};
+  PairClosest closest;
+  for (int k = 0; k * dt < 6.0; ++k) {
+    const Vector2 v_walker = walkers[0].x() < 1.5 ? Vector2(speed, 0.0) : Vector2::Zero();
+    std::vector<ServoCommand> commands(2);
+    for (int i = 0; i < 2; ++i) {
+      ServoInput in;
+      in.base = robots[i].base;
+      in.velocity_W = robots[i].velocity_W;
+      in.goal.camera_goal = {goals[i].x(), goals[i].y(), M_PI};
+      const Robot& other = robots[1 - i];
+      in.others.push_back({other.base.position(), r, other.velocity_W, 1.0});
+      for (const Vector2& p : walkers) {
+        DiscObstacle o{p, body + margin, v_walker, 0.5};
+        o.gives_way = false;
+        in.others.push_back(o);
+      }
+      const ServoOutput out = ServoStep(config, spec, region, states[i], in, dt);
+      states[i] = out.next;
+      commands[i] = out.command;
+    }
+    for (int i = 0; i < 2; ++i) Integrate(robots[i], spec, commands[i], dt);
+    for (Vector2& p : walkers) p += v_walker * dt;
+    closest.robots =
+        std::min(closest.robots, (robots[0].base.position() - robots[1].base.position()).norm());
+    for (const Robot& robot : robots) {
+      for (const Vector2& p : walkers)
+        closest.walkers = std::min(closest.walkers, (p - robot.base.position()).norm() - body);
+    }
+  }
+  return closest;
+}
+
+TEST(Navigation, ARobotFleeingWalkersKeepsOutOfAnotherRobot) {
+  // Seeded variations of a scene from the suite (clusters_split_merge): a robot backing away
+  // from a row of walkers overtook the robot beside it, and the least violation of the walkers'
+  // berths took it into that robot's disc. Against robots the escape counts contact first.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> jitter(-0.02, 0.02), speed(0.45, 0.6);
+  double worst_robots = 10.0, worst_walkers = 10.0;
+  for (int i = 0; i < 12; ++i) {
+    // Side by side, 0.64 m apart, goals 0.6 m apart across each other's way (each +- 0.07 m).
+    const Vector2 a{2.0 + jitter(rng), 0.03 + jitter(rng)};
+    const Vector2 b{2.35 + jitter(rng), -0.5 + jitter(rng)};
+    const Vector2 goal_a{3.5 + jitter(rng), -0.3 + jitter(rng)};
+    const Vector2 goal_b{3.5 + jitter(rng), 0.3 + jitter(rng)};
+    const PairClosest c = FleeingPairClosest(a, b, goal_a, goal_b, speed(rng));
+    worst_robots = std::min(worst_robots, c.robots);
+    worst_walkers = std::min(worst_walkers, c.walkers);
+  }
+  RecordProperty("robots_closest", std::to_string(worst_robots));
+  RecordProperty("walkers_closest", std::to_string(worst_walkers));
+  EXPECT_GE(worst_robots, 0.6);   // two 0.3 m discs
+  EXPECT_GE(worst_walkers, 0.3);  // the robot's disc
+}
+
 TEST(Navigation, PassesABoxBetweenTheRobotAndItsGoal) {
   const Region region = Room({Box(-0.5, -1.5, 0.5, 1.5)});
   for (Kinematics kinematics : {Kinematics::kHolonomic, Kinematics::kUnicycle}) {
