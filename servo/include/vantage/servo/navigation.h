@@ -17,7 +17,9 @@
 ///   radius to an obstacle or a wall, or than the sum of the radii to any position another robot
 ///   can reach by then under its acceleration bound (DiscObstacle::max_acceleration). Among the
 ///   admissible velocities the one closest to the preferred velocity wins, with a penalty inside
-///   the clearance margin.
+///   the clearance margin. When none is admissible (walkers closing in), the velocity clear of
+///   the walls that comes least into contact with the other robots on their present course wins,
+///   then the one that violates the walkers' reachable sets (their berths included) least.
 ///
 /// Guarantee: if the robot is admissible at the start (its braking path from the current velocity
 /// is clear, e.g. at rest with clearance), it never touches an obstacle, a wall or another robot
