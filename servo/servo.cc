@@ -320,12 +320,17 @@ Vector2 Evade(const NavigationConfig& nav, const RobotSpec& spec, const Region& 
   // of the least intrusion (measured from the least, so that the choice cannot drift a centimetre
   // at a time through the candidates' order), the nearest to the desired velocity; between equally
   // near ones (every direction at one speed is as far from a desired standstill), the one that
-  // keeps farthest from the walkers.
+  // keeps farthest from the walkers. When every candidate intrudes (walkers closing in from
+  // several sides), the nearest to the current velocity instead, the one the base reaches
+  // soonest: re-aimed at the goal every step, the escape turned back and forth on the walkers'
+  // noisy velocities and the robot stood where it was.
+  const bool trapped = least > 0.01;
+  const Vector2 reference = trapped ? velocity : desired;
   size_t best = 0;
   double best_error = kInf, best_margin = -kInf;
   for (size_t k = 0; k < candidates.size(); ++k) {
     if (outcomes[k].intrusion > least + 0.01) continue;
-    const double error = (candidates[k] - desired).squaredNorm();
+    const double error = (candidates[k] - reference).squaredNorm();
     if (error < best_error - 1e-9 ||
         (error <= best_error + 1e-9 && outcomes[k].margin > best_margin)) {
       best = k;

@@ -202,7 +202,10 @@ TEST(Navigation, ZeroCollisionsInSeededRandomScenes) {
 // come to the centre of a robot holding its goal at its start pose (0, 0, `heading`), over
 // `duration` s in steps of `dt`, less their 0.29 m bodies (m).
 double WalkersClosest(Kinematics kinematics, std::vector<std::pair<Vector2, Vector2>> walkers,
-                      double duration, double dt, double heading) {
+                      double duration, double dt, double heading, double velocity_sigma = 0.0,
+                      unsigned seed = 0) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
   const Region region = Room({});
   const RobotSpec spec = Spec(kinematics);
   const ServoConfig config;
@@ -218,7 +221,9 @@ double WalkersClosest(Kinematics kinematics, std::vector<std::pair<Vector2, Vect
     in.forward_speed = robot.forward_speed;
     in.goal.camera_goal = {0.0, 0.0, heading};
     for (const auto& [p, v] : walkers) {
-      DiscObstacle o{p, body + margin, v, 0.5};
+      // As a proximity sensor reports them: the velocity with seeded errors.
+      const Vector2 reported = v + velocity_sigma * Vector2(noise(rng), noise(rng));
+      DiscObstacle o{p, body + margin, reported, 0.5};
       o.gives_way = false;
       in.others.push_back(o);
     }
@@ -353,6 +358,32 @@ TEST(Navigation, ARobotFleeingWalkersKeepsOutOfAnotherRobot) {
   RecordProperty("walkers_closest", std::to_string(worst_walkers));
   EXPECT_GE(worst_robots, 0.6);   // two 0.3 m discs
   EXPECT_GE(worst_walkers, 0.3);  // the robot's disc
+}
+
+TEST(Navigation, EscapesThreeWalkersConvergingOnNoisyVelocities) {
+  // Three walkers at 0.3-0.4 m/s converge on a robot at rest from three sides, 1.3-1.6 m away,
+  // their velocities reported with 0.05 m/s errors (the proximity sensor's): every escape comes
+  // into some berth, and the one kept must still take the robot out between them (1.1-1.4 m
+  // away some of these scenes leave no way out at 1 m/s^2).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> turn(-M_PI, M_PI), jitter(-0.3, 0.3), distance(1.5, 1.7),
+      speed(0.3, 0.4), miss(-0.2, 0.2);
+  double worst = 10.0;
+  for (int i = 0; i < 16; ++i) {
+    std::vector<std::pair<Vector2, Vector2>> walkers;
+    const double base = turn(rng);
+    for (int w = 0; w < 3; ++w) {
+      const double bearing = base + 2.0 * M_PI * w / 3.0 + jitter(rng);
+      const Vector2 from = distance(rng) * UnitVector(bearing);
+      const Vector2 toward = (-from).normalized();
+      const Vector2 aim = miss(rng) * Vector2(-toward.y(), toward.x());
+      walkers.push_back({from, speed(rng) * (aim - from).normalized()});
+    }
+    worst = std::min(worst, WalkersClosest(Kinematics::kHolonomic, walkers, 6.0, 1.0 / 30, 0.0,
+                                           0.05, static_cast<unsigned>(i)));
+  }
+  RecordProperty("closest", std::to_string(worst));
+  EXPECT_GE(worst, 0.3);  // the robot's disc never touches a body
 }
 
 TEST(Navigation, PassesABoxBetweenTheRobotAndItsGoal) {
