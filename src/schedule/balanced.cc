@@ -121,24 +121,33 @@ double LeadFrom(const Vector2& p_R, double speed, const Vector2& optimum, const 
   return std::min(lead, config.max_prediction);
 }
 
-// The goal of a robot at p_R at plan time t: the optimum then (pursue) or where it will be when
-// the robot gets there (meet).
-Vector2 GoalOf(bool meet, const Vector2& p_R, double speed, const TargetGroup& group,
-               const Vector2& velocity, double t, const SchedulerConfig& config) {
+// The goal of a robot at p_R at plan time t: the optimum then (pursue), where it will be when the
+// robot gets there (meet at the intercept), or a point fixed at the plan's start (`fixed`: where
+// the optimum will be `later` s after the intercept, or where the robot stands when it waits)
+// until the optimum gets there, then the optimum.
+Vector2 GoalOf(Law law, double later, const Vector2& fixed, const Vector2& p_R, double speed,
+               const TargetGroup& group, const Vector2& velocity, double t,
+               const SchedulerConfig& config) {
   const Vector2 now = OptimumAt(group, velocity, t);
-  if (!meet) return now;
+  if (law == Law::kPursue) return now;
+  if (law == Law::kWait || later > 0.0) return (fixed - now).dot(velocity) > 0.0 ? fixed : now;
   return OptimumAt(group, velocity, t + LeadFrom(p_R, speed, now, velocity, config));
 }
 
-ViewPlan Simulate(bool meet, const RobotState& robot, const TargetGroup& group,
+ViewPlan Simulate(Law law, double later, const RobotState& robot, const TargetGroup& group,
                   const GroupForecast& forecast, const Region& region,
                   const SchedulerConfig& config) {
   const double speed = robot.max_speed;
   const double dt = forecast.dt;
   const size_t steps = forecast.poses.size() - 1;
   ViewPlan plan;
-  plan.meet = meet;
+  plan.law = law;
+  plan.later = later;
   Vector2 p_R = robot.pose.position();
+  const double lead =
+      std::min(LeadFrom(p_R, speed, group.placement.p_WC, forecast.velocity, config) + later,
+               config.max_prediction);
+  const Vector2 fixed = law == Law::kWait ? p_R : OptimumAt(group, forecast.velocity, lead);
   for (size_t k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     const double e = EvaluateInRegion(p_R, forecast.poses[k], config.evaluation, region);
@@ -147,7 +156,8 @@ ViewPlan Simulate(bool meet, const RobotState& robot, const TargetGroup& group,
     plan.lost += weight * std::max(forecast.ideal[k] - e, 0.0);
     if (e >= forecast.good && !std::isfinite(plan.first_good)) plan.first_good = t;
     if (k == steps) break;
-    const Vector2 to = GoalOf(meet, p_R, speed, group, forecast.velocity, t, config) - p_R;
+    const Vector2 to =
+        GoalOf(law, later, fixed, p_R, speed, group, forecast.velocity, t, config) - p_R;
     const double move = std::min(speed * dt, to.norm());
     if (move > 0.0) {
       const Vector2 next = p_R + move * to.normalized();
@@ -184,11 +194,49 @@ GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimat
 
 ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const GroupForecast& forecast,
                   const Region& region, const SchedulerConfig& config) {
-  const ViewPlan pursue = Simulate(false, robot, group, forecast, region, config);
-  if (config.max_prediction <= 0.0) return pursue;
-  const ViewPlan meet = Simulate(true, robot, group, forecast, region, config);
-  // Meeting the group ahead must earn its longer drive.
-  return meet.lost < pursue.lost - 1e-9 ? meet : pursue;
+  ViewPlan best = Simulate(Law::kPursue, 0.0, robot, group, forecast, region, config);
+  if (config.max_prediction <= 0.0) return best;
+  // Meeting the group ahead must earn its longer drive. A group faster than the robot is also
+  // met later or waited for (it cannot be kept up with, so the view from ahead of it is the one
+  // there is); a slower one is not: the plan would lean on the prediction seconds further out
+  // for little, and a walker that stops at a wall leaves a robot waiting ahead with no view.
+  std::vector<double> laters{0.0};
+  const bool faster = forecast.velocity.norm() > robot.max_speed;
+  if (faster) laters = {0.0, 2.0, 4.0};
+  std::vector<ViewPlan> others;
+  for (double later : laters)
+    others.push_back(Simulate(Law::kMeet, later, robot, group, forecast, region, config));
+  if (faster) others.push_back(Simulate(Law::kWait, 0.0, robot, group, forecast, region, config));
+  for (const ViewPlan& plan : others) {
+    if (plan.lost < best.lost - 1e-9) best = plan;
+  }
+  return best;
+}
+
+TargetGroup AtMaximum(const TargetGroup& group, size_t k) {
+  TargetGroup at = group;
+  if (k == 0 || k >= group.placement.maxima.size()) return at;
+  const LocalMaximum& m = group.placement.maxima[k];
+  at.placement.p_WC = m.p_WC;
+  at.placement.aim = m.aim;
+  at.placement.value = m.value;
+  return at;
+}
+
+MaximumPlan PlanNearestMaximum(const RobotState& robot, const TargetGroup& group,
+                               const GroupForecast& forecast, const Region& region,
+                               const SchedulerConfig& config) {
+  // The nearest: near-equal by value, they differ in the drive, and a robot on its way to one
+  // stays nearest to it, where the plans' order can swap from one decision to the next as the
+  // group moves.
+  size_t nearest = 0;
+  const std::vector<LocalMaximum>& maxima = group.placement.maxima;
+  for (size_t k = 1; k < maxima.size(); ++k) {
+    const Vector2 p_R = robot.pose.position();
+    if ((maxima[k].p_WC - p_R).norm() < (maxima[nearest].p_WC - p_R).norm() - 1e-9) nearest = k;
+  }
+  const TargetGroup at = AtMaximum(group, nearest);
+  return {nearest, PlanView(robot, at, forecast, region, config)};
 }
 
 double ArrivalTime(const TargetGroup& group, const std::vector<RobotState>& robots,

@@ -48,17 +48,25 @@ std::vector<TargetGroup> FitToTeam(std::vector<TargetGroup> groups,
                                    const Region& region, const SchedulerConfig& config,
                                    const SchedulerMemory& memory);
 
+// How a robot drives to a moving group: pursue its optimum; meet the optimum where it will be
+// (MeetLead ahead, plus ViewPlan::later), waiting there until it comes; or wait for it where the
+// robot stands.
+enum class Law { kPursue, kMeet, kWait };
+
 // What `robot` serving `group` would see over SchedulerConfig::plan_horizon, simulated in
 // steps of 0.25 s with the group moving at its estimated velocities (for at most max_prediction)
-// and the robot driving at full speed toward its goal, under the better of two laws: pursue the
-// group's optimum, or meet it where it will be (MeetLead ahead).
+// and the robot driving at full speed toward its goal, under the best of the laws.
 struct ViewPlan {
   double view = 0.0;  // the integral of the group's E over the plan (s)
   double lost = 0.0;  // the integral of what a camera at the moving optimum sees more (s)
   double first_good = std::numeric_limits<double>::infinity();  // first time (s) E reaches
   // the threshold, or nine tenths of what the optimum offers when that is less; +inf if never
   double travel = 0.0;  // distance driven (m)
-  bool meet = false;    // the law: meet ahead (true) or pursue the optimum
+  Law law = Law::kPursue;
+  // Meet: how much later (s) than the intercept the robot meets the optimum. A group faster
+  // than the robot, walking toward it, is seen longest from well ahead of it: met at the
+  // intercept, it passes the robot soon after.
+  double later = 0.0;
 };
 // What a plan needs of a group, the same for every robot: per plan step (dt apart, over
 // plan_horizon) the members' predicted poses and what a camera at the moving optimum sees.
@@ -85,6 +93,20 @@ GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimat
 
 ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const GroupForecast& forecast,
                   const Region& region, const SchedulerConfig& config);
+
+// `group` with its optimum replaced by its k-th maximum (Placement::maxima; 0 is the optimum).
+TargetGroup AtMaximum(const TargetGroup& group, size_t k);
+
+// Of a group's near-equal maxima (a target facing a wall is seen as well from either side along
+// it), the nearest to `robot` (the first on ties), with the robot's plan for it: the optimum
+// alone would send a robot round the target to the far side.
+struct MaximumPlan {
+  size_t maximum = 0;
+  ViewPlan plan;
+};
+MaximumPlan PlanNearestMaximum(const RobotState& robot, const TargetGroup& group,
+                               const GroupForecast& forecast, const Region& region,
+                               const SchedulerConfig& config);
 
 // How far ahead (s) a robot meeting `group` aims: the intercept of the group's optimum moving
 // with the group's mean velocity, or the straight drive to it when it cannot catch up, at most

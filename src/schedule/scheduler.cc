@@ -336,15 +336,17 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
 }
 
 // Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
-// robot. `meet` gets, per group, the law of its robot's plan.
+// robot. `plan` gets, per group, its robot's plan (the law it drives by), and `maximum` the
+// maximum of the group's placement that plan drives to (PlanNearestMaximum).
 std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                               const std::vector<TargetGroup>& groups,
                               const std::vector<std::vector<int>>& group_ids,
                               const std::vector<TargetEstimate>& targets, const Region& region,
                               const SchedulerConfig& config, const SchedulerMemory& memory,
-                              std::vector<bool>& meet) {
+                              std::vector<balanced::ViewPlan>& plan, std::vector<size_t>& maximum) {
   std::vector<int> robot_of_group(groups.size(), -1);
-  meet.assign(groups.size(), false);
+  plan.assign(groups.size(), balanced::ViewPlan{});
+  maximum.assign(groups.size(), 0);
   if (available.empty()) return robot_of_group;
   // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
   // robots left idle, or of a large cost for groups that get no robot.
@@ -354,13 +356,18 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   const bool groups_are_rows = n_groups <= n_robots;
   const int cols = std::max(n_groups, n_robots);
   std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
-  std::vector<bool> meets(static_cast<size_t>(n_groups) * n_robots, false);
+  std::vector<balanced::ViewPlan> plans_of(static_cast<size_t>(n_groups) * n_robots);
+  std::vector<size_t> maxima(static_cast<size_t>(n_groups) * n_robots, 0);
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
     std::vector<balanced::ViewPlan> plans;
-    for (int r = 0; r < n_robots; ++r)
-      plans.push_back(balanced::PlanView(available[r], groups[g], forecast, region, config));
+    for (int r = 0; r < n_robots; ++r) {
+      const balanced::MaximumPlan best =
+          balanced::PlanNearestMaximum(available[r], groups[g], forecast, region, config);
+      plans.push_back(best.plan);
+      maxima[static_cast<size_t>(g) * n_robots + r] = best.maximum;
+    }
     // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
     // a good view: the others pay that much more.
     double held = 0.0;
@@ -372,12 +379,14 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
     }
     for (int r = 0; r < n_robots; ++r) {
       const balanced::ViewPlan& plan = plans[r];
-      meets[static_cast<size_t>(g) * n_robots + r] = plan.meet;
+      plans_of[static_cast<size_t>(g) * n_robots + r] = plan;
+      const TargetGroup group =
+          balanced::AtMaximum(groups[g], maxima[static_cast<size_t>(g) * n_robots + r]);
       // With more groups than robots, which groups are served matters as much as by whom.
-      const double benefit = n_groups > n_robots ? balanced::ServeBenefit(groups[g], plan, targets,
-                                                                          region, config, memory)
-                                                 : 0.0;
-      const double c = balanced::InterceptCost(available[r], groups[g], plan, targets, region,
+      const double benefit =
+          n_groups > n_robots ? balanced::ServeBenefit(group, plan, targets, region, config, memory)
+                              : 0.0;
+      const double c = balanced::InterceptCost(available[r], group, plan, targets, region,
                                                available[r].id == incumbent, config) -
                        benefit + (available[r].id == incumbent ? 0.0 : held);
       if (groups_are_rows) {
@@ -396,27 +405,41 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
     }
   }
   for (int g = 0; g < n_groups; ++g) {
-    if (robot_of_group[g] >= 0)
-      meet[g] = meets[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
+    if (robot_of_group[g] < 0) continue;
+    plan[g] = plans_of[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
+    maximum[g] = maxima[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
   }
   return robot_of_group;
 }
 
 // The job of `robot` observing `group` (target ids `ids`): the group's optimum, or for the
-// balanced policy, when its plan meets the group (`meet`), the optimum where the group will be
-// when the robot gets there.
+// balanced policy, when its plan meets the group (`plan`), the optimum where the group will be
+// when the robot gets there (plus the plan's `later`), or, when it waits for the group, where
+// the robot stands, looking at the group.
 Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
                           const std::vector<int>& ids, const std::vector<TargetEstimate>& targets,
-                          const Region& region, const SchedulerConfig& config, bool meet) {
+                          const Region& region, const SchedulerConfig& config,
+                          const balanced::ViewPlan& plan) {
   Assignment a;
   a.robot_id = robot.id;
   a.target_ids = ids;
   Placement placement = group.placement;
+  if (config.policy == Policy::kBalanced && plan.law == balanced::Law::kWait) {
+    std::vector<Pose2> poses;
+    for (int m : group.members) poses.push_back(targets[m].pose);
+    a.goal = {robot.pose.x, robot.pose.y, AimAtGroup(robot.pose.position(), poses).aim};
+    a.meet = true;
+    a.predicted_value = placement.value;
+    a.unique = placement.unique;
+    return a;
+  }
+  const bool meet = plan.law == balanced::Law::kMeet;
   if (config.policy == Policy::kBalanced && config.max_prediction > 0.0) {
     // Aim where the group will be when the robot intercepts it, when meeting it there sees more
     // than pursuing its optimum (PlanView). Skipped when the group would move less than the
     // search resolution.
-    const double arrival = meet ? balanced::MeetLead(robot, group, targets, config) : 0.0;
+    const double lead = meet ? balanced::MeetLead(robot, group, targets, config) : 0.0;
+    const double arrival = lead > 0.0 ? lead + plan.later : 0.0;
     const double horizon = std::min(config.max_prediction, arrival);
     double drift = 0.0;
     for (int m : group.members) drift = std::max(drift, horizon * targets[m].velocity.norm());
@@ -561,12 +584,13 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
 
   // Step 3: which robot observes which group.
   std::vector<int> robot_of_group(groups.size(), -1);
-  std::vector<bool> meet_of_group(groups.size(), false);
+  std::vector<balanced::ViewPlan> plan_of_group(groups.size());
+  std::vector<size_t> maximum_of_group(groups.size(), 0);
   if (config.policy == Policy::kPaper) {
     robot_of_group = AssignClosest(available, goals);
   } else {
-    robot_of_group =
-        AssignByCost(available, groups, group_ids, targets, region, config, memory, meet_of_group);
+    robot_of_group = AssignByCost(available, groups, group_ids, targets, region, config, memory,
+                                  plan_of_group, maximum_of_group);
   }
 
   std::vector<bool> robot_assigned(available.size(), false);
@@ -578,8 +602,8 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
     }
     robot_assigned[r] = true;
     const RobotState& robot = available[r];
-    Assignment a =
-        MakeAssignment(robot, groups[g], group_ids[g], targets, region, config, meet_of_group[g]);
+    Assignment a = MakeAssignment(robot, balanced::AtMaximum(groups[g], maximum_of_group[g]),
+                                  group_ids[g], targets, region, config, plan_of_group[g]);
     for (int id : a.target_ids) {
       auto it = memory.observer_of_target.find(id);
       const bool handed = it != memory.observer_of_target.end() && it->second != robot.id;

@@ -652,6 +652,41 @@ TEST(ScheduleTest, BalancedPursuesAGroupThatWalksAway) {
   EXPECT_NEAR(chase.goal.y, 0.0, 0.03);
 }
 
+TEST(ScheduleTest, BalancedMeetsAFasterWalkerWellAheadOfIt) {
+  // A walker at 0.95 m/s comes toward a 0.6 m/s robot standing 1.5 m beside its line. Met at the
+  // intercept (its optimum 2 m ahead of it reaches x = 0.9 m at 3.1 s), it would pass the robot
+  // a second later; met 2 s after that, ahead of the robot, it is seen for longer while the
+  // robot backs away in front of it.
+  const std::vector<TargetEstimate> targets = {Walker(1, -4.0, 0.0, 0.0, 0.95)};
+  const std::vector<RobotState> robots = {Robot(1, 2.0, -1.5)};
+  const Region region = MakeBoxRegion(-10, -10, 30, 10);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  const Assignment job = Schedule(robots, targets, region, config).decision.assignments.at(0);
+  EXPECT_TRUE(job.meet);
+  EXPECT_GT(job.goal.x, 2.0);  // ahead of the robot along the walker's way, not toward it
+  EXPECT_NEAR(job.goal.y, 0.0, 0.1);
+}
+
+TEST(ScheduleTest, BalancedDrivesToTheNearerOfTwoEqualViews) {
+  // A target stands 0.5 m from a wall, facing it: the views from either side along the wall are
+  // equally good (E ~0.55), and a robot on one side is sent to its own side, not round the
+  // target to the other (which the optimum alone would do for one of the two robots below).
+  const std::vector<TargetEstimate> targets = {Walker(1, 1.0, 3.5, M_PI / 2, 0.0)};
+  const Region region = MakeBoxRegion(-6, -4, 6, 4);
+  SchedulerConfig config;
+  config.policy = Policy::kBalanced;
+  config.evaluation.clearance = 0.3;
+  for (double side : {-1.0, 1.0}) {
+    const std::vector<RobotState> robots = {Robot(1, 1.0 + 1.5 * side, 3.0)};
+    const ScheduleResult result = Schedule(robots, targets, region, config);
+    const Assignment& job = result.decision.assignments.at(0);
+    EXPECT_GT(side * (job.goal.x - 1.0), 1.5) << "robot on side " << side;
+    EXPECT_GT(job.predicted_value, 0.5);
+    EXPECT_FALSE(job.unique);
+  }
+}
+
 // Random scenes of a few targets in loose clusters: the greedy heuristic finds as few cameras as
 // the exact search in nearly every scene. It merges the closest targets first, so it misses
 // partitions whose groups are only just above the threshold: in scene 7 of 40 the exact search's

@@ -22,11 +22,13 @@
 ///   - assigned by minimum total cost (Hungarian method) where the cost counts the evaluation
 ///     lost, against a camera at the group's moving optimum, over `plan_horizon` seconds of the
 ///     robot serving the group (simulated: the group at its estimated velocities, the robot at
-///     full speed pursuing the optimum or meeting the group ahead, whichever sees more), a
+///     full speed pursuing the optimum or meeting the group ahead, at the intercept or, for a
+///     group faster than the robot, 2 or 4 s after it or where the robot waits, whichever sees
+///     more, to the near-equal maximum of a non-unique optimum nearest the robot), a
 ///     battery term that grows as the robot's charge falls (so robots low on battery are spared
 ///     and the work spreads over the team), and a handoff margin (a swap of two robots' targets
 ///     pays it twice);
-///   - aimed, when meeting sees more, where the targets will be at the intercept;
+///   - aimed, when meeting sees more, where the targets will be at the intercept (or later);
 ///   - made before broken: a target handed to a new camera stays in its old camera's watch list
 ///     until the new camera's E for it reaches the old one's, the old camera loses it, or
 ///     `handover_time` passes;
