@@ -55,12 +55,15 @@ std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::Tracked
   for (const vision::TrackedTarget* l : lost) {
     const vision::TrackedTarget& t = *l;
     const double searched = t.since_update - lost_after;
-    // Back along the prediction to where the track was lost: a stale velocity extrapolated
-    // for seconds sends the search away from the last evidence.
+    // Back along the prediction to where the track was lost, facing as it faced then: a stale
+    // velocity or facing rate extrapolated for seconds sends the search away from the last
+    // evidence (a target that stopped facing a wall turns on, as predicted, and the search is
+    // planned from the side it turned toward).
     const double back = std::max(searched, 0.0);
     Pose2 where = t.pose;
     where.x -= back * t.velocity.x();
     where.y -= back * t.velocity.y();
+    where.theta = WrapAngle(where.theta - back * t.facing_rate);
     out.push_back(TargetEstimate{t.target_id, where, Vector2::Zero(), /*searched=*/true});
   }
   std::sort(out.begin(), out.end(),

@@ -94,14 +94,16 @@ TEST(AdaptersTest, LostTracksAreSearchedWhereTheyWereLost) {
   lost.target_id = 1;
   lost.pose = Pose2{4.0, 1.0, 0.5};  // predicted 3 s after the last measurement
   lost.velocity = Vector2(0.5, -0.25);
+  lost.facing_rate = -0.2;
   lost.since_update = 3.0;
   lost.lost = true;
-  // Lost after 1 s, searched for 5 s: it stands where it was predicted at 1 s, 2 s back.
+  // Lost after 1 s, searched for 5 s: it stands where it was predicted at 1 s, 2 s back, facing
+  // as it was predicted to face then.
   std::vector<TargetEstimate> estimates = SchedulerEstimates({lost}, 1.0, 5.0, 1);
   ASSERT_EQ(estimates.size(), 1u);
   EXPECT_NEAR(estimates[0].pose.x, 3.0, 1e-12);
   EXPECT_NEAR(estimates[0].pose.y, 1.5, 1e-12);
-  EXPECT_EQ(estimates[0].pose.theta, 0.5);
+  EXPECT_NEAR(estimates[0].pose.theta, 0.9, 1e-12);
   EXPECT_EQ(estimates[0].velocity, Vector2(0.0, 0.0));
   EXPECT_TRUE(estimates[0].searched);
   EXPECT_TRUE(SchedulerEstimates({lost}, 1.0, 5.0, 0).empty());  // no robot to spare

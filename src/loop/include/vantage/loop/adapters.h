@@ -25,8 +25,9 @@ std::vector<RobotState> SchedulerRobots(const Scenario& scenario, const sim::Wor
 
 /// The scheduler's inputs (id, pose, velocity) for the tracked targets that are not lost, and for
 /// at most `max_searched` of those lost less than `search_time` (s) ago, the most recently lost
-/// first, a search: where the tracker lost them (its prediction `lost_after` (s) after the last
-/// measurement), standing still, `searched`, so that a camera keeps looking there. search_time 0
+/// first, a search: where the tracker lost them and facing as they faced then (its prediction
+/// `lost_after` (s) after the last measurement), standing still, `searched`, so that a camera
+/// keeps looking there. search_time 0
 /// leaves lost targets out.
 std::vector<TargetEstimate> SchedulerEstimates(const std::vector<vision::TrackedTarget>& targets,
                                                double lost_after = 0.0, double search_time = 0.0,
