@@ -196,19 +196,18 @@ ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const Group
                   const Region& region, const SchedulerConfig& config) {
   ViewPlan best = Simulate(Law::kPursue, 0.0, robot, group, forecast, region, config);
   if (config.max_prediction <= 0.0) return best;
+  const auto consider = [&best](const ViewPlan& plan) {
+    if (plan.lost < best.lost - 1e-9) best = plan;
+  };
   // Meeting the group ahead must earn its longer drive. A group faster than the robot is also
   // met later or waited for (it cannot be kept up with, so the view from ahead of it is the one
   // there is); a slower one is not: the plan would lean on the prediction seconds further out
   // for little, and a walker that stops at a wall leaves a robot waiting ahead with no view.
-  std::vector<double> laters{0.0};
-  const bool faster = forecast.velocity.norm() > robot.max_speed;
-  if (faster) laters = {0.0, 2.0, 4.0};
-  std::vector<ViewPlan> others;
-  for (double later : laters)
-    others.push_back(Simulate(Law::kMeet, later, robot, group, forecast, region, config));
-  if (faster) others.push_back(Simulate(Law::kWait, 0.0, robot, group, forecast, region, config));
-  for (const ViewPlan& plan : others) {
-    if (plan.lost < best.lost - 1e-9) best = plan;
+  consider(Simulate(Law::kMeet, 0.0, robot, group, forecast, region, config));
+  if (forecast.velocity.norm() > robot.max_speed) {
+    for (double later : {2.0, 4.0})
+      consider(Simulate(Law::kMeet, later, robot, group, forecast, region, config));
+    consider(Simulate(Law::kWait, 0.0, robot, group, forecast, region, config));
   }
   return best;
 }
@@ -223,20 +222,17 @@ TargetGroup AtMaximum(const TargetGroup& group, size_t k) {
   return at;
 }
 
-MaximumPlan PlanNearestMaximum(const RobotState& robot, const TargetGroup& group,
-                               const GroupForecast& forecast, const Region& region,
-                               const SchedulerConfig& config) {
+size_t NearestMaximum(const RobotState& robot, const TargetGroup& group) {
   // The nearest: near-equal by value, they differ in the drive, and a robot on its way to one
   // stays nearest to it, where the plans' order can swap from one decision to the next as the
   // group moves.
-  size_t nearest = 0;
+  const Vector2 p_R = robot.pose.position();
   const std::vector<LocalMaximum>& maxima = group.placement.maxima;
+  size_t nearest = 0;
   for (size_t k = 1; k < maxima.size(); ++k) {
-    const Vector2 p_R = robot.pose.position();
     if ((maxima[k].p_WC - p_R).norm() < (maxima[nearest].p_WC - p_R).norm() - 1e-9) nearest = k;
   }
-  const TargetGroup at = AtMaximum(group, nearest);
-  return {nearest, PlanView(robot, at, forecast, region, config)};
+  return nearest;
 }
 
 double ArrivalTime(const TargetGroup& group, const std::vector<RobotState>& robots,

@@ -98,15 +98,9 @@ ViewPlan PlanView(const RobotState& robot, const TargetGroup& group, const Group
 TargetGroup AtMaximum(const TargetGroup& group, size_t k);
 
 // Of a group's near-equal maxima (a target facing a wall is seen as well from either side along
-// it), the nearest to `robot` (the first on ties), with the robot's plan for it: the optimum
-// alone would send a robot round the target to the far side.
-struct MaximumPlan {
-  size_t maximum = 0;
-  ViewPlan plan;
-};
-MaximumPlan PlanNearestMaximum(const RobotState& robot, const TargetGroup& group,
-                               const GroupForecast& forecast, const Region& region,
-                               const SchedulerConfig& config);
+// it), the index of the one nearest to `robot` (the first on ties): the optimum alone would send
+// a robot round the target to the far side.
+size_t NearestMaximum(const RobotState& robot, const TargetGroup& group);
 
 // How far ahead (s) a robot meeting `group` aims: the intercept of the group's optimum moving
 // with the group's mean velocity, or the straight drive to it when it cannot catch up, at most

@@ -337,7 +337,7 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
 
 // Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
 // robot. `plan` gets, per group, its robot's plan (the law it drives by), and `maximum` the
-// maximum of the group's placement that plan drives to (PlanNearestMaximum).
+// maximum of the group's placement that plan drives to (NearestMaximum).
 std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                               const std::vector<TargetGroup>& groups,
                               const std::vector<std::vector<int>>& group_ids,
@@ -361,12 +361,13 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
+    std::vector<TargetGroup> served;  // per robot, the group at its nearest maximum
     std::vector<balanced::ViewPlan> plans;
     for (int r = 0; r < n_robots; ++r) {
-      const balanced::MaximumPlan best =
-          balanced::PlanNearestMaximum(available[r], groups[g], forecast, region, config);
-      plans.push_back(best.plan);
-      maxima[static_cast<size_t>(g) * n_robots + r] = best.maximum;
+      const size_t k = balanced::NearestMaximum(available[r], groups[g]);
+      maxima[static_cast<size_t>(g) * n_robots + r] = k;
+      served.push_back(balanced::AtMaximum(groups[g], k));
+      plans.push_back(balanced::PlanView(available[r], served.back(), forecast, region, config));
     }
     // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
     // a good view: the others pay that much more.
@@ -380,8 +381,7 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
     for (int r = 0; r < n_robots; ++r) {
       const balanced::ViewPlan& plan = plans[r];
       plans_of[static_cast<size_t>(g) * n_robots + r] = plan;
-      const TargetGroup group =
-          balanced::AtMaximum(groups[g], maxima[static_cast<size_t>(g) * n_robots + r]);
+      const TargetGroup& group = served[r];
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit =
           n_groups > n_robots ? balanced::ServeBenefit(group, plan, targets, region, config, memory)
