@@ -135,12 +135,12 @@ Violations Violation(const std::vector<DiscObstacle>& others, const NavigationCo
 }
 
 // The fallback when no motion is admissible: of the motions clear of the walls, the one that
-// violates the other robots' reachable sets least, then the walkers' (nearest the preferred
-// velocity among near-equals). A robot that a walker (who does not give way) is closing in on
-// then backs away from it instead of braking to a stop in its path, but not into another robot:
-// a walker's disc carries a berth beyond its body (its margin), a robot's is its body, and a
-// robot squeezed between walkers and a robot would otherwise trade the walkers' berth for contact
-// with the robot.
+// comes least into contact with the other robots on their present course, then violates the
+// walkers' reachable sets least (nearest the preferred velocity among near-equals). A robot that a
+// walker (who does not give way) is closing in on then backs away from it instead of braking to a
+// stop in its path, but not into another robot: a walker's disc carries a berth beyond its body
+// (its margin), a robot's is its body, and a robot squeezed between walkers and a robot would
+// otherwise trade the walkers' berth for contact with the robot.
 struct Fallback {
   // Violations within this (m) are equal, and the preferred velocity decides between them: it
   // comes from a longer look ahead (Evade) than this filter's.
