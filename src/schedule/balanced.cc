@@ -34,7 +34,6 @@ double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0,
 }
 
 namespace balanced {
-namespace {
 
 std::vector<Pose2> PosesOf(const std::vector<int>& members,
                            const std::vector<TargetEstimate>& targets) {
@@ -42,6 +41,8 @@ std::vector<Pose2> PosesOf(const std::vector<int>& members,
   for (int m : members) poses.push_back(targets[m].pose);
   return poses;
 }
+
+namespace {
 
 // The weight of a target: the targets served now keep their cameras (a change costs travel
 // without a view); a target left out for max_unserved overrides everything when `overdue`

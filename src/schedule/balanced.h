@@ -14,6 +14,10 @@ namespace vantage::balanced {
 // The ids of the members (indices into `targets`), ascending.
 std::vector<int> IdsOf(const std::vector<int>& members, const std::vector<TargetEstimate>& targets);
 
+// The members' poses now (indices into `targets`).
+std::vector<Pose2> PosesOf(const std::vector<int>& members,
+                           const std::vector<TargetEstimate>& targets);
+
 // The members' poses (indices into `targets`) `t` seconds ahead at their estimated velocities;
 // a member whose prediction leaves the free region keeps its present position.
 std::vector<Pose2> PredictedPoses(const std::vector<int>& members,

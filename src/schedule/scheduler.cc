@@ -335,18 +335,23 @@ std::vector<TargetGroup> SplitForArrival(const std::vector<TargetGroup>& groups,
   return out;
 }
 
+// How a robot would serve a group: the maximum of the group's placement it drives to
+// (NearestMaximum) and its plan there (the law it drives by).
+struct Service {
+  size_t maximum = 0;
+  balanced::ViewPlan plan;
+};
+
 // Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
-// robot. `plan` gets, per group, its robot's plan (the law it drives by), and `maximum` the
-// maximum of the group's placement that plan drives to (NearestMaximum).
+// robot. `service` gets, per group, how its robot serves it.
 std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                               const std::vector<TargetGroup>& groups,
                               const std::vector<std::vector<int>>& group_ids,
                               const std::vector<TargetEstimate>& targets, const Region& region,
                               const SchedulerConfig& config, const SchedulerMemory& memory,
-                              std::vector<balanced::ViewPlan>& plan, std::vector<size_t>& maximum) {
+                              std::vector<Service>& service) {
   std::vector<int> robot_of_group(groups.size(), -1);
-  plan.assign(groups.size(), balanced::ViewPlan{});
-  maximum.assign(groups.size(), 0);
+  service.assign(groups.size(), Service{});
   if (available.empty()) return robot_of_group;
   // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
   // robots left idle, or of a large cost for groups that get no robot.
@@ -356,31 +361,28 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
   const bool groups_are_rows = n_groups <= n_robots;
   const int cols = std::max(n_groups, n_robots);
   std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
-  std::vector<balanced::ViewPlan> plans_of(static_cast<size_t>(n_groups) * n_robots);
-  std::vector<size_t> maxima(static_cast<size_t>(n_groups) * n_robots, 0);
+  std::vector<Service> services(static_cast<size_t>(n_groups) * n_robots);  // [g * n_robots + r]
   for (int g = 0; g < n_groups; ++g) {
     const int incumbent = Incumbent(group_ids[g], memory);
     const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
+    Service* options = &services[static_cast<size_t>(g) * n_robots];
     std::vector<TargetGroup> served;  // per robot, the group at its nearest maximum
-    std::vector<balanced::ViewPlan> plans;
     for (int r = 0; r < n_robots; ++r) {
-      const size_t k = balanced::NearestMaximum(available[r], groups[g]);
-      maxima[static_cast<size_t>(g) * n_robots + r] = k;
-      served.push_back(balanced::AtMaximum(groups[g], k));
-      plans.push_back(balanced::PlanView(available[r], served.back(), forecast, region, config));
+      options[r].maximum = balanced::NearestMaximum(available[r], groups[g]);
+      served.push_back(balanced::AtMaximum(groups[g], options[r].maximum));
+      options[r].plan = balanced::PlanView(available[r], served.back(), forecast, region, config);
     }
     // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
     // a good view: the others pay that much more.
     double held = 0.0;
     if (balanced::RecentlyHandedOver(group_ids[g], memory, config)) {
       for (int r = 0; r < n_robots; ++r) {
-        if (available[r].id == incumbent && std::isfinite(plans[r].first_good))
+        if (available[r].id == incumbent && std::isfinite(options[r].plan.first_good))
           held = config.hold_time / config.period;
       }
     }
     for (int r = 0; r < n_robots; ++r) {
-      const balanced::ViewPlan& plan = plans[r];
-      plans_of[static_cast<size_t>(g) * n_robots + r] = plan;
+      const balanced::ViewPlan& plan = options[r].plan;
       const TargetGroup& group = served[r];
       // With more groups than robots, which groups are served matters as much as by whom.
       const double benefit =
@@ -405,9 +407,8 @@ std::vector<int> AssignByCost(const std::vector<RobotState>& available,
     }
   }
   for (int g = 0; g < n_groups; ++g) {
-    if (robot_of_group[g] < 0) continue;
-    plan[g] = plans_of[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
-    maximum[g] = maxima[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
+    if (robot_of_group[g] >= 0)
+      service[g] = services[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
   }
   return robot_of_group;
 }
@@ -425,9 +426,8 @@ Assignment MakeAssignment(const RobotState& robot, const TargetGroup& group,
   a.target_ids = ids;
   Placement placement = group.placement;
   if (config.policy == Policy::kBalanced && plan.law == balanced::Law::kWait) {
-    std::vector<Pose2> poses;
-    for (int m : group.members) poses.push_back(targets[m].pose);
-    a.goal = {robot.pose.x, robot.pose.y, AimAtGroup(robot.pose.position(), poses).aim};
+    a.goal = {robot.pose.x, robot.pose.y,
+              AimAtGroup(robot.pose.position(), balanced::PosesOf(group.members, targets)).aim};
     a.meet = true;
     a.predicted_value = placement.value;
     a.unique = placement.unique;
@@ -584,13 +584,12 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
 
   // Step 3: which robot observes which group.
   std::vector<int> robot_of_group(groups.size(), -1);
-  std::vector<balanced::ViewPlan> plan_of_group(groups.size());
-  std::vector<size_t> maximum_of_group(groups.size(), 0);
+  std::vector<Service> service_of_group(groups.size());
   if (config.policy == Policy::kPaper) {
     robot_of_group = AssignClosest(available, goals);
   } else {
     robot_of_group = AssignByCost(available, groups, group_ids, targets, region, config, memory,
-                                  plan_of_group, maximum_of_group);
+                                  service_of_group);
   }
 
   std::vector<bool> robot_assigned(available.size(), false);
@@ -602,8 +601,9 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
     }
     robot_assigned[r] = true;
     const RobotState& robot = available[r];
-    Assignment a = MakeAssignment(robot, balanced::AtMaximum(groups[g], maximum_of_group[g]),
-                                  group_ids[g], targets, region, config, plan_of_group[g]);
+    const Service& service = service_of_group[g];
+    Assignment a = MakeAssignment(robot, balanced::AtMaximum(groups[g], service.maximum),
+                                  group_ids[g], targets, region, config, service.plan);
     for (int id : a.target_ids) {
       auto it = memory.observer_of_target.find(id);
       const bool handed = it != memory.observer_of_target.end() && it->second != robot.id;
