@@ -11,6 +11,9 @@ if(NOT TARGET CLI11::CLI11)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 find_package(LibXml2 REQUIRED)  # ViSP camera XML files (vision/calibration.cc)
+# ROS 2 bags (io/rosbag*.cc): sqlite3 storage, MCAP chunk decompression and CRCs.
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 if(VANTAGE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -20,6 +23,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)  # Debian ships no CMake config for it
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 find_library(APRILTAG_UTILS_LIB apriltag-utils REQUIRED)  # image_u8_* live here, not in apriltag.pc
 # As a target, so the installed package names it, not this machine's path to it
 # (cmake/vantageConfig.cmake.in finds it again).

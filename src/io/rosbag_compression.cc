@@ -1,0 +1,132 @@
+// zstd and LZ4 frames through Debian's libzstd and liblz4, CRC-32 through zlib.
+
+#include "rosbag_compression.h"
+
+#include <lz4frame.h>
+#include <zlib.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "vantage/core/error.h"
+
+namespace vantage::detail {
+namespace {
+
+// A decoder's output, grown as it fills up to one byte more than the chunk's uncompressed_size
+// (that byte tells a stream that holds more). Memory follows what the data really decompresses
+// to, not what the chunk's header claims: a few kB cannot make the reader allocate 512 MiB.
+class Output {
+ public:
+  Output(std::size_t expected, std::size_t compressed) : expected_(expected), cap_(expected + 1) {
+    bytes_.resize(std::min(cap_, compressed * 8 + 4096));
+  }
+  // Makes room for the decoder; false when the output is full at its cap.
+  bool MakeRoom() {
+    if (written_ < bytes_.size()) return true;
+    if (bytes_.size() == cap_) return false;
+    bytes_.resize(std::min(cap_, 2 * bytes_.size()));
+    return true;
+  }
+  std::uint8_t* Here() { return bytes_.data() + written_; }
+  std::size_t Room() const { return bytes_.size() - written_; }
+  void Advance(std::size_t n) { written_ += n; }
+  std::size_t written() const { return written_; }
+
+  // The output, checked to be exactly `expected` bytes.
+  std::vector<std::uint8_t> Take(const char* codec, const std::string& where) {
+    VANTAGE_THROW_UNLESS(written_ <= expected_,
+                         where << ": " << codec << " data decompresses to more than "
+                               << "uncompressed_size " << expected_ << " bytes");
+    VANTAGE_THROW_UNLESS(written_ == expected_, where << ": " << codec << " data decompresses to "
+                                                      << written_ << " bytes, uncompressed_size "
+                                                      << "is " << expected_);
+    bytes_.resize(written_);
+    return std::move(bytes_);
+  }
+
+ private:
+  std::size_t expected_, cap_;
+  std::vector<std::uint8_t> bytes_;
+  std::size_t written_ = 0;
+};
+
+struct FreeZstd {
+  void operator()(ZSTD_DCtx* context) const { ZSTD_freeDCtx(context); }
+};
+
+std::vector<std::uint8_t> DecompressZstd(const std::uint8_t* data, std::size_t size,
+                                         std::size_t uncompressed_size, const std::string& where) {
+  std::unique_ptr<ZSTD_DCtx, FreeZstd> context(ZSTD_createDCtx());
+  VANTAGE_DEMAND(context != nullptr);
+  Output out(uncompressed_size, size);
+  ZSTD_inBuffer in{data, size, 0};
+  std::size_t hint = 1;  // 0 exactly when a frame has ended and been flushed whole
+  while (in.pos < in.size || hint != 0) {
+    if (!out.MakeRoom()) break;  // Take() reports the excess
+    ZSTD_outBuffer o{out.Here(), out.Room(), 0};
+    const std::size_t consumed = in.pos;
+    hint = ZSTD_decompressStream(context.get(), &o, &in);
+    VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), where << ": zstd: " << ZSTD_getErrorName(hint));
+    out.Advance(o.pos);
+    // No progress with room to write and nothing left to read: the frame is cut off.
+    VANTAGE_THROW_UNLESS(o.pos > 0 || in.pos > consumed,
+                         where << ": zstd data ends inside a frame (truncated)");
+  }
+  return out.Take("zstd", where);
+}
+
+struct FreeLz4 {
+  void operator()(LZ4F_dctx* context) const { LZ4F_freeDecompressionContext(context); }
+};
+
+std::vector<std::uint8_t> DecompressLz4(const std::uint8_t* data, std::size_t size,
+                                        std::size_t uncompressed_size, const std::string& where) {
+  LZ4F_dctx* raw = nullptr;
+  const std::size_t created = LZ4F_createDecompressionContext(&raw, LZ4F_VERSION);
+  std::unique_ptr<LZ4F_dctx, FreeLz4> context(raw);
+  VANTAGE_THROW_UNLESS(!LZ4F_isError(created), where << ": lz4: " << LZ4F_getErrorName(created));
+  Output out(uncompressed_size, size);
+  std::size_t in = 0;
+  std::size_t hint = 1;  // 0 exactly at a frame's end
+  // One frame after another until the input ends.
+  while (in < size) {
+    if (!out.MakeRoom()) break;  // Take() reports the excess
+    std::size_t out_size = out.Room();
+    std::size_t in_size = size - in;
+    hint = LZ4F_decompress(context.get(), out.Here(), &out_size, data + in, &in_size, nullptr);
+    VANTAGE_THROW_UNLESS(!LZ4F_isError(hint), where << ": lz4: " << LZ4F_getErrorName(hint));
+    in += in_size;
+    out.Advance(out_size);
+    VANTAGE_THROW_UNLESS(in_size > 0 || out_size > 0, where << ": lz4 data makes no progress");
+  }
+  VANTAGE_THROW_UNLESS(hint == 0 || out.written() > uncompressed_size,
+                       where << ": lz4 data ends inside a frame (truncated)");
+  return out.Take("lz4", where);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> Decompress(const std::string& compression, const std::uint8_t* data,
+                                     std::size_t size, std::size_t uncompressed_size,
+                                     const std::string& where) {
+  if (compression == "zstd") return DecompressZstd(data, size, uncompressed_size, where);
+  if (compression == "lz4") return DecompressLz4(data, size, uncompressed_size, where);
+  VANTAGE_THROW(where << ": compression '" << compression
+                      << "' is not supported (\"\" for none, zstd or lz4)");
+}
+
+std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  // zlib takes uInt lengths: feed it in pieces below 4 GiB.
+  while (size > 0) {
+    const std::size_t piece = std::min<std::size_t>(size, 1u << 30);
+    crc = crc32(crc, data, static_cast<uInt>(piece));
+    data += piece;
+    size -= piece;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+}  // namespace vantage::detail
