@@ -59,6 +59,8 @@ vantage_test(io tag_bundle_test LIBS vantage::io)
 vantage_test(io image_pattern_test LIBS vantage::io)
 vantage_test(io batch_io_test LIBS vantage::io)
 vantage_test(io output_files_test LIBS vantage::io)
+vantage_test(io rosbag_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4
+             ZLIB::ZLIB opencv_imgcodecs opencv_imgproc)
 
 vantage_test(report plot_test LIBS vantage::report)
 vantage_test(report simulation_video_test LIBS vantage::report opencv_imgproc opencv_imgcodecs
