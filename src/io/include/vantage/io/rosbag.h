@@ -25,8 +25,8 @@
 
 namespace vantage {
 
-/// Largest decompressed MCAP chunk (bytes, 512 MiB): rosbag2 writes chunks of about 1 MiB, MCAP's
-/// own writers 4 MiB by default; the reader holds a whole chunk while it yields its messages.
+/// Largest decompressed MCAP chunk (bytes, 512 MiB): MCAP writers default to chunks of a few
+/// MiB at most; the reader holds a whole chunk while it yields its messages.
 constexpr std::uint64_t kMaxBagChunkBytes = 512ULL << 20;
 /// Most decompressed bytes the MCAP reader holds at once (1 GiB): chunks whose log time ranges
 /// overlap must all be held to merge their messages in time order.
