@@ -8,6 +8,6 @@ function(vantage_fuzzer name)
 endfunction()
 
 foreach(harness scenario_fuzz bundle_fuzz calibration_xml_fuzz calibration_yaml_fuzz
-                schedule_fuzz batch_fuzz image_pattern_fuzz)
+                schedule_fuzz batch_fuzz image_pattern_fuzz rosbag_mcap_fuzz ros_messages_fuzz)
   vantage_fuzzer(${harness})
 endforeach()

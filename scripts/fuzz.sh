@@ -16,7 +16,7 @@ flags=(-DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-g1 -O1" -DVANTAGE_FUZZ
 [ -n "${VANTAGE_WERROR:-}" ] && flags+=("-DVANTAGE_WERROR=${VANTAGE_WERROR}")
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" "${flags[@]}" > /dev/null
 harnesses=(scenario_fuzz bundle_fuzz calibration_xml_fuzz calibration_yaml_fuzz schedule_fuzz
-           batch_fuzz image_pattern_fuzz)
+           batch_fuzz image_pattern_fuzz rosbag_mcap_fuzz ros_messages_fuzz)
 cmake --build "$build" -j "$(nproc)" --target "${harnesses[@]}" > /dev/null
 
 # Seeds: the bundled files of each format (copied: libFuzzer adds what it finds to its corpus).
@@ -34,6 +34,8 @@ seed calibration_xml_fuzz "$root"/tests/data/calibration/*.xml
 seed calibration_yaml_fuzz "$root"/tests/data/calibration/*.yaml
 seed schedule_fuzz "$root"/data/schedule/*.json
 seed batch_fuzz "$root"/data/scenarios/suite/suite.yaml
+seed rosbag_mcap_fuzz "$root"/tests/data/rosbag2/talker_mcap/talker.mcap
+seed ros_messages_fuzz "$root"/tests/data/cdr/*.cdr
 mkdir -p "$corpus/image_pattern_fuzz"
 for p in 'img_%04d.png' 'frames/%d.jpg' '100%%_%3d.png' 'a%%b'; do
   printf '%s' "$p" > "$corpus/image_pattern_fuzz/$(printf '%s' "$p" | md5sum | cut -c1-8)"
