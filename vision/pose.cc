@@ -12,11 +12,6 @@
 namespace vantage::vision {
 namespace {
 
-// Fixed-point undistortion (OpenCV's undistortPoints): the iteration cap and the reprojection
-// error (px) below which it stops. Converges in a few dozen steps for usual lenses.
-constexpr int kUndistortIterations = 100;
-constexpr double kUndistortEpsilon = 1e-12;
-
 double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
@@ -68,24 +63,17 @@ std::vector<TagPose> EstimateTagPoses(const std::array<Eigen::Vector2d, 4>& corn
   // SOLVEPNP_IPPE_SQUARE requires (TagCornersInTag), so corners pass through unpermuted.
   const std::array<Eigen::Vector3d, 4> corners_T = TagCornersInTag(tag_size);
   std::vector<cv::Point3d> object(4);
-  std::vector<cv::Point2d> image(4);
-  for (int c = 0; c < 4; ++c) {
-    object[c] = {corners_T[c].x(), corners_T[c].y(), corners_T[c].z()};
-    image[c] = {corners_px[c].x(), corners_px[c].y()};
-  }
+  for (int c = 0; c < 4; ++c) object[c] = {corners_T[c].x(), corners_T[c].y(), corners_T[c].z()};
   const CameraIntrinsics& k = camera.intrinsics;
   const cv::Matx33d K(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
-  const cv::Mat distortion(camera.distortion, /*copyData=*/true);
 
-  // solvePnPGeneric would undistort the corners itself, but with undistortPoints' default of 5
-  // fixed-point iterations, which left 7e-3 px at r = 0.64 with k1 = -0.28 (measured); 20
-  // reached 1e-13 px. Iterating to convergence here makes noise-free corners give the exact pose.
-  std::vector<cv::Point2d> undistorted = image;
-  if (!camera.distortion.empty()) {
-    cv::undistortPoints(image, undistorted, K, distortion, cv::noArray(), K,
-                        cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
-                                         kUndistortIterations, kUndistortEpsilon));
-  }
+  // solvePnPGeneric would undistort the corners itself, but only with undistortPoints' default
+  // of 5 fixed-point iterations; Undistort runs them to convergence, so noise-free corners give
+  // the exact pose, and it knows the fisheye model too.
+  const std::vector<Eigen::Vector2d> ideal_px =
+      Undistort(camera, {corners_px.begin(), corners_px.end()});
+  std::vector<cv::Point2d> undistorted;
+  for (const Eigen::Vector2d& q : ideal_px) undistorted.emplace_back(q.x(), q.y());
   std::vector<cv::Mat> rvecs, tvecs;
   cv::solvePnPGeneric(object, undistorted, K, cv::noArray(), rvecs, tvecs, false,
                       cv::SOLVEPNP_IPPE_SQUARE);
@@ -118,14 +106,15 @@ std::vector<TagPose> EstimateTagPoses(const std::array<Eigen::Vector2d, 4>& corn
     TagPose pose;
     pose.X_CT = ToIsometry(rvecs[s], tvecs[s]);
     // Reprojected here rather than taken from OpenCV so the error is the RMS corner distance
-    // (OpenCV's is per coordinate) and uses the same distortion model as Project().
-    std::vector<cv::Point2d> reprojected;
-    cv::projectPoints(object, rvecs[s], tvecs[s], K, distortion, reprojected);
+    // (OpenCV's is per coordinate) in the image as recorded, through the camera's own lens.
+    std::vector<Eigen::Vector3d> p_C;
+    for (int c = 0; c < 4; ++c) p_C.push_back(pose.X_CT * corners_T[c]);
+    // A solution with a corner behind the camera cannot have made the image.
+    if (std::any_of(p_C.begin(), p_C.end(), [](const Eigen::Vector3d& p) { return p.z() <= 0.0; }))
+      continue;
+    const std::vector<Eigen::Vector2d> reprojected = ProjectAll(camera, p_C);
     double sum_squares = 0.0;
-    for (int c = 0; c < 4; ++c) {
-      const double du = reprojected[c].x - image[c].x, dv = reprojected[c].y - image[c].y;
-      sum_squares += du * du + dv * dv;
-    }
+    for (int c = 0; c < 4; ++c) sum_squares += (reprojected[c] - corners_px[c]).squaredNorm();
     pose.reprojection_error_px = std::sqrt(sum_squares / 4.0);
     poses.push_back(pose);
   }

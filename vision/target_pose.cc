@@ -5,9 +5,6 @@
 #include <map>
 #include <utility>
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/core/eigen.hpp>
-
 #include "vantage/core/error.h"
 #include "vantage/vision/pose.h"
 
@@ -162,8 +159,6 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
   }
 
   const CameraIntrinsics& k = camera.intrinsics;
-  const cv::Matx33d K(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
-  const cv::Mat distortion(camera.distortion, /*copyData=*/true);
   std::vector<TargetObservation> observations;
   for (const auto& [b, tags] : seen) {
     const TagBundle& bundle = bundles[b];
@@ -194,16 +189,7 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
     }
     if (starts.empty()) continue;
     observation.coplanar = IsCoplanar(visible);
-    if (!camera.distortion.empty() && !corners.image_px.empty()) {
-      std::vector<cv::Point2d> distorted, undistorted;
-      for (const Eigen::Vector2d& p : corners.image_px) distorted.emplace_back(p.x(), p.y());
-      cv::undistortPoints(
-          distorted, undistorted, K, distortion, cv::noArray(), K,
-          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-12));
-      for (size_t i = 0; i < undistorted.size(); ++i) {
-        corners.image_px[i] = Eigen::Vector2d(undistorted[i].x, undistorted[i].y);
-      }
-    }
+    corners.image_px = Undistort(camera, corners.image_px);
     for (const Eigen::Isometry3d& start : starts) {
       // Refined even for one tag: IPPE's solutions are not the maximum-likelihood poses, and
       // near head-on their likelihoods ranked the mirrored one first often enough for the

@@ -10,6 +10,19 @@
 #include "vantage/core/limits.h"
 
 namespace vantage {
+namespace {
+
+// OpenCV's undistortion is a fixed-point iteration; its default of 5 steps left 7e-3 px at
+// r = 0.64 with k1 = -0.28 (measured), 20 reached 1e-13 px. These run it to convergence (a few
+// dozen steps for usual lenses), so noise-free corners give exact poses.
+constexpr int kUndistortIterations = 100;
+constexpr double kUndistortEpsilon = 1e-12;
+
+cv::Matx33d Matrix(const CameraIntrinsics& k) {
+  return {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
+}
+
+}  // namespace
 
 void ValidateIntrinsics(const CameraIntrinsics& k, const char* name) {
   VANTAGE_THROW_UNLESS(k.width > 0 && k.width <= kMaxImageSide,
@@ -36,9 +49,14 @@ double HorizontalFov(const CameraIntrinsics& k) {
 void ValidateCameraModel(const CameraModel& camera, const std::string& name) {
   ValidateIntrinsics(camera.intrinsics, name.c_str());
   const std::size_t n = camera.distortion.size();
-  VANTAGE_THROW_UNLESS(
-      n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14,
-      name << " has " << n << " distortion coefficients, not 0, 4, 5, 8, 12 or 14");
+  if (camera.distortion_model == DistortionModel::kEquidistant) {
+    VANTAGE_THROW_UNLESS(
+        n == 4, name << " has " << n << " equidistant (fisheye) distortion coefficients, not 4");
+  } else {
+    VANTAGE_THROW_UNLESS(
+        n == 0 || n == 4 || n == 5 || n == 8 || n == 12 || n == 14,
+        name << " has " << n << " distortion coefficients, not 0, 4, 5, 8, 12 or 14");
+  }
   for (std::size_t i = 0; i < n; ++i) {
     VANTAGE_THROW_UNLESS(std::isfinite(camera.distortion[i]),
                          name << " distortion coefficient " << i << " is " << camera.distortion[i]);
@@ -47,20 +65,60 @@ void ValidateCameraModel(const CameraModel& camera, const std::string& name) {
 
 CameraModel CameraModelFromIntrinsics(const CameraIntrinsics& intrinsics) {
   ValidateIntrinsics(intrinsics, "camera");
-  return CameraModel{intrinsics, {}};
+  CameraModel model;
+  model.intrinsics = intrinsics;
+  return model;
 }
 
 Eigen::Vector2d Project(const CameraModel& camera, const Eigen::Vector3d& p_C) {
-  VANTAGE_THROW_UNLESS(p_C.allFinite() && p_C.z() > 0.0,
-                       "point to project is (" << p_C.transpose() << ") m in the camera frame");
+  return ProjectAll(camera, {p_C}).front();
+}
+
+std::vector<Eigen::Vector2d> ProjectAll(const CameraModel& camera,
+                                        const std::vector<Eigen::Vector3d>& p_C) {
+  for (const Eigen::Vector3d& p : p_C) {
+    VANTAGE_THROW_UNLESS(p.allFinite() && p.z() > 0.0,
+                         "point to project is (" << p.transpose() << ") m in the camera frame");
+  }
   ValidateCameraModel(camera, "camera");
-  const CameraIntrinsics& k = camera.intrinsics;
-  const cv::Matx33d K(k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0);
-  const std::vector<cv::Point3d> points{{p_C.x(), p_C.y(), p_C.z()}};
+  if (p_C.empty()) return {};
+  std::vector<cv::Point3d> points;
+  for (const Eigen::Vector3d& p : p_C) points.emplace_back(p.x(), p.y(), p.z());
+  const cv::Matx33d K = Matrix(camera.intrinsics);
+  const cv::Mat distortion(camera.distortion, /*copyData=*/true);
   std::vector<cv::Point2d> pixels;
-  cv::projectPoints(points, cv::Vec3d::zeros(), cv::Vec3d::zeros(), K,
-                    cv::Mat(camera.distortion, /*copyData=*/true), pixels);
-  return {pixels[0].x, pixels[0].y};
+  if (camera.distortion_model == DistortionModel::kEquidistant) {
+    cv::fisheye::projectPoints(points, pixels, cv::Vec3d::zeros(), cv::Vec3d::zeros(), K,
+                               distortion);
+  } else {
+    cv::projectPoints(points, cv::Vec3d::zeros(), cv::Vec3d::zeros(), K, distortion, pixels);
+  }
+  std::vector<Eigen::Vector2d> out;
+  for (const cv::Point2d& q : pixels) out.emplace_back(q.x, q.y);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> Undistort(const CameraModel& camera,
+                                       const std::vector<Eigen::Vector2d>& distorted_px) {
+  for (const Eigen::Vector2d& q : distorted_px) {
+    VANTAGE_THROW_UNLESS(q.allFinite(), "pixel to undistort is (" << q.transpose() << ") px");
+  }
+  ValidateCameraModel(camera, "camera");
+  if (camera.distortion.empty() || distorted_px.empty()) return distorted_px;
+  std::vector<cv::Point2d> in, out;
+  for (const Eigen::Vector2d& q : distorted_px) in.emplace_back(q.x(), q.y());
+  const cv::Matx33d K = Matrix(camera.intrinsics);
+  const cv::Mat distortion(camera.distortion, /*copyData=*/true);
+  const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                  kUndistortIterations, kUndistortEpsilon);
+  if (camera.distortion_model == DistortionModel::kEquidistant) {
+    cv::fisheye::undistortPoints(in, out, K, distortion, cv::noArray(), K, criteria);
+  } else {
+    cv::undistortPoints(in, out, K, distortion, cv::noArray(), K, criteria);
+  }
+  std::vector<Eigen::Vector2d> result;
+  for (const cv::Point2d& q : out) result.emplace_back(q.x, q.y);
+  return result;
 }
 
 }  // namespace vantage

@@ -146,6 +146,12 @@ TEST(PoseTest, NoiseFreeCornersGiveTheExactPoseThroughDistortion) {
   ExpectExactRecovery(plumb_bob, "plumb_bob distortion");
   CameraModel rational{CameraIntrinsics{}, {0.1, -0.05, 0.0005, 0.0003, 0.002, 0.3, -0.04, 0.01}};
   ExpectExactRecovery(rational, "rational distortion");
+  // A fisheye lens (equidistant, as Kalibr and ViSP's Kannala-Brandt model write it): corners
+  // far off-axis are moved by tens of pixels, and the pose must still be exact.
+  CameraModel fisheye{CameraIntrinsics{1280, 800, 286.18, 286.4, 642.5, 401.8},
+                      {-0.00897, 0.04536, -0.04199, 0.00826},
+                      DistortionModel::kEquidistant};
+  ExpectExactRecovery(fisheye, "equidistant distortion");
 }
 
 TEST(PoseTest, ReprojectionErrorIsTheRmsCornerDistance) {
