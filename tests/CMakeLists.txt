@@ -54,7 +54,7 @@ vantage_test(schedule metrics_test LIBS vantage::schedule)
 vantage_test(schedule transit_density_test LIBS vantage::schedule)
 
 vantage_test(io scenario_test LIBS vantage::io)
-vantage_test(io calibration_test LIBS vantage::io)
+vantage_test(io calibration_test LIBS vantage::io visp_core)
 vantage_test(io tag_bundle_test LIBS vantage::io)
 vantage_test(io image_pattern_test LIBS vantage::io)
 vantage_test(io batch_io_test LIBS vantage::io)

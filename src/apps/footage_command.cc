@@ -47,8 +47,18 @@ constexpr long kMaxFrames = 1'080'000;
 struct FootageFlags {
   std::string input;
   std::string camera;
-  double tag_size = 0.0;
+  std::string camera_name;
+  bool rectified = false;
+  double tag_size = 0.0;  // 0: not given
+  bool tag_size_given = false;
+  std::string tag_sizes;                 // "3=0.1,4=0.12": per id, beside tag_size
+  std::map<int, double> tag_size_of_id;  // tag_sizes parsed
   std::string family = "tag36h11";
+  int max_hamming = -1;  // -1: the largest of 0..2 whose decode table fits
+  double blur = 0.0;
+  bool refine_edges = true;
+  double decode_sharpening = vision::DetectorConfig{}.decode_sharpening;
+  double min_margin = vision::DetectorConfig{}.min_decision_margin;
   std::string bundle;
   std::string out;
   std::string annotate;
@@ -236,8 +246,46 @@ void DrawAxes(cv::Mat& image, const Eigen::Isometry3d& X_CT, double length,
 
 // ---- Setting up: the flags checked, the calibration, the detector, the bundles, E.
 
+// "3=0.1,4=0.12" as id -> size (m).
+std::map<int, double> ParseTagSizes(const std::string& text) {
+  std::map<int, double> sizes;
+  if (text.empty()) return sizes;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    const auto eq = item.find('=');
+    const std::string id_text = eq == std::string::npos ? "" : item.substr(0, eq);
+    const std::string size_text = eq == std::string::npos ? "" : item.substr(eq + 1);
+    VANTAGE_THROW_UNLESS(eq != std::string::npos && IsDecimalNumber(id_text) &&
+                             id_text.find_first_of(".eE") == std::string::npos &&
+                             IsDecimalNumber(size_text),
+                         "--tag-sizes '" << text << "': '" << item
+                                         << "' is not ID=SIZE (a tag id and its size in m)");
+    const long id = std::stol(id_text);
+    const double size = std::stod(size_text);
+    VANTAGE_THROW_UNLESS(id >= 0 && id <= 1'000'000, "--tag-sizes '" << text << "': tag id "
+                                                                     << id_text
+                                                                     << " is not 0 to 1000000");
+    VANTAGE_THROW_UNLESS(std::isfinite(size) && size > 0.0,
+                         "--tag-sizes '" << text << "': tag " << id << " size is " << size_text
+                                         << " m, expected > 0");
+    VANTAGE_THROW_UNLESS(sizes.emplace(static_cast<int>(id), size).second,
+                         "--tag-sizes '" << text << "': tag " << id << " is given twice");
+  }
+  return sizes;
+}
+
+// The size (m) of tag `id` outside the bundles: its own from --tag-sizes, else --tag-size; 0
+// when neither gives one (the tag is reported without a pose).
+double TagSizeOf(const FootageFlags& f, int id) {
+  const auto it = f.tag_size_of_id.find(id);
+  return it != f.tag_size_of_id.end() ? it->second : f.tag_size;
+}
+
 void CheckFrameFlags(const FootageFlags& f) {
-  VANTAGE_THROW_UNLESS(std::isfinite(f.tag_size) && f.tag_size > 0.0,
+  VANTAGE_THROW_UNLESS(f.tag_size_given || !f.tag_sizes.empty(),
+                       "--tag-size or --tag-sizes is required (the tags' size in m)");
+  VANTAGE_THROW_UNLESS(!f.tag_size_given || (std::isfinite(f.tag_size) && f.tag_size > 0.0),
                        "--tag-size is " << f.tag_size << " m, expected > 0");
   VANTAGE_THROW_UNLESS(f.fps >= 0.0 && std::isfinite(f.fps), "--fps is " << f.fps);
   VANTAGE_THROW_UNLESS(f.full_every >= 1, "--full-every is " << f.full_every << ", expected >= 1");
@@ -246,9 +294,14 @@ void CheckFrameFlags(const FootageFlags& f) {
 vision::TagDetector MakeDetector(const FootageFlags& f) {
   vision::DetectorConfig config;
   config.family = f.family;
-  config.max_hamming = vision::FittingMaxHamming(f.family, config.max_hamming);
+  config.max_hamming =
+      f.max_hamming >= 0 ? f.max_hamming : vision::FittingMaxHamming(f.family, config.max_hamming);
   config.decimate = f.decimate;
   config.threads = f.threads;
+  config.blur_sigma = f.blur;
+  config.refine_edges = f.refine_edges;
+  config.decode_sharpening = f.decode_sharpening;
+  config.min_decision_margin = f.min_margin;
   return vision::TagDetector(config);
 }
 
@@ -360,7 +413,8 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
   const auto t1 = std::chrono::steady_clock::now();
   for (const vision::TagDetection& d : detections) {
     if (!FindBundleOfTag(p.bundles, f.family, d.id) && !state.single_tags.count(d.id)) {
-      state.single_tags.emplace(d.id, SingleTagBundle(d.id, f.tag_size, f.family));
+      const double size = TagSizeOf(f, d.id);
+      if (size > 0.0) state.single_tags.emplace(d.id, SingleTagBundle(d.id, size, f.family));
     }
   }
   FrameObserved out;
@@ -665,10 +719,14 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
               f.annotate.empty() ? "" : ", ", f.annotate.c_str());
 }
 
-void Run(const FootageFlags& f) {
+void Run(FootageFlags f) {
   CheckFrameFlags(f);
+  f.tag_size_of_id = ParseTagSizes(f.tag_sizes);
   InstallInterruptHandlers();
-  const CameraModel camera = LoadCalibration(f.camera);
+  CalibrationOptions calibration;
+  calibration.camera_name = f.camera_name;
+  calibration.rectified = f.rectified;
+  const CameraModel camera = LoadCalibration(f.camera, calibration);
   const vision::TagDetector detector = MakeDetector(f);
   const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
   const FootagePipeline pipeline{
@@ -720,14 +778,38 @@ void AddFootageCommand(CLI::App& app) {
                   "images (name order)")
       ->required();
   cmd->add_option("--camera", flags->camera,
-                  "Calibration: ViSP XML (.xml) or OpenCV/ROS YAML (camera_matrix, "
-                  "distortion_coefficients)")
+                  "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "
+                  "distortion_coefficients; plumb_bob, rational_polynomial or equidistant) or a "
+                  "Kalibr camchain (cam0, cam1, ...)")
       ->required();
+  cmd->add_option("--camera-name", flags->camera_name,
+                  "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
+                  "cam1); in a ROS YAML it must match camera_name");
+  cmd->add_flag("--rectified", flags->rectified,
+                "The images are rectified (ROS image_rect): use the calibration's projection "
+                "matrix P and no distortion");
   cmd->add_option("--tag-size", flags->tag_size,
                   "Tag size across the black border (m), for tags in no bundle")
-      ->required()
       ->check(DecimalNumber());
+  cmd->add_option("--tag-sizes", flags->tag_sizes,
+                  "Sizes of single tags by id (m), as 3=0.1,4=0.12; others take --tag-size (or "
+                  "get no pose without it)");
   cmd->add_option("--family", flags->family, "libapriltag family [default tag36h11]");
+  cmd->add_option("--max-hamming", flags->max_hamming,
+                  "Most bit errors corrected, 0..3 [default: 2, or 1 where 2 would not fit the "
+                  "decode table in 256 MiB]")
+      ->check(DecimalNumber(true) & Within(0, 3));
+  cmd->add_option("--blur", flags->blur,
+                  "Gaussian blur sigma (px) before quad detection; negative sharpens [default 0]")
+      ->check(DecimalNumber());
+  cmd->add_flag("--refine-edges,!--no-refine-edges", flags->refine_edges,
+                "Snap quad edges to image gradients [default on]");
+  cmd->add_option("--decode-sharpening", flags->decode_sharpening,
+                  "Sharpening of the bit samples before decoding, >= 0 [default 0.25]")
+      ->check(DecimalNumber());
+  cmd->add_option("--min-margin", flags->min_margin,
+                  "Drop detections whose decision margin is below this (grey levels) [default 20]")
+      ->check(DecimalNumber());
   cmd->add_option("--bundle", flags->bundle, "Tag bundle YAML (docs/bundles.md)");
   cmd->add_option("--out", flags->out, "Output folder")->required();
   cmd->add_option("--annotate", flags->annotate,
@@ -751,7 +833,10 @@ void AddFootageCommand(CLI::App& app) {
       ->check(DecimalNumber());
   cmd->add_option("--sigma", flags->sigma, "sigma of the evaluation E (m) [default 0.4]")
       ->check(DecimalNumber());
-  cmd->callback([flags] { Run(*flags); });
+  cmd->callback([flags, cmd] {
+    flags->tag_size_given = cmd->get_option("--tag-size")->count() > 0;
+    Run(*flags);
+  });
 }
 
 }  // namespace vantage::cli

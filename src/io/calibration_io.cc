@@ -181,6 +181,7 @@ int XmlPositiveInt(const xmlNode* node, const std::string& path, const std::stri
 
 constexpr const char* kWithout = "perspectiveProjWithoutDistortion";
 constexpr const char* kWith = "perspectiveProjWithDistortion";
+constexpr const char* kKannalaBrandt = "ProjWithKannalaBrandtDistortion";
 
 // A parsed ViSP XML document; `root` is its <root> element. The document is freed before the
 // parser context.
@@ -247,11 +248,11 @@ const xmlNode* FindVispCamera(const xmlNode* root, const std::string& camera_nam
   return cameras[0];
 }
 
-// The projection models of a <camera>: at most one of each perspective type.
+// The projection models of a <camera>: at most one of each type.
 struct VispModels {
-  const xmlNode* with = nullptr;     // kWith
-  const xmlNode* without = nullptr;  // kWithout
-  bool has_kannala_brandt = false;   // a fisheye model, which is not supported
+  const xmlNode* with = nullptr;            // kWith
+  const xmlNode* without = nullptr;         // kWithout
+  const xmlNode* kannala_brandt = nullptr;  // kKannalaBrandt
 };
 
 VispModels FindVispModels(const xmlNode* camera, const std::string& camera_path,
@@ -267,14 +268,11 @@ VispModels FindVispModels(const xmlNode* camera, const std::string& camera_path,
       slot = &models.without;
     } else if (type == kWith) {
       slot = &models.with;
-    } else if (type == "ProjWithKannalaBrandtDistortion") {
-      // Only rejected when it would be chosen: a file may hold it beside a perspective model.
-      models.has_kannala_brandt = true;
-      continue;
+    } else if (type == kKannalaBrandt) {
+      slot = &models.kannala_brandt;
     } else {
       Fail(source, Line(model_fields["type"]), path + "/type",
-           "\"" + type + "\" is not " + kWithout + ", " + kWith +
-               " or ProjWithKannalaBrandtDistortion");
+           "\"" + type + "\" is not " + kWithout + ", " + kWith + " or " + kKannalaBrandt);
     }
     if (*slot != nullptr) {
       Fail(source, Line(child), path,
@@ -285,43 +283,40 @@ VispModels FindVispModels(const xmlNode* camera, const std::string& camera_path,
   return models;
 }
 
-// The model `projection` asks for.
+// The model `projection` asks for, and its type name.
 struct ChosenModel {
   const xmlNode* node = nullptr;
-  bool with_distortion = false;
+  const char* type = kWithout;
 };
 
 ChosenModel ChooseVispModel(const VispModels& models, VispProjection projection,
                             const xmlNode* camera, const std::string& camera_path,
                             const std::string& source) {
-  const bool use_with = projection == VispProjection::kWithDistortion ||
-                        (projection == VispProjection::kPreferDistortion && models.with != nullptr);
-  const xmlNode* chosen = use_with ? models.with : models.without;
-  if (chosen == nullptr) {
-    Fail(source, Line(camera), camera_path + "/model",
-         std::string("no ") +
-             (projection == VispProjection::kPreferDistortion
-                  ? std::string(kWith) + " or " + kWithout
-                  : std::string(use_with ? kWith : kWithout)) +
-             " model" +
-             (models.has_kannala_brandt
-                  ? " (Kannala-Brandt fisheye models are not supported: OpenCV's pinhole "
-                    "distortion cannot represent them)"
-                  : ""));
+  // The acceptable models, most general lens first.
+  const ChosenModel kb{models.kannala_brandt, kKannalaBrandt}, with{models.with, kWith},
+      without{models.without, kWithout};
+  const ChosenModel* order[3] = {&kb, &with, &without};
+  std::size_t count = 3;
+  if (projection == VispProjection::kWithDistortion) order[0] = &with, count = 1;
+  if (projection == VispProjection::kWithoutDistortion) order[0] = &without, count = 1;
+  if (projection == VispProjection::kKannalaBrandt) count = 1;
+  std::string wanted;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (order[i]->node != nullptr) return *order[i];
+    wanted += (wanted.empty() ? "" : " or ") + std::string(order[i]->type);
   }
-  return {chosen, use_with};
+  Fail(source, Line(camera), camera_path + "/model", "no " + wanted + " model");
 }
 
-// px, py, u0, v0 (and kud, kdu with distortion) of the chosen model into `model`, checked.
+// px, py, u0, v0 (and the distortion fields of its type) of the chosen model into `model`.
 void ReadVispProjection(const ChosenModel& chosen, const std::string& camera_path,
                         const std::string& source, CameraModel& model) {
-  const bool use_with = chosen.with_distortion;
-  const std::string path = camera_path + "/model[" + (use_with ? kWith : kWithout) + "]";
+  const std::string type = chosen.type;
+  const std::string path = camera_path + "/model[" + type + "]";
   std::vector<std::string> names_needed = {"type", "px", "py", "u0", "v0"};
-  if (use_with) {
-    names_needed.push_back("kud");
-    names_needed.push_back("kdu");
-  }
+  if (type == kWith) names_needed.insert(names_needed.end(), {"kud", "kdu"});
+  if (type == kKannalaBrandt)
+    names_needed.insert(names_needed.end(), {"k1", "k2", "k3", "k4", "k5"});
   // Strict like ViSP's read_camera_model: exactly these fields.
   auto values = Fields(chosen.node, path, names_needed, /*strict=*/true, source);
   auto number = [&](const char* name) {
@@ -331,12 +326,20 @@ void ReadVispProjection(const ChosenModel& chosen, const std::string& camera_pat
   model.intrinsics.fy = number("py");
   model.intrinsics.cx = number("u0");
   model.intrinsics.cy = number("v0");
-  if (use_with) {
+  if (type == kWith) {
     // ViSP's forward model u = u0 + px x (1 + kud r^2) is OpenCV's with k1 = kud; kdu (ViSP's
     // fitted inverse) is checked but OpenCV inverts the forward model itself.
     const double kud = number("kud");
     number("kdu");
     model.distortion = {kud, 0.0, 0.0, 0.0};
+  }
+  if (type == kKannalaBrandt) {
+    // ViSP 3.5 projects with r_d = theta + k1 theta^3 + k2 theta^5 + k3 theta^7 + k4 theta^9
+    // (vpMeterPixelConversion::convertPointWithKannalaBrandtDistortion), cv::fisheye's model with
+    // the same k1..k4; it reads k5 and does not use it, and neither does vantage.
+    model.distortion = {number("k1"), number("k2"), number("k3"), number("k4")};
+    number("k5");
+    model.distortion_model = DistortionModel::kEquidistant;
   }
   CheckPinhole(model, source, Line(chosen.node), path + "/", "px", "py", "u0", "v0");
 }
@@ -455,27 +458,10 @@ std::vector<double> YamlMatrix(const YAML::Node& node, const std::string& key,
 
 }  // namespace
 
-CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& source) {
-  // cv::FileStorage starts its files with "%YAML:1.0", which is not a YAML directive; blanking
-  // that line (not removing it) keeps yaml-cpp's line numbers right.
-  std::string text = yaml_text;
-  if (text.rfind("%YAML:", 0) == 0) text.replace(0, text.find('\n'), "#");
+namespace {
 
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    Fail(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(document)", "malformed YAML: " + e.msg);
-  }
-  if (!root.IsMap()) Fail(source, YamlLine(root), "(document)", "is not a mapping");
-  RejectDuplicateKeys(root, "", source);
-
-  CameraModel model;
-  CameraIntrinsics& k = model.intrinsics;
-  k.width = YamlPositiveInt(RequireKey(root, "image_width", "", source), "image_width", source);
-  k.height = YamlPositiveInt(RequireKey(root, "image_height", "", source), "image_height", source);
-  CheckImageSize(k, source, YamlLine(root["image_width"]), "image_width", "image_height");
-
+// camera_matrix, checked to be a pinhole without skew, into `k`.
+void ReadRosCameraMatrix(const YAML::Node& root, const std::string& source, CameraIntrinsics& k) {
   const YAML::Node matrix_node = RequireKey(root, "camera_matrix", "", source);
   int rows = 0, cols = 0;
   const std::vector<double> K = YamlMatrix(matrix_node, "camera_matrix", source, &rows, &cols);
@@ -500,49 +486,242 @@ CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& sou
   k.cx = K[2];
   k.fy = K[4];
   k.cy = K[5];
+}
 
+// distortion_model and distortion_coefficients into `model`.
+void ReadRosDistortion(const YAML::Node& root, const std::string& source, CameraModel& model) {
   std::string distortion_model;
   const YAML::Node model_node = root["distortion_model"];
   if (model_node.IsDefined() && !model_node.IsNull()) {
     distortion_model = model_node.IsScalar() ? model_node.Scalar() : "";
-    if (distortion_model != "plumb_bob" && distortion_model != "rational_polynomial") {
+    if (distortion_model != "plumb_bob" && distortion_model != "rational_polynomial" &&
+        distortion_model != "equidistant") {
       Fail(source, YamlLine(model_node), "distortion_model",
-           "\"" + distortion_model +
-               "\" is not plumb_bob or rational_polynomial (OpenCV's pinhole distortion; the "
-               "fisheye \"equidistant\" model is not supported)");
+           "\"" + distortion_model + "\" is not plumb_bob, rational_polynomial or equidistant");
     }
   }
+  const bool fisheye = distortion_model == "equidistant";
+  if (fisheye) model.distortion_model = DistortionModel::kEquidistant;
   const YAML::Node distortion_node = root["distortion_coefficients"];
-  if (distortion_node.IsDefined() && !distortion_node.IsNull()) {
-    model.distortion = YamlMatrix(distortion_node, "distortion_coefficients", source, &rows, &cols);
-    if (rows != 1 && cols != 1) {
-      Fail(source, YamlLine(distortion_node), "distortion_coefficients",
-           "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not a vector");
+  if (!distortion_node.IsDefined() || distortion_node.IsNull()) {
+    if (fisheye) {
+      Fail(source, YamlLine(model_node), "distortion_coefficients",
+           "missing (equidistant needs k1 k2 k3 k4)");
     }
-    const std::size_t n = model.distortion.size();
-    if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
+    return;
+  }
+  int rows = 0, cols = 0;
+  model.distortion = YamlMatrix(distortion_node, "distortion_coefficients", source, &rows, &cols);
+  if (rows != 1 && cols != 1) {
+    Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+         "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not a vector");
+  }
+  const std::size_t n = model.distortion.size();
+  if (fisheye) {
+    if (n != 4) {
       Fail(source, YamlLine(distortion_node), "distortion_coefficients",
-           "has " + std::to_string(n) +
-               " values, not 4, 5, 8, 12 or 14 (OpenCV's k1 k2 p1 p2 "
-               "[k3 [k4 k5 k6 [s1..s4 [tx ty]]]])");
+           "has " + std::to_string(n) + " values for equidistant (k1 k2 k3 k4)");
     }
-    if (distortion_model == "plumb_bob" && n > 5) {
-      Fail(source, YamlLine(distortion_node), "distortion_coefficients",
-           "has " + std::to_string(n) + " values for plumb_bob (k1 k2 p1 p2 k3)");
+    return;
+  }
+  if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14) {
+    Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+         "has " + std::to_string(n) +
+             " values, not 4, 5, 8, 12 or 14 (OpenCV's k1 k2 p1 p2 "
+             "[k3 [k4 k5 k6 [s1..s4 [tx ty]]]])");
+  }
+  if (distortion_model == "plumb_bob" && n > 5) {
+    Fail(source, YamlLine(distortion_node), "distortion_coefficients",
+         "has " + std::to_string(n) + " values for plumb_bob (k1 k2 p1 p2 k3)");
+  }
+}
+
+// The rectified camera of projection_matrix P = [fx' 0 cx' Tx; 0 fy' cy' Ty; 0 0 1 0] into `k`
+// (Tx, Ty place a stereo pair's second camera in the first one's frame; poses here are in the
+// camera's own rectified frame, so they are not used).
+void ReadRosProjection(const YAML::Node& root, const std::string& source, CameraIntrinsics& k) {
+  const YAML::Node node = root["projection_matrix"];
+  if (!node.IsDefined() || node.IsNull()) {
+    Fail(source, YamlLine(root), "projection_matrix",
+         "missing; rectified images need the projection matrix P");
+  }
+  int rows = 0, cols = 0;
+  const std::vector<double> P = YamlMatrix(node, "projection_matrix", source, &rows, &cols);
+  if (rows != 3 || cols != 4) {
+    Fail(source, YamlLine(node), "projection_matrix",
+         "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not 3x4");
+  }
+  const struct {
+    int index;
+    double value;
+  } fixed[] = {{1, 0.0}, {4, 0.0}, {8, 0.0}, {9, 0.0}, {10, 1.0}, {11, 0.0}};
+  for (const auto& f : fixed) {
+    if (P[f.index] != f.value) {
+      Fail(source, YamlLine(node["data"]),
+           "projection_matrix.data[" + std::to_string(f.index) + "]",
+           "is " + Format(P[f.index]) + ", not " + Format(f.value) +
+               " (a projection [fx 0 cx Tx; 0 fy cy Ty; 0 0 1 0])");
     }
   }
-  CheckPinhole(model, source, YamlLine(matrix_node), "camera_matrix.", "fx", "fy", "cx", "cy");
+  k.fx = P[0];
+  k.cx = P[2];
+  k.fy = P[5];
+  k.cy = P[6];
+}
+
+// A ROS (camera_info_manager) or OpenCV calibration.
+CameraModel ParseRosYaml(const YAML::Node& root, const std::string& source,
+                         const CalibrationOptions& options) {
+  const YAML::Node name_node = root["camera_name"];
+  if (!options.camera_name.empty()) {
+    const std::string name = name_node.IsScalar() ? name_node.Scalar() : "";
+    if (name != options.camera_name) {
+      Fail(source, YamlLine(name_node.IsDefined() ? name_node : root), "camera_name",
+           name.empty()
+               ? "missing; the file names no camera to match \"" + options.camera_name + "\""
+               : "is \"" + name + "\", not \"" + options.camera_name + "\"");
+    }
+  }
+  CameraModel model;
+  CameraIntrinsics& k = model.intrinsics;
+  k.width = YamlPositiveInt(RequireKey(root, "image_width", "", source), "image_width", source);
+  k.height = YamlPositiveInt(RequireKey(root, "image_height", "", source), "image_height", source);
+  CheckImageSize(k, source, YamlLine(root["image_width"]), "image_width", "image_height");
+  ReadRosCameraMatrix(root, source, k);
+  ReadRosDistortion(root, source, model);
+  CheckPinhole(model, source, YamlLine(root["camera_matrix"]), "camera_matrix.", "fx", "fy", "cx",
+               "cy");
+  if (options.rectified) {
+    ReadRosProjection(root, source, k);
+    model.distortion.clear();
+    model.distortion_model = DistortionModel::kRadialTangential;
+    CheckPinhole(model, source, YamlLine(root["projection_matrix"]), "projection_matrix.", "fx",
+                 "fy", "cx", "cy");
+  }
+  return model;
+}
+
+// A Kalibr camchain has one top-level map per camera, cam0, cam1, ..., each with intrinsics.
+bool IsKalibrCamchain(const YAML::Node& root) {
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : "";
+    if (key.rfind("cam", 0) == 0 && key.size() > 3 &&
+        key.find_first_not_of("0123456789", 3) == std::string::npos && entry.second.IsMap() &&
+        entry.second["intrinsics"].IsDefined()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<double> YamlNumbers(const YAML::Node& node, const std::string& path,
+                                const std::string& source, std::size_t count) {
+  if (!node.IsSequence() || node.size() != count) {
+    Fail(source, YamlLine(node), path, "is not a list of " + std::to_string(count) + " numbers");
+  }
+  std::vector<double> values;
+  for (std::size_t i = 0; i < count; ++i) {
+    values.push_back(YamlDouble(node[i], path + "[" + std::to_string(i) + "]", source));
+  }
+  return values;
+}
+
+// One camera of a Kalibr camchain (github.com/ethz-asl/kalibr, "Yaml formats"):
+//   cam0: {camera_model: pinhole, intrinsics: [fu, fv, pu, pv], resolution: [w, h],
+//          distortion_model: radtan | equidistant | none, distortion_coeffs: [...], ...}
+CameraModel ParseKalibrCamera(const YAML::Node& root, const std::string& source,
+                              const CalibrationOptions& options) {
+  std::vector<std::string> names;
+  for (const auto& entry : root) names.push_back(entry.first.Scalar());
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::string name = options.camera_name;
+  if (name.empty()) {
+    if (names.size() != 1) {
+      Fail(source, YamlLine(root), "(document)",
+           std::to_string(names.size()) + " cameras (" + list + "); name the one to load");
+    }
+    name = names[0];
+  }
+  const YAML::Node cam = root[name];
+  if (!cam.IsDefined() || !cam.IsMap()) {
+    Fail(source, YamlLine(root), name, "no camera named \"" + name + "\" (cameras: " + list + ")");
+  }
+  const YAML::Node model_node = RequireKey(cam, "camera_model", name, source);
+  if (!(model_node.IsScalar() && model_node.Scalar() == "pinhole")) {
+    Fail(source, YamlLine(model_node), name + ".camera_model",
+         "\"" + (model_node.IsScalar() ? model_node.Scalar() : std::string()) +
+             "\" is not pinhole (the omni, ds and eucm models are not supported)");
+  }
+  CameraModel model;
+  CameraIntrinsics& k = model.intrinsics;
+  const YAML::Node resolution = RequireKey(cam, "resolution", name, source);
+  if (!resolution.IsSequence() || resolution.size() != 2) {
+    Fail(source, YamlLine(resolution), name + ".resolution", "is not a list [width, height]");
+  }
+  k.width = YamlPositiveInt(resolution[0], name + ".resolution[0]", source);
+  k.height = YamlPositiveInt(resolution[1], name + ".resolution[1]", source);
+  CheckImageSize(k, source, YamlLine(resolution), name + ".resolution[0]", name + ".resolution[1]");
+  const std::vector<double> fc =
+      YamlNumbers(RequireKey(cam, "intrinsics", name, source), name + ".intrinsics", source, 4);
+  k.fx = fc[0];
+  k.fy = fc[1];
+  k.cx = fc[2];
+  k.cy = fc[3];
+  const YAML::Node dm = RequireKey(cam, "distortion_model", name, source);
+  const std::string distortion = dm.IsScalar() ? dm.Scalar() : "";
+  if (distortion == "radtan" || distortion == "equidistant") {
+    // radtan's k1 k2 r1 r2 are OpenCV's k1 k2 p1 p2.
+    model.distortion = YamlNumbers(RequireKey(cam, "distortion_coeffs", name, source),
+                                   name + ".distortion_coeffs", source, 4);
+    if (distortion == "equidistant") model.distortion_model = DistortionModel::kEquidistant;
+  } else if (distortion != "none") {
+    Fail(source, YamlLine(dm), name + ".distortion_model",
+         "\"" + distortion + "\" is not radtan, equidistant or none");
+  }
+  CheckPinhole(model, source, YamlLine(cam["intrinsics"]), name + ".intrinsics.", "fu", "fv", "pu",
+               "pv");
+  if (options.rectified) {
+    Fail(source, YamlLine(cam), name,
+         "a Kalibr camchain holds no rectified projection; rectified images need a ROS "
+         "calibration with projection_matrix");
+  }
+  return model;
+}
+
+}  // namespace
+
+CameraModel ParseCameraYaml(const std::string& yaml_text, const std::string& source,
+                            const CalibrationOptions& options) {
+  // cv::FileStorage starts its files with "%YAML:1.0", which is not a YAML directive; blanking
+  // that line (not removing it) keeps yaml-cpp's line numbers right.
+  std::string text = yaml_text;
+  if (text.rfind("%YAML:", 0) == 0) text.replace(0, text.find('\n'), "#");
+
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    Fail(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "(document)", "malformed YAML: " + e.msg);
+  }
+  if (!root.IsMap()) Fail(source, YamlLine(root), "(document)", "is not a mapping");
+  RejectDuplicateKeys(root, "", source);
+  const CameraModel model = IsKalibrCamchain(root) ? ParseKalibrCamera(root, source, options)
+                                                   : ParseRosYaml(root, source, options);
   ValidateCameraModel(model, source);
   return model;
 }
 
-CameraModel LoadCameraYaml(const std::string& path) {
-  return ParseCameraYaml(detail::ReadInputFile(path, "camera"), path);
+CameraModel LoadCameraYaml(const std::string& path, const CalibrationOptions& options) {
+  return ParseCameraYaml(detail::ReadInputFile(path, "camera"), path, options);
 }
 
-CameraModel LoadCalibration(const std::string& path) {
-  const bool xml = std::filesystem::path(path).extension() == ".xml";
-  return xml ? LoadVispCameraXml(path) : LoadCameraYaml(path);
+CameraModel LoadCalibration(const std::string& path, const CalibrationOptions& options) {
+  if (std::filesystem::path(path).extension() != ".xml") return LoadCameraYaml(path, options);
+  VANTAGE_THROW_UNLESS(!options.rectified,
+                       path << ": a ViSP camera file holds no rectified projection; rectified "
+                               "images need a ROS calibration with projection_matrix");
+  return LoadVispCameraXml(path, options.camera_name);
 }
 
 }  // namespace vantage

@@ -290,6 +290,13 @@ void ReadCalibration(const YAML::Node& node, Scenario& scenario, Problems& probl
   const std::string resolved = ResolveBeside(problems.source(), path);
   try {
     const CameraModel model = LoadCalibration(resolved);
+    if (model.distortion_model == DistortionModel::kEquidistant) {
+      problems.Add(node["calibration"], "camera.calibration",
+                   resolved +
+                       " is a fisheye (equidistant) calibration; the renderer draws "
+                       "pinhole cameras only");
+      return;
+    }
     scenario.camera = model.intrinsics;
     scenario.camera_distortion = model.distortion;
   } catch (const InputError& e) {

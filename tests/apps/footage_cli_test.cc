@@ -225,6 +225,81 @@ TEST_F(FootageCliTest, BadInputsExitTwoWithTheirName) {
   EXPECT_TRUE(fs::exists(dir_ / "w/summary.json"));
 }
 
+// A RealSense's camera.xml (ViSP's tutorials) holds several cameras; --camera-name picks one.
+// Per-tag sizes scale each tag's pose; a tag with no size is reported without one. Detector
+// settings reach libapriltag.
+TEST_F(FootageCliTest, CameraNamesTagSizesAndDetectorSettings) {
+  WriteFrames(dir_ / "frames");
+  const auto camera = [](const char* name, int w, int h, double f) {
+    std::ostringstream xml;
+    xml << "  <camera>\n    <name>" << name << "</name>\n    <image_width>" << w
+        << "</image_width>\n    <image_height>" << h << "</image_height>\n    <model>\n"
+        << "      <type>perspectiveProjWithoutDistortion</type>\n      <px>" << f
+        << "</px>\n      <py>" << f << "</py>\n      <u0>" << 0.5 * (w - 1) << "</u0>\n      <v0>"
+        << 0.5 * (h - 1) << "</v0>\n    </model>\n  </camera>\n";
+    return xml.str();
+  };
+  const fs::path xml = dir_ / "camera.xml";
+  std::ofstream(xml) << "<?xml version=\"1.0\"?>\n<root>\n"
+                     << camera("color_camera", 640, 480, 600.0)
+                     << camera("depth_camera", 848, 480, 421.0)
+                     << camera("infrared_camera", 848, 480, 421.0) << "</root>\n";
+  const std::string frames = "footage '" + (dir_ / "frames").string() + "' --camera '" +
+                             xml.string() + "' --out '" + (dir_ / "o").string() + "'";
+  const auto unnamed = Run(frames + " --tag-size 0.2");
+  EXPECT_EQ(unnamed.exit_code, 2);
+  EXPECT_THAT(unnamed.err, HasSubstr("3 cameras (\"color_camera\", \"depth_camera\", "
+                                     "\"infrared_camera\"); name the one to load"));
+  const auto unknown = Run(frames + " --tag-size 0.2 --camera-name rgb");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_THAT(unknown.err, HasSubstr("no camera named \"rgb\""));
+
+  // The true size by id, then twice it: the pose scales with the size (same image).
+  const auto tz_of = [&](const std::string& flags) {
+    const auto r = Run(frames + " --camera-name color_camera " + flags);
+    EXPECT_EQ(r.exit_code, 0) << flags << ": " << r.err;
+    std::vector<double> tz;
+    for (const auto& row : ReadCsv(dir_ / "o/detections.csv")) {
+      tz.push_back(row.at("tz").empty() ? 0.0 : std::stod(row.at("tz")));
+    }
+    return tz;
+  };
+  const std::vector<double> own = tz_of("--tag-sizes 7=0.2");
+  ASSERT_EQ(own.size(), static_cast<size_t>(kFrames));
+  for (int k = 0; k < kFrames; ++k) EXPECT_NEAR(own[k], X_CT_[k].translation().z(), 0.01);
+  const std::vector<double> doubled = tz_of("--tag-size 0.2 --tag-sizes 7=0.4,3=0.1");
+  ASSERT_EQ(doubled.size(), static_cast<size_t>(kFrames));
+  for (int k = 0; k < kFrames; ++k) EXPECT_NEAR(doubled[k], 2.0 * own[k], 1e-3 * own[k]);
+  const std::vector<double> unsized = tz_of("--tag-sizes 3=0.2");
+  ASSERT_EQ(unsized.size(), static_cast<size_t>(kFrames));
+  for (double tz : unsized) EXPECT_EQ(tz, 0.0);  // detected, no pose: the tz cell is empty
+
+  // A decision margin no tag reaches drops every detection; the other settings still find it.
+  EXPECT_TRUE(tz_of("--tag-size 0.2 --min-margin 400").empty());
+  EXPECT_EQ(tz_of("--tag-size 0.2 --max-hamming 0 --blur 0.8 --no-refine-edges "
+                  "--decode-sharpening 0.5")
+                .size(),
+            static_cast<size_t>(kFrames));
+
+  const struct {
+    std::string flags, message;
+  } bad[] = {
+      {"--tag-sizes 7=0", "--tag-sizes '7=0': tag 7 size is 0 m, expected > 0"},
+      {"--tag-sizes 7", "--tag-sizes '7': '7' is not ID=SIZE"},
+      {"--tag-sizes 7=0.2,7=0.3", "tag 7 is given twice"},
+      {"--tag-sizes 1.5=0.2", "'1.5=0.2' is not ID=SIZE"},
+      {"", "--tag-size or --tag-sizes is required"},
+      {"--tag-size 0.2 --max-hamming 4", "--max-hamming: "},
+      {"--tag-size 0.2 --decode-sharpening -1", "decode_sharpening"},
+  };
+  for (const auto& c : bad) {
+    const auto r = Run(frames + " --camera-name color_camera " + c.flags);
+    EXPECT_EQ(r.exit_code, 2) << c.flags;
+    EXPECT_THAT(r.err, HasSubstr(c.message)) << c.flags;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  }
+}
+
 // Patterns are parsed, never given to printf: only one integer conversion is a frame index.
 TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
   WriteFrames(dir_ / "frames");

@@ -9,10 +9,14 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <visp3/core/vpCameraParameters.h>
+#include <visp3/core/vpMeterPixelConversion.h>
 
 #include "support/input_error.h"
 
@@ -191,13 +195,85 @@ TEST(CalibrationTest, VispErrorsNameFileLineAndField) {
   }
 }
 
-TEST(CalibrationTest, VispKannalaBrandtIsRejectedClearly) {
-  const std::string kb =
-      "<root><camera><name>fish</name><image_width>640</image_width>"
-      "<image_height>480</image_height><model><type>ProjWithKannalaBrandtDistortion</type>"
-      "<px>300</px><py>300</py><u0>320</u0><v0>240</v0></model></camera></root>";
-  EXPECT_THAT(InputErrorOf([&] { ParseVispCameraXml(kb, "kb.xml"); }),
-              HasSubstr("Kannala-Brandt fisheye models are not supported"));
+// As vpXmlParserCamera::save writes a Kannala-Brandt camera (ViSP 3.5), beside a perspective
+// model of the same lens.
+const char* const kVispKannalaBrandtXml =
+    "<?xml version=\"1.0\"?>\n<root>\n  <camera>\n    <name>fish</name>\n"
+    "    <image_width>1280</image_width>\n    <image_height>800</image_height>\n"
+    "    <model>\n      <type>perspectiveProjWithoutDistortion</type>\n      <px>300</px>\n"
+    "      <py>300</py>\n      <u0>640</u0>\n      <v0>400</v0>\n    </model>\n"
+    "    <model>\n      <type>ProjWithKannalaBrandtDistortion</type>\n      <px>286.1809</px>\n"
+    "      <py>286.3972</py>\n      <u0>642.5232</u0>\n      <v0>401.8314</v0>\n"
+    "      <k1>-0.00897</k1>\n      <k2>0.04536</k2>\n      <k3>-0.04199</k3>\n"
+    "      <k4>0.00826</k4>\n      <k5>0</k5>\n    </model>\n  </camera>\n</root>\n";
+
+TEST(CalibrationTest, VispKannalaBrandtIsTheEquidistantModel) {
+  const CameraModel m = ParseVispCameraXml(kVispKannalaBrandtXml, "kb.xml");
+  EXPECT_EQ(m.distortion_model, DistortionModel::kEquidistant);
+  EXPECT_EQ(m.distortion, (std::vector<double>{-0.00897, 0.04536, -0.04199, 0.00826}));
+  EXPECT_EQ(m.intrinsics.fx, 286.1809);
+  EXPECT_EQ(m.intrinsics.cy, 401.8314);
+  // Asked for, the perspective model is still there.
+  const CameraModel pinhole =
+      ParseVispCameraXml(kVispKannalaBrandtXml, "kb.xml", "", VispProjection::kWithoutDistortion);
+  EXPECT_EQ(pinhole.distortion_model, DistortionModel::kRadialTangential);
+  EXPECT_EQ(pinhole.intrinsics.fx, 300.0);
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseVispCameraXml(kVispKannalaBrandtXml, "kb.xml", "",
+                                   VispProjection::kWithDistortion);
+              }),
+              HasSubstr("kb.xml:3: root/camera/model: no perspectiveProjWithDistortion model"));
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseVispCameraXml(Replace(kVispKannalaBrandtXml, "<k4>0.00826</k4>", ""),
+                                   "kb.xml");
+              }),
+              HasSubstr("kb.xml:14: root/camera/model[ProjWithKannalaBrandtDistortion]/k4: "
+                        "missing"));
+}
+
+// The reference path: ViSP's own projection of a Kannala-Brandt camera
+// (vpMeterPixelConversion) against vantage's, over seeded rays up to 80 degrees off the axis.
+TEST(CalibrationTest, KannalaBrandtProjectsAsVispDoes) {
+  const CameraModel m = ParseVispCameraXml(kVispKannalaBrandtXml, "kb.xml");
+  vpCameraParameters visp;
+  visp.initProjWithKannalaBrandtDistortion(m.intrinsics.fx, m.intrinsics.fy, m.intrinsics.cx,
+                                           m.intrinsics.cy,
+                                           {-0.00897, 0.04536, -0.04199, 0.00826, 0.0});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, 80.0 * M_PI / 180.0), around(-M_PI, M_PI);
+  double worst = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double theta = angle(rng), psi = around(rng);
+    const Eigen::Vector3d p_C(std::sin(theta) * std::cos(psi), std::sin(theta) * std::sin(psi),
+                              std::cos(theta));
+    double u = 0.0, v = 0.0;
+    vpMeterPixelConversion::convertPoint(visp, p_C.x() / p_C.z(), p_C.y() / p_C.z(), u, v);
+    worst = std::max(worst, (Project(m, 2.5 * p_C) - Eigen::Vector2d(u, v)).norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(CalibrationTest, UndistortInvertsBothLensModels) {
+  CameraModel fisheye = ParseVispCameraXml(kVispKannalaBrandtXml, "kb.xml");
+  CameraModel radtan{CameraIntrinsics{800, 600, 610.0, 605.0, 402.3, 297.8},
+                     {-0.28, 0.09, 0.0012, -0.0007, -0.012}};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coordinate(-0.6, 0.6);
+  for (const CameraModel* m : {&fisheye, &radtan}) {
+    double worst = 0.0;
+    for (int i = 0; i < 100; ++i) {
+      const Eigen::Vector3d p_C(coordinate(rng), coordinate(rng), 1.0);
+      const CameraIntrinsics& k = m->intrinsics;
+      const Eigen::Vector2d pinhole(k.fx * p_C.x() + k.cx, k.fy * p_C.y() + k.cy);
+      const Eigen::Vector2d ideal = Undistort(*m, {Project(*m, p_C)}).front();
+      worst = std::max(worst, (ideal - pinhole).norm());
+    }
+    EXPECT_LT(worst, 1e-6) << (m == &fisheye ? "fisheye" : "radial-tangential");
+  }
+  CameraModel bad = fisheye;
+  bad.distortion.push_back(0.0);
+  EXPECT_THAT(InputErrorOf([&] { ValidateCameraModel(bad, "cam"); }),
+              HasSubstr("cam has 5 equidistant (fisheye) distortion coefficients, not 4"));
 }
 
 TEST(CalibrationTest, MissingFilesNameThePath) {
@@ -302,8 +378,11 @@ TEST(CalibrationTest, YamlErrorsNameFileLineAndField) {
       {Replace(s, "432.6512", "fast"), "c.yaml:7: camera_matrix.data[4]: is not a number"},
       {Replace(s, "  rows: 3\n  cols: 3\n  data: [431", "  rows: 3\n  cols: 2\n  data: [431"),
        "c.yaml:7: camera_matrix.data: has 9 values for rows 3 x cols 2"},
+      {Replace(s, "plumb_bob", "fisheye"),
+       "c.yaml:8: distortion_model: \"fisheye\" is not plumb_bob, rational_polynomial or "
+       "equidistant"},
       {Replace(s, "plumb_bob", "equidistant"),
-       "c.yaml:8: distortion_model: \"equidistant\" is not plumb_bob or rational_polynomial"},
+       "c.yaml:10: distortion_coefficients: has 5 values for equidistant (k1 k2 k3 k4)"},
       {Replace(Replace(s, "cols: 5", "cols: 3"), "-0.000211, 0.000349, -0.012]", "-0.000211]"),
        "c.yaml:10: distortion_coefficients: has 3 values, not 4, 5, 8, 12 or 14"},
       {Replace(s, "375.8541", "900"), "c.yaml:5: camera_matrix.cx: is 900 px, outside"},
@@ -327,6 +406,120 @@ TEST(CalibrationTest, YamlErrorsNameFileLineAndField) {
 
 // ---------------------------------------------------------------------------------------------
 // Models from intrinsics and scenarios; projection; validation
+
+TEST(CalibrationTest, RosEquidistantIsTheFisheyeModel) {
+  const std::string yaml =
+      Replace(Replace(Replace(kRosYaml, "plumb_bob", "equidistant"), "cols: 5", "cols: 4"),
+              "-0.300945, 0.09142, -0.000211, 0.000349, -0.012", "0.011, -0.004, 0.0021, -0.0003");
+  const CameraModel m = ParseCameraYaml(yaml, "fish.yaml");
+  EXPECT_EQ(m.distortion_model, DistortionModel::kEquidistant);
+  EXPECT_EQ(m.distortion, (std::vector<double>{0.011, -0.004, 0.0021, -0.0003}));
+}
+
+// Rectified images (image_rect) are the projection matrix's pinhole: distorting them again with
+// K's coefficients would move the corners.
+TEST(CalibrationTest, RectifiedImagesUseTheProjectionMatrix) {
+  CalibrationOptions rectified;
+  rectified.rectified = true;
+  const CameraModel m = ParseCameraYaml(kRosYaml, "ros.yaml", rectified);
+  EXPECT_EQ(m.intrinsics.fx, 360.4);
+  EXPECT_EQ(m.intrinsics.cx, 380.1);
+  EXPECT_EQ(m.intrinsics.fy, 393.5);
+  EXPECT_EQ(m.intrinsics.cy, 240.3);
+  EXPECT_EQ(m.intrinsics.width, 752);
+  EXPECT_TRUE(m.distortion.empty());
+  const std::string no_p = kRosYaml;
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseCameraYaml(no_p.substr(0, no_p.find("projection_matrix")), "ros.yaml",
+                                rectified);
+              }),
+              HasSubstr("ros.yaml:1: projection_matrix: missing; rectified images need the "
+                        "projection matrix P"));
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseCameraYaml(Replace(kRosYaml, "0, 0, 1, 0]", "0, 0, 1, 2]"), "ros.yaml",
+                                rectified);
+              }),
+              HasSubstr("ros.yaml:20: projection_matrix.data[11]: is 2, not 0"));
+  const std::string xml = WriteTemp("cam.xml", kVispXml);
+  EXPECT_THAT(InputErrorOf([&] { LoadCalibration(xml, rectified); }),
+              HasSubstr("a ViSP camera file holds no rectified projection"));
+}
+
+TEST(CalibrationTest, RosCameraNameMustMatch) {
+  CalibrationOptions named;
+  named.camera_name = "narrow_stereo";
+  EXPECT_EQ(ParseCameraYaml(kRosYaml, "ros.yaml", named).intrinsics.fx, 431.1245);
+  named.camera_name = "wide";
+  EXPECT_THAT(InputErrorOf([&] { ParseCameraYaml(kRosYaml, "ros.yaml", named); }),
+              HasSubstr("ros.yaml:3: camera_name: is \"narrow_stereo\", not \"wide\""));
+}
+
+// As Kalibr writes a stereo camchain (camchain-*.yaml), the second camera a fisheye.
+const char* const kKalibrCamchain =
+    "cam0:\n"                                                                       // 1
+    "  T_cam_imu:\n"                                                                // 2
+    "  - [0.0148655429818, -0.999880929698, 0.00414029679422, -0.0216401454975]\n"  // 3
+    "  - [0.999557249008, 0.0149672133247, 0.025715529948, -0.064676986768]\n"      // 4
+    "  - [-0.0257744366974, 0.00375618835797, 0.999660727178, 0.00981073058949]\n"  // 5
+    "  - [0.0, 0.0, 0.0, 1.0]\n"                                                    // 6
+    "  cam_overlaps: [1]\n"                                                         // 7
+    "  camera_model: pinhole\n"                                                     // 8
+    "  distortion_coeffs: [-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05]\n"  // 9
+    "  distortion_model: radtan\n"                                                  // 10
+    "  intrinsics: [458.654, 457.296, 367.215, 248.375]\n"                          // 11
+    "  resolution: [752, 480]\n"                                                    // 12
+    "  rostopic: /cam0/image_raw\n"                                                 // 13
+    "cam1:\n"                                                                       // 14
+    "  cam_overlaps: [0]\n"                                                         // 15
+    "  camera_model: pinhole\n"                                                     // 16
+    "  distortion_coeffs: [0.0034, -0.0021, 0.0011, -0.0002]\n"                     // 17
+    "  distortion_model: equidistant\n"                                             // 18
+    "  intrinsics: [457.587, 456.134, 379.999, 255.238]\n"                          // 19
+    "  resolution: [752, 480]\n"                                                    // 20
+    "  rostopic: /cam1/image_raw\n";                                                // 21
+
+TEST(CalibrationTest, KalibrCamchainCamerasAreChosenByName) {
+  CalibrationOptions options;
+  options.camera_name = "cam0";
+  const CameraModel cam0 = ParseCameraYaml(kKalibrCamchain, "chain.yaml", options);
+  EXPECT_EQ(cam0.distortion_model, DistortionModel::kRadialTangential);
+  EXPECT_EQ(cam0.distortion,
+            (std::vector<double>{-0.28340811, 0.07395907, 0.00019359, 1.76187114e-05}));
+  EXPECT_EQ(cam0.intrinsics.fx, 458.654);
+  EXPECT_EQ(cam0.intrinsics.fy, 457.296);
+  EXPECT_EQ(cam0.intrinsics.cx, 367.215);
+  EXPECT_EQ(cam0.intrinsics.cy, 248.375);
+  EXPECT_EQ(cam0.intrinsics.width, 752);
+  EXPECT_EQ(cam0.intrinsics.height, 480);
+  options.camera_name = "cam1";
+  const CameraModel cam1 = ParseCameraYaml(kKalibrCamchain, "chain.yaml", options);
+  EXPECT_EQ(cam1.distortion_model, DistortionModel::kEquidistant);
+  EXPECT_EQ(cam1.intrinsics.cx, 379.999);
+
+  EXPECT_THAT(InputErrorOf([&] { ParseCameraYaml(kKalibrCamchain, "chain.yaml"); }),
+              HasSubstr("chain.yaml:1: (document): 2 cameras (cam0, cam1); name the one to load"));
+  options.camera_name = "cam2";
+  EXPECT_THAT(InputErrorOf([&] { ParseCameraYaml(kKalibrCamchain, "chain.yaml", options); }),
+              HasSubstr("no camera named \"cam2\" (cameras: cam0, cam1)"));
+  options.camera_name = "cam1";
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseCameraYaml(Replace(kKalibrCamchain, "pinhole\n  distortion_coeffs: [0.0034",
+                                        "omni\n  distortion_coeffs: [0.0034"),
+                                "chain.yaml", options);
+              }),
+              HasSubstr("chain.yaml:16: cam1.camera_model: \"omni\" is not pinhole"));
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseCameraYaml(Replace(kKalibrCamchain, "379.999, 255.238", "379.999"),
+                                "chain.yaml", options);
+              }),
+              HasSubstr("chain.yaml:19: cam1.intrinsics: is not a list of 4 numbers"));
+  EXPECT_THAT(InputErrorOf([&] {
+                ParseCameraYaml(Replace(kKalibrCamchain, "equidistant", "fov"), "chain.yaml",
+                                options);
+              }),
+              HasSubstr("chain.yaml:18: cam1.distortion_model: \"fov\" is not radtan, "
+                        "equidistant or none"));
+}
 
 TEST(CalibrationTest, FromScenarioIntrinsics) {
   const Scenario scenario = ParseScenario(
