@@ -100,8 +100,9 @@ vantage_test(apps robustness_cli_test LIBS opencv_core opencv_imgcodecs TIMEOUT 
 vantage_test(apps cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps schedule_cli_test LIBS vantage::core nlohmann_json::nlohmann_json)
 vantage_test(apps render_cli_test LIBS opencv_core opencv_imgcodecs)
-vantage_test(apps footage_cli_test LIBS vantage::sim opencv_imgcodecs opencv_imgproc
-             opencv_videoio nlohmann_json::nlohmann_json TIMEOUT 300)
+vantage_test(apps footage_cli_test LIBS vantage::sim vantage::io opencv_imgcodecs opencv_imgproc
+             opencv_videoio nlohmann_json::nlohmann_json SQLite::SQLite3 PkgConfig::ZSTD
+             PkgConfig::LZ4 ZLIB::ZLIB TIMEOUT 300)
 vantage_test(apps eval_facing_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 vantage_test(apps simulate_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
 add_subdirectory(architecture)

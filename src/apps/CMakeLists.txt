@@ -4,6 +4,7 @@ add_library(vantage_cli STATIC
   cli_util.cc
   eval_facing_command.cc
   footage_command.cc
+  frame_source.cc
   placement_command.cc
   render_command.cc
   schedule_command.cc

@@ -22,11 +22,14 @@ void CheckDistortion(const RosCameraInfo& info, const std::string& source) {
     VANTAGE_THROW_UNLESS(n == 0 || n == 8, source << ": CameraInfo d has " << n
                                                   << " values, rational_polynomial "
                                                   << "has 8 (k1 k2 p1 p2 k3 k4 k5 k6)");
+  } else if (model == "equidistant") {
+    VANTAGE_THROW_UNLESS(
+        n == 4, source << ": CameraInfo d has " << n << " values, equidistant has 4 (k1 k2 k3 k4)");
   } else {
     VANTAGE_THROW_UNLESS(model.empty() && n == 0,
                          source << ": CameraInfo distortion_model '" << model
-                                << "' is not supported (plumb_bob or rational_polynomial, "
-                                << "OpenCV's pinhole models)");
+                                << "' is not supported (plumb_bob, rational_polynomial or "
+                                << "equidistant)");
   }
 }
 
@@ -48,7 +51,8 @@ void CheckFullImage(const RosCameraInfo& info, const std::string& source) {
 
 }  // namespace
 
-CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source) {
+CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source,
+                                      bool rectified) {
   CheckDistortion(info, source);
   CheckFullImage(info, source);
   const auto& k = info.k;
@@ -69,6 +73,27 @@ CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::stri
   camera.intrinsics.cx = k[2];
   camera.intrinsics.cy = k[5];
   camera.distortion = info.d;
+  if (info.distortion_model == "equidistant") {
+    camera.distortion_model = DistortionModel::kEquidistant;
+  }
+  if (rectified) {
+    // P = [fx' 0 cx' Tx; 0 fy' cy' Ty; 0 0 1 0]; Tx, Ty place a stereo pair's second camera in
+    // the first one's frame, and poses here are in the camera's own frame.
+    const auto& p = info.p;
+    VANTAGE_THROW_UNLESS(p[0] > 0.0 && p[5] > 0.0,
+                         source << ": CameraInfo p has fx " << p[0] << ", fy " << p[5]
+                                << "; rectified images need the projection matrix P");
+    VANTAGE_THROW_UNLESS(
+        p[1] == 0.0 && p[4] == 0.0 && p[8] == 0.0 && p[9] == 0.0 && p[10] == 1.0 && p[11] == 0.0,
+        source << ": CameraInfo p is not a projection [fx 0 cx Tx; 0 fy cy Ty; "
+                  "0 0 1 0]");
+    camera.intrinsics.fx = p[0];
+    camera.intrinsics.cx = p[2];
+    camera.intrinsics.fy = p[5];
+    camera.intrinsics.cy = p[6];
+    camera.distortion.clear();
+    camera.distortion_model = DistortionModel::kRadialTangential;
+  }
   ValidateCameraModel(camera, source + ": CameraInfo");
   return camera;
 }

@@ -199,8 +199,14 @@ struct BagReader::Impl {
   std::vector<std::optional<BagMessage>> heads;  // the next message of each active file
   std::vector<std::size_t> order;                // files with messages, by start time
   std::size_t next_file = 0;                     // in order
+  // A file's damage met while reading ahead: thrown at the next call, so every message before
+  // it is returned first.
+  std::string pending;
+  std::string path;      // as opened, for messages
+  bool started = false;  // Next() was called
 
   void Open(const std::string& path);
+  void Refill(std::size_t file);
   void Select(const std::string& path, const std::vector<std::string>& topics);
   std::optional<BagMessage> Next();
 };
@@ -214,6 +220,7 @@ void BagReader::Impl::Open(const std::string& path) {
     files.push_back(bag.storage == "sqlite3" ? detail::OpenSqliteBag(file)
                                              : detail::OpenMcapBag(file));
     const detail::BagFileReader& reader = *files.back();
+    if (info.damage.empty()) info.damage = reader.Damage();
     for (const BagTopic& topic : reader.Topics()) {
       const auto [it, added] = index.emplace(topic.name, info.topics.size());
       if (added) {
@@ -259,7 +266,17 @@ void BagReader::Impl::Select(const std::string& path, const std::vector<std::str
 // The files' messages merged, as the MCAP reader merges its chunks: a file is read from only
 // once the earliest message so far is not before its start, so split bags (one file after the
 // other in time) are read one file at a time.
+void BagReader::Impl::Refill(std::size_t file) {
+  try {
+    heads[file] = files[file]->Next();
+  } catch (const InputError& e) {
+    heads[file].reset();
+    if (pending.empty()) pending = e.what();
+  }
+}
+
 std::optional<BagMessage> BagReader::Impl::Next() {
+  VANTAGE_THROW_UNLESS(pending.empty(), pending);
   for (;;) {
     std::optional<std::size_t> best;
     for (std::size_t i = 0; i < heads.size(); ++i) {
@@ -268,20 +285,21 @@ std::optional<BagMessage> BagReader::Impl::Next() {
     if (next_file < order.size()) {
       const std::size_t file = order[next_file];
       if (!best || *files[file]->StartTime() <= heads[*best]->log_time_ns) {
-        heads[file] = files[file]->Next();
+        heads[file] = files[file]->Next();  // a first message: its damage is thrown at once
         ++next_file;
         continue;
       }
     }
     if (!best) return std::nullopt;
     std::optional<BagMessage> message = std::move(heads[*best]);
-    heads[*best] = files[*best]->Next();
+    Refill(*best);
     return message;
   }
 }
 
 BagReader::BagReader(const std::string& path, const std::vector<std::string>& topics)
     : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
   impl_->Open(path);
   impl_->Select(path, topics);
 }
@@ -292,7 +310,15 @@ BagReader& BagReader::operator=(BagReader&&) noexcept = default;
 
 const BagInfo& BagReader::Info() const { return impl_->info; }
 
-std::optional<BagMessage> BagReader::Next() { return impl_->Next(); }
+void BagReader::Select(const std::vector<std::string>& topics) {
+  VANTAGE_THROW_UNLESS(!impl_->started, "bag topics are chosen before the first message is read");
+  impl_->Select(impl_->path, topics);
+}
+
+std::optional<BagMessage> BagReader::Next() {
+  impl_->started = true;
+  return impl_->Next();
+}
 
 BagInfo ReadBagInfo(const std::string& path) { return BagReader(path).Info(); }
 

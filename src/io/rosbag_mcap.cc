@@ -251,6 +251,7 @@ class McapBag final : public BagFileReader {
   std::optional<std::int64_t> EndTime() const override { return end_; }
   void Select(const std::set<std::string>& topics) override;
   std::optional<BagMessage> Next() override;
+  const std::string& Damage() const override { return damage_; }
 
  private:
   std::vector<std::uint8_t> ReadAt(std::uint64_t offset, std::uint64_t size, const Place& place);
@@ -280,6 +281,7 @@ class McapBag final : public BagFileReader {
   std::set<std::uint16_t> selected_;
   std::vector<LoadedUnit> loaded_;
   std::uint64_t held_ = 0;  // bytes of loaded_
+  std::string damage_;      // why the scan stopped before the footer; empty when it did not
 };
 
 McapBag::McapBag(const std::string& path) : path_(path) {
@@ -287,7 +289,15 @@ McapBag::McapBag(const std::string& path) : path_(path) {
   VANTAGE_THROW_UNLESS(file_.good(), path_ << ": cannot be opened");
   file_.seekg(0, std::ios::end);
   size_ = static_cast<std::uint64_t>(file_.tellg());
-  Scan();
+  try {
+    Scan();
+  } catch (const InputError& e) {
+    // A recorder that died, a copy cut short or a corrupt chunk: the messages before the damage
+    // are still good, and a reader gets them before the error. With none, the file is no bag.
+    CloseRun();
+    if (units_.empty()) throw;
+    damage_ = e.what();
+  }
   MakeTopics();
   order_.resize(units_.size());
   for (std::size_t i = 0; i < order_.size(); ++i) order_[i] = i;
@@ -454,6 +464,7 @@ void McapBag::MakeTopics() {
 }
 
 void McapBag::Select(const std::set<std::string>& topics) {
+  selected_.clear();
   for (const auto& [id, channel] : channels_) {
     if (topics.count(channel.topic)) selected_.insert(id);
   }
@@ -519,7 +530,10 @@ std::optional<BagMessage> McapBag::Next() {
       Load(order_[next_unit_++]);
       continue;
     }
-    if (!best) return std::nullopt;
+    if (!best) {
+      VANTAGE_THROW_UNLESS(damage_.empty(), damage_);
+      return std::nullopt;
+    }
     const LoadedUnit::Entry& e = best->entries[best->next++];
     BagMessage message;
     message.topic = channels_.at(e.channel).topic;

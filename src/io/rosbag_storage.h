@@ -25,11 +25,18 @@ class BagFileReader {
   virtual std::optional<std::int64_t> StartTime() const = 0;
   virtual std::optional<std::int64_t> EndTime() const = 0;
 
-  // Chooses the topics Next() returns (by name; names the file does not have are ignored).
-  // Called once, before the first Next().
+  // Chooses the topics Next() returns (by name; names the file does not have are ignored),
+  // replacing an earlier choice. Called before the first Next().
   virtual void Select(const std::set<std::string>& topics) = 0;
-  // The next selected message in log time order (stable), or nullopt after the last.
+  // The next selected message in log time order (stable), or nullopt after the last; a file
+  // damaged past its first messages (Damage()) throws it after the messages before the damage.
   virtual std::optional<BagMessage> Next() = 0;
+  // Why the file could not be read to its end (a truncated or corrupt record), or empty. The
+  // counts, times and messages are those before the damage.
+  virtual const std::string& Damage() const { return no_damage_; }
+
+ private:
+  std::string no_damage_;
 };
 
 // Opens a rosbag2 sqlite3 file read-only and immutable.

@@ -564,6 +564,22 @@ TEST(BagReader, ReadsOnlyTheChosenTopics) {
   EXPECT_FALSE(moved.Next().has_value());
 }
 
+// Topics chosen after opening, from what the bag holds: the bag is opened (an MCAP scanned)
+// once.
+TEST(BagReader, TopicsAreChosenAfterOpening) {
+  for (const char* bag : {"talker_sqlite3", "talker_mcap"}) {
+    BagReader reader((kRealBags / bag).string());
+    EXPECT_EQ(reader.Info().message_count, 20);
+    reader.Select({"/rosout"});
+    reader.Select({"/topic"});  // replaces the first choice
+    const std::vector<BagMessage> messages = ReadAll(reader);
+    ASSERT_EQ(messages.size(), 10u) << bag;
+    for (const BagMessage& m : messages) EXPECT_EQ(m.topic, "/topic");
+    EXPECT_EQ(InputErrorOf([&] { reader.Select({}); }),
+              "bag topics are chosen before the first message is read");
+  }
+}
+
 TEST(BagReader, AMissingTopicIsNamedWithTheTopicsTheBagHas) {
   const std::string bag = (kRealBags / "talker_mcap").string();
   EXPECT_EQ(InputErrorOf([&] {
@@ -627,6 +643,34 @@ TEST(BadBag, EveryTruncationOfAnMcapFileIsAnInputError) {
   // Cut after the data: no footer.
   WriteBytes(cut, std::vector<std::uint8_t>(mcap.bytes.begin(), mcap.bytes.end() - 8 - 29));
   EXPECT_THAT(InputErrorOf([&] { ReadWhole(cut); }), HasSubstr("before its footer (truncated"));
+}
+
+// A recorder that died or a copy cut short: the messages before the damage still read, and
+// the damage is reported after them.
+TEST(BadBag, AnMcapFileCutShortGivesTheMessagesBeforeTheDamage) {
+  const fs::path folder = TempFolder();
+  const SmallMcap mcap = WriteSmallMcap(folder / "whole.mcap", "zstd");
+  const fs::path cut = folder / "cut.mcap";
+  const std::uint64_t at = mcap.chunks[1];
+  WriteBytes(cut, std::vector<std::uint8_t>(mcap.bytes.begin(),
+                                            mcap.bytes.begin() + static_cast<long>(at + 20)));
+  const BagInfo info = ReadBagInfo(cut.string());
+  EXPECT_THAT(info.damage, HasSubstr(": MCAP chunk record at offset " + std::to_string(at)));
+  ASSERT_EQ(info.topics.size(), 1u);
+  EXPECT_EQ(info.topics[0].count, 3);  // the first chunk's
+  BagReader reader(cut.string());
+  for (int i = 0; i < 3; ++i) {
+    const std::optional<BagMessage> m = reader.Next();
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(DecodeString(m->data, "m"), "s" + std::to_string(i));
+  }
+  EXPECT_EQ(InputErrorOf([&] { reader.Next(); }), info.damage);
+  // Cut before any message: no bag at all.
+  WriteBytes(cut,
+             std::vector<std::uint8_t>(mcap.bytes.begin(),
+                                       mcap.bytes.begin() + static_cast<long>(mcap.chunks[0] + 4)));
+  EXPECT_THAT(InputErrorOf([&] { ReadBagInfo(cut.string()); }),
+              HasSubstr("before its footer (truncated"));
 }
 
 TEST(BadBag, AnMcapChunkWhoseRecordsFailTheirCrcIsNamed) {
@@ -974,13 +1018,38 @@ TEST(RosImage, BadImagesAreNamed) {
             "c: the bgr8; jpeg compressed bgr8 data (3 bytes) does not decode");
 }
 
-TEST(RosCameraInfo, ModelsVantageCannotUseAreNamed) {
+// Fisheye cameras and rectified topics, as image_proc and camera_calibration publish them.
+TEST(RosCameraInfo, FisheyeAndRectifiedCameras) {
   RosCameraInfo info = MakeCameraInfo(0);
   info.distortion_model = "equidistant";
+  info.d = {0.1, 0.01, 0.002, -0.001};
+  const CameraModel fisheye = CameraModelFromCameraInfo(info, "ci");
+  EXPECT_EQ(fisheye.distortion_model, DistortionModel::kEquidistant);
+  EXPECT_EQ(fisheye.distortion, info.d);
+  info.p = {410.0, 0.0, 322.5, 0.0, 0.0, 411.0, 238.5, 0.0, 0.0, 0.0, 1.0, 0.0};
+  const CameraModel rectified = CameraModelFromCameraInfo(info, "ci", /*rectified=*/true);
+  EXPECT_EQ(rectified.distortion_model, DistortionModel::kRadialTangential);
+  EXPECT_TRUE(rectified.distortion.empty());
+  EXPECT_EQ(rectified.intrinsics.fx, 410.0);
+  EXPECT_EQ(rectified.intrinsics.cx, 322.5);
+  EXPECT_EQ(rectified.intrinsics.fy, 411.0);
+  EXPECT_EQ(rectified.intrinsics.cy, 238.5);
+  info.d = {0.1};
+  EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
+            "ci: CameraInfo d has 1 values, equidistant has 4 (k1 k2 k3 k4)");
+  info = MakeCameraInfo(0);
+  info.p = {};
+  EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci", true); }),
+            "ci: CameraInfo p has fx 0, fy 0; rectified images need the projection matrix P");
+}
+
+TEST(RosCameraInfo, ModelsVantageCannotUseAreNamed) {
+  RosCameraInfo info = MakeCameraInfo(0);
+  info.distortion_model = "kannala_brandt";
   info.d = {0.1, 0.01, 0.0, 0.0};
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
-            "ci: CameraInfo distortion_model 'equidistant' is not supported (plumb_bob or "
-            "rational_polynomial, OpenCV's pinhole models)");
+            "ci: CameraInfo distortion_model 'kannala_brandt' is not supported (plumb_bob, "
+            "rational_polynomial or equidistant)");
   info = MakeCameraInfo(0);
   info.d = {0.1, 0.2, 0.3};
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),

@@ -130,13 +130,17 @@ cv::Mat CompressedImageToGrey(const RosCompressedImage& image, const std::string
 /// The camera model of a CameraInfo: the raw (unrectified) camera, K's fx, fy, cx, cy (ROS puts
 /// the principal point in the pixel-centre convention, as vantage does) and `d` as OpenCV's
 /// coefficients. `plumb_bob` (0, 4 or 5 values: k1 k2 p1 p2 [k3]) and `rational_polynomial`
-/// (0 or 8: k1 k2 p1 p2 k3 k4 k5 k6) are OpenCV's pinhole models; an empty model is taken as no
-/// distortion when `d` is empty. R and P (rectification) are not used.
-/// @throws InputError naming `source` and the field: another distortion model (equidistant and
-/// fisheye are not pinhole models), a count of `d` the model does not have, K with skew or a
-/// last row other than (0, 0, 1), binning or a region of interest smaller than the image (the
+/// (0 or 8: k1 k2 p1 p2 k3 k4 k5 k6) are OpenCV's pinhole models, `equidistant` (4: k1 k2 k3 k4)
+/// the fisheye model (DistortionModel::kEquidistant); an empty model is taken as no distortion
+/// when `d` is empty. For `rectified` images (image_proc's image_rect) the camera is P's fx, fy,
+/// cx, cy with no distortion instead (the rule of CalibrationOptions::rectified); Tx and Ty are
+/// not used, poses being in the camera's own frame. R is not used.
+/// @throws InputError naming `source` and the field: another distortion model, a count of `d`
+/// the model does not have, K with skew or a last row other than (0, 0, 1), for rectified images
+/// a P that is not a projection, binning or a region of interest smaller than the image (the
 /// images would not be in the calibration's pixels), or values that fail ValidateCameraModel
 /// (an uncalibrated, all-zero CameraInfo among them).
-CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source);
+CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source,
+                                      bool rectified = false);
 
 }  // namespace vantage

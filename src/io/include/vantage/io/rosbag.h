@@ -53,6 +53,10 @@ struct BagInfo {
   std::int64_t start_time_ns =
       0;                         ///< log time of the first message (ns since the epoch), 0 if none
   std::int64_t end_time_ns = 0;  ///< log time of the last message (ns since the epoch), 0 if none
+  /// Why a storage file could not be read to its end (an MCAP file cut short or with a corrupt
+  /// chunk, named with the record's offset), or empty. Counts and times are then those of the
+  /// messages before the damage, which BagReader returns before it throws this.
+  std::string damage;
 };
 
 /// One message of a bag.
@@ -87,6 +91,13 @@ class BagReader {
 
   /// What the bag holds (every topic, not only the selected ones).
   const BagInfo& Info() const;
+
+  /// Replaces the topics Next() returns (every topic when empty), so a caller can choose them
+  /// from Info() without opening (and, for MCAP, scanning) the bag twice. Only before the first
+  /// Next().
+  /// @throws InputError naming a topic the bag does not have (and the topics it has), or when
+  /// messages were read already.
+  void Select(const std::vector<std::string>& topics);
 
   /// The next message of the selected topics, or nullopt after the last.
   /// @throws InputError naming the file and the record (MCAP offset, sqlite3 row) when the file
