@@ -20,6 +20,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli_util.h"
+#include "frame_source.h"
 #include "vantage/core/camera.h"
 #include "vantage/core/error.h"
 #include "vantage/core/numbers.h"
@@ -37,15 +38,14 @@
 namespace vantage::cli {
 namespace {
 
-// A video whose reads keep failing for this many frames in a row has ended (or is beyond
-// repair); isolated failures are reported and skipped.
-constexpr int kMaxFailuresInRow = 25;
-// Frames an input may hold (docs/limits.md): ten hours at 30 Hz.
-constexpr long kMaxFrames = 1'080'000;
 // Region-of-interest mode searches around the last detections (vision::RegionAroundDetection).
 
 struct FootageFlags {
   std::string input;
+  std::string image_topic;        // a bag's; empty: its only image topic
+  std::string camera_info_topic;  // a bag's; empty: beside the image topic
+  bool list = false;              // list the bag's topics and stop
+  bool json = false;              // with list: as one JSON object
   std::string camera;
   std::string camera_name;
   bool rectified = false;
@@ -71,131 +71,6 @@ struct FootageFlags {
   bool no_track = false;
   double d_opt = EvaluationParams{}.d_opt;
   double sigma = EvaluationParams{}.sigma;
-};
-
-bool IsImageFile(const std::filesystem::path& p) {
-  static const std::set<std::string> kExtensions = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
-                                                    ".tiff", ".pgm", ".ppm",  ".pnm", ".webp"};
-  std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return kExtensions.count(ext) > 0;
-}
-
-// The frames of the input, one at a time: a video (OpenCV/FFmpeg), a printf pattern of images,
-// or a folder of images in name order. Frames are numbered from 0 in input order.
-class FrameSource {
- public:
-  explicit FrameSource(const std::string& input) : input_(input) {
-    namespace fs = std::filesystem;
-    if (fs::is_directory(input)) {
-      for (const auto& entry : fs::directory_iterator(input)) {
-        if (entry.is_regular_file() && IsImageFile(entry.path())) {
-          files_.push_back(entry.path().string());
-        }
-      }
-      std::sort(files_.begin(), files_.end());
-      VANTAGE_THROW_UNLESS(!files_.empty(), "INPUT '" << input << "' is a folder with no images");
-      kind_ = Kind::kFiles;
-    } else if (io::IsImagePattern(input)) {
-      // Frames from index 0 (or 1, if 0 is missing) until 25 in a row are missing, so a gap of a
-      // few lost frames is reported, not taken for the end.
-      pattern_ = io::ParseImagePattern(input, "INPUT");
-      int first = -1;
-      for (int i = 0; i < 2 && first < 0; ++i) {
-        if (fs::exists(Format(i))) first = i;
-      }
-      VANTAGE_THROW_UNLESS(
-          first >= 0, "INPUT '" << input << "': no file for index 0 or 1 (" << Format(0) << ")");
-      int missing = 0;
-      for (long i = first; missing < kMaxFailuresInRow; ++i) {
-        VANTAGE_THROW_UNLESS(i < kMaxFrames,
-                             "INPUT '" << input << "' has more than " << kMaxFrames << " frames");
-        const std::string path = Format(i);
-        if (fs::exists(path)) {
-          for (; missing > 0; --missing) files_.push_back("");  // gaps become missing frames
-          files_.push_back(path);
-        } else {
-          ++missing;
-        }
-      }
-      kind_ = Kind::kFiles;
-    } else {
-      VANTAGE_THROW_UNLESS(fs::is_regular_file(input), "INPUT '" << input << "' does not exist");
-      VANTAGE_THROW_UNLESS(!IsImageFile(input),
-                           "INPUT '" << input
-                                     << "' is one image; pass a video, a folder or a pattern "
-                                        "such as img_%04d.png");
-      video_.open(input, cv::CAP_FFMPEG);
-      VANTAGE_THROW_UNLESS(video_.isOpened(),
-                           "INPUT '" << input << "' cannot be opened as a video");
-      kind_ = Kind::kVideo;
-      const double count = video_.get(cv::CAP_PROP_FRAME_COUNT);
-      expected_ = count > 0 ? static_cast<long>(count) : -1;
-      fps_ = video_.get(cv::CAP_PROP_FPS);
-    }
-    if (kind_ == Kind::kFiles) expected_ = static_cast<long>(files_.size());
-  }
-
-  // The next frame, or nothing at the end. `error` is set (and the image empty) for a frame
-  // that is missing or cannot be decoded.
-  std::optional<cv::Mat> Next(std::string& error) {
-    error.clear();
-    if (kind_ == Kind::kFiles) {
-      if (index_ >= files_.size()) return std::nullopt;
-      const std::string path = files_[index_++];
-      if (path.empty()) {
-        error = "missing file for this index of '" + input_ + "'";
-        return cv::Mat();
-      }
-      cv::Mat image;
-      try {  // OpenCV throws for a header it refuses (e.g. more than 2^30 pixels)
-        image = cv::imread(path, cv::IMREAD_UNCHANGED);
-      } catch (const cv::Exception&) {
-        image.release();
-      }
-      if (image.empty()) error = "cannot decode '" + path + "'";
-      return image;
-    }
-    for (;;) {
-      cv::Mat image;
-      bool read = false;
-      try {
-        read = video_.read(image);
-      } catch (const cv::Exception& e) {
-        read = false;
-      }
-      if (read && !image.empty()) {
-        failures_ = 0;
-        ++index_;
-        return image;
-      }
-      ++failures_;
-      const bool past_end = expected_ >= 0 && static_cast<long>(index_) >= expected_;
-      if (past_end || failures_ >= kMaxFailuresInRow) return std::nullopt;
-      ++index_;
-      error = "cannot decode frame of '" + input_ + "'";
-      return cv::Mat();
-    }
-  }
-
-  long expected() const { return expected_; }  // -1 when unknown
-  double fps() const { return fps_; }          // 0 when unknown
-
- private:
-  enum class Kind { kVideo, kFiles };
-
-  std::string Format(long i) const { return io::FormatImagePattern(pattern_, i); }
-
-  std::string input_;
-  io::ImagePattern pattern_;
-  Kind kind_ = Kind::kFiles;
-  std::vector<std::string> files_;
-  cv::VideoCapture video_;
-  size_t index_ = 0;
-  long expected_ = -1;
-  double fps_ = 0.0;
-  int failures_ = 0;
 };
 
 cv::Mat ToGrey(const cv::Mat& image) {
@@ -353,6 +228,9 @@ struct FootageTally {
   double detect_time = 0.0, pipeline_time = 0.0;  // s
   std::vector<std::string> problems;              // one line per skipped frame
   bool interrupted = false;                       // a signal ended the run early
+  std::string corrupt;  // why the input ended early (a corrupt bag); empty when it did not
+  std::optional<double> first_stamp_s;  // the first frame's recorded time (s since the epoch)
+  double last_time = -1.0;              // the last processed frame's time_s
 };
 
 // A frame's number (from 0) and time (s).
@@ -643,7 +521,15 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
   }
 }
 
-// Reads and processes every frame (up to --limit); an unreadable frame is reported and skipped.
+// A frame's time (s): its recorded time from the first frame's, or its number over the rate.
+double FrameTime(const SourceFrame& frame, FootageTally& tally, double fps) {
+  if (!frame.stamp_s) return tally.frame / fps;
+  if (!tally.first_stamp_s) tally.first_stamp_s = frame.stamp_s;
+  return *frame.stamp_s - *tally.first_stamp_s;
+}
+
+// Reads and processes every frame (up to --limit); an unreadable frame is reported and skipped,
+// a corrupt input ends the frames (tally.corrupt says why).
 FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double fps,
                            FootageOutputs& out) {
   const FootageFlags& f = p.flags;
@@ -656,12 +542,23 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
       tally.interrupted = true;
       break;
     }
-    std::string error;
-    const std::optional<cv::Mat> image = source.Next(error);
-    if (!image) break;
+    std::optional<SourceFrame> read;
+    try {
+      read = source.Next();
+    } catch (const InputError& e) {
+      tally.corrupt = e.what();
+      break;
+    }
+    if (!read) break;
     ++tally.frame;
-    const FrameStamp at{tally.frame, tally.frame / fps};
-    const GreyFrame frame = ToCheckedGrey(*image, error, p.camera.intrinsics);
+    const FrameStamp at{tally.frame, FrameTime(*read, tally, fps)};
+    std::string error = read->error;
+    // Recorded times that do not increase cannot be tracked (a republished or reordered frame).
+    if (error.empty() && read->stamp_s && at.time <= tally.last_time) {
+      error = "recorded at " + FormatNumber(at.time, 9) + " s, not after the frame before (" +
+              FormatNumber(tally.last_time, 9) + " s)";
+    }
+    const GreyFrame frame = ToCheckedGrey(read->image, error, p.camera.intrinsics);
     if (!frame.error.empty()) {
       ++tally.skipped;
       const std::string line =
@@ -671,7 +568,8 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
       tally.problems.push_back(line);
       continue;
     }
-    ProcessFrame(p, state, at, *image, frame.grey, out, tally);
+    tally.last_time = at.time;
+    ProcessFrame(p, state, at, read->image, frame.grey, out, tally);
     char note[64];
     std::snprintf(note, sizeof(note), "%ld tags", tally.tag_rows);
     progress.Update(at.frame + 1, note);
@@ -690,6 +588,11 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
   const double ratio = tally.detect_time > 0 ? tally.pipeline_time / tally.detect_time : NAN;
   nlohmann::json summary = {
       {"input", f.input},
+      {"image_topic",
+       f.image_topic.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.image_topic)},
+      {"first_stamp_s",
+       tally.first_stamp_s ? nlohmann::json(*tally.first_stamp_s) : nlohmann::json(nullptr)},
+      {"corrupt", tally.corrupt.empty() ? nlohmann::json(nullptr) : nlohmann::json(tally.corrupt)},
       {"interrupted", tally.interrupted},
       {"frames", frames},
       {"processed", tally.processed},
@@ -719,20 +622,64 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
               f.annotate.empty() ? "" : ", ", f.annotate.c_str());
 }
 
-void Run(FootageFlags f) {
-  CheckFrameFlags(f);
-  f.tag_size_of_id = ParseTagSizes(f.tag_sizes);
-  InstallInterruptHandlers();
+// The calibration: --camera, or a bag's CameraInfo (on --camera-info-topic, or beside the
+// image topic; rectified by --rectified or by the topic's name).
+CameraModel CameraOf(const FootageFlags& f, const FrameSource& source) {
+  if (f.camera.empty()) {
+    VANTAGE_THROW_UNLESS(source.is_bag(),
+                         "--camera is required (a calibration file) for a video or images");
+    const std::string topic = f.camera_info_topic.empty()
+                                  ? CameraInfoTopicBeside(source.image_topic())
+                                  : f.camera_info_topic;
+    return CameraFromBag(f.input, topic, f.rectified || IsRectifiedTopic(source.image_topic()));
+  }
+  VANTAGE_THROW_UNLESS(
+      f.camera_info_topic.empty(),
+      "--camera-info-topic '" << f.camera_info_topic << "' and --camera both give the calibration");
   CalibrationOptions calibration;
   calibration.camera_name = f.camera_name;
   calibration.rectified = f.rectified;
-  const CameraModel camera = LoadCalibration(f.camera, calibration);
+  return LoadCalibration(f.camera, calibration);
+}
+
+// --list: the bag's topics, types and message counts.
+void ListBag(const FootageFlags& f) {
+  VANTAGE_THROW_UNLESS(IsBagPath(f.input), "--list: INPUT '" << f.input << "' is not a ROS 2 bag");
+  const BagInfo info = ReadBagInfo(f.input);
+  VANTAGE_THROW_UNLESS(info.damage.empty(), info.damage);
+  if (f.json) {
+    nlohmann::json topics = nlohmann::json::array();
+    for (const BagTopic& t : info.topics) {
+      topics.push_back({{"name", t.name}, {"type", t.type}, {"count", t.count}});
+    }
+    std::printf("%s\n",
+                nlohmann::json{{"storage", info.storage}, {"topics", topics}}.dump().c_str());
+    return;
+  }
+  std::printf("%s bag, %ld messages\n", info.storage.c_str(), info.message_count);
+  for (const BagTopic& t : info.topics) {
+    std::printf("%s  %s  %ld\n", t.name.c_str(), t.type.c_str(), t.count);
+  }
+}
+
+void Run(FootageFlags f) {
+  if (f.list) {
+    ListBag(f);
+    return;
+  }
+  VANTAGE_THROW_UNLESS(!f.json, "--json goes with --list");
+  VANTAGE_THROW_UNLESS(!f.out.empty(), "--out is required (the output folder)");
+  CheckFrameFlags(f);
+  f.tag_size_of_id = ParseTagSizes(f.tag_sizes);
+  InstallInterruptHandlers();
+  FrameSource source(f.input, f.image_topic);
+  f.image_topic = source.image_topic();
+  const CameraModel camera = CameraOf(f, source);
   const vision::TagDetector detector = MakeDetector(f);
   const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
   const FootagePipeline pipeline{
       f, camera, detector, bundles, EvaluationOf(f), LevelCameraPose(), vision::TrackerConfig{}};
 
-  FrameSource source(f.input);
   const double fps = f.fps > 0.0 ? f.fps : (source.fps() > 0.0 ? source.fps() : 30.0);
   OutputFolder folder(f.out, "--out", {"detections.csv", "targets.csv", "summary.json"});
   CsvWriter detections_csv(
@@ -753,6 +700,8 @@ void Run(FootageFlags f) {
                        "INPUT '" << f.input << "' has no frames");
   WriteSummary(f, tally, fps, folder.Path("summary.json"));
   folder.Publish();
+  VANTAGE_THROW_UNLESS(tally.corrupt.empty(), tally.corrupt << " (the " << tally.frame + 1
+                                                            << " frames before it are written)");
   if (tally.interrupted) {
     throw Interrupted(InterruptSignal(), "footage interrupted after " +
                                              std::to_string(tally.frame + 1) +
@@ -774,14 +723,20 @@ void AddFootageCommand(CLI::App& app) {
       "each target's pose and facing, track them; write detections.csv, targets.csv and "
       "summary.json (and an annotated video).");
   cmd->add_option("input", flags->input,
-                  "A video file (mp4, avi, ...), an image pattern (img_%04d.png) or a folder of "
-                  "images (name order)")
+                  "A video file (mp4, avi, ...), an image pattern (img_%04d.png), a folder of "
+                  "images (name order) or a ROS 2 bag (folder, .db3 or .mcap)")
       ->required();
+  cmd->add_option("--image-topic", flags->image_topic,
+                  "A bag's sensor_msgs/msg/Image or CompressedImage topic [default: its only one]");
+  cmd->add_option("--camera-info-topic", flags->camera_info_topic,
+                  "A bag's CameraInfo topic, the calibration when --camera is absent [default: "
+                  "camera_info beside the image topic]");
+  cmd->add_flag("--list", flags->list, "List a bag's topics, types and message counts, and stop");
+  cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");
   cmd->add_option("--camera", flags->camera,
                   "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "
                   "distortion_coefficients; plumb_bob, rational_polynomial or equidistant) or a "
-                  "Kalibr camchain (cam0, cam1, ...)")
-      ->required();
+                  "Kalibr camchain (cam0, cam1, ...); a bag's CameraInfo when absent");
   cmd->add_option("--camera-name", flags->camera_name,
                   "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
                   "cam1); in a ROS YAML it must match camera_name");
@@ -811,7 +766,7 @@ void AddFootageCommand(CLI::App& app) {
                   "Drop detections whose decision margin is below this (grey levels) [default 20]")
       ->check(DecimalNumber());
   cmd->add_option("--bundle", flags->bundle, "Tag bundle YAML (docs/bundles.md)");
-  cmd->add_option("--out", flags->out, "Output folder")->required();
+  cmd->add_option("--out", flags->out, "Output folder");
   cmd->add_option("--annotate", flags->annotate,
                   "Also write the footage with tag outlines, axes and E drawn (MP4)");
   cmd->add_option("--fps", flags->fps,

@@ -20,8 +20,10 @@
 #include <opencv2/videoio.hpp>
 
 #include "support/cli_runner.h"
+#include "support/rosbag_writer.h"
 #include "vantage/core/frames.h"
 #include "vantage/core/numbers.h"
+#include "vantage/io/ros_messages.h"
 #include "vantage/model/body_frames.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
@@ -165,6 +167,205 @@ TEST_F(FootageCliTest, PatternVideoAndAnnotation) {
   }
   EXPECT_EQ(n, kFrames);
   EXPECT_FALSE(fs::exists(dir_ / ".annotated.partial.mp4"));
+}
+
+// ---- ROS 2 bags
+
+// The rendered walk as a bag's /cam/image_raw (each frame in a different encoding, stamps 0.05 s
+// apart from 1700000000 s) and its /cam/camera_info, in `storage` ("sqlite3", or an MCAP
+// compression: "", "zstd", "lz4"). Returns the bag folder.
+fs::path WriteBag(const fs::path& frames, const fs::path& folder, const std::string& storage) {
+  fs::create_directories(folder);
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> messages;  // topic, CDR
+  RosCameraInfo info;
+  info.header.stamp = {1700000000, 0u};
+  info.width = 640;
+  info.height = 480;
+  info.distortion_model = "plumb_bob";
+  info.d = {0, 0, 0, 0, 0};
+  info.k = {600, 0, 319.5, 0, 600, 239.5, 0, 0, 1};
+  info.r = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.p = {600, 0, 319.5, 0, 0, 600, 239.5, 0, 0, 0, 1, 0};
+  messages.push_back({"/cam/camera_info", test::EncodeCameraInfo(info)});
+  for (int k = 0; k < kFrames; ++k) {
+    char name[64];
+    std::snprintf(name, sizeof(name), "img_%04d.png", k);
+    const cv::Mat grey = cv::imread((frames / name).string(), cv::IMREAD_GRAYSCALE);
+    RosHeader header{{1700000000, static_cast<std::uint32_t>(50'000'000u * k)}, "cam_optical"};
+    if (k % 3 == 2) {  // every third frame compressed (PNG), the others raw mono8 or bgr8
+      RosCompressedImage c{header, "png", {}};
+      cv::imencode(".png", grey, c.data);
+      messages.push_back({"/cam/image_raw/compressed", test::EncodeCompressedImage(c)});
+      continue;
+    }
+    RosImage image;
+    image.header = header;
+    image.height = 480;
+    image.width = 640;
+    cv::Mat pixels = grey;
+    if (k % 3 == 1) cv::cvtColor(grey, pixels, cv::COLOR_GRAY2BGR);
+    image.encoding = k % 3 == 1 ? "bgr8" : "mono8";
+    image.step = static_cast<std::uint32_t>(pixels.step);
+    image.data.assign(pixels.data, pixels.data + pixels.total() * pixels.elemSize());
+    messages.push_back({"/cam/image_raw", test::EncodeImage(image)});
+  }
+  const std::string types[] = {"sensor_msgs/msg/CameraInfo", "sensor_msgs/msg/Image",
+                               "sensor_msgs/msg/CompressedImage"};
+  const std::string topics[] = {"/cam/camera_info", "/cam/image_raw", "/cam/image_raw/compressed"};
+  const std::int64_t t0 = 1'700'000'000'000'000'000;
+  if (storage == "sqlite3") {
+    test::SqliteBagWriter bag((folder / "walk.db3").string());
+    std::map<std::string, int> id;
+    for (int i = 0; i < 3; ++i) id[topics[i]] = bag.AddTopic(topics[i], types[i]);
+    for (size_t m = 0; m < messages.size(); ++m) {
+      bag.Write(id[messages[m].first], t0 + 1000 * static_cast<std::int64_t>(m),
+                messages[m].second);
+    }
+    test::WriteBagMetadata(folder, "sqlite3", {"walk.db3"});
+  } else {
+    test::McapWriter bag((folder / "walk.mcap").string(), storage, 4);
+    std::map<std::string, std::uint16_t> id;
+    for (int i = 0; i < 3; ++i) id[topics[i]] = bag.AddChannel(topics[i], types[i]);
+    for (size_t m = 0; m < messages.size(); ++m) {
+      bag.Write(id[messages[m].first], t0 + 1000 * static_cast<std::int64_t>(m),
+                messages[m].second);
+    }
+    bag.Close();
+    test::WriteBagMetadata(folder, "mcap", {"walk.mcap"});
+  }
+  return folder;
+}
+
+// A bag's frames give what the same frames as PNG files give, with the bag's own calibration
+// and the header stamps as times, in both storages; the image topic is named or the only one.
+TEST_F(FootageCliTest, BagFramesMatchTheSameFramesAsFiles) {
+  WriteFrames(dir_ / "frames");
+  const fs::path calib = WriteCalibration();
+  const auto files = Run("footage '" + (dir_ / "frames").string() + "' --camera '" +
+                         calib.string() + "' --tag-size 0.2 --out '" + (dir_ / "f").string() + "'");
+  ASSERT_EQ(files.exit_code, 0) << files.err;
+  const auto reference = ReadCsv(dir_ / "f/detections.csv");
+  ASSERT_EQ(reference.size(), static_cast<size_t>(kFrames));
+  for (const std::string storage : {"sqlite3", "zstd", "lz4"}) {
+    SCOPED_TRACE(storage);
+    const fs::path bag = WriteBag(dir_ / "frames", dir_ / ("bag_" + storage), storage);
+    const std::string out = (dir_ / ("o_" + storage)).string();
+    // Two image topics: the raw and the compressed frames are one stream only when named...
+    const auto ambiguous = Run("footage '" + bag.string() + "' --tag-size 0.2 --out '" + out + "'");
+    EXPECT_EQ(ambiguous.exit_code, 2);
+    EXPECT_THAT(ambiguous.err,
+                HasSubstr("has 2 image topics (/cam/image_raw, "
+                          "/cam/image_raw/compressed); name one with --image-topic"));
+    const auto raw = Run("footage '" + bag.string() +
+                         "' --image-topic /cam/image_raw --tag-size "
+                         "0.2 --out '" +
+                         out + "'");
+    ASSERT_EQ(raw.exit_code, 0) << raw.err;
+    const auto rows = ReadCsv(fs::path(out) / "detections.csv");
+    ASSERT_EQ(rows.size(), 8u);  // frames 0, 1, 3, 4, 6, 7, 9, 10
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const int k = static_cast<int>(i / 2 * 3 + i % 2);
+      const auto& want = reference[k];
+      EXPECT_EQ(rows[i].at("frame"), std::to_string(i));
+      EXPECT_NEAR(std::stod(rows[i].at("time_s")), 0.05 * k, 1e-6) << "frame " << i;
+      for (const char* column : {"u0", "v3", "tx", "tz", "qw", "yaw_deg"}) {
+        EXPECT_EQ(rows[i].at(column), want.at(column)) << column << ", frame " << i;
+      }
+    }
+    const auto summary = nlohmann::json::parse(test::Slurp(fs::path(out) / "summary.json"));
+    EXPECT_EQ(summary["image_topic"], "/cam/image_raw");
+    EXPECT_NEAR(summary["first_stamp_s"].get<double>(), 1700000000.0, 1e-6);
+    // The compressed frames through their own topic, the calibration named explicitly.
+    const auto png = Run("footage '" + bag.string() +
+                         "' --image-topic /cam/image_raw/compressed "
+                         "--camera-info-topic /cam/camera_info --tag-size 0.2 --out '" +
+                         out + "'");
+    ASSERT_EQ(png.exit_code, 0) << png.err;
+    const auto compressed = ReadCsv(fs::path(out) / "detections.csv");
+    ASSERT_EQ(compressed.size(), 4u);
+    EXPECT_EQ(compressed[1].at("tz"), reference[5].at("tz"));
+    EXPECT_NEAR(std::stod(compressed[1].at("time_s")), 0.15, 1e-6);  // frames 2 and 5: 0.15 s
+  }
+}
+
+TEST_F(FootageCliTest, BagTopicsAreListed) {
+  const std::string talker = VANTAGE_TEST_DATA_DIR "/rosbag2/talker_sqlite3";
+  const auto text = Run("footage '" + talker + "' --list");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("sqlite3 bag, 20 messages\n"));
+  EXPECT_THAT(text.out, HasSubstr("/topic  std_msgs/msg/String  10\n"));
+  EXPECT_THAT(text.out, HasSubstr("/rosout  rcl_interfaces/msg/Log  10\n"));
+  const auto json = Run("footage '" VANTAGE_TEST_DATA_DIR "/rosbag2/talker_mcap' --list --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto listed = nlohmann::json::parse(json.out);
+  EXPECT_EQ(listed["storage"], "mcap");
+  std::map<std::string, std::pair<std::string, long>> topics;
+  for (const auto& t : listed["topics"]) {
+    topics[t["name"]] = {t["type"].get<std::string>(), t["count"].get<long>()};
+  }
+  EXPECT_EQ(topics["/topic"], (std::pair<std::string, long>{"std_msgs/msg/String", 10}));
+  EXPECT_EQ(topics["/rosout"], (std::pair<std::string, long>{"rcl_interfaces/msg/Log", 10}));
+
+  // A bag without images, a topic that is not one, --list on a folder of images.
+  const auto none =
+      Run("footage '" + talker + "' --tag-size 0.2 --out '" + (dir_ / "n").string() + "'");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("has no image topic (sensor_msgs/msg/Image or "
+                                  "sensor_msgs/msg/CompressedImage); its topics: "));
+  EXPECT_EQ(std::count(none.err.begin(), none.err.end(), '\n'), 1) << none.err;
+  const auto wrong = Run("footage '" + talker + "' --image-topic /topic --tag-size 0.2 --out '" +
+                         (dir_ / "n").string() + "'");
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_THAT(wrong.err, HasSubstr("--image-topic '/topic' of bag '" + talker +
+                                   "' is std_msgs/msg/String, not sensor_msgs/msg/Image"));
+  WriteFrames(dir_ / "frames");
+  const auto not_bag = Run("footage '" + (dir_ / "frames").string() + "' --list");
+  EXPECT_EQ(not_bag.exit_code, 2);
+  EXPECT_THAT(not_bag.err, HasSubstr("--list: INPUT '"));
+}
+
+// A frame in an encoding vantage cannot read is skipped; a bag cut short keeps the frames before
+// the damage and exits 2 naming it.
+TEST_F(FootageCliTest, DamagedBagsKeepTheFramesBefore) {
+  WriteFrames(dir_ / "frames");
+  const fs::path bag = WriteBag(dir_ / "frames", dir_ / "bag", "zstd");
+  const fs::path mcap = bag / "walk.mcap";
+  std::string bytes = test::Slurp(mcap);
+  fs::resize_file(mcap, bytes.size() * 2 / 3);
+  const auto cut = Run("footage '" + bag.string() +
+                       "' --image-topic /cam/image_raw --tag-size "
+                       "0.2 --out '" +
+                       (dir_ / "c").string() + "'");
+  EXPECT_EQ(cut.exit_code, 2) << cut.err;
+  EXPECT_THAT(cut.err, HasSubstr("walk.mcap"));
+  EXPECT_THAT(cut.err, HasSubstr("frames before it are written"));
+  EXPECT_EQ(std::count(cut.err.begin(), cut.err.end(), '\n'), 1) << cut.err;
+  const auto rows = ReadCsv(dir_ / "c/detections.csv");
+  EXPECT_GE(rows.size(), 2u);
+  EXPECT_LT(rows.size(), 8u);
+
+  // yuv422 is not an encoding vantage reads: that frame alone is skipped.
+  test::SqliteBagWriter writer((dir_ / "odd.db3").string());
+  const int topic = writer.AddTopic("/cam/image_raw", "sensor_msgs/msg/Image");
+  for (int k = 0; k < 2; ++k) {
+    RosImage image;
+    image.header.stamp = {1, static_cast<std::uint32_t>(k * 1000)};
+    image.height = 480;
+    image.width = 640;
+    image.encoding = k == 0 ? "yuv422" : "mono8";
+    image.step = k == 0 ? 1280 : 640;
+    const cv::Mat grey = cv::imread((dir_ / "frames/img_0000.png").string(), cv::IMREAD_GRAYSCALE);
+    image.data.assign(image.step * 480, 128);
+    if (k == 1) image.data.assign(grey.data, grey.data + grey.total());
+    writer.Write(topic, 10 + k, test::EncodeImage(image));
+  }
+  const auto odd =
+      Run("footage '" + (dir_ / "odd.db3").string() + "' --camera '" + WriteCalibration().string() +
+          "' --tag-size 0.2 --out '" + (dir_ / "odd").string() + "'");
+  EXPECT_EQ(odd.exit_code, 0) << odd.err;
+  EXPECT_THAT(odd.err, HasSubstr("frame 0: "));
+  EXPECT_THAT(odd.err, HasSubstr("yuv422"));
+  EXPECT_THAT(odd.out, HasSubstr("2 frames (1 processed, 1 skipped)"));
 }
 
 TEST_F(FootageCliTest, CorruptFramesAreReportedAndSkipped) {
