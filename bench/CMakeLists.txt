@@ -14,3 +14,8 @@ add_executable(simulate_bench simulate_bench.cc)
 target_link_libraries(simulate_bench PRIVATE vantage::report vantage::io benchmark::benchmark nlohmann_json::nlohmann_json
                                              vantage_options)
 target_compile_definitions(simulate_bench PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(footage_bench footage_bench.cc)
+target_include_directories(footage_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(footage_bench PRIVATE vantage_cli vantage::sim benchmark::benchmark
+                                            SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB
+                                            opencv_imgcodecs opencv_imgproc vantage_options)

@@ -14,7 +14,8 @@ Three checks, each violation printed on one line:
 (b) includes: every #include "vantage/<m>/..." in a module's .h/.cc files names a module that
     module may use, and every private header (one outside include/vantage/, such as
     src/io/yaml_reading.h) is included only from its own module (tests/<m>/ may include the
-    private headers of module m; tests and benchmarks may include the CLI's headers).
+    private headers of module m; tests and benchmarks may include the CLI's headers, and
+    benchmarks the test writers of tests/support/).
 (c) include cycles: no cycle in the include graph of the project's own files. "vantage/<m>/x.h"
     resolves to <module dir>/include/vantage/<m>/x.h; other quoted includes resolve relative to
     the including file's folder, then to its parent folders (the tests/ root), then to the one
@@ -292,6 +293,8 @@ def check_includes(tree, report):
                 continue  # a module's own tests may see its insides
             if owner == "apps" and user in ("tests", "bench"):
                 continue  # the CLI's headers are public to the tests and benchmarks
+            if owner == "tests" and user == "bench" and target.startswith("tests/support/"):
+                continue  # the test writers make the benchmarks' inputs too
             report.add({user}, "%s: %s includes private header %s of %s, not allowed"
                        % (where, describe(user), target, owner))
     return graph
