@@ -71,6 +71,7 @@ vantage_test(sim render_test LIBS vantage::sim vantage::apriltag opencv_imgcodec
 vantage_test(sim world_test LIBS vantage::sim vantage::io)
 vantage_test(sim proximity_test LIBS vantage::sim vantage::io)
 vantage_test(sim exposure_test LIBS vantage::sim vantage::io)
+vantage_test(sim visp_tag_renderer_test LIBS vantage::sim)
 
 # Vision tests render their images with the simulator (the tests may join modules the
 # libraries keep apart).

@@ -1,0 +1,52 @@
+#pragma once
+
+/// @file
+/// A second, independent renderer of one AprilTag: ViSP's vpImageSimulator (visp_robot) maps the
+/// tag's bitmap onto a plane at an exact pose, so vantage's vision can be checked against images
+/// that neither OSMesa nor vantage's own rasteriser made. Frames (docs/notation.md): C camera
+/// optical (x right, y down, z forward); T tag, libapriltag's convention (origin at the centre,
+/// x right, y down, z into the tag).
+
+#include <string>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "vantage/core/camera.h"
+
+namespace vantage::sim {
+
+/// How a pixel's value is taken from the scene.
+enum class TagSampling {
+  /// One sample at the pixel centre (vpImageSimulator's SIMPLE, nearest-texel lookup of a bitmap
+  /// whose cell edges fall exactly on the tag's): hard, aliased edges, as a renderer without
+  /// anti-aliasing draws them.
+  kPoint,
+  /// The mean of 4 x 4 point samples spread evenly over the pixel's area (rendered at 4x the
+  /// resolution and averaged), as a sensor integrates light over a pixel.
+  kArea,
+};
+
+/// The look of the rendered tag. Plain value.
+struct VispTagLook {
+  /// Grey level of the tag's black cells (0..255). Printed black is never 0 on a sensor; a level
+  /// above 0 keeps added noise from being clipped on one side only.
+  int black = 25;
+  /// Grey level of the white cells and the quiet zone (0..255, > black).
+  int white = 230;
+  /// Grey level everywhere outside the tag's quiet zone (0..255): a surface between the two, so
+  /// the quiet zone's outer edge is a real edge, as on a tag printed on a wall.
+  int background = 120;
+};
+
+/// The image (CV_8UC1, intrinsics' size; pixel (u, v) centred at (u, v) as in Project) of tag
+/// `id` of libapriltag `family`, `tag_size` m across its black border with its white quiet zone,
+/// at X_CT, drawn by vpImageSimulator with `sampling`. The camera is the pinhole of `intrinsics`
+/// (no distortion). A tag seen from behind, or behind the camera, leaves the background.
+/// @throws InputError for an unknown family or id, tag_size not > 0 and finite, a non-finite
+/// X_CT, grey levels outside 0..255 or white <= black, or invalid intrinsics.
+cv::Mat RenderTagVisp(const CameraIntrinsics& intrinsics, const std::string& family, int id,
+                      double tag_size, const Eigen::Isometry3d& X_CT, TagSampling sampling,
+                      const VispTagLook& look = {});
+
+}  // namespace vantage::sim
