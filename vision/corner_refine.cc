@@ -94,6 +94,47 @@ std::optional<Line> FitLine(std::vector<Eigen::Vector2d> points) {
   return std::nullopt;
 }
 
+// Whether the edge on `line` between `a` and `b` (its central part) is aliased: a staircase of
+// whole pixels (a point-sampled render, a thresholded or oversharpened image). On every scanline
+// where the fitted edge passes within 0.2 px of a pixel centre, a pixel that integrates light
+// over its area (or optics that blur) gives that pixel a grey between the dark and bright sides'
+// (15-85 % of the local contrast); a point sample is on one side. Returns the fraction of those
+// scanlines with such a grey, or 1 when fewer than three qualify (an edge along pixel
+// boundaries looks the same either way, so there is no evidence).
+double GradedFraction(const cv::Mat& grey, const Line& line, const Eigen::Vector2d& a,
+                      const Eigen::Vector2d& b, double min_contrast) {
+  const Eigen::Vector2d d = b - a;
+  const bool vertical = std::abs(d.y()) > std::abs(d.x());  // scan rows, else columns
+  const double along = vertical ? line.direction.y() : line.direction.x();
+  if (std::abs(along) < 1e-9) return 1.0;
+  const double start = vertical ? a.y() : a.x(), span = vertical ? d.y() : d.x();
+  const double s0 = start + kEdgeMargin * span, s1 = start + (1.0 - kEdgeMargin) * span;
+  int counted = 0, graded = 0;
+  for (int s = static_cast<int>(std::ceil(std::min(s0, s1)));
+       s <= static_cast<int>(std::floor(std::max(s0, s1))); ++s) {
+    const double t = (s - (vertical ? line.point.y() : line.point.x())) / along;
+    const Eigen::Vector2d crossing = line.point + t * line.direction;
+    const double r = vertical ? crossing.x() : crossing.y();
+    const int c = static_cast<int>(std::lround(r));
+    if (std::abs(r - c) > 0.2) continue;
+    double values[5];
+    bool inside = true;
+    for (int i = 0; i < 5 && inside; ++i) {
+      const int x = vertical ? c - 2 + i : s, y = vertical ? s : c - 2 + i;
+      inside = x >= 0 && y >= 0 && x < grey.cols && y < grey.rows;
+      if (inside) values[i] = grey.at<uint8_t>(y, x);
+    }
+    if (!inside) continue;
+    const double lo = *std::min_element(values, values + 5);
+    const double hi = *std::max_element(values, values + 5);
+    if (hi - lo < min_contrast) continue;
+    ++counted;
+    const double level = (values[2] - lo) / (hi - lo);
+    if (level > 0.15 && level < 0.85) ++graded;
+  }
+  return counted >= 3 ? static_cast<double>(graded) / counted : 1.0;
+}
+
 std::optional<Eigen::Vector2d> Intersect(const Line& a, const Line& b) {
   // a.point + s a.direction = b.point + t b.direction
   Eigen::Matrix2d m;
@@ -140,6 +181,12 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
     }
     const auto line = FitLine(points);
     if (!line) return std::nullopt;
+    // An aliased edge's points follow its staircase, not the edge; over the few steps of a small
+    // tag's edge they do not average out, and the fitted corners were worse than libapriltag's
+    // (ViSP point-sampled renders: 0.20 vs 0.19 px mean, up to 0.36 vs 0.25 px at 3 m).
+    if (GradedFraction(grey, *line, a, b, config.min_contrast) < config.min_graded_fraction) {
+      return std::nullopt;
+    }
     lines[i] = *line;
   }
   std::array<Eigen::Vector2d, 4> refined;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "vantage/model/body_frames.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
+#include "vantage/sim/visp_tag_renderer.h"
 #include "vantage/vision/corner_refine.h"
 #include "vantage/vision/detector.h"
 
@@ -156,6 +158,51 @@ TEST(CornerRefineTest, KeepsCornersThatWouldMoveTooFar) {
   const auto refined = RefineTagCorners(image, off, loose);
   ASSERT_TRUE(refined.has_value());
   EXPECT_LT(((*refined)[0] - Eigen::Vector2d(49.5, 149.5)).norm(), 0.05);
+}
+
+// A point-sampled tag (ViSP's vpImageSimulator, no anti-aliasing) has staircase edges whose fit
+// was worse than libapriltag's corners: the refinement declines it; the same tag area-integrated
+// is refined, to within 0.1 px of the projection.
+TEST(CornerRefineTest, DeclinesAliasedEdgesAndRefinesAreaSampledOnes) {
+  CameraIntrinsics k;
+  k.width = 640;
+  k.height = 480;
+  k.fx = k.fy = 600.0;
+  k.cx = 319.5;
+  k.cy = 239.5;
+  const TagDetector detector([] {
+    DetectorConfig c;
+    c.subpixel_corners = false;
+    return c;
+  }());
+  int declined = 0, refined = 0;
+  for (double distance : {1.0, 2.0, 3.0}) {
+    for (double yaw : {-0.6, 0.1, 0.5}) {
+      Eigen::Isometry3d X_CT = Eigen::Isometry3d::Identity();
+      X_CT.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(0.12, Eigen::Vector3d::UnitZ()))
+                          .toRotationMatrix();
+      X_CT.translation() = Eigen::Vector3d(0.05, -0.03, distance);
+      std::array<Eigen::Vector2d, 4> exact;
+      const auto corners_T = TagCornersInTag(0.2);
+      for (int c = 0; c < 4; ++c) exact[c] = Project(CameraModel{k, {}}, X_CT * corners_T[c]);
+      for (const auto sampling : {sim::TagSampling::kPoint, sim::TagSampling::kArea}) {
+        const cv::Mat grey = sim::RenderTagVisp(k, "tag36h11", 0, 0.2, X_CT, sampling);
+        const auto found = detector.Detect(grey);
+        ASSERT_EQ(found.size(), 1u) << distance << " m, yaw " << yaw;
+        const auto result = RefineTagCorners(grey, found[0].corners_px);
+        if (sampling == sim::TagSampling::kPoint) {
+          EXPECT_FALSE(result.has_value()) << distance << " m, yaw " << yaw;
+          declined += !result.has_value();
+        } else {
+          ASSERT_TRUE(result.has_value()) << distance << " m, yaw " << yaw;
+          ++refined;
+          for (int c = 0; c < 4; ++c) EXPECT_LE(((*result)[c] - exact[c]).norm(), 0.1);
+        }
+      }
+    }
+  }
+  std::printf("aliased tags declined: %d of 9; area-sampled refined: %d of 9\n", declined, refined);
 }
 
 }  // namespace

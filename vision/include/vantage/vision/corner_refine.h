@@ -36,11 +36,20 @@ struct CornerRefineConfig {
   /// Refined corners farther than this (px) from libapriltag's are not trusted and the original
   /// corners are kept (a wrong fit from clutter near the tag). > 0.
   double max_shift_px = 1.5;
+  /// An edge is aliased (a staircase of whole pixels: a point-sampled render, a thresholded or
+  /// oversharpened image) when, of the scanlines on which its fitted line passes within 0.2 px of
+  /// a pixel centre, fewer than this fraction (0..1) give that pixel an intermediate grey
+  /// (15-85 % of the local contrast); the tag then keeps libapriltag's corners, which were the
+  /// better of the two on such images (ViSP point-sampled renders, docs/benchmarks.md). Pixels
+  /// that integrate over their area, or optics that blur, put such a grey on nearly every one of
+  /// those scanlines, point samples on none. Higher falls back more often; 0 never does.
+  double min_graded_fraction = 0.25;
 };
 
 /// The refined corners (px, pixel-centre convention, same order as `corners_px`), or nothing
-/// when the tag is too small, an edge has too few usable profiles, or the result moved more than
-/// max_shift_px (the caller keeps the original corners). `grey` is the 8-bit image the corners
+/// when the tag is too small, an edge has too few usable profiles or is aliased
+/// (min_graded_fraction), or the result moved more than max_shift_px (the caller keeps the
+/// original corners). `grey` is the 8-bit image the corners
 /// were detected in; `corners_px` are a convex quadrilateral of a dark border on a bright
 /// surround (an AprilTag's black border inside its white quiet zone).
 std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
