@@ -105,6 +105,7 @@ vantage_test(apps footage_cli_test LIBS vantage::sim vantage::io opencv_imgcodec
              opencv_videoio nlohmann_json::nlohmann_json SQLite::SQLite3 PkgConfig::ZSTD
              PkgConfig::LZ4 ZLIB::ZLIB TIMEOUT 300)
 vantage_test(apps eval_facing_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+vantage_test(apps eval_facing_compare_test LIBS vantage_cli)
 vantage_test(apps simulate_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
 add_subdirectory(architecture)
 vantage_test(io schedule_io_test LIBS vantage::io)

@@ -3,6 +3,7 @@
 add_library(vantage_cli STATIC
   cli_util.cc
   eval_facing_command.cc
+  eval_facing_compare.cc
   footage_command.cc
   frame_source.cc
   placement_command.cc

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_util.h"
+#include "eval_facing_compare.h"
 #include "vantage/core/error.h"
 #include "vantage/core/frames.h"
 #include "vantage/core/numbers.h"
@@ -63,6 +64,11 @@ struct EvalFlags {
   double tag_size = 0.2;
   std::uint64_t seed = 1;
   bool quick = false;
+  // The independent check (eval_facing_compare.h): osmesa alone runs the tracked sweep above.
+  std::string renderer = "osmesa";
+  std::string sampling = "both";
+  std::string family = "tag36h11";
+  double tilt = 10.0;
 };
 
 struct Resolution {
@@ -529,7 +535,62 @@ nlohmann::json SummaryJson(const EvalFlags& flags, const Sweep& sweep, const Goa
   return summary;
 }
 
+// The comparison's sweep from the flags: the tracked sweep's axes when given, else the
+// comparison's own (1-3 m, +-60 deg, noise 0 and 2).
+CompareSettings CompareSettingsOf(const EvalFlags& flags) {
+  const EvalFlags defaults;
+  CompareSettings s;
+  if (flags.distances != defaults.distances) {
+    s.distances = ParseNumberList(flags.distances, 0, "--distances");
+  }
+  if (flags.angles != defaults.angles) s.angles = ParseNumberList(flags.angles, 0, "--angles");
+  if (flags.noises != defaults.noises) s.noises = ParseNumberList(flags.noises, 0, "--noise");
+  VANTAGE_THROW_UNLESS(flags.renderer == "visp" || flags.renderer == "both",
+                       "--renderer is '" << flags.renderer << "', expected osmesa, visp or both");
+  VANTAGE_THROW_UNLESS(
+      flags.sampling == "point" || flags.sampling == "area" || flags.sampling == "both",
+      "--sampling is '" << flags.sampling << "', expected point, area or both");
+  s.renderers.clear();
+  if (flags.renderer == "both") s.renderers.push_back("osmesa");
+  if (flags.sampling != "area") s.renderers.push_back("visp-point");
+  if (flags.sampling != "point") s.renderers.push_back("visp-area");
+  s.frames = flags.frames;
+  s.tag_size = flags.tag_size;
+  s.family = flags.family;
+  s.tilt = flags.tilt;
+  s.seed = flags.seed;
+  s.threads = flags.threads;
+  const std::vector<Resolution> resolutions = ParseResolutions(flags.resolutions);
+  s.width = resolutions.front().width;
+  return s;
+}
+
+// --renderer visp|both: single frames of one tag, vantage against bare libapriltag + IPPE.
+void RunCompare(const EvalFlags& flags) {
+  const CompareSettings settings = CompareSettingsOf(flags);
+  OutputFolder folder(flags.out, "--out", {"facing_compare.csv"});
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<CompareCell> cells = RunComparison(settings);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  {
+    CsvWriter csv(folder.Path("facing_compare.csv"), kCompareHeader);
+    for (const CompareCell& c : cells) csv.Row(CompareRow(c));
+  }
+  folder.Publish();
+  std::printf(
+      "eval-facing comparison: %zu cells x %d frames in %.1f s, %s, %dx%d, tilt <= %g deg\n",
+      cells.size(), settings.frames, wall, settings.family.c_str(), settings.width,
+      settings.width * 3 / 4, settings.tilt);
+  PrintComparison(cells);
+  std::printf("wrote %s/facing_compare.csv\n", flags.out.c_str());
+}
+
 void Run(const EvalFlags& in) {
+  if (in.renderer != "osmesa") {
+    RunCompare(in);
+    return;
+  }
   const EvalFlags flags = WithQuickSweep(in);
   const Sweep sweep = ParseSweep(flags);
   OutputFolder folder(flags.out, "--out",
@@ -597,6 +658,19 @@ void AddEvalFacingCommand(CLI::App& app) {
       ->check(DecimalNumber(true));
   cmd->add_flag("--quick", flags->quick,
                 "A small sweep (1 and 3 m; -60, 0, 60 deg; 640x480; 10 frames) for a smoke test");
+  cmd->add_option("--renderer", flags->renderer,
+                  "osmesa: the tracked sweep above; visp or both: single frames of one tag drawn "
+                  "by ViSP's vpImageSimulator (and OSMesa), vantage's corners and pose against "
+                  "bare libapriltag + IPPE, to facing_compare.csv [default osmesa]");
+  cmd->add_option("--sampling", flags->sampling,
+                  "ViSP's pixels: point (one sample per pixel, aliased), area (4x4 samples "
+                  "averaged) or both [default both]");
+  cmd->add_option("--family", flags->family,
+                  "Tag family of the comparison (--renderer visp|both) [default tag36h11]");
+  cmd->add_option("--tilt", flags->tilt,
+                  "Comparison only: each frame's camera rolls and pitches by up to this (deg) "
+                  "[default 10]")
+      ->check(DecimalNumber());
   cmd->callback([flags] { Run(*flags); });
 }
 
