@@ -16,7 +16,8 @@ target_link_libraries(vantage_cli
   PUBLIC vantage::core vantage::model vantage::placement vantage::schedule vantage::io
          vantage::report vantage::loop vantage::sim vantage::vision vantage::servo CLI11::CLI11
          opencv_core vantage_options
-  PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui
+          nlohmann_json::nlohmann_json Threads::Threads)
 
 # build/bin/vantage, so that it finds the bundled data in build/share/vantage/ as an installed
 # <prefix>/bin/vantage finds <prefix>/share/vantage/ (DataDir in cli_util.h).

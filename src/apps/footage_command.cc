@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -45,6 +47,7 @@ struct FootageFlags {
   std::string image_topic;        // a bag's; empty: its only image topic
   std::string camera_info_topic;  // a bag's; empty: beside the image topic
   bool list = false;              // list the bag's topics and stop
+  bool show = false;              // show the annotated frames in a window
   bool json = false;              // with list: as one JSON object
   std::string camera;
   std::string camera_name;
@@ -230,6 +233,8 @@ struct FootageTally {
   bool interrupted = false;                       // a signal ended the run early
   std::string corrupt;  // why the input ended early (a corrupt bag); empty when it did not
   std::optional<double> first_stamp_s;  // the first frame's recorded time (s since the epoch)
+  bool live = false;                    // a live source
+  long dropped = 0;                     // live frames replaced by newer ones before processing
   double last_time = -1.0;              // the last processed frame's time_s
 };
 
@@ -489,6 +494,7 @@ struct FootageOutputs {
   CsvWriter& detections;
   CsvWriter& targets;
   AnnotationVideo* video;  // null without --annotate
+  bool show = false;       // --show: the annotated frames in a window
 };
 
 // A readable frame: observed, tracked, written to the CSVs (and the video), counted.
@@ -516,8 +522,13 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
     out.targets.Row(report.row);
     ++tally.target_rows;
   }
-  if (out.video) {
-    out.video->Write(AnnotatedFrame(image, grey, observed.seen, facing_of, p.camera, at));
+  if (out.video || out.show) {
+    const cv::Mat annotated = AnnotatedFrame(image, grey, observed.seen, facing_of, p.camera, at);
+    if (out.video) out.video->Write(annotated);
+    if (out.show) {
+      cv::imshow("vantage footage", annotated);
+      cv::waitKey(1);  // lets the window draw; key presses are ignored
+    }
   }
 }
 
@@ -575,6 +586,8 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
     progress.Update(at.frame + 1, note);
   }
   progress.Finish();
+  tally.live = source.is_live();
+  tally.dropped = source.dropped();
   return tally;
 }
 
@@ -602,6 +615,8 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
       {"target_estimates", tally.target_rows},
       {"frame_rate_hz", fps},
       {"roi", f.roi},
+      {"live", tally.live},
+      {"dropped", tally.dropped},
       {"detection_s", tally.detect_time},
       {"pipeline_s", tally.pipeline_time},
       {"frames_per_second", processing_fps},
@@ -613,6 +628,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
       "footage: %ld frames (%ld processed, %ld skipped), %ld tag detections, %ld target "
       "estimates",
       frames, tally.processed, tally.skipped, tally.tag_rows, tally.target_rows);
+  if (tally.live) std::printf("; %ld live frames dropped behind processing", tally.dropped);
   if (std::isfinite(ratio)) {
     std::printf("; %.1f frames/s through detection + pose + facing (%.3fx bare detection)",
                 processing_fps, ratio);
@@ -668,6 +684,9 @@ void Run(FootageFlags f) {
     return;
   }
   VANTAGE_THROW_UNLESS(!f.json, "--json goes with --list");
+  VANTAGE_THROW_UNLESS(
+      !f.show || std::getenv("DISPLAY") != nullptr || std::getenv("WAYLAND_DISPLAY") != nullptr,
+      "--show needs a display (DISPLAY and WAYLAND_DISPLAY are not set)");
   VANTAGE_THROW_UNLESS(!f.out.empty(), "--out is required (the output folder)");
   CheckFrameFlags(f);
   f.tag_size_of_id = ParseTagSizes(f.tag_sizes);
@@ -692,7 +711,7 @@ void Run(FootageFlags f) {
       "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation");
   std::optional<AnnotationVideo> video;
   if (!f.annotate.empty()) video.emplace(f.annotate, fps);
-  FootageOutputs outputs{detections_csv, targets_csv, video ? &*video : nullptr};
+  FootageOutputs outputs{detections_csv, targets_csv, video ? &*video : nullptr, f.show};
 
   const FootageTally tally = ProcessFrames(pipeline, source, fps, outputs);
   if (video) video->Finish();
@@ -724,7 +743,8 @@ void AddFootageCommand(CLI::App& app) {
       "summary.json (and an annotated video).");
   cmd->add_option("input", flags->input,
                   "A video file (mp4, avi, ...), an image pattern (img_%04d.png), a folder of "
-                  "images (name order) or a ROS 2 bag (folder, .db3 or .mcap)")
+                  "images (name order), a ROS 2 bag (folder, .db3 or .mcap), a V4L2 camera "
+                  "(/dev/video0) or a GStreamer pipeline ending in appsink")
       ->required();
   cmd->add_option("--image-topic", flags->image_topic,
                   "A bag's sensor_msgs/msg/Image or CompressedImage topic [default: its only one]");
@@ -732,6 +752,8 @@ void AddFootageCommand(CLI::App& app) {
                   "A bag's CameraInfo topic, the calibration when --camera is absent [default: "
                   "camera_info beside the image topic]");
   cmd->add_flag("--list", flags->list, "List a bag's topics, types and message counts, and stop");
+  cmd->add_flag("--show", flags->show,
+                "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");
   cmd->add_option("--camera", flags->camera,
                   "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "

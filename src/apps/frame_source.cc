@@ -1,9 +1,14 @@
 #include "frame_source.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <chrono>
+#include <condition_variable>
 #include <filesystem>
+#include <mutex>
 #include <set>
+#include <thread>
 #include <utility>
 
 #include <opencv2/imgcodecs.hpp>
@@ -80,6 +85,12 @@ bool IsBagPath(const std::string& input) {
   return bag_files;
 }
 
+bool IsLivePath(const std::string& input) {
+  if (input.find(" ! ") != std::string::npos) return true;
+  const std::string device = "/dev/video";
+  return input.compare(0, device.size(), device) == 0;
+}
+
 bool IsImageType(const std::string& type) {
   return type == kImageType || type == kCompressedImageType;
 }
@@ -147,8 +158,90 @@ CameraModel CameraFromBag(const std::string& path, const std::string& topic, boo
   return CameraModelFromCameraInfo(DecodeCameraInfo(message->data, source), source, rectified);
 }
 
+namespace {
+
+// A live capture read on a thread of its own into a one-frame slot: the newest frame waits for
+// the caller, an older one not yet taken is dropped (and counted).
+class LiveCapture {
+ public:
+  explicit LiveCapture(const std::string& input) : input_(input) {
+    const bool pipeline = input.find(" ! ") != std::string::npos;
+    capture_.open(input, pipeline ? cv::CAP_GSTREAMER : cv::CAP_V4L2);
+    VANTAGE_THROW_UNLESS(capture_.isOpened(),
+                         "INPUT '" << input << "' cannot be opened as "
+                                   << (pipeline ? "a GStreamer pipeline (it must end in appsink)"
+                                                : "a V4L2 camera"));
+    fps_ = capture_.get(cv::CAP_PROP_FPS);
+    thread_ = std::thread([this] { Grab(); });
+  }
+  ~LiveCapture() {
+    stop_ = true;
+    thread_.join();
+  }
+  LiveCapture(const LiveCapture&) = delete;
+  LiveCapture& operator=(const LiveCapture&) = delete;
+
+  // The newest frame, waiting for one; nothing once the source has ended and every frame was
+  // taken.
+  std::optional<SourceFrame> Next() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ready_.wait(lock, [this] { return slot_.has_value() || ended_; });
+    if (!slot_) return std::nullopt;
+    std::optional<SourceFrame> frame = std::move(slot_);
+    slot_.reset();
+    return frame;
+  }
+
+  long dropped() const { return dropped_; }
+  double fps() const { return fps_ > 0.0 ? fps_ : 0.0; }
+
+ private:
+  // Reads until the source ends (kMaxFailuresInRow failed reads: a pipeline's end of stream, an
+  // unplugged camera) or the reader is destroyed.
+  void Grab() {
+    int failures = 0;
+    while (!stop_ && failures < kMaxFailuresInRow) {
+      SourceFrame frame;
+      bool read = false;
+      try {
+        read = capture_.read(frame.image);
+      } catch (const cv::Exception&) {
+        read = false;
+      }
+      if (!read || frame.image.empty()) {
+        ++failures;
+        continue;
+      }
+      failures = 0;
+      frame.stamp_s =
+          std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch())
+              .count();
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (slot_) ++dropped_;
+      slot_ = std::move(frame);
+      ready_.notify_one();
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    ended_ = true;
+    ready_.notify_one();
+  }
+
+  std::string input_;
+  cv::VideoCapture capture_;
+  double fps_ = 0.0;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::optional<SourceFrame> slot_;  // guarded by mutex_
+  bool ended_ = false;               // guarded by mutex_
+  std::atomic<long> dropped_{0};
+};
+
+}  // namespace
+
 struct FrameSource::Impl {
-  enum class Kind { kVideo, kFiles, kBag };
+  enum class Kind { kVideo, kFiles, kBag, kLive };
 
   std::string input;
   Kind kind = Kind::kFiles;
@@ -156,6 +249,7 @@ struct FrameSource::Impl {
   std::vector<std::string> files;
   cv::VideoCapture video;
   std::optional<BagReader> bag;
+  std::unique_ptr<LiveCapture> live;
   std::string topic;
   bool compressed = false;
   size_t index = 0;
@@ -311,7 +405,11 @@ std::optional<SourceFrame> FrameSource::Impl::NextBag() {
 FrameSource::FrameSource(const std::string& input, const std::string& image_topic)
     : impl_(std::make_unique<Impl>()) {
   impl_->input = input;
-  if (IsBagPath(input)) {
+  if (IsLivePath(input)) {
+    impl_->live = std::make_unique<LiveCapture>(input);
+    impl_->kind = Impl::Kind::kLive;
+    impl_->fps = impl_->live->fps();
+  } else if (IsBagPath(input)) {
     impl_->OpenBag(image_topic);
   } else if (fs::is_directory(input)) {
     impl_->OpenFolder();
@@ -336,6 +434,8 @@ std::optional<SourceFrame> FrameSource::Next() {
       return impl_->NextVideo();
     case Impl::Kind::kBag:
       return impl_->NextBag();
+    case Impl::Kind::kLive:
+      return impl_->live->Next();
   }
   return std::nullopt;
 }
@@ -343,6 +443,8 @@ std::optional<SourceFrame> FrameSource::Next() {
 long FrameSource::expected() const { return impl_->expected; }
 double FrameSource::fps() const { return impl_->fps; }
 bool FrameSource::is_bag() const { return impl_->kind == Impl::Kind::kBag; }
+bool FrameSource::is_live() const { return impl_->kind == Impl::Kind::kLive; }
+long FrameSource::dropped() const { return impl_->live ? impl_->live->dropped() : 0; }
 const std::string& FrameSource::image_topic() const { return impl_->topic; }
 
 }  // namespace vantage::cli

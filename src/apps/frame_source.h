@@ -2,8 +2,13 @@
 
 /// @file
 /// The frames `vantage footage` reads, one at a time: a video (OpenCV/FFmpeg), a printf pattern
-/// of images, a folder of images in name order, or the image topic of a ROS 2 bag
-/// (io/rosbag.h). Frames are numbered from 0 in input order.
+/// of images, a folder of images in name order, the image topic of a ROS 2 bag (io/rosbag.h), or
+/// a live source: a V4L2 camera (/dev/videoN) or a GStreamer pipeline ending in appsink
+/// (OpenCV's CAP_GSTREAMER). Frames are numbered from 0 in input order.
+///
+/// A live source is read by a thread of its own as fast as it delivers; Next() returns the
+/// newest frame, and the frames that arrived while the caller was busy are dropped and counted,
+/// so the latency stays within one frame plus one frame's processing however slow that is.
 
 #include <memory>
 #include <optional>
@@ -20,6 +25,10 @@ namespace vantage::cli {
 /// Whether `input` is a ROS 2 bag: a `.db3` or `.mcap` file, a bag's metadata.yaml, or a folder
 /// holding a metadata.yaml or `.db3`/`.mcap` files and no images.
 bool IsBagPath(const std::string& input);
+
+/// Whether `input` is a live source: a V4L2 device (/dev/video0, ...) or a GStreamer pipeline
+/// (elements joined by " ! ", the last an appsink).
+bool IsLivePath(const std::string& input);
 
 /// Whether a ROS message type is one `vantage footage` reads frames from:
 /// sensor_msgs/msg/Image or sensor_msgs/msg/CompressedImage.
@@ -51,7 +60,8 @@ struct SourceFrame {
   cv::Mat image;      ///< as decoded (grey, BGR or BGRA; 8 or 16 bits); empty when `error` is set
   std::string error;  ///< why this frame cannot be used; empty when it can
   /// The frame's time (s) when the input records one: a bag's header stamp (its log time when
-  /// the stamp is zero), in seconds since the epoch. Empty for videos and images.
+  /// the stamp is zero), a live frame's arrival (the system clock), in seconds since the epoch.
+  /// Empty for videos and images.
   std::optional<double> stamp_s;
 };
 
@@ -76,6 +86,10 @@ class FrameSource {
   long expected() const;  ///< frames the input holds, -1 when unknown
   double fps() const;     ///< its frame rate (Hz), 0 when unknown
   bool is_bag() const;    ///< whether the input is a ROS 2 bag
+  bool is_live() const;   ///< whether the input is a live source
+  /// Live frames that arrived while the caller was processing an earlier one and were replaced
+  /// by a newer one before it asked (0 for recorded inputs, which drop nothing).
+  long dropped() const;
   /// The bag's image topic; empty for other inputs.
   const std::string& image_topic() const;
 

@@ -10,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "cli_util.h"
 #include "eval_facing_command.h"
@@ -27,6 +28,11 @@ int main(int argc, char** argv) {
   // FFmpeg's own log lines ("[mov,mp4,... @ 0x55...] moov atom not found") are not for a user's
   // terminal: vantage says what failed in its own words. A user's setting is kept.
   setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", /*overwrite=*/0);
+  // Likewise OpenCV's warnings from its capture backends ("GStreamer warning: cannot find appsink
+  // in manual pipeline"): the input that failed is named in one line.
+  if (std::getenv("OPENCV_LOG_LEVEL") == nullptr) {
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  }
   vantage::cli::FilterLibraryNoise();
   CLI::App app{"vantage: cameras on mobile robots that keep frontal views of moving targets"};
   app.name("vantage");

@@ -538,6 +538,56 @@ TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
   }
 }
 
+// ---- Live sources
+
+// A GStreamer pipeline that plays the rendered frames from files, as a camera would deliver
+// them: the frames that arrive while one is processed are dropped and counted, none lost.
+TEST_F(FootageCliTest, LivePipelinesDropAndCountWhatProcessingMisses) {
+  WriteFrames(dir_ / "frames");
+  const fs::path calib = WriteCalibration();
+  const std::string pipeline = "multifilesrc location=" + (dir_ / "frames").string() +
+                               "/img_%04d.png caps=image/png,framerate=30/1 ! pngdec ! "
+                               "videoconvert ! appsink";
+  const auto r = Run("footage '" + pipeline + "' --camera '" + calib.string() +
+                     "' --tag-size 0.2 --out '" + (dir_ / "live").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(test::Slurp(dir_ / "live/summary.json"));
+  EXPECT_TRUE(summary["live"].get<bool>());
+  const long processed = summary["processed"].get<long>();
+  const long dropped = summary["dropped"].get<long>();
+  EXPECT_GE(processed, 1);
+  EXPECT_EQ(processed + dropped, kFrames);  // every frame delivered is either processed or counted
+  EXPECT_THAT(r.out, HasSubstr(std::to_string(dropped) + " live frames dropped"));
+  const auto rows = ReadCsv(dir_ / "live/detections.csv");
+  EXPECT_EQ(static_cast<long>(rows.size()), processed);  // the tag in every processed frame
+  for (size_t i = 1; i < rows.size(); ++i) {
+    EXPECT_GT(std::stod(rows[i].at("time_s")), std::stod(rows[i - 1].at("time_s")));  // arrival
+  }
+
+  // Ctrl-C on a source that never ends: the frames so far are written, exit 130.
+  const std::string looping = "multifilesrc location=" + (dir_ / "frames").string() +
+                              "/img_%04d.png loop=true caps=image/png,framerate=30/1 ! pngdec ! "
+                              "videoconvert ! appsink";
+  const fs::path out = dir_ / "forever";
+  const auto stopped = RunInterrupted("footage '" + looping + "' --camera '" + calib.string() +
+                                          "' --tag-size 0.2 --out '" + out.string() + "'",
+                                      out, "detections.csv", "INT");
+  EXPECT_EQ(stopped.exit_code, 130) << stopped.err;
+  EXPECT_TRUE(nlohmann::json::parse(test::Slurp(out / "summary.json"))["interrupted"].get<bool>());
+
+  const auto no_camera = Run("footage /dev/video97 --camera '" + calib.string() +
+                             "' --tag-size 0.2 --out '" + (dir_ / "v").string() + "'");
+  EXPECT_EQ(no_camera.exit_code, 2);
+  EXPECT_THAT(no_camera.err, HasSubstr("INPUT '/dev/video97' cannot be opened as a V4L2 camera"));
+  EXPECT_EQ(std::count(no_camera.err.begin(), no_camera.err.end(), '\n'), 1) << no_camera.err;
+  const auto bad_pipeline = Run("footage 'nosuchsrc ! appsink' --camera '" + calib.string() +
+                                "' --tag-size 0.2 --out '" + (dir_ / "v").string() + "'");
+  EXPECT_EQ(bad_pipeline.exit_code, 2);
+  EXPECT_THAT(bad_pipeline.err, HasSubstr("cannot be opened as a GStreamer pipeline"));
+  EXPECT_EQ(std::count(bad_pipeline.err.begin(), bad_pipeline.err.end(), '\n'), 1)
+      << bad_pipeline.err;
+}
+
 // Ctrl-C ends the run after the current frame with the rows so far, a summary that says so, and
 // exit 130.
 TEST_F(FootageCliTest, AnInterruptKeepsTheFramesDone) {
