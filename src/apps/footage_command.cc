@@ -28,6 +28,7 @@
 #include "vantage/core/numbers.h"
 #include "vantage/io/bundle_io.h"
 #include "vantage/io/calibration_io.h"
+#include "vantage/io/camera_trajectory_io.h"
 #include "vantage/io/image_pattern.h"
 #include "vantage/model/tag_bundle.h"
 #include "vantage/placement/evaluation.h"
@@ -48,6 +49,7 @@ struct FootageFlags {
   std::string camera_info_topic;  // a bag's; empty: beside the image topic
   bool list = false;              // list the bag's topics and stop
   bool show = false;              // show the annotated frames in a window
+  std::string camera_poses;       // a CSV of X_WC over time; empty: a level, still camera
   bool json = false;              // with list: as one JSON object
   std::string camera;
   std::string camera_name;
@@ -98,8 +100,9 @@ std::string QuaternionColumns(const Eigen::Matrix3d& R) {
          "," + FormatNumber(q.z(), 9);
 }
 
-// The footage's world frame: the camera's level frame, x forward (z_C), y left (-x_C), z up
-// (-y_C), origin at the optical centre. The camera is assumed level and still.
+// The footage's world frame without --camera-poses: the camera's level frame, x forward (z_C),
+// y left (-x_C), z up (-y_C), origin at the optical centre. The camera is assumed level and
+// still.
 Eigen::Isometry3d LevelCameraPose() {
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
   X_WC.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
@@ -212,7 +215,8 @@ struct FootagePipeline {
   const vision::TagDetector& detector;
   const std::vector<TagBundle>& bundles;  // of the detector's family
   EvaluationParams evaluation;
-  Eigen::Isometry3d X_WC;  // the camera in the footage's world frame (LevelCameraPose)
+  // The camera's recorded poses (--camera-poses); without them it stands at LevelCameraPose.
+  std::optional<CameraTrajectory> trajectory;
   vision::TrackerConfig tracker_config;
 };
 
@@ -242,6 +246,7 @@ struct FootageTally {
 struct FrameStamp {
   long frame = 0;
   double time = 0.0;
+  Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  // the camera in the footage's world
 };
 
 // ---- One frame
@@ -287,7 +292,7 @@ struct FrameObserved {
 };
 
 FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, const cv::Mat& grey,
-                              double time) {
+                              const FrameStamp& at) {
   const FootageFlags& f = p.flags;
   const std::optional<vision::SearchRegions> regions = NextSearchRegions(f, state);
   const auto t0 = std::chrono::steady_clock::now();
@@ -306,13 +311,13 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
   out.seen = vision::ObserveDetections(detections, f.family, out.bundles, f.tag_size, p.camera);
   std::vector<vision::TargetObservation> upright;
   for (const vision::TargetObservation& t : out.seen.targets) {
-    vision::TargetObservation standing = vision::UprightHypotheses(t, p.X_WC);
+    vision::TargetObservation standing = vision::UprightHypotheses(t, at.X_WC);
     if (!standing.hypotheses.empty()) upright.push_back(std::move(standing));
   }
   out.seen.targets = std::move(upright);
   std::vector<vision::TargetMeasurement> measurements;
   for (const vision::TargetObservation& t : out.seen.targets) {
-    measurements.push_back(vision::MeasurementFromObservation(t, p.X_WC, time, 0));
+    measurements.push_back(vision::MeasurementFromObservation(t, at.X_WC, at.time, 0));
   }
   if (!f.no_track) {
     state.tracker = vision::UpdateTracker(state.tracker, measurements, p.tracker_config).state;
@@ -367,20 +372,23 @@ TargetReport ReportTarget(const FootagePipeline& p, const FrameStamp& at,
                           const std::vector<vision::TrackedTarget>& tracked,
                           const std::vector<TagBundle>& bundles) {
   const vision::TargetPoseHypothesis& h = t.hypotheses[0];
-  const vision::PlanarEstimate planar = vision::PlanarPoseInWorld(p.X_WC, h);
+  const vision::PlanarEstimate planar = vision::PlanarPoseInWorld(at.X_WC, h);
   // Relative facing: the target's facing against its bearing back toward the camera; 0 when it
   // faces the camera squarely (the same sense as the tags' yaw_deg).
+  const Vector2 p_WC = at.X_WC.translation().head<2>();
   const Vector2 position = planar.X_WG.position();
-  const double to_camera = std::atan2(-position.y(), -position.x());
-  const double relative = WrapAngle(planar.X_WG.theta - to_camera);
+  const auto bearing_to_camera = [&](double x, double y) {
+    return std::atan2(p_WC.y() - y, p_WC.x() - x);
+  };
+  const double relative =
+      WrapAngle(planar.X_WG.theta - bearing_to_camera(position.x(), position.y()));
   double tracked_relative = NAN;
   for (const vision::TrackedTarget& tt : tracked) {
     if (tt.target_id == t.target_id) {
-      tracked_relative = WrapAngle(tt.pose.theta - std::atan2(-tt.pose.y, -tt.pose.x));
+      tracked_relative = WrapAngle(tt.pose.theta - bearing_to_camera(tt.pose.x, tt.pose.y));
     }
   }
-  const double e =
-      vision::EvaluationFromEstimate(Vector2::Zero(), position, planar.X_WG.theta, p.evaluation);
+  const double e = vision::EvaluationFromEstimate(p_WC, position, planar.X_WG.theta, p.evaluation);
   std::string name;
   for (const TagBundle& b : bundles) {
     if (b.target_id == t.target_id) name = b.name;
@@ -397,7 +405,8 @@ TargetReport ReportTarget(const FootagePipeline& p, const FrameStamp& at,
       << FormatNumber(relative / kRadPerDeg, 6) << ","
       << (std::isnan(tracked_relative) ? "" : FormatNumber(tracked_relative / kRadPerDeg, 6)) << ","
       << FormatNumber(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << ","
-      << FormatNumber(e, 6);
+      << FormatNumber(e, 6) << "," << FormatNumber(position.x(), 8) << ","
+      << FormatNumber(position.y(), 8) << "," << FormatNumber(planar.X_WG.theta / kRadPerDeg, 6);
   return {row.str(), {e, relative}};
 }
 
@@ -501,7 +510,7 @@ struct FootageOutputs {
 void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStamp& at,
                   const cv::Mat& image, const cv::Mat& grey, FootageOutputs& out,
                   FootageTally& tally) {
-  const FrameObserved observed = ObserveAndTrack(p, state, grey, at.time);
+  const FrameObserved observed = ObserveAndTrack(p, state, grey, at);
   tally.detect_time += observed.detect_time;
   tally.pipeline_time += observed.pipeline_time;
   ++tally.processed;
@@ -530,6 +539,22 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
       cv::waitKey(1);  // lets the window draw; key presses are ignored
     }
   }
+}
+
+// Sets the camera's pose at the frame's time; returns why there is none (empty when there is).
+std::string PlaceCamera(const FootagePipeline& p, FrameStamp& at) {
+  if (!p.trajectory) {
+    at.X_WC = LevelCameraPose();
+    return "";
+  }
+  const std::optional<Eigen::Isometry3d> X_WC = PoseAt(*p.trajectory, at.time);
+  if (X_WC) {
+    at.X_WC = *X_WC;
+    return "";
+  }
+  return "no camera pose at " + FormatNumber(at.time, 9) + " s (--camera-poses covers " +
+         FormatNumber(p.trajectory->poses.front().time_s, 9) + " to " +
+         FormatNumber(p.trajectory->poses.back().time_s, 9) + " s)";
 }
 
 // A frame's time (s): its recorded time from the first frame's, or its number over the rate.
@@ -562,8 +587,9 @@ FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double
     }
     if (!read) break;
     ++tally.frame;
-    const FrameStamp at{tally.frame, FrameTime(*read, tally, fps)};
+    FrameStamp at{tally.frame, FrameTime(*read, tally, fps)};
     std::string error = read->error;
+    if (error.empty()) error = PlaceCamera(p, at);
     // Recorded times that do not increase cannot be tracked (a republished or reordered frame).
     if (error.empty() && read->stamp_s && at.time <= tally.last_time) {
       error = "recorded at " + FormatNumber(at.time, 9) + " s, not after the frame before (" +
@@ -696,8 +722,15 @@ void Run(FootageFlags f) {
   const CameraModel camera = CameraOf(f, source);
   const vision::TagDetector detector = MakeDetector(f);
   const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
-  const FootagePipeline pipeline{
-      f, camera, detector, bundles, EvaluationOf(f), LevelCameraPose(), vision::TrackerConfig{}};
+  const FootagePipeline pipeline{f,
+                                 camera,
+                                 detector,
+                                 bundles,
+                                 EvaluationOf(f),
+                                 f.camera_poses.empty() ? std::nullopt
+                                                        : std::optional<CameraTrajectory>(
+                                                              LoadCameraTrajectory(f.camera_poses)),
+                                 vision::TrackerConfig{}};
 
   const double fps = f.fps > 0.0 ? f.fps : (source.fps() > 0.0 ? source.fps() : 30.0);
   OutputFolder folder(f.out, "--out", {"detections.csv", "targets.csv", "summary.json"});
@@ -708,7 +741,8 @@ void Run(FootageFlags f) {
   CsvWriter targets_csv(
       folder.Path("targets.csv"),
       "frame,time_s,target_id,name,tags,hypotheses,tx,ty,tz,qw,qx,qy,qz,reproj_err_px,"
-      "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation");
+      "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation,world_x,"
+      "world_y,world_facing_deg");
   std::optional<AnnotationVideo> video;
   if (!f.annotate.empty()) video.emplace(f.annotate, fps);
   FootageOutputs outputs{detections_csv, targets_csv, video ? &*video : nullptr, f.show};
@@ -752,6 +786,10 @@ void AddFootageCommand(CLI::App& app) {
                   "A bag's CameraInfo topic, the calibration when --camera is absent [default: "
                   "camera_info beside the image topic]");
   cmd->add_flag("--list", flags->list, "List a bag's topics, types and message counts, and stop");
+  cmd->add_option("--camera-poses", flags->camera_poses,
+                  "CSV of the camera's pose over time (time_s,x,y,z,qw,qx,qy,qz: X_WC, the camera "
+                  "in the world), for a moving camera; world_x, world_y in targets.csv are then "
+                  "in that world");
   cmd->add_flag("--show", flags->show,
                 "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");

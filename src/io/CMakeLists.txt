@@ -3,7 +3,8 @@
 # image sequence patterns, output files that survive interrupts, ROS 2 bags (sqlite3 and MCAP)
 # and the CDR messages vantage reads from them.
 vantage_module(io
-  SOURCES batch_io.cc bundle_io.cc calibration_io.cc image_pattern.cc output_files.cc
+  SOURCES batch_io.cc bundle_io.cc calibration_io.cc camera_trajectory_io.cc image_pattern.cc
+          output_files.cc
           read_file.cc scenario_io.cc schedule_io.cc cdr.cc ros_camera_info.cc ros_messages.cc
           rosbag.cc rosbag_compression.cc rosbag_mcap.cc rosbag_sqlite.cc
   PUBLIC vantage::core vantage::model vantage::schedule opencv_core

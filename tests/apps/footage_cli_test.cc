@@ -538,6 +538,72 @@ TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
   }
 }
 
+// ---- A moving camera
+
+// The camera circles a still target, its poses recorded beside the frames: the target's world
+// position and facing stay where they are, though the camera sees it move; frames the poses do
+// not cover are skipped and reported.
+TEST_F(FootageCliTest, AMovingCameraGivesWorldEstimates) {
+  fs::create_directories(dir_ / "orbit");
+  sim::Renderer renderer{CameraIntrinsics{}};
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-10, -10, 10, 10);
+  TargetBody body;
+  body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
+  const Pose2 X_WG{0.5, -0.3, 0.2};
+  scene.targets.push_back(sim::RenderTarget{1, TargetPose(X_WG), body});
+  const Eigen::Isometry3d X_WT = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+  std::ofstream poses(dir_ / "poses.csv");
+  poses << "time_s,x,y,z,qw,qx,qy,qz\n";
+  for (int k = 0; k < kFrames; ++k) {
+    // Around the tag at 2 m, from 35 degrees on one side of its normal to 35 on the other.
+    const double bearing = X_WG.theta + (-35.0 + 70.0 * k / (kFrames - 1)) * kRadPerDeg;
+    const Vector2 p_WT = X_WT.translation().head<2>();
+    const Pose2 base{p_WT.x() + 2.0 * std::cos(bearing), p_WT.y() + 2.0 * std::sin(bearing),
+                     bearing + M_PI};
+    const Eigen::Isometry3d X_WC = CameraPose(base, 0.0, 1.0);
+    char name[64];
+    std::snprintf(name, sizeof(name), "img_%04d.png", k);
+    cv::imwrite((dir_ / "orbit" / name).string(), renderer.Render(scene, X_WC));
+    if (k == kFrames - 1) continue;  // the last frame has no pose
+    const Eigen::Quaterniond q(X_WC.linear());
+    poses << FormatNumber(k / 30.0, 12) << "," << FormatNumber(X_WC.translation().x(), 12) << ","
+          << FormatNumber(X_WC.translation().y(), 12) << ","
+          << FormatNumber(X_WC.translation().z(), 12) << "," << FormatNumber(q.w(), 12) << ","
+          << FormatNumber(q.x(), 12) << "," << FormatNumber(q.y(), 12) << ","
+          << FormatNumber(q.z(), 12) << "\n";
+  }
+  poses.close();
+  const fs::path calib = WriteCalibration();
+  const auto r = Run("footage '" + (dir_ / "orbit").string() + "' --camera '" + calib.string() +
+                     "' --tag-size 0.2 --camera-poses '" + (dir_ / "poses.csv").string() +
+                     "' --out '" + (dir_ / "o").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("frame 11: no camera pose at 0.366666667 s (--camera-poses covers "
+                               "0 to 0.333333333 s), skipped"));
+  const auto targets = ReadCsv(dir_ / "o/targets.csv");
+  // One of the steepest views (frame 10, 29 degrees) yields no detection (measured, not
+  // explained); the others all do.
+  ASSERT_GE(targets.size(), static_cast<size_t>(kFrames - 2));
+  double worst_position = 0.0, worst_facing = 0.0;
+  for (const auto& row : targets) {
+    EXPECT_LT(std::stoi(row.at("frame")), kFrames - 1);
+    const Vector2 p(std::stod(row.at("world_x")), std::stod(row.at("world_y")));
+    worst_position = std::max(worst_position, (p - X_WT.translation().head<2>()).norm());
+    const double facing = std::stod(row.at("world_facing_deg")) * kRadPerDeg;
+    worst_facing = std::max(worst_facing, std::abs(WrapAngle(facing - X_WG.theta)));
+    // The camera stays 2 m from the tag at the tag's height, so E is the facing term alone.
+    EXPECT_GT(std::stod(row.at("evaluation")), 0.5);
+  }
+  EXPECT_LT(worst_position, 0.02);            // m
+  EXPECT_LT(worst_facing, 1.5 * kRadPerDeg);  // rad
+  const auto bad = Run("footage '" + (dir_ / "orbit").string() + "' --camera '" + calib.string() +
+                       "' --tag-size 0.2 --camera-poses '" + calib.string() + "' --out '" +
+                       (dir_ / "b").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("camera.yaml:1: time_s: missing from the header"));
+}
+
 // ---- Live sources
 
 // A GStreamer pipeline that plays the rendered frames from files, as a camera would deliver
