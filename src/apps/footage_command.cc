@@ -44,14 +44,16 @@ namespace {
 // Region-of-interest mode searches around the last detections (vision::RegionAroundDetection).
 
 struct FootageFlags {
-  std::string input;
-  std::string image_topic;        // a bag's; empty: its only image topic
-  std::string camera_info_topic;  // a bag's; empty: beside the image topic
-  bool list = false;              // list the bag's topics and stop
-  bool show = false;              // show the annotated frames in a window
-  std::string camera_poses;       // a CSV of X_WC over time; empty: a level, still camera
-  bool json = false;              // with list: as one JSON object
-  std::string camera;
+  std::vector<std::string> inputs;        // one or more, fused into one tracker
+  std::string input;                      // the input being opened, for messages
+  std::string image_topic;                // a bag's; empty: its only image topic
+  std::string camera_info_topic;          // a bag's; empty: beside the image topic
+  bool list = false;                      // list the bag's topics and stop
+  bool show = false;                      // show the annotated frames in a window
+  std::vector<std::string> camera_poses;  // CSVs of X_WC over time, one per input; none: still
+  bool json = false;                      // with list: as one JSON object
+  std::vector<std::string> cameras;       // one for every input, or one per input; none: bags' own
+  std::string camera;                     // the one for the input being opened
   std::string camera_name;
   bool rectified = false;
   double tag_size = 0.0;  // 0: not given
@@ -211,21 +213,33 @@ EvaluationParams EvaluationOf(const FootageFlags& f) {
 // What every frame goes through, fixed for the whole footage.
 struct FootagePipeline {
   const FootageFlags& flags;
-  const CameraModel& camera;
   const vision::TagDetector& detector;
   const std::vector<TagBundle>& bundles;  // of the detector's family
   EvaluationParams evaluation;
-  // The camera's recorded poses (--camera-poses); without them it stands at LevelCameraPose.
-  std::optional<CameraTrajectory> trajectory;
   vision::TrackerConfig tracker_config;
 };
 
-// What the pipeline carries from one frame to the next.
+// One input and its camera: the frames, the calibration, the recorded poses, and what its frames
+// carry from one to the next.
+struct FootageFeed {
+  std::string input;
+  std::unique_ptr<FrameSource> source;
+  CameraModel camera;
+  // The camera's recorded poses (--camera-poses); without them it stands at LevelCameraPose.
+  std::optional<CameraTrajectory> trajectory;
+  double fps = 30.0;                   // for the times of frames without a recorded one
+  long frame = -1;                     // the last frame read; -1 before the first
+  double last_time = -1.0;             // the last processed frame's time_s
+  std::optional<SourceFrame> pending;  // read ahead, to merge the feeds in time order
+  bool ended = false;                  // no frame left (or damaged: FootageTally::corrupt)
+  std::vector<cv::Rect> last_boxes;    // around the last frame's tags (region-of-interest)
+  int since_full = 0;                  // frames since the last full-frame search
+};
+
+// What the pipeline carries from one frame to the next, over all feeds.
 struct FootageState {
   vision::TrackerState tracker;
   std::map<int, TagBundle> single_tags;  // targets of tags in no bundle, one per id
-  std::vector<cv::Rect> last_boxes;      // around the last frame's tags (region-of-interest mode)
-  int since_full = 0;                    // frames since the last full-frame search
 };
 
 // What the frames add up to, for the summary.
@@ -239,11 +253,11 @@ struct FootageTally {
   std::optional<double> first_stamp_s;  // the first frame's recorded time (s since the epoch)
   bool live = false;                    // a live source
   long dropped = 0;                     // live frames replaced by newer ones before processing
-  double last_time = -1.0;              // the last processed frame's time_s
 };
 
 // A frame's number (from 0) and time (s).
 struct FrameStamp {
+  int camera = 0;  // the input (feed) it comes from
   long frame = 0;
   double time = 0.0;
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();  // the camera in the footage's world
@@ -274,12 +288,12 @@ GreyFrame ToCheckedGrey(const cv::Mat& image, const std::string& read_error,
 
 // Region-of-interest mode: search near the last detections, with a full pass now and then and
 // whenever the last frame found nothing.
-std::optional<vision::SearchRegions> NextSearchRegions(const FootageFlags& f, FootageState& state) {
-  if (f.roi && !state.last_boxes.empty() && state.since_full + 1 < f.full_every) {
-    ++state.since_full;
-    return state.last_boxes;
+std::optional<vision::SearchRegions> NextSearchRegions(const FootageFlags& f, FootageFeed& feed) {
+  if (f.roi && !feed.last_boxes.empty() && feed.since_full + 1 < f.full_every) {
+    ++feed.since_full;
+    return feed.last_boxes;
   }
-  state.since_full = 0;
+  feed.since_full = 0;
   return std::nullopt;
 }
 
@@ -291,10 +305,10 @@ struct FrameObserved {
   double pipeline_time = 0.0;      // s, detection, poses and tracking
 };
 
-FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, const cv::Mat& grey,
-                              const FrameStamp& at) {
+FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageFeed& feed, FootageState& state,
+                              const cv::Mat& grey, const FrameStamp& at) {
   const FootageFlags& f = p.flags;
-  const std::optional<vision::SearchRegions> regions = NextSearchRegions(f, state);
+  const std::optional<vision::SearchRegions> regions = NextSearchRegions(f, feed);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<vision::TagDetection> detections =
       vision::DetectTags(p.detector, grey, regions);
@@ -308,7 +322,7 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
   FrameObserved out;
   out.bundles = p.bundles;
   for (const auto& [id, b] : state.single_tags) out.bundles.push_back(b);
-  out.seen = vision::ObserveDetections(detections, f.family, out.bundles, f.tag_size, p.camera);
+  out.seen = vision::ObserveDetections(detections, f.family, out.bundles, f.tag_size, feed.camera);
   std::vector<vision::TargetObservation> upright;
   for (const vision::TargetObservation& t : out.seen.targets) {
     vision::TargetObservation standing = vision::UprightHypotheses(t, at.X_WC);
@@ -317,7 +331,7 @@ FrameObserved ObserveAndTrack(const FootagePipeline& p, FootageState& state, con
   out.seen.targets = std::move(upright);
   std::vector<vision::TargetMeasurement> measurements;
   for (const vision::TargetObservation& t : out.seen.targets) {
-    measurements.push_back(vision::MeasurementFromObservation(t, at.X_WC, at.time, 0));
+    measurements.push_back(vision::MeasurementFromObservation(t, at.X_WC, at.time, at.camera));
   }
   if (!f.no_track) {
     state.tracker = vision::UpdateTracker(state.tracker, measurements, p.tracker_config).state;
@@ -351,7 +365,7 @@ std::string DetectionRow(const FrameStamp& at, const vision::TagObservation& tag
   } else {
     row << ",,";
   }
-  row << "," << FormatNumber(d.decision_margin, 5) << "," << d.hamming;
+  row << "," << FormatNumber(d.decision_margin, 5) << "," << d.hamming << "," << at.camera;
   return row.str();
 }
 
@@ -406,7 +420,8 @@ TargetReport ReportTarget(const FootagePipeline& p, const FrameStamp& at,
       << (std::isnan(tracked_relative) ? "" : FormatNumber(tracked_relative / kRadPerDeg, 6)) << ","
       << FormatNumber(std::sqrt(std::max(0.0, planar.covariance(2, 2))) / kRadPerDeg, 4) << ","
       << FormatNumber(e, 6) << "," << FormatNumber(position.x(), 8) << ","
-      << FormatNumber(position.y(), 8) << "," << FormatNumber(planar.X_WG.theta / kRadPerDeg, 6);
+      << FormatNumber(position.y(), 8) << "," << FormatNumber(planar.X_WG.theta / kRadPerDeg, 6)
+      << "," << at.camera;
   return {row.str(), {e, relative}};
 }
 
@@ -507,19 +522,19 @@ struct FootageOutputs {
 };
 
 // A readable frame: observed, tracked, written to the CSVs (and the video), counted.
-void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStamp& at,
-                  const cv::Mat& image, const cv::Mat& grey, FootageOutputs& out,
-                  FootageTally& tally) {
-  const FrameObserved observed = ObserveAndTrack(p, state, grey, at);
+void ProcessFrame(const FootagePipeline& p, FootageFeed& feed, FootageState& state,
+                  const FrameStamp& at, const cv::Mat& image, const cv::Mat& grey,
+                  FootageOutputs& out, FootageTally& tally) {
+  const FrameObserved observed = ObserveAndTrack(p, feed, state, grey, at);
   tally.detect_time += observed.detect_time;
   tally.pipeline_time += observed.pipeline_time;
   ++tally.processed;
 
-  state.last_boxes.clear();
+  feed.last_boxes.clear();
   for (const vision::TagObservation& tag : observed.seen.tags) {
     out.detections.Row(DetectionRow(at, tag));
     ++tally.tag_rows;
-    state.last_boxes.push_back(vision::RegionAroundDetection(tag.detection));
+    feed.last_boxes.push_back(vision::RegionAroundDetection(tag.detection));
   }
   const std::vector<vision::TrackedTarget> tracked =
       p.flags.no_track ? std::vector<vision::TrackedTarget>{}
@@ -532,7 +547,8 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
     ++tally.target_rows;
   }
   if (out.video || out.show) {
-    const cv::Mat annotated = AnnotatedFrame(image, grey, observed.seen, facing_of, p.camera, at);
+    const cv::Mat annotated =
+        AnnotatedFrame(image, grey, observed.seen, facing_of, feed.camera, at);
     if (out.video) out.video->Write(annotated);
     if (out.show) {
       cv::imshow("vantage footage", annotated);
@@ -542,78 +558,119 @@ void ProcessFrame(const FootagePipeline& p, FootageState& state, const FrameStam
 }
 
 // Sets the camera's pose at the frame's time; returns why there is none (empty when there is).
-std::string PlaceCamera(const FootagePipeline& p, FrameStamp& at) {
-  if (!p.trajectory) {
+std::string PlaceCamera(const FootageFeed& feed, FrameStamp& at) {
+  if (!feed.trajectory) {
     at.X_WC = LevelCameraPose();
     return "";
   }
-  const std::optional<Eigen::Isometry3d> X_WC = PoseAt(*p.trajectory, at.time);
+  const std::optional<Eigen::Isometry3d> X_WC = PoseAt(*feed.trajectory, at.time);
   if (X_WC) {
     at.X_WC = *X_WC;
     return "";
   }
   return "no camera pose at " + FormatNumber(at.time, 9) + " s (--camera-poses covers " +
-         FormatNumber(p.trajectory->poses.front().time_s, 9) + " to " +
-         FormatNumber(p.trajectory->poses.back().time_s, 9) + " s)";
+         FormatNumber(feed.trajectory->poses.front().time_s, 9) + " to " +
+         FormatNumber(feed.trajectory->poses.back().time_s, 9) + " s)";
 }
 
-// A frame's time (s): its recorded time from the first frame's, or its number over the rate.
-double FrameTime(const SourceFrame& frame, FootageTally& tally, double fps) {
-  if (!frame.stamp_s) return tally.frame / fps;
-  if (!tally.first_stamp_s) tally.first_stamp_s = frame.stamp_s;
+// Reads a feed's next frame into `pending`; a damaged input ends it (tally.corrupt says why).
+void ReadAhead(FootageFeed& feed, FootageTally& tally) {
+  try {
+    feed.pending = feed.source->Next();
+  } catch (const InputError& e) {
+    feed.pending.reset();
+    if (tally.corrupt.empty()) tally.corrupt = e.what();
+  }
+  feed.ended = !feed.pending.has_value();
+}
+
+// A frame's time (s): its recorded time from the earliest first recorded time of all feeds, or
+// its number over its feed's rate.
+double FrameTime(const FootageFeed& feed, const SourceFrame& frame, const FootageTally& tally) {
+  if (!frame.stamp_s || !tally.first_stamp_s) return (feed.frame + 1) / feed.fps;
   return *frame.stamp_s - *tally.first_stamp_s;
 }
 
-// Reads and processes every frame (up to --limit); an unreadable frame is reported and skipped,
-// a corrupt input ends the frames (tally.corrupt says why).
-FootageTally ProcessFrames(const FootagePipeline& p, FrameSource& source, double fps,
+// The feed whose pending frame comes first in time (ties to the first feed), or none.
+std::optional<std::size_t> NextFeed(const std::vector<FootageFeed>& feeds,
+                                    const FootageTally& tally) {
+  std::optional<std::size_t> best;
+  double best_time = 0.0;
+  for (std::size_t i = 0; i < feeds.size(); ++i) {
+    if (!feeds[i].pending) continue;
+    const double t = FrameTime(feeds[i], *feeds[i].pending, tally);
+    if (!best || t < best_time) best = i, best_time = t;
+  }
+  return best;
+}
+
+// Why the frame cannot be processed (empty when it can); sets its camera pose.
+std::string CheckFrame(const FootageFeed& feed, const SourceFrame& read, FrameStamp& at) {
+  std::string error = read.error;
+  if (error.empty()) error = PlaceCamera(feed, at);
+  // Recorded times that do not increase cannot be tracked (a republished or reordered frame).
+  if (error.empty() && read.stamp_s && at.time <= feed.last_time) {
+    error = "recorded at " + FormatNumber(at.time, 9) + " s, not after the frame before (" +
+            FormatNumber(feed.last_time, 9) + " s)";
+  }
+  return error;
+}
+
+// Reads and processes every frame of every feed in time order (up to --limit frames in all); an
+// unreadable frame is reported and skipped, a damaged input ends the frames (tally.corrupt).
+FootageTally ProcessFrames(const FootagePipeline& p, std::vector<FootageFeed>& feeds,
                            FootageOutputs& out) {
   const FootageFlags& f = p.flags;
   FootageState state;
   FootageTally tally;
-  Progress progress("footage", source.expected() > 0 ? source.expected() : 1);
+  long expected = 0;
+  for (FootageFeed& feed : feeds) {
+    expected += std::max(feed.source->expected(), 0L);
+    ReadAhead(feed, tally);
+    if (feed.pending && feed.pending->stamp_s) {
+      tally.first_stamp_s =
+          std::min(tally.first_stamp_s.value_or(*feed.pending->stamp_s), *feed.pending->stamp_s);
+    }
+  }
+  Progress progress("footage", expected > 0 ? expected : 1);
   for (;;) {
     if (f.limit >= 0 && tally.frame + 1 >= f.limit) break;
     if (InterruptSignal() != 0) {
       tally.interrupted = true;
       break;
     }
-    std::optional<SourceFrame> read;
-    try {
-      read = source.Next();
-    } catch (const InputError& e) {
-      tally.corrupt = e.what();
-      break;
-    }
-    if (!read) break;
+    if (!tally.corrupt.empty()) break;
+    const std::optional<std::size_t> next = NextFeed(feeds, tally);
+    if (!next) break;
+    FootageFeed& feed = feeds[*next];
+    const SourceFrame read = std::move(*feed.pending);
+    FrameStamp at{static_cast<int>(*next), feed.frame + 1, FrameTime(feed, read, tally)};
+    ++feed.frame;
     ++tally.frame;
-    FrameStamp at{tally.frame, FrameTime(*read, tally, fps)};
-    std::string error = read->error;
-    if (error.empty()) error = PlaceCamera(p, at);
-    // Recorded times that do not increase cannot be tracked (a republished or reordered frame).
-    if (error.empty() && read->stamp_s && at.time <= tally.last_time) {
-      error = "recorded at " + FormatNumber(at.time, 9) + " s, not after the frame before (" +
-              FormatNumber(tally.last_time, 9) + " s)";
-    }
-    const GreyFrame frame = ToCheckedGrey(read->image, error, p.camera.intrinsics);
+    ReadAhead(feed, tally);
+    const GreyFrame frame =
+        ToCheckedGrey(read.image, CheckFrame(feed, read, at), feed.camera.intrinsics);
     if (!frame.error.empty()) {
       ++tally.skipped;
       const std::string line =
-          "frame " + std::to_string(at.frame) + ": " + frame.error + ", skipped";
+          (feeds.size() > 1 ? "input " + std::to_string(at.camera) + " " : "") + "frame " +
+          std::to_string(at.frame) + ": " + frame.error + ", skipped";
       progress.Finish();
       std::fprintf(stderr, "vantage footage: %s\n", line.c_str());
       tally.problems.push_back(line);
       continue;
     }
-    tally.last_time = at.time;
-    ProcessFrame(p, state, at, read->image, frame.grey, out, tally);
+    feed.last_time = at.time;
+    ProcessFrame(p, feed, state, at, read.image, frame.grey, out, tally);
     char note[64];
     std::snprintf(note, sizeof(note), "%ld tags", tally.tag_rows);
-    progress.Update(at.frame + 1, note);
+    progress.Update(tally.frame + 1, note);
   }
   progress.Finish();
-  tally.live = source.is_live();
-  tally.dropped = source.dropped();
+  for (const FootageFeed& feed : feeds) {
+    tally.live = tally.live || feed.source->is_live();
+    tally.dropped += feed.source->dropped();
+  }
   return tally;
 }
 
@@ -627,6 +684,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
   const double ratio = tally.detect_time > 0 ? tally.pipeline_time / tally.detect_time : NAN;
   nlohmann::json summary = {
       {"input", f.input},
+      {"inputs", f.inputs},
       {"image_topic",
        f.image_topic.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.image_topic)},
       {"first_stamp_s",
@@ -704,8 +762,40 @@ void ListBag(const FootageFlags& f) {
   }
 }
 
+// The inputs opened, each with its calibration and recorded poses (one --camera and
+// --camera-poses per input, or one --camera for all).
+std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
+  const std::size_t n = f.inputs.size();
+  VANTAGE_THROW_UNLESS(
+      f.cameras.size() <= 1 || f.cameras.size() == n,
+      f.cameras.size() << " --camera for " << n << " inputs: give one for all or one per input");
+  VANTAGE_THROW_UNLESS(f.camera_poses.empty() || f.camera_poses.size() == n,
+                       f.camera_poses.size()
+                           << " --camera-poses for " << n << " inputs: give one per input");
+  VANTAGE_THROW_UNLESS(n == 1 || f.camera_poses.size() == n,
+                       n << " inputs need --camera-poses for each (where each camera stood), "
+                            "to fuse what they see");
+  VANTAGE_THROW_UNLESS(n == 1 || (f.annotate.empty() && !f.show),
+                       "--annotate and --show take one input, not " << n);
+  std::vector<FootageFeed> feeds(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    FootageFeed& feed = feeds[i];
+    f.input = feed.input = f.inputs[i];
+    f.camera = f.cameras.empty() ? "" : f.cameras[f.cameras.size() == 1 ? 0 : i];
+    feed.source = std::make_unique<FrameSource>(f.input, f.image_topic);
+    feed.camera = CameraOf(f, *feed.source);
+    if (!f.camera_poses.empty()) feed.trajectory = LoadCameraTrajectory(f.camera_poses[i]);
+    feed.fps = f.fps > 0.0 ? f.fps : (feed.source->fps() > 0.0 ? feed.source->fps() : 30.0);
+  }
+  f.input = f.inputs.front();
+  if (n == 1) f.image_topic = feeds.front().source->image_topic();
+  return feeds;
+}
+
 void Run(FootageFlags f) {
   if (f.list) {
+    f.input = f.inputs.front();
+    VANTAGE_THROW_UNLESS(f.inputs.size() == 1, "--list takes one bag, not " << f.inputs.size());
     ListBag(f);
     return;
   }
@@ -717,37 +807,27 @@ void Run(FootageFlags f) {
   CheckFrameFlags(f);
   f.tag_size_of_id = ParseTagSizes(f.tag_sizes);
   InstallInterruptHandlers();
-  FrameSource source(f.input, f.image_topic);
-  f.image_topic = source.image_topic();
-  const CameraModel camera = CameraOf(f, source);
+  std::vector<FootageFeed> feeds = OpenFeeds(f);
   const vision::TagDetector detector = MakeDetector(f);
   const std::vector<TagBundle> bundles = LoadFamilyBundles(f);
-  const FootagePipeline pipeline{f,
-                                 camera,
-                                 detector,
-                                 bundles,
-                                 EvaluationOf(f),
-                                 f.camera_poses.empty() ? std::nullopt
-                                                        : std::optional<CameraTrajectory>(
-                                                              LoadCameraTrajectory(f.camera_poses)),
-                                 vision::TrackerConfig{}};
+  const FootagePipeline pipeline{f, detector, bundles, EvaluationOf(f), vision::TrackerConfig{}};
 
-  const double fps = f.fps > 0.0 ? f.fps : (source.fps() > 0.0 ? source.fps() : 30.0);
+  const double fps = feeds.front().fps;
   OutputFolder folder(f.out, "--out", {"detections.csv", "targets.csv", "summary.json"});
   CsvWriter detections_csv(
       folder.Path("detections.csv"),
       "frame,time_s,tag_id,u0,v0,u1,v1,u2,v2,u3,v3,tx,ty,tz,qw,qx,qy,qz,yaw_deg,reproj_err_px,"
-      "yaw2_deg,reproj_err2_px,decision_margin,hamming");
+      "yaw2_deg,reproj_err2_px,decision_margin,hamming,camera");
   CsvWriter targets_csv(
       folder.Path("targets.csv"),
       "frame,time_s,target_id,name,tags,hypotheses,tx,ty,tz,qw,qx,qy,qz,reproj_err_px,"
       "distance_m,facing_rel_deg,facing_rel_tracked_deg,facing_sigma_deg,evaluation,world_x,"
-      "world_y,world_facing_deg");
+      "world_y,world_facing_deg,camera");
   std::optional<AnnotationVideo> video;
   if (!f.annotate.empty()) video.emplace(f.annotate, fps);
   FootageOutputs outputs{detections_csv, targets_csv, video ? &*video : nullptr, f.show};
 
-  const FootageTally tally = ProcessFrames(pipeline, source, fps, outputs);
+  const FootageTally tally = ProcessFrames(pipeline, feeds, outputs);
   if (video) video->Finish();
   VANTAGE_THROW_UNLESS(tally.frame >= 0 || tally.interrupted,
                        "INPUT '" << f.input << "' has no frames");
@@ -775,10 +855,11 @@ void AddFootageCommand(CLI::App& app) {
       "Run the vision pipeline over recorded footage: detect AprilTags, estimate each tag's and "
       "each target's pose and facing, track them; write detections.csv, targets.csv and "
       "summary.json (and an annotated video).");
-  cmd->add_option("input", flags->input,
+  cmd->add_option("input", flags->inputs,
                   "A video file (mp4, avi, ...), an image pattern (img_%04d.png), a folder of "
                   "images (name order), a ROS 2 bag (folder, .db3 or .mcap), a V4L2 camera "
-                  "(/dev/video0) or a GStreamer pipeline ending in appsink")
+                  "(/dev/video0) or a GStreamer pipeline ending in appsink; several inputs "
+                  "(one camera each, with --camera-poses) are fused into one tracker")
       ->required();
   cmd->add_option("--image-topic", flags->image_topic,
                   "A bag's sensor_msgs/msg/Image or CompressedImage topic [default: its only one]");
@@ -789,14 +870,19 @@ void AddFootageCommand(CLI::App& app) {
   cmd->add_option("--camera-poses", flags->camera_poses,
                   "CSV of the camera's pose over time (time_s,x,y,z,qw,qx,qy,qz: X_WC, the camera "
                   "in the world), for a moving camera; world_x, world_y in targets.csv are then "
-                  "in that world");
+                  "in that world; one per input")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--show", flags->show,
                 "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");
-  cmd->add_option("--camera", flags->camera,
+  cmd->add_option("--camera", flags->cameras,
                   "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "
                   "distortion_coefficients; plumb_bob, rational_polynomial or equidistant) or a "
-                  "Kalibr camchain (cam0, cam1, ...); a bag's CameraInfo when absent");
+                  "Kalibr camchain (cam0, cam1, ...); a bag's CameraInfo when absent; one for "
+                  "all inputs or one per input")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--camera-name", flags->camera_name,
                   "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
                   "cam1); in a ROS YAML it must match camera_name");

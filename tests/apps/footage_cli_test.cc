@@ -604,6 +604,87 @@ TEST_F(FootageCliTest, AMovingCameraGivesWorldEstimates) {
   EXPECT_THAT(bad.err, HasSubstr("camera.yaml:1: time_s: missing from the header"));
 }
 
+// Two recordings of the same walk from two cameras, each with its poses, fused in one tracker:
+// both place the target at the same world position, each sees it at its own relative facing.
+TEST_F(FootageCliTest, TwoRecordingsAreFusedInOneWorld) {
+  sim::Renderer renderer{CameraIntrinsics{}};
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-10, -10, 10, 10);
+  TargetBody body;
+  body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
+  scene.targets.push_back(sim::RenderTarget{1, Eigen::Isometry3d::Identity(), body});
+  const double bearings[2] = {-25.0 * kRadPerDeg, 30.0 * kRadPerDeg};  // from the target
+  std::vector<Eigen::Isometry3d> X_WT(kFrames);
+  Vector2 p_WC[2];
+  for (int c = 0; c < 2; ++c) {
+    const Pose2 base{2.2 * std::cos(bearings[c]), 2.2 * std::sin(bearings[c]), bearings[c] + M_PI};
+    const Eigen::Isometry3d X_WC = CameraPose(base, 0.0, 1.0);
+    p_WC[c] = X_WC.translation().head<2>();
+    const fs::path folder = dir_ / ("cam" + std::to_string(c));
+    fs::create_directories(folder);
+    for (int k = 0; k < kFrames; ++k) {
+      const Pose2 X_WG{0.02 * k, 0.0, 0.01 * k};  // walking slowly, turning a little
+      scene.targets[0].X_WG = TargetPose(X_WG);
+      X_WT[k] = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+      char name[64];
+      std::snprintf(name, sizeof(name), "img_%04d.png", k);
+      cv::imwrite((folder / name).string(), renderer.Render(scene, X_WC));
+    }
+    const Eigen::Quaterniond q(X_WC.linear());
+    std::ofstream poses(dir_ / ("poses" + std::to_string(c) + ".csv"));
+    poses << "time_s,x,y,z,qw,qx,qy,qz\n";
+    for (double t : {0.0, 100.0}) {
+      poses << t << "," << FormatNumber(X_WC.translation().x(), 12) << ","
+            << FormatNumber(X_WC.translation().y(), 12) << ","
+            << FormatNumber(X_WC.translation().z(), 12) << "," << FormatNumber(q.w(), 12) << ","
+            << FormatNumber(q.x(), 12) << "," << FormatNumber(q.y(), 12) << ","
+            << FormatNumber(q.z(), 12) << "\n";
+    }
+  }
+  const fs::path calib = WriteCalibration();
+  const std::string inputs = "footage '" + (dir_ / "cam0").string() + "' '" +
+                             (dir_ / "cam1").string() + "' --camera '" + calib.string() +
+                             "' --tag-size 0.2 --out '" + (dir_ / "o").string() + "'";
+  const auto r = Run(inputs + " --camera-poses '" + (dir_ / "poses0.csv").string() +
+                     "' --camera-poses '" + (dir_ / "poses1.csv").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("24 frames (24 processed, 0 skipped)"));
+  const auto targets = ReadCsv(dir_ / "o/targets.csv");
+  ASSERT_EQ(targets.size(), 24u);
+  int per_camera[2] = {0, 0};
+  double worst = 0.0;
+  for (const auto& row : targets) {
+    const int c = std::stoi(row.at("camera"));
+    const int k = std::stoi(row.at("frame"));
+    ++per_camera[c];
+    const Vector2 p(std::stod(row.at("world_x")), std::stod(row.at("world_y")));
+    worst = std::max(worst, (p - X_WT[k].translation().head<2>()).norm());
+    // Relative facing: the target's facing (0.01 k) against its bearing to that camera.
+    const Vector2 to_camera = p_WC[c] - X_WT[k].translation().head<2>();
+    const double want = WrapAngle(0.01 * k - std::atan2(to_camera.y(), to_camera.x()));
+    const double relative = std::stod(row.at("facing_rel_deg")) * kRadPerDeg;
+    EXPECT_NEAR(relative, want, 1.5 * kRadPerDeg) << "camera " << c << " frame " << k;
+    // One track fed by both cameras: its facing, seen from either, is the target's.
+    ASSERT_FALSE(row.at("facing_rel_tracked_deg").empty());
+    EXPECT_NEAR(std::stod(row.at("facing_rel_tracked_deg")) * kRadPerDeg, want, 3.0 * kRadPerDeg)
+        << "camera " << c << " frame " << k;
+  }
+  EXPECT_EQ(per_camera[0], kFrames);
+  EXPECT_EQ(per_camera[1], kFrames);
+  EXPECT_LT(worst, 0.02);  // m
+  const auto summary = nlohmann::json::parse(test::Slurp(dir_ / "o/summary.json"));
+  EXPECT_EQ(summary["inputs"].size(), 2u);
+
+  const auto no_poses = Run(inputs);
+  EXPECT_EQ(no_poses.exit_code, 2);
+  EXPECT_THAT(no_poses.err, HasSubstr("2 inputs need --camera-poses for each"));
+  const auto three = Run(inputs + " --camera '" + calib.string() + "' --camera '" + calib.string() +
+                         "' --camera-poses '" + (dir_ / "poses0.csv").string() +
+                         "' --camera-poses '" + (dir_ / "poses1.csv").string() + "'");
+  EXPECT_EQ(three.exit_code, 2);
+  EXPECT_THAT(three.err, HasSubstr("3 --camera for 2 inputs"));
+}
+
 // ---- Live sources
 
 // A GStreamer pipeline that plays the rendered frames from files, as a camera would deliver
