@@ -45,7 +45,6 @@ namespace {
 
 struct FootageFlags {
   std::vector<std::string> inputs;        // one or more, fused into one tracker
-  std::string input;                      // the input being opened, for messages
   std::string image_topic;                // a bag's; empty: its only image topic
   std::string camera_info_topic;          // a bag's; empty: beside the image topic
   bool list = false;                      // list the bag's topics and stop
@@ -53,7 +52,6 @@ struct FootageFlags {
   std::vector<std::string> camera_poses;  // CSVs of X_WC over time, one per input; none: still
   bool json = false;                      // with list: as one JSON object
   std::vector<std::string> cameras;       // one for every input, or one per input; none: bags' own
-  std::string camera;                     // the one for the input being opened
   std::string camera_name;
   bool rectified = false;
   double tag_size = 0.0;  // 0: not given
@@ -683,7 +681,7 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
       tally.pipeline_time > 0 ? tally.processed / tally.pipeline_time : 0.0;
   const double ratio = tally.detect_time > 0 ? tally.pipeline_time / tally.detect_time : NAN;
   nlohmann::json summary = {
-      {"input", f.input},
+      {"input", f.inputs.front()},
       {"inputs", f.inputs},
       {"image_topic",
        f.image_topic.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.image_topic)},
@@ -724,14 +722,15 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
 
 // The calibration: --camera, or a bag's CameraInfo (on --camera-info-topic, or beside the
 // image topic; rectified by --rectified or by the topic's name).
-CameraModel CameraOf(const FootageFlags& f, const FrameSource& source) {
-  if (f.camera.empty()) {
+CameraModel CameraOf(const FootageFlags& f, const std::string& input,
+                     const std::string& calibration_file, const FrameSource& source) {
+  if (calibration_file.empty()) {
     VANTAGE_THROW_UNLESS(source.is_bag(),
                          "--camera is required (a calibration file) for a video or images");
     const std::string topic = f.camera_info_topic.empty()
                                   ? CameraInfoTopicBeside(source.image_topic())
                                   : f.camera_info_topic;
-    return CameraFromBag(f.input, topic, f.rectified || IsRectifiedTopic(source.image_topic()));
+    return CameraFromBag(input, topic, f.rectified || IsRectifiedTopic(source.image_topic()));
   }
   VANTAGE_THROW_UNLESS(
       f.camera_info_topic.empty(),
@@ -739,13 +738,15 @@ CameraModel CameraOf(const FootageFlags& f, const FrameSource& source) {
   CalibrationOptions calibration;
   calibration.camera_name = f.camera_name;
   calibration.rectified = f.rectified;
-  return LoadCalibration(f.camera, calibration);
+  return LoadCalibration(calibration_file, calibration);
 }
 
 // --list: the bag's topics, types and message counts.
 void ListBag(const FootageFlags& f) {
-  VANTAGE_THROW_UNLESS(IsBagPath(f.input), "--list: INPUT '" << f.input << "' is not a ROS 2 bag");
-  const BagInfo info = ReadBagInfo(f.input);
+  VANTAGE_THROW_UNLESS(f.inputs.size() == 1, "--list takes one bag, not " << f.inputs.size());
+  const std::string& input = f.inputs.front();
+  VANTAGE_THROW_UNLESS(IsBagPath(input), "--list: INPUT '" << input << "' is not a ROS 2 bag");
+  const BagInfo info = ReadBagInfo(input);
   VANTAGE_THROW_UNLESS(info.damage.empty(), info.damage);
   if (f.json) {
     nlohmann::json topics = nlohmann::json::array();
@@ -780,22 +781,20 @@ std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
   std::vector<FootageFeed> feeds(n);
   for (std::size_t i = 0; i < n; ++i) {
     FootageFeed& feed = feeds[i];
-    f.input = feed.input = f.inputs[i];
-    f.camera = f.cameras.empty() ? "" : f.cameras[f.cameras.size() == 1 ? 0 : i];
-    feed.source = std::make_unique<FrameSource>(f.input, f.image_topic);
-    feed.camera = CameraOf(f, *feed.source);
+    feed.input = f.inputs[i];
+    const std::string calibration =
+        f.cameras.empty() ? "" : f.cameras[f.cameras.size() == 1 ? 0 : i];
+    feed.source = std::make_unique<FrameSource>(feed.input, f.image_topic);
+    feed.camera = CameraOf(f, feed.input, calibration, *feed.source);
     if (!f.camera_poses.empty()) feed.trajectory = LoadCameraTrajectory(f.camera_poses[i]);
     feed.fps = f.fps > 0.0 ? f.fps : (feed.source->fps() > 0.0 ? feed.source->fps() : 30.0);
   }
-  f.input = f.inputs.front();
   if (n == 1) f.image_topic = feeds.front().source->image_topic();
   return feeds;
 }
 
 void Run(FootageFlags f) {
   if (f.list) {
-    f.input = f.inputs.front();
-    VANTAGE_THROW_UNLESS(f.inputs.size() == 1, "--list takes one bag, not " << f.inputs.size());
     ListBag(f);
     return;
   }
@@ -830,7 +829,7 @@ void Run(FootageFlags f) {
   const FootageTally tally = ProcessFrames(pipeline, feeds, outputs);
   if (video) video->Finish();
   VANTAGE_THROW_UNLESS(tally.frame >= 0 || tally.interrupted,
-                       "INPUT '" << f.input << "' has no frames");
+                       "INPUT '" << f.inputs.front() << "' has no frames");
   WriteSummary(f, tally, fps, folder.Path("summary.json"));
   folder.Publish();
   VANTAGE_THROW_UNLESS(tally.corrupt.empty(), tally.corrupt << " (the " << tally.frame + 1
@@ -842,7 +841,7 @@ void Run(FootageFlags f) {
   }
   // The summary says what happened to each frame; a run that used none of them failed.
   VANTAGE_THROW_UNLESS(tally.processed > 0,
-                       "INPUT '" << f.input << "': none of its " << tally.frame + 1
+                       "INPUT '" << f.inputs.front() << "': none of its " << tally.frame + 1
                                  << " frames could be used (" << tally.problems.front() << ")");
 }
 

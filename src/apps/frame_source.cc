@@ -140,7 +140,8 @@ bool IsRectifiedTopic(const std::string& image_topic) {
 }
 
 CameraModel CameraFromBag(const std::string& path, const std::string& topic, bool rectified) {
-  const BagInfo info = ReadBagInfo(path);
+  BagReader reader(path);  // opened once: an MCAP file is scanned when opened
+  const BagInfo& info = reader.Info();
   const auto it = std::find_if(info.topics.begin(), info.topics.end(),
                                [&](const BagTopic& t) { return t.name == topic; });
   VANTAGE_THROW_UNLESS(
@@ -150,7 +151,7 @@ CameraModel CameraFromBag(const std::string& path, const std::string& topic, boo
   VANTAGE_THROW_UNLESS(it->type == kCameraInfoType, "bag '" << path << "': topic " << topic
                                                             << " is " << it->type << ", not "
                                                             << kCameraInfoType);
-  BagReader reader(path, {topic});
+  reader.Select({topic});
   const std::optional<BagMessage> message = reader.Next();
   VANTAGE_THROW_UNLESS(message.has_value(), "bag '" << path << "': topic " << topic
                                                     << " has no message (pass --camera)");
