@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iomanip>
 #include <map>
 #include <memory>
@@ -460,6 +461,23 @@ std::vector<double> YamlMatrix(const YAML::Node& node, const std::string& key,
 
 namespace {
 
+// The entries of a matrix's data that its shape fixes (its zeros and ones), each checked.
+struct FixedEntry {
+  int index;
+  double value;
+};
+
+void CheckFixedEntries(const std::vector<double>& data, std::initializer_list<FixedEntry> fixed,
+                       const YAML::Node& node, const std::string& key, const std::string& shape,
+                       const std::string& source) {
+  for (const FixedEntry& f : fixed) {
+    if (data[f.index] != f.value) {
+      Fail(source, YamlLine(node["data"]), key + ".data[" + std::to_string(f.index) + "]",
+           "is " + Format(data[f.index]) + ", not " + Format(f.value) + " (" + shape + ")");
+    }
+  }
+}
+
 // camera_matrix, checked to be a pinhole without skew, into `k`.
 void ReadRosCameraMatrix(const YAML::Node& root, const std::string& source, CameraIntrinsics& k) {
   const YAML::Node matrix_node = RequireKey(root, "camera_matrix", "", source);
@@ -470,18 +488,9 @@ void ReadRosCameraMatrix(const YAML::Node& root, const std::string& source, Came
          "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not 3x3");
   }
   // CameraIntrinsics has no skew; a calibration with skew cannot be represented exactly.
-  const struct {
-    int index;
-    double value;
-  } fixed[] = {{1, 0.0}, {3, 0.0}, {6, 0.0}, {7, 0.0}, {8, 1.0}};
-  for (const auto& f : fixed) {
-    if (K[f.index] != f.value) {
-      Fail(source, YamlLine(matrix_node["data"]),
-           "camera_matrix.data[" + std::to_string(f.index) + "]",
-           "is " + Format(K[f.index]) + ", not " + Format(f.value) +
-               " (a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] without skew)");
-    }
-  }
+  CheckFixedEntries(K, {{1, 0.0}, {3, 0.0}, {6, 0.0}, {7, 0.0}, {8, 1.0}}, matrix_node,
+                    "camera_matrix", "a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1] without skew",
+                    source);
   k.fx = K[0];
   k.cx = K[2];
   k.fy = K[4];
@@ -551,18 +560,8 @@ void ReadRosProjection(const YAML::Node& root, const std::string& source, Camera
     Fail(source, YamlLine(node), "projection_matrix",
          "is " + std::to_string(rows) + "x" + std::to_string(cols) + ", not 3x4");
   }
-  const struct {
-    int index;
-    double value;
-  } fixed[] = {{1, 0.0}, {4, 0.0}, {8, 0.0}, {9, 0.0}, {10, 1.0}, {11, 0.0}};
-  for (const auto& f : fixed) {
-    if (P[f.index] != f.value) {
-      Fail(source, YamlLine(node["data"]),
-           "projection_matrix.data[" + std::to_string(f.index) + "]",
-           "is " + Format(P[f.index]) + ", not " + Format(f.value) +
-               " (a projection [fx 0 cx Tx; 0 fy cy Ty; 0 0 1 0])");
-    }
-  }
+  CheckFixedEntries(P, {{1, 0.0}, {4, 0.0}, {8, 0.0}, {9, 0.0}, {10, 1.0}, {11, 0.0}}, node,
+                    "projection_matrix", "a projection [fx 0 cx Tx; 0 fy cy Ty; 0 0 1 0]", source);
   k.fx = P[0];
   k.cx = P[2];
   k.fy = P[5];
