@@ -20,15 +20,8 @@ namespace {
 
 constexpr double kTagSize = 0.2;
 
-CameraIntrinsics Intrinsics() {
-  CameraIntrinsics k;
-  k.width = 640;
-  k.height = 480;
-  k.fx = k.fy = 600.0;
-  k.cx = 319.5;
-  k.cy = 239.5;
-  return k;
-}
+// The default camera: 640 x 480, fx = fy = 600, the principal point at the image centre.
+CameraIntrinsics Intrinsics() { return CameraIntrinsics{}; }
 
 // The tag at `distance` (m) along a ray `off_x`, `off_y` (m per m) off the optical axis, turned
 // by `yaw` about its vertical and `roll` about its normal (rad).

@@ -164,12 +164,7 @@ TEST(CornerRefineTest, KeepsCornersThatWouldMoveTooFar) {
 // was worse than libapriltag's corners: the refinement declines it; the same tag area-integrated
 // is refined, to within 0.1 px of the projection.
 TEST(CornerRefineTest, DeclinesAliasedEdgesAndRefinesAreaSampledOnes) {
-  CameraIntrinsics k;
-  k.width = 640;
-  k.height = 480;
-  k.fx = k.fy = 600.0;
-  k.cx = 319.5;
-  k.cy = 239.5;
+  const CameraIntrinsics k;  // 640 x 480, fx = fy = 600, the principal point at the centre
   const TagDetector detector([] {
     DetectorConfig c;
     c.subpixel_corners = false;
