@@ -94,45 +94,54 @@ std::optional<Line> FitLine(std::vector<Eigen::Vector2d> points) {
   return std::nullopt;
 }
 
-// Whether the edge on `line` between `a` and `b` (its central part) is aliased: a staircase of
-// whole pixels (a point-sampled render, a thresholded or oversharpened image). On every scanline
-// where the fitted edge passes within 0.2 px of a pixel centre, a pixel that integrates light
-// over its area (or optics that blur) gives that pixel a grey between the dark and bright sides'
-// (15-85 % of the local contrast); a point sample is on one side. Returns the fraction of those
-// scanlines with such a grey, or 1 when fewer than three qualify (an edge along pixel
-// boundaries looks the same either way, so there is no evidence).
-double GradedFraction(const cv::Mat& grey, const Line& line, const Eigen::Vector2d& a,
-                      const Eigen::Vector2d& b, double min_contrast) {
+// Evidence of whether the edge on `line` between `a` and `b` (its central part) is aliased: a
+// staircase of whole pixels (a point-sampled render, a thresholded or oversharpened image). On
+// each scanline, of the two pixels whose centres bracket the fitted edge, a pixel that integrates
+// light over its area (or optics that blur) is partly covered by each side unless the edge lies
+// on their common boundary: the edge's distance from that boundary (0-0.5 px) is how far the
+// nearer-graded pixel's grey is from the dark or bright side's (their neighbours, 0-0.5 of the
+// contrast). A point sample is on one side. Counts the scanlines with contrast and the ones whose
+// grey is more than 8 % of the contrast off both sides (sensor noise of 3 % stays below it).
+struct GradedCount {
+  int counted = 0;
+  int graded = 0;
+};
+
+GradedCount CountGraded(const cv::Mat& grey, const Line& line, const Eigen::Vector2d& a,
+                        const Eigen::Vector2d& b, double min_contrast) {
+  GradedCount count;
   const Eigen::Vector2d d = b - a;
   const bool vertical = std::abs(d.y()) > std::abs(d.x());  // scan rows, else columns
   const double along = vertical ? line.direction.y() : line.direction.x();
-  if (std::abs(along) < 1e-9) return 1.0;
+  if (std::abs(along) < 1e-9) return count;
   const double start = vertical ? a.y() : a.x(), span = vertical ? d.y() : d.x();
   const double s0 = start + kEdgeMargin * span, s1 = start + (1.0 - kEdgeMargin) * span;
-  int counted = 0, graded = 0;
   for (int s = static_cast<int>(std::ceil(std::min(s0, s1)));
        s <= static_cast<int>(std::floor(std::max(s0, s1))); ++s) {
     const double t = (s - (vertical ? line.point.y() : line.point.x())) / along;
     const Eigen::Vector2d crossing = line.point + t * line.direction;
     const double r = vertical ? crossing.x() : crossing.y();
-    const int c = static_cast<int>(std::lround(r));
-    if (std::abs(r - c) > 0.2) continue;
-    double values[5];
+    const int c = static_cast<int>(std::floor(r));
+    double values[4];
     bool inside = true;
-    for (int i = 0; i < 5 && inside; ++i) {
-      const int x = vertical ? c - 2 + i : s, y = vertical ? s : c - 2 + i;
+    for (int i = 0; i < 4 && inside; ++i) {
+      const int x = vertical ? c - 1 + i : s, y = vertical ? s : c - 1 + i;
       inside = x >= 0 && y >= 0 && x < grey.cols && y < grey.rows;
       if (inside) values[i] = grey.at<uint8_t>(y, x);
     }
     if (!inside) continue;
-    const double lo = *std::min_element(values, values + 5);
-    const double hi = *std::max_element(values, values + 5);
-    if (hi - lo < min_contrast) continue;
-    ++counted;
-    const double level = (values[2] - lo) / (hi - lo);
-    if (level > 0.15 && level < 0.85) ++graded;
+    const double lo = std::min(values[0], values[3]);
+    const double contrast = std::abs(values[3] - values[0]);
+    if (contrast < min_contrast) continue;
+    ++count.counted;
+    double off_sides = 0.0;
+    for (int i = 1; i <= 2; ++i) {
+      const double level = (values[i] - lo) / contrast;
+      off_sides = std::max(off_sides, std::min(level, 1.0 - level));
+    }
+    if (off_sides > 0.08) ++count.graded;
   }
-  return counted >= 3 ? static_cast<double>(graded) / counted : 1.0;
+  return count;
 }
 
 std::optional<Eigen::Vector2d> Intersect(const Line& a, const Line& b) {
@@ -156,6 +165,7 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
     centre += 0.25 * corners_px[i];
   }
   std::array<Line, 4> lines;
+  GradedCount graded;
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector2d a = corners_px[i], b = corners_px[(i + 1) % 4];
     const double length = (b - a).norm();
@@ -181,13 +191,20 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
     }
     const auto line = FitLine(points);
     if (!line) return std::nullopt;
-    // An aliased edge's points follow its staircase, not the edge; over the few steps of a small
-    // tag's edge they do not average out, and the fitted corners were worse than libapriltag's
-    // (ViSP point-sampled renders: 0.20 vs 0.19 px mean, up to 0.36 vs 0.25 px at 3 m).
-    if (GradedFraction(grey, *line, a, b, config.min_contrast) < config.min_graded_fraction) {
-      return std::nullopt;
-    }
+    const GradedCount edge = CountGraded(grey, *line, a, b, config.min_contrast);
+    graded.counted += edge.counted;
+    graded.graded += edge.graded;
     lines[i] = *line;
+  }
+  // An aliased edge's points follow its staircase, not the edge; over the few steps of a small
+  // tag's edge they do not average out, and the fitted corners were worse than libapriltag's
+  // (ViSP point-sampled renders: up to 0.77 vs 0.39 px at 3 m). The evidence is pooled over the
+  // four edges. An area-sampled tag whose every edge lies within 0.08 px of a pixel boundary looks
+  // the same as a point-sampled one and also keeps libapriltag's corners.
+  if (config.min_graded_fraction > 0.0 &&
+      (graded.counted < 3 ||
+       graded.graded < config.min_graded_fraction * static_cast<double>(graded.counted))) {
+    return std::nullopt;
   }
   std::array<Eigen::Vector2d, 4> refined;
   for (int i = 0; i < 4; ++i) {

@@ -150,6 +150,7 @@ std::vector<TagDetection> TagDetector::Detect(const cv::Mat& grey) const {
       refine.border_cells = impl_->family->width_at_border;
       if (const auto refined = RefineTagCorners(grey, detection.corners_px, refine)) {
         detection.corners_px = *refined;
+        detection.corners_refined = true;
         // The centre's image is where the diagonals cross (a projective invariant).
         const Eigen::Vector2d& p0 = detection.corners_px[0];
         const Eigen::Vector2d& p1 = detection.corners_px[1];

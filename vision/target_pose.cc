@@ -78,16 +78,18 @@ Eigen::Isometry3d Perturb(const Eigen::Isometry3d& X, const Vector6d& delta) {
 }
 
 // The hypothesis at `X_CG_start` refined by Levenberg-Marquardt over all corners (undistorted,
-// so the model is the pinhole of `k`). Written out rather than cv::solvePnPRefineLM, which
-// spent ~60 us per fit on cv::Mat overhead where this takes a few (bench/vision_bench.cc).
+// so the model is the pinhole of `k`) for at most `iterations` (0: the start itself, with its
+// error and covariance). Written out rather than cv::solvePnPRefineLM, which spent ~60 us per
+// fit on cv::Mat overhead where this takes a few (bench/vision_bench.cc).
 TargetPoseHypothesis Refine(const Eigen::Isometry3d& X_CG_start, const CornerSet& corners,
-                            const CameraIntrinsics& k, const TargetPoseConfig& config) {
+                            const CameraIntrinsics& k, const TargetPoseConfig& config,
+                            int iterations) {
   Eigen::Isometry3d X = X_CG_start;
   Eigen::VectorXd r;
   Eigen::MatrixXd J;
   double cost = Residuals(X, corners, k, r, &J);
   double lambda = 1e-3;
-  for (int it = 0; it < config.max_iterations; ++it) {
+  for (int it = 0; it < iterations; ++it) {
     const Eigen::Matrix<double, 6, 6> JtJ = J.transpose() * J;
     const Vector6d g = J.transpose() * r;
     bool improved = false;
@@ -166,6 +168,7 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
     observation.target_id = bundle.target_id;
     CornerSet corners;
     TagBundle visible;
+    bool refined_corners = false;
     std::vector<Eigen::Isometry3d> starts;
     for (const auto& [t, detection] : tags) {
       const BundleTag& tag = bundle.tags[t];
@@ -179,6 +182,7 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
       }
       observation.tag_ids.push_back(tag.id);
       visible.tags.push_back(tag);
+      refined_corners = refined_corners || detection->corners_refined;
       const auto corners_T = TagCornersInTag(tag.size);
       for (int c = 0; c < 4; ++c) {
         const Eigen::Vector3d p_G = tag.X_GT * corners_T[c];
@@ -190,11 +194,15 @@ std::vector<TargetObservation> EstimateTargetPoses(const std::vector<TagDetectio
     if (starts.empty()) continue;
     observation.coplanar = IsCoplanar(visible);
     corners.image_px = Undistort(camera, corners.image_px);
+    // Refined even for one tag: IPPE's solutions are not the maximum-likelihood poses, and near
+    // head-on their likelihoods ranked the mirrored one first often enough for the tracker to
+    // follow it (eval-facing: 4-5 degrees tracked RMS at 5 degrees, 3 m, without). Except for
+    // one tag with libapriltag's own corners (its refinement declined an aliased image): there
+    // the fit was no closer to the truth than IPPE's closed form, off-axis slightly worse (ViSP
+    // point-sampled renders, docs/benchmarks.md), so the frame keeps IPPE's two poses and order.
+    const int iterations = visible.tags.size() == 1 && !refined_corners ? 0 : config.max_iterations;
     for (const Eigen::Isometry3d& start : starts) {
-      // Refined even for one tag: IPPE's solutions are not the maximum-likelihood poses, and
-      // near head-on their likelihoods ranked the mirrored one first often enough for the
-      // tracker to follow it (eval-facing: 4-5 degrees tracked RMS at 5 degrees, 3 m, without).
-      TargetPoseHypothesis h = Refine(start, corners, k, config);
+      TargetPoseHypothesis h = Refine(start, corners, k, config, iterations);
       if (!(h.reprojection_error_px <= config.max_reprojection_error_px)) continue;
       const auto same = std::find_if(
           observation.hypotheses.begin(), observation.hypotheses.end(),

@@ -12,6 +12,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include "vantage/core/frames.h"
+#include "vantage/core/random.h"
 #include "vantage/model/body_frames.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
@@ -64,7 +65,7 @@ TEST(CornerRefineTest, RenderedCornersWithinAFewHundredthsOfAPixel) {
   const TagDetector raw(raw_config);
   const TagDetector refined;
   double max_raw = 0.0, max_refined = 0.0, sum_raw = 0.0, sum_refined = 0.0;
-  int n = 0;
+  int n = 0, kept = 0;
   for (double distance : {1.0, 2.0, 3.0, 4.0}) {
     for (double yaw_deg : {-60.0, -30.0, 0.0, 10.0, 45.0, 60.0}) {
       SCOPED_TRACE(testing::Message() << distance << " m, " << yaw_deg << " deg");
@@ -73,15 +74,19 @@ TEST(CornerRefineTest, RenderedCornersWithinAFewHundredthsOfAPixel) {
       const auto b = refined.Detect(tag.image);
       ASSERT_EQ(a.size(), 1u);
       ASSERT_EQ(b.size(), 1u);
+      // Cells of 1.9 px across the long edges: refinement declines (min_cell_px).
+      const bool tiny = std::cos(yaw_deg * kDeg) / distance < 0.13;
+      if (tiny) {
+        EXPECT_FALSE(b[0].corners_refined);
+        for (int c = 0; c < 4; ++c) EXPECT_EQ(b[0].corners_px[c], a[0].corners_px[c]) << c;
+        ++kept;
+        continue;
+      }
+      EXPECT_TRUE(b[0].corners_refined);
       for (int c = 0; c < 4; ++c) {
         const double e_raw = (a[0].corners_px[c] - tag.corners_px[c]).norm();
         const double e_refined = (b[0].corners_px[c] - tag.corners_px[c]).norm();
-        if (std::cos(yaw_deg * kDeg) / distance < 0.13) {
-          // Cells of 1.9 px across the long edges: refinement declines (min_cell_px).
-          EXPECT_EQ(e_refined, e_raw) << "corner " << c;
-        } else {
-          EXPECT_LT(e_refined, 0.08) << "corner " << c;
-        }
+        EXPECT_LT(e_refined, 0.08) << "corner " << c;
         max_raw = std::max(max_raw, e_raw);
         max_refined = std::max(max_refined, e_refined);
         sum_raw += e_raw;
@@ -94,14 +99,13 @@ TEST(CornerRefineTest, RenderedCornersWithinAFewHundredthsOfAPixel) {
       Eigen::Matrix2d m;
       m << d1.x(), -d2.x(), d1.y(), -d2.y();
       const Eigen::Vector2d st = m.inverse() * (p[1] - p[0]);
-      if (std::cos(yaw_deg * kDeg) / distance >= 0.13) {
-        EXPECT_LT((b[0].center_px - (p[0] + st(0) * d1)).norm(), 0.08);
-      }
+      EXPECT_LT((b[0].center_px - (p[0] + st(0) * d1)).norm(), 0.08);
     }
   }
+  EXPECT_EQ(kept, 2);
   EXPECT_LT(sum_refined / n, 0.03);
   EXPECT_LT(sum_refined, 0.5 * sum_raw);  // at least twice as accurate as libapriltag's
-  std::cout << "[ measured ] rendered corners over " << n << ": libapriltag max " << max_raw
+  std::cout << "[ measured ] rendered corners over " << n << " refined: libapriltag max " << max_raw
             << " px, mean " << sum_raw / n << " px; refined max " << max_refined << " px, mean "
             << sum_refined / n << " px\n";
 }
@@ -155,6 +159,7 @@ TEST(CornerRefineTest, KeepsCornersThatWouldMoveTooFar) {
   EXPECT_FALSE(RefineTagCorners(image, off).has_value());
   CornerRefineConfig loose;
   loose.max_shift_px = 4.0;
+  loose.min_graded_fraction = 0.0;  // its edges lie on pixel boundaries: no evidence of area pixels
   const auto refined = RefineTagCorners(image, off, loose);
   ASSERT_TRUE(refined.has_value());
   EXPECT_LT(((*refined)[0] - Eigen::Vector2d(49.5, 149.5)).norm(), 0.05);
@@ -198,6 +203,64 @@ TEST(CornerRefineTest, DeclinesAliasedEdgesAndRefinesAreaSampledOnes) {
     }
   }
   std::printf("aliased tags declined: %d of 9; area-sampled refined: %d of 9\n", declined, refined);
+}
+
+// Views of a point-sampled tag: three found by eval-facing --renderer visp (3 m, 30 and 60
+// degrees off, slightly rolled), where an edge close to a pixel row or column, whose fitted line
+// sits between two pixel centres, let a staircase through (0.77 px against libapriltag's 0.20);
+// then seeded random ones (1-3 m, +-60 degrees of yaw, rolled and pitched by up to 10 degrees).
+// Whatever the refinement returns is never worse than libapriltag's corners.
+TEST(CornerRefineTest, NeverWorseThanLibapriltagOnAliasedTags) {
+  const CameraIntrinsics k;
+  const TagDetector detector([] {
+    DetectorConfig c;
+    c.subpixel_corners = false;
+    return c;
+  }());
+  std::uint64_t rng = 3;
+  const auto uniform = [&rng](double lo, double hi) { return lo + (hi - lo) * NextUniform(rng); };
+  const auto pose = [](double angle, const Eigen::Vector3d& axis, const Eigen::Vector3d& p) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+    X.translation() = p;
+    return X;
+  };
+  std::vector<Eigen::Isometry3d> views = {
+      pose(1.044048688, {-0.022803169, -0.999733520, 0.003592206},
+           {-0.003209374, 0.064471646, 2.996941765}),
+      pose(0.560320010, {0.266469074, 0.962059592, 0.058613764},
+           {0.037175234, -0.449398182, 2.955164542}),
+      pose(0.537021670, {0.115251060, 0.993330755, 0.003347182},
+           {0.016328998, -0.177832881, 2.982848712})};
+  for (int view = 0; view < 100; ++view) {
+    Eigen::Isometry3d X_CT = Eigen::Isometry3d::Identity();
+    X_CT.linear() = (Eigen::AngleAxisd(uniform(-10, 10) * kDeg, Eigen::Vector3d::UnitZ()) *
+                     Eigen::AngleAxisd(uniform(-10, 10) * kDeg, Eigen::Vector3d::UnitX()) *
+                     Eigen::AngleAxisd(uniform(-60, 60) * kDeg, Eigen::Vector3d::UnitY()))
+                        .toRotationMatrix();
+    X_CT.translation() = Eigen::Vector3d(uniform(-0.1, 0.1), uniform(-0.1, 0.1), uniform(1, 3));
+    views.push_back(X_CT);
+  }
+  int detected = 0;
+  for (size_t view = 0; view < views.size(); ++view) {
+    const Eigen::Isometry3d& X_CT = views[view];
+    const cv::Mat grey = sim::RenderTagVisp(k, "tag36h11", 0, 0.2, X_CT, sim::TagSampling::kPoint);
+    const auto found = detector.Detect(grey);
+    if (found.size() != 1u) continue;
+    ++detected;
+    const auto corners_T = TagCornersInTag(0.2);
+    double plain = 0.0, refined = 0.0;
+    const auto result = RefineTagCorners(grey, found[0].corners_px);
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector2d exact = Project(CameraModel{k, {}}, X_CT * corners_T[c]);
+      plain = std::max(plain, (found[0].corners_px[c] - exact).norm());
+      if (result) refined = std::max(refined, ((*result)[c] - exact).norm());
+    }
+    if (result) {
+      EXPECT_LE(refined, plain) << "view " << view << ": " << X_CT.translation().z() << " m";
+    }
+  }
+  EXPECT_GE(detected, 100);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/vision/observe.h"
+#include "vantage/vision/pose.h"
 #include "vantage/vision/target_pose.h"
 
 namespace vantage::vision {
@@ -68,6 +69,7 @@ std::vector<TagDetection> ProjectTags(const TagBundle& bundle, const Eigen::Isom
         d.corners_px[c] += noise_px * Eigen::Vector2d{NextGaussian(*rng), NextGaussian(*rng)};
     }
     d.decision_margin = 50;
+    d.corners_refined = true;  // exact or Gaussian corners: what the refinement aims at
     out.push_back(d);
   }
   return out;
@@ -187,6 +189,42 @@ TEST(TargetPoseTest, RenderedBundleFacing) {
       EXPECT_EQ(frame.targets[0].tag_ids.size(), 2u);
     }
   }
+}
+
+// One tag whose corners are libapriltag's own (the refinement declined the image): the frame's
+// hypotheses are IPPE's two poses in IPPE's order, the lower-reprojection rule; the same corners
+// marked refined get the Levenberg-Marquardt minima, which fit them at least as well.
+TEST(TargetPoseTest, OneUnrefinedTagKeepsIppesPosesAndOrder) {
+  const TagBundle bundle = BundleFromTarget(Target(false));
+  std::uint64_t rng = 17;
+  int differed = 0;
+  for (double angle_deg : {-40.0, -3.0, 0.0, 4.0, 25.0, 60.0}) {
+    SCOPED_TRACE(testing::Message() << angle_deg << " deg");
+    const Eigen::Isometry3d X_CG = CameraAt(2.5, angle_deg * kDeg).inverse();
+    auto detections = ProjectTags(bundle, X_CG, kCamera, 0.3, &rng);
+    ASSERT_EQ(detections.size(), 1u);
+    detections[0].corners_refined = false;
+    const std::vector<TagPose> ippe = EstimateTagPoses(detections[0], 0.2, kCamera);
+    const auto unrefined = EstimateTargetPoses(detections, "tag36h11", {bundle}, kCamera);
+    ASSERT_EQ(unrefined.size(), 1u);
+    ASSERT_EQ(unrefined[0].hypotheses.size(), ippe.size());
+    const Eigen::Isometry3d X_GT = bundle.tags[0].X_GT;
+    for (size_t h = 0; h < ippe.size(); ++h) {
+      const Eigen::Isometry3d X_CT = unrefined[0].hypotheses[h].X_CG * X_GT;
+      EXPECT_LT(RotationError(X_CT.linear(), ippe[h].X_CT.linear()), 1e-9) << "hypothesis " << h;
+      EXPECT_LT((X_CT.translation() - ippe[h].X_CT.translation()).norm(), 1e-9);
+      EXPECT_NEAR(unrefined[0].hypotheses[h].reprojection_error_px, ippe[h].reprojection_error_px,
+                  1e-9);
+    }
+    detections[0].corners_refined = true;
+    const auto refined = EstimateTargetPoses(detections, "tag36h11", {bundle}, kCamera);
+    ASSERT_EQ(refined.size(), 1u);
+    EXPECT_LE(refined[0].hypotheses.front().reprojection_error_px,
+              ippe.front().reprojection_error_px + 1e-12);
+    const Eigen::Isometry3d X_CT = refined[0].hypotheses.front().X_CG * X_GT;
+    differed += RotationError(X_CT.linear(), ippe.front().X_CT.linear()) > 1e-6;
+  }
+  EXPECT_GT(differed, 0);  // the refined path is a different estimate, so the test can fail
 }
 
 TEST(TargetPoseTest, UnknownTagsAreIgnoredAndDuplicatesKeepTheStrongest) {

@@ -36,13 +36,14 @@ struct CornerRefineConfig {
   /// Refined corners farther than this (px) from libapriltag's are not trusted and the original
   /// corners are kept (a wrong fit from clutter near the tag). > 0.
   double max_shift_px = 1.5;
-  /// An edge is aliased (a staircase of whole pixels: a point-sampled render, a thresholded or
-  /// oversharpened image) when, of the scanlines on which its fitted line passes within 0.2 px of
-  /// a pixel centre, fewer than this fraction (0..1) give that pixel an intermediate grey
-  /// (15-85 % of the local contrast); the tag then keeps libapriltag's corners, which were the
-  /// better of the two on such images (ViSP point-sampled renders, docs/benchmarks.md). Pixels
-  /// that integrate over their area, or optics that blur, put such a grey on nearly every one of
-  /// those scanlines, point samples on none. Higher falls back more often; 0 never does.
+  /// A tag is aliased (a staircase of whole pixels: a point-sampled render, a thresholded or
+  /// oversharpened image) when, of the scanlines across its four fitted edges, fewer than this
+  /// fraction (0..1) have a pixel next to the edge whose grey is more than 8 % of the contrast off
+  /// both the dark and the bright side, or fewer than three scanlines have contrast; the tag then
+  /// keeps libapriltag's corners, which were the better of the two on such images (ViSP
+  /// point-sampled renders, docs/benchmarks.md). Pixels that integrate over their area, or optics
+  /// that blur, give such a grey wherever the edge is more than 0.08 px from a pixel boundary;
+  /// point samples never do. Higher falls back more often; 0 never does.
   double min_graded_fraction = 0.25;
 };
 

@@ -77,6 +77,9 @@ struct TagDetection {
   /// libapriltag's decision margin (grey levels): higher means a more confident decode.
   double decision_margin = 0.0;
   int hamming = 0;  ///< bit errors corrected to decode it (0 .. DetectorConfig::max_hamming)
+  /// Whether corners_px are vantage's sub-pixel refinement (RefineTagCorners) rather than
+  /// libapriltag's own corners (refinement off, or declined: a small, aliased or cluttered tag).
+  bool corners_refined = false;
 };
 
 /// A libapriltag detector for one family: owns the apriltag_detector_t and the family (freed on
