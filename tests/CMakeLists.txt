@@ -46,6 +46,7 @@ vantage_test(core frames_test LIBS vantage::core vantage::model)
 
 vantage_test(model scenario_validation_test LIBS vantage::model vantage::io)
 vantage_test(model camera_trajectory_test LIBS vantage::model vantage::io)
+vantage_test(model frame_tree_test LIBS vantage::model)
 
 vantage_test(placement evaluation_test LIBS vantage::placement)
 vantage_test(placement placement_test LIBS vantage::placement)
