@@ -61,6 +61,8 @@ vantage_test(io tag_bundle_test LIBS vantage::io)
 vantage_test(io image_pattern_test LIBS vantage::io)
 vantage_test(io batch_io_test LIBS vantage::io)
 vantage_test(io output_files_test LIBS vantage::io)
+vantage_test(io bag_poses_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4
+             ZLIB::ZLIB)
 vantage_test(io rosbag_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4
              ZLIB::ZLIB opencv_imgcodecs opencv_imgproc)
 

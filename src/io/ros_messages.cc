@@ -1,10 +1,12 @@
-// The ROS 2 message types vantage reads, field by field in their .msg order (sensor_msgs and
-// std_msgs of ROS 2 Humble and later; these types have not changed since Foxy).
+// The ROS 2 message types vantage reads, field by field in their .msg order (sensor_msgs,
+// std_msgs, geometry_msgs, nav_msgs and tf2_msgs of ROS 2 Humble and later; these types have not
+// changed since Foxy).
 
 #include "vantage/io/ros_messages.h"
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -71,7 +73,81 @@ std::string Lower(std::string s) {
   return s;
 }
 
+constexpr const char* kPoseTypes[] = {"nav_msgs/msg/Odometry", "geometry_msgs/msg/PoseStamped",
+                                      "geometry_msgs/msg/PoseWithCovarianceStamped",
+                                      "geometry_msgs/msg/TransformStamped",
+                                      "tf2_msgs/msg/TFMessage"};
+
+// A geometry_msgs Point or Vector3 and then a Quaternion (x y z w), as Pose and Transform lay
+// them out, checked and made an isometry.
+Eigen::Isometry3d ReadPose(CdrReader& r, const std::string& source, const char* what) {
+  Eigen::Vector3d p;
+  p.x() = r.F64("position.x");
+  p.y() = r.F64("position.y");
+  p.z() = r.F64("position.z");
+  Eigen::Quaterniond q;
+  q.x() = r.F64("orientation.x");
+  q.y() = r.F64("orientation.y");
+  q.z() = r.F64("orientation.z");
+  q.w() = r.F64("orientation.w");
+  VANTAGE_THROW_UNLESS(p.allFinite(), source << ": " << what << " translation (" << p.x() << ", "
+                                             << p.y() << ", " << p.z() << ") is not finite");
+  VANTAGE_THROW_UNLESS(
+      q.coeffs().allFinite() && std::abs(q.norm() - 1.0) <= kQuaternionNormTolerance,
+      source << ": " << what << " quaternion (x " << q.x() << ", y " << q.y() << ", z " << q.z()
+             << ", w " << q.w() << ") has norm " << q.norm() << ", not 1 (to "
+             << kQuaternionNormTolerance << ")");
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = q.normalized().toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+RosFramePose ReadTransformStamped(CdrReader& r, const std::string& source) {
+  RosFramePose pose;
+  pose.header = ReadHeader(r);
+  pose.child_frame_id = r.String("child_frame_id");
+  pose.X_PB = ReadPose(r, source, "transform");
+  return pose;
+}
+
 }  // namespace
+
+bool IsFramePoseType(const std::string& type) {
+  return std::find(std::begin(kPoseTypes), std::end(kPoseTypes), type) != std::end(kPoseTypes);
+}
+
+std::vector<RosFramePose> DecodeFramePoses(const std::vector<std::uint8_t>& cdr,
+                                           const std::string& type, const std::string& source) {
+  if (!IsFramePoseType(type)) {
+    std::string known;
+    for (const char* t : kPoseTypes) known += (known.empty() ? "" : ", ") + std::string(t);
+    VANTAGE_THROW(source << ": message type '" << type << "' is not a pose type (" << known << ")");
+  }
+  CdrReader r(cdr, source);
+  std::vector<RosFramePose> poses;
+  if (type == "tf2_msgs/msg/TFMessage") {
+    const std::uint32_t count = r.U32("transforms");
+    // A TransformStamped is at least 68 bytes (an empty frame_id and child_frame_id, 7 doubles),
+    // so a count beyond the bytes left is caught before anything is reserved for it.
+    VANTAGE_THROW_UNLESS(count <= cdr.size() / 68, source << ": transforms declares " << count
+                                                          << " transforms in a message of "
+                                                          << cdr.size() << " bytes");
+    for (std::uint32_t i = 0; i < count; ++i) poses.push_back(ReadTransformStamped(r, source));
+    return poses;
+  }
+  if (type == "geometry_msgs/msg/TransformStamped") {
+    poses.push_back(ReadTransformStamped(r, source));
+    return poses;
+  }
+  RosFramePose pose;
+  pose.header = ReadHeader(r);
+  if (type == "nav_msgs/msg/Odometry") pose.child_frame_id = r.String("child_frame_id");
+  pose.X_PB = ReadPose(r, source, "pose");
+  // PoseWithCovariance's double[36] and Odometry's twist follow; nothing of them is needed.
+  poses.push_back(pose);
+  return poses;
+}
 
 double TimeSeconds(const RosTime& time) { return time.sec + time.nanosec * 1e-9; }
 

@@ -114,6 +114,72 @@ inline std::vector<std::uint8_t> EncodeCameraInfo(const RosCameraInfo& m, bool l
   return w.bytes();
 }
 
+// geometry_msgs Pose (Point, Quaternion) and Transform (Vector3, Quaternion) share one layout:
+// three doubles, then x y z w. `q` is written as given, so tests can write bad quaternions.
+inline void WritePose(CdrWriter& w, const Eigen::Vector3d& p, const Eigen::Vector4d& q_xyzw) {
+  for (int i = 0; i < 3; ++i) w.F64(p[i]);
+  for (int i = 0; i < 4; ++i) w.F64(q_xyzw[i]);
+}
+
+inline Eigen::Vector4d QuaternionXyzw(const Eigen::Isometry3d& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return {q.x(), q.y(), q.z(), q.w()};
+}
+
+// A TransformStamped's fields, without an encapsulation of its own (a TFMessage element).
+inline void WriteTransformStamped(CdrWriter& w, const RosFramePose& m) {
+  w.Header(m.header);
+  w.String(m.child_frame_id);
+  WritePose(w, m.X_PB.translation(), QuaternionXyzw(m.X_PB));
+}
+
+// nav_msgs/msg/Odometry: header, child_frame_id, PoseWithCovariance (Pose, double[36]),
+// TwistWithCovariance (two Vector3s, double[36]); the covariances and twist are filled with
+// numbers that a decoder must skip.
+inline std::vector<std::uint8_t> EncodeOdometry(const RosFramePose& m, bool little = true,
+                                                const Eigen::Vector4d* q_xyzw = nullptr) {
+  CdrWriter w(little);
+  w.Header(m.header);
+  w.String(m.child_frame_id);
+  WritePose(w, m.X_PB.translation(), q_xyzw ? *q_xyzw : QuaternionXyzw(m.X_PB));
+  double covariance[36];
+  for (int i = 0; i < 36; ++i) covariance[i] = 0.01 * i;
+  w.Doubles(covariance, 36, false);
+  for (int i = 0; i < 6; ++i) w.F64(7.0 + i);  // twist: linear, angular
+  w.Doubles(covariance, 36, false);
+  return w.bytes();
+}
+
+// geometry_msgs/msg/PoseStamped (with_covariance: PoseWithCovarianceStamped); child_frame_id is
+// not written.
+inline std::vector<std::uint8_t> EncodePoseStamped(const RosFramePose& m, bool with_covariance,
+                                                   bool little = true) {
+  CdrWriter w(little);
+  w.Header(m.header);
+  WritePose(w, m.X_PB.translation(), QuaternionXyzw(m.X_PB));
+  if (with_covariance) {
+    double covariance[36] = {};
+    w.Doubles(covariance, 36, false);
+  }
+  return w.bytes();
+}
+
+// geometry_msgs/msg/TransformStamped.
+inline std::vector<std::uint8_t> EncodeTransformStamped(const RosFramePose& m, bool little = true) {
+  CdrWriter w(little);
+  WriteTransformStamped(w, m);
+  return w.bytes();
+}
+
+// tf2_msgs/msg/TFMessage: sequence<TransformStamped>.
+inline std::vector<std::uint8_t> EncodeTFMessage(const std::vector<RosFramePose>& transforms,
+                                                 bool little = true) {
+  CdrWriter w(little);
+  w.U32(static_cast<std::uint32_t>(transforms.size()));
+  for (const RosFramePose& m : transforms) WriteTransformStamped(w, m);
+  return w.bytes();
+}
+
 // rosbag2's sqlite3 storage: the tables of rosbag2_storage_sqlite3 (Humble and later).
 class SqliteBagWriter {
  public:

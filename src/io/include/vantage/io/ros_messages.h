@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
 #include "vantage/core/camera.h"
@@ -80,6 +81,35 @@ struct RosCameraInfo {
   std::uint32_t binning_y = 0;   ///< vertical binning; 0 and 1 mean none
   RosRegionOfInterest roi;       ///< the region the images cover
 };
+
+/// A frame's pose in another frame at one time, as odometry and tf publish it: the pose of child
+/// frame B in the header's frame P (X_PB; translation in m). tf2's convention: a transform from
+/// frame_id to child_frame_id maps points in B to points in P.
+struct RosFramePose {
+  RosHeader header;            ///< stamp: when; frame_id: the parent frame P
+  std::string child_frame_id;  ///< the frame B; empty for PoseStamped, PoseWithCovarianceStamped
+  Eigen::Isometry3d X_PB = Eigen::Isometry3d::Identity();  ///< B in P (m, unit rotation)
+};
+
+/// Largest norm error of a pose's quaternion that is taken as a rotation (and normalised):
+/// publishers that store floats or round their output stay well within it, a quaternion that is
+/// not meant as one (zeros, a forgotten w) does not.
+constexpr double kQuaternionNormTolerance = 1e-3;
+
+/// Whether DecodeFramePoses reads `type`: nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped,
+/// geometry_msgs/msg/PoseWithCovarianceStamped, geometry_msgs/msg/TransformStamped or
+/// tf2_msgs/msg/TFMessage.
+bool IsFramePoseType(const std::string& type);
+
+/// Decodes the poses of a message of `type` (IsFramePoseType): one for Odometry (its pose, the
+/// twist and covariances ignored), PoseStamped, PoseWithCovarianceStamped and TransformStamped,
+/// each of a TFMessage's transforms (possibly none). Quaternions are normalised.
+/// @throws InputError naming `source`: a type that is not a pose type (listing those that are),
+/// a quaternion that is not finite or whose norm is off 1 by more than
+/// kQuaternionNormTolerance (naming its values), a translation that is not finite, or as
+/// DecodeString.
+std::vector<RosFramePose> DecodeFramePoses(const std::vector<std::uint8_t>& cdr,
+                                           const std::string& type, const std::string& source);
 
 /// Decodes std_msgs/msg/String.
 /// @throws InputError naming `source`: a bad encapsulation, or a payload shorter than it declares.
