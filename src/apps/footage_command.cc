@@ -26,6 +26,7 @@
 #include "vantage/core/camera.h"
 #include "vantage/core/error.h"
 #include "vantage/core/numbers.h"
+#include "vantage/io/bag_camera_trajectory.h"
 #include "vantage/io/bundle_io.h"
 #include "vantage/io/calibration_io.h"
 #include "vantage/io/camera_trajectory_io.h"
@@ -52,6 +53,11 @@ struct FootageFlags {
   std::vector<std::string> camera_poses;  // CSVs of X_WC over time, one per input; none: still
   bool json = false;                      // with list: as one JSON object
   std::vector<std::string> cameras;       // one for every input, or one per input; none: bags' own
+
+  std::vector<std::string> camera_pose_topics;  // bags' pose topics, one per input
+  std::string camera_frame;  // with camera_pose_topics; empty: the images' frame_id
+  std::string world_frame;   // with camera_pose_topics; empty: the poses' frame_id
+  std::string camera_mount;  // x,y,z,qx,qy,qz,qw: X_BC; empty: /tf_static's
   std::string camera_name;
   bool rectified = false;
   double tag_size = 0.0;  // 0: not given
@@ -223,7 +229,8 @@ struct FootageFeed {
   std::string input;
   std::unique_ptr<FrameSource> source;
   CameraModel camera;
-  // The camera's recorded poses (--camera-poses); without them it stands at LevelCameraPose.
+  // The camera's recorded poses (--camera-poses or --camera-pose-topic); without them it stands
+  // at LevelCameraPose.
   std::optional<CameraTrajectory> trajectory;
   double fps = 30.0;                   // for the times of frames without a recorded one
   long frame = -1;                     // the last frame read; -1 before the first
@@ -232,6 +239,12 @@ struct FootageFeed {
   bool ended = false;                  // no frame left (or damaged: FootageTally::corrupt)
   std::vector<cv::Rect> last_boxes;    // around the last frame's tags (region-of-interest)
   int since_full = 0;                  // frames since the last full-frame search
+
+  // What the trajectory's clock reads at the footage's time 0: 0 for --camera-poses (the
+  // footage's clock), the first frame's stamp for a bag's poses (s since the epoch).
+  double trajectory_offset_s = 0.0;
+  bool trajectory_absolute = false;                // a bag's poses, in s since the epoch
+  std::string trajectory_flag = "--camera-poses";  // names the trajectory in messages
 };
 
 // What the pipeline carries from one frame to the next, over all feeds.
@@ -561,14 +574,18 @@ std::string PlaceCamera(const FootageFeed& feed, FrameStamp& at) {
     at.X_WC = LevelCameraPose();
     return "";
   }
-  const std::optional<Eigen::Isometry3d> X_WC = PoseAt(*feed.trajectory, at.time);
+  // A bag's stamps minus the first and plus it again give the stamp back exactly (the
+  // subtraction of nearby doubles is exact), so a frame finds the pose of its own stamp.
+  const std::optional<Eigen::Isometry3d> X_WC =
+      PoseAt(*feed.trajectory, at.time + feed.trajectory_offset_s);
   if (X_WC) {
     at.X_WC = *X_WC;
     return "";
   }
-  return "no camera pose at " + FormatNumber(at.time, 9) + " s (--camera-poses covers " +
-         FormatNumber(feed.trajectory->poses.front().time_s, 9) + " to " +
-         FormatNumber(feed.trajectory->poses.back().time_s, 9) + " s)";
+  const double offset = feed.trajectory_offset_s;
+  return "no camera pose at " + FormatNumber(at.time, 9) + " s (" + feed.trajectory_flag +
+         " covers " + FormatNumber(feed.trajectory->poses.front().time_s - offset, 9) + " to " +
+         FormatNumber(feed.trajectory->poses.back().time_s - offset, 9) + " s)";
 }
 
 // Reads a feed's next frame into `pending`; a damaged input ends it (tally.corrupt says why).
@@ -628,6 +645,11 @@ FootageTally ProcessFrames(const FootagePipeline& p, std::vector<FootageFeed>& f
     if (feed.pending && feed.pending->stamp_s) {
       tally.first_stamp_s =
           std::min(tally.first_stamp_s.value_or(*feed.pending->stamp_s), *feed.pending->stamp_s);
+    }
+  }
+  for (FootageFeed& feed : feeds) {
+    if (feed.trajectory_absolute) {
+      feed.trajectory_offset_s = tally.first_stamp_s.value_or(0.0);
     }
   }
   Progress progress("footage", expected > 0 ? expected : 1);
@@ -763,18 +785,80 @@ void ListBag(const FootageFlags& f) {
   }
 }
 
+// --camera-mount's x,y,z,qx,qy,qz,qw (static_transform_publisher's order): X_BC, m and a unit
+// quaternion (normalised when within 1e-3 of unit norm, as the CSV poses are).
+Eigen::Isometry3d ParseCameraMount(const std::string& text) {
+  std::vector<double> values;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    VANTAGE_THROW_UNLESS(IsDecimalNumber(item),
+                         "--camera-mount '" << text << "': '" << item << "' is not a number");
+    values.push_back(std::stod(item));
+  }
+  VANTAGE_THROW_UNLESS(values.size() == 7 && text.back() != ',',
+                       "--camera-mount '" << text << "': expected x,y,z,qx,qy,qz,qw (7 numbers)");
+  const Eigen::Quaterniond q(values[6], values[3], values[4], values[5]);
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(q.norm()) && std::abs(q.norm() - 1.0) <= 1e-3,
+      "--camera-mount '" << text << "': the quaternion's norm is " << q.norm() << ", not 1");
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
+  X_BC.linear() = q.normalized().toRotationMatrix();
+  X_BC.translation() = Eigen::Vector3d(values[0], values[1], values[2]);
+  VANTAGE_THROW_UNLESS(X_BC.translation().allFinite(),
+                       "--camera-mount '" << text << "': the position is not finite");
+  return X_BC;
+}
+
+// The pose flags checked against each other and the inputs.
+void CheckPoseFlags(const FootageFlags& f) {
+  const std::size_t n = f.inputs.size();
+  VANTAGE_THROW_UNLESS(f.camera_poses.empty() || f.camera_poses.size() == n,
+                       f.camera_poses.size()
+                           << " --camera-poses for " << n << " inputs: give one per input");
+  VANTAGE_THROW_UNLESS(f.camera_pose_topics.empty() || f.camera_pose_topics.size() == n,
+                       f.camera_pose_topics.size()
+                           << " --camera-pose-topic for " << n << " inputs: give one per input");
+  VANTAGE_THROW_UNLESS(f.camera_poses.empty() || f.camera_pose_topics.empty(),
+                       "--camera-poses and --camera-pose-topic both give the camera's poses");
+  const bool topics = !f.camera_pose_topics.empty();
+  VANTAGE_THROW_UNLESS(topics || f.camera_frame.empty(),
+                       "--camera-frame '" << f.camera_frame << "' needs --camera-pose-topic");
+  VANTAGE_THROW_UNLESS(topics || f.world_frame.empty(),
+                       "--world-frame '" << f.world_frame << "' needs --camera-pose-topic");
+  VANTAGE_THROW_UNLESS(topics || f.camera_mount.empty(),
+                       "--camera-mount '" << f.camera_mount << "' needs --camera-pose-topic");
+}
+
+// The feed's recorded poses: its --camera-poses CSV or its bag's --camera-pose-topic.
+void LoadTrajectory(const FootageFlags& f, std::size_t i, FootageFeed& feed) {
+  if (!f.camera_poses.empty()) feed.trajectory = LoadCameraTrajectory(f.camera_poses[i]);
+  if (f.camera_pose_topics.empty()) return;
+  VANTAGE_THROW_UNLESS(feed.source->is_bag(), "--camera-pose-topic '" << f.camera_pose_topics[i]
+                                                                      << "': INPUT '" << feed.input
+                                                                      << "' is not a ROS 2 bag");
+  BagPoseOptions options;
+  options.pose_topic = f.camera_pose_topics[i];
+  options.camera_frame = f.camera_frame;
+  options.image_topic = feed.source->image_topic();
+  options.world_frame = f.world_frame;
+  if (!f.camera_mount.empty()) options.X_BC = ParseCameraMount(f.camera_mount);
+  feed.trajectory = CameraTrajectoryFromBag(feed.input, options);
+  feed.trajectory_flag = "--camera-pose-topic " + options.pose_topic;
+  feed.trajectory_absolute = true;
+}
+
 // The inputs opened, each with its calibration and recorded poses (one --camera and
-// --camera-poses per input, or one --camera for all).
+// --camera-poses or --camera-pose-topic per input, or one --camera for all).
 std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
   const std::size_t n = f.inputs.size();
   VANTAGE_THROW_UNLESS(
       f.cameras.size() <= 1 || f.cameras.size() == n,
       f.cameras.size() << " --camera for " << n << " inputs: give one for all or one per input");
-  VANTAGE_THROW_UNLESS(f.camera_poses.empty() || f.camera_poses.size() == n,
-                       f.camera_poses.size()
-                           << " --camera-poses for " << n << " inputs: give one per input");
-  VANTAGE_THROW_UNLESS(n == 1 || f.camera_poses.size() == n,
-                       n << " inputs need --camera-poses for each (where each camera stood), "
+  CheckPoseFlags(f);
+  VANTAGE_THROW_UNLESS(n == 1 || f.camera_poses.size() == n || f.camera_pose_topics.size() == n,
+                       n << " inputs need --camera-poses for each (or --camera-pose-topic: "
+                            "where each camera stood), "
                             "to fuse what they see");
   VANTAGE_THROW_UNLESS(n == 1 || (f.annotate.empty() && !f.show),
                        "--annotate and --show take one input, not " << n);
@@ -786,7 +870,7 @@ std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
         f.cameras.empty() ? "" : f.cameras[f.cameras.size() == 1 ? 0 : i];
     feed.source = std::make_unique<FrameSource>(feed.input, f.image_topic);
     feed.camera = CameraOf(f, feed.input, calibration, *feed.source);
-    if (!f.camera_poses.empty()) feed.trajectory = LoadCameraTrajectory(f.camera_poses[i]);
+    LoadTrajectory(f, i, feed);
     feed.fps = f.fps > 0.0 ? f.fps : (feed.source->fps() > 0.0 ? feed.source->fps() : 30.0);
   }
   if (n == 1) f.image_topic = feeds.front().source->image_topic();
@@ -872,6 +956,22 @@ void AddFootageCommand(CLI::App& app) {
                   "in that world; one per input")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--camera-pose-topic", flags->camera_pose_topics,
+                  "A bag's topic of poses (nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, "
+                  "PoseWithCovarianceStamped, TransformStamped, tf2_msgs/msg/TFMessage), joined "
+                  "with its /tf_static to the camera's optical frame: the camera's poses as "
+                  "--camera-poses gives them (docs/rosbag.md); one per input")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--camera-frame", flags->camera_frame,
+                  "With --camera-pose-topic: the camera's optical frame [default: the images' "
+                  "frame_id]");
+  cmd->add_option("--world-frame", flags->world_frame,
+                  "With --camera-pose-topic: the world frame [default: the poses' frame_id, or "
+                  "for tf the root of the camera's tree]");
+  cmd->add_option("--camera-mount", flags->camera_mount,
+                  "With --camera-pose-topic: x,y,z,qx,qy,qz,qw, the camera's optical frame on the "
+                  "body whose pose the topic gives (m, unit quaternion; in place of /tf_static)");
   cmd->add_flag("--show", flags->show,
                 "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");

@@ -604,6 +604,142 @@ TEST_F(FootageCliTest, AMovingCameraGivesWorldEstimates) {
   EXPECT_THAT(bad.err, HasSubstr("camera.yaml:1: time_s: missing from the header"));
 }
 
+// The orbit of AMovingCameraGivesWorldEstimates recorded as a robot would record it: the frames
+// on /cam/image_raw, the base's odometry on /odom (odom -> base_link) and the camera's mount on
+// /tf_static (base_link -> camera_optical_frame). The bag's poses place the target where the
+// same poses as a CSV beside the same frames as files do; a bag topic that holds no poses is
+// refused on one line.
+TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
+  fs::create_directories(dir_ / "orbit");
+  fs::create_directories(dir_ / "bag");
+  sim::Renderer renderer{CameraIntrinsics{}};
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-10, -10, 10, 10);
+  TargetBody body;
+  body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
+  const Pose2 X_WG{0.5, -0.3, 0.2};
+  scene.targets.push_back(sim::RenderTarget{1, TargetPose(X_WG), body});
+  const Eigen::Isometry3d X_WT = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+  // The camera 0.1 m ahead of the base and 0.3 m above it, looking along the base's x.
+  Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
+  X_BC.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  X_BC.translation() = Eigen::Vector3d(0.1, 0.0, 0.3);
+  test::SqliteBagWriter bag((dir_ / "bag" / "orbit.db3").string());
+  const int images = bag.AddTopic("/cam/image_raw", "sensor_msgs/msg/Image");
+  const int infos = bag.AddTopic("/cam/camera_info", "sensor_msgs/msg/CameraInfo");
+  const int odom = bag.AddTopic("/odom", "nav_msgs/msg/Odometry");
+  const int tf_static = bag.AddTopic("/tf_static", "tf2_msgs/msg/TFMessage");
+  const std::int64_t t0 = 1'700'000'000'000'000'000;
+  RosCameraInfo info;
+  info.width = 640;
+  info.height = 480;
+  info.k = {600, 0, 319.5, 0, 600, 239.5, 0, 0, 1};
+  bag.Write(infos, t0, test::EncodeCameraInfo(info));
+  RosFramePose mount;
+  mount.header.frame_id = "base_link";
+  mount.child_frame_id = "camera_optical_frame";
+  mount.X_PB = X_BC;
+  bag.Write(tf_static, t0, test::EncodeTFMessage({mount}));
+  std::ofstream poses(dir_ / "poses.csv");
+  poses << "time_s,x,y,z,qw,qx,qy,qz\n";
+  // One pose beyond the last frame, so that every frame lies between two poses.
+  for (int k = 0; k <= kFrames; ++k) {
+    const double bearing = X_WG.theta + (-35.0 + 70.0 * k / (kFrames - 1)) * kRadPerDeg;
+    const Vector2 p_WT = X_WT.translation().head<2>();
+    const Pose2 base{p_WT.x() + 2.0 * std::cos(bearing), p_WT.y() + 2.0 * std::sin(bearing),
+                     bearing + M_PI};
+    const Eigen::Isometry3d X_WC = CameraPose(base, 0.0, 1.0);
+    const std::int64_t ns = static_cast<std::int64_t>(std::llround(k * 1e9 / 30.0));
+    const RosTime stamp{1700000000, static_cast<std::uint32_t>(ns)};
+    RosFramePose odometry;
+    odometry.header = {stamp, "odom"};
+    odometry.child_frame_id = "base_link";
+    odometry.X_PB = X_WC * X_BC.inverse();  // X_OB, the base in odom
+    bag.Write(odom, t0 + ns + 1, test::EncodeOdometry(odometry));
+    const Eigen::Quaterniond q(X_WC.linear());
+    poses << FormatNumber(k / 30.0, 17) << "," << FormatNumber(X_WC.translation().x(), 17) << ","
+          << FormatNumber(X_WC.translation().y(), 17) << ","
+          << FormatNumber(X_WC.translation().z(), 17) << "," << FormatNumber(q.w(), 17) << ","
+          << FormatNumber(q.x(), 17) << "," << FormatNumber(q.y(), 17) << ","
+          << FormatNumber(q.z(), 17) << "\n";
+    if (k == kFrames) continue;
+    const cv::Mat grey = renderer.Render(scene, X_WC);
+    char name[64];
+    std::snprintf(name, sizeof(name), "img_%04d.png", k);
+    cv::imwrite((dir_ / "orbit" / name).string(), grey);
+    const cv::Mat png = cv::imread((dir_ / "orbit" / name).string(), cv::IMREAD_GRAYSCALE);
+    RosImage image;
+    image.header = {stamp, "camera_optical_frame"};
+    image.height = 480;
+    image.width = 640;
+    image.encoding = "mono8";
+    image.step = 640;
+    image.data.assign(png.data, png.data + png.total());
+    bag.Write(images, t0 + ns, test::EncodeImage(image));
+  }
+  poses.close();
+  const fs::path calib = WriteCalibration();
+  const auto files = Run("footage '" + (dir_ / "orbit").string() + "' --camera '" + calib.string() +
+                         "' --tag-size 0.2 --camera-poses '" + (dir_ / "poses.csv").string() +
+                         "' --out '" + (dir_ / "f").string() + "'");
+  ASSERT_EQ(files.exit_code, 0) << files.err;
+  const auto reference = ReadCsv(dir_ / "f/targets.csv");
+  ASSERT_GE(reference.size(), static_cast<size_t>(kFrames - 2));
+  const std::string bag_path = (dir_ / "bag" / "orbit.db3").string();
+  const Eigen::Quaterniond q_BC(X_BC.linear());
+  const std::string mount_text = "0.1,0,0.3," + FormatNumber(q_BC.x(), 17) + "," +
+                                 FormatNumber(q_BC.y(), 17) + "," + FormatNumber(q_BC.z(), 17) +
+                                 "," + FormatNumber(q_BC.w(), 17);
+  // The mount from /tf_static, then from --camera-mount.
+  for (const std::string& mount_flag : {std::string(), " --camera-mount " + mount_text}) {
+    SCOPED_TRACE(mount_flag);
+    const auto r = Run("footage '" + bag_path +
+                       "' --image-topic /cam/image_raw --tag-size 0.2 "
+                       "--camera-pose-topic /odom" +
+                       mount_flag + " --out '" + (dir_ / "b").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = ReadCsv(dir_ / "b/targets.csv");
+    ASSERT_EQ(rows.size(), reference.size());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(rows[i].at("frame"), reference[i].at("frame"));
+      for (const char* column : {"world_x", "world_y", "world_facing_deg", "tx", "tz"}) {
+        EXPECT_NEAR(std::stod(rows[i].at(column)), std::stod(reference[i].at(column)), 1e-6)
+            << column << ", frame " << rows[i].at("frame");
+      }
+    }
+  }
+  const auto not_poses = Run("footage '" + bag_path +
+                             "' --image-topic /cam/image_raw --tag-size "
+                             "0.2 --camera-pose-topic /cam/camera_info --out '" +
+                             (dir_ / "n").string() + "'");
+  EXPECT_EQ(not_poses.exit_code, 2);
+  EXPECT_THAT(not_poses.err, HasSubstr("orbit.db3' topic /cam/camera_info: type "
+                                       "sensor_msgs/msg/CameraInfo is not a pose type"));
+  EXPECT_EQ(std::count(not_poses.err.begin(), not_poses.err.end(), '\n'), 1) << not_poses.err;
+  const auto bad_mount = Run("footage '" + bag_path +
+                             "' --image-topic /cam/image_raw --tag-size "
+                             "0.2 --camera-pose-topic /odom --camera-mount 1,2,3 --out '" +
+                             (dir_ / "n").string() + "'");
+  EXPECT_EQ(bad_mount.exit_code, 2);
+  EXPECT_THAT(bad_mount.err,
+              HasSubstr("--camera-mount '1,2,3': expected x,y,z,qx,qy,qz,qw (7 numbers)"));
+  const auto both = Run("footage '" + bag_path +
+                        "' --image-topic /cam/image_raw --tag-size 0.2 "
+                        "--camera-pose-topic /odom --camera-poses '" +
+                        (dir_ / "poses.csv").string() + "' --out '" + (dir_ / "n").string() + "'");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_THAT(both.err,
+              HasSubstr("--camera-poses and --camera-pose-topic both give the camera's poses"));
+  const auto files_topic =
+      Run("footage '" + (dir_ / "orbit").string() + "' --camera '" + calib.string() +
+          "' --tag-size 0.2 --camera-pose-topic /odom "
+          "--out '" +
+          (dir_ / "n").string() + "'");
+  EXPECT_EQ(files_topic.exit_code, 2);
+  EXPECT_THAT(files_topic.err, HasSubstr("--camera-pose-topic '/odom': INPUT '"));
+  EXPECT_THAT(files_topic.err, HasSubstr("orbit' is not a ROS 2 bag"));
+}
+
 // Two recordings of the same walk from two cameras, each with its poses, fused in one tracker:
 // both place the target at the same world position, each sees it at its own relative facing.
 TEST_F(FootageCliTest, TwoRecordingsAreFusedInOneWorld) {
