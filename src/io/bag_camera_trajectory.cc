@@ -56,6 +56,7 @@ struct BagFrames {
   FrameTree tree;
   std::string first_parent;  // the first pose message's header.frame_id
   std::string body;          // the frame whose pose the topic gives (its first child_frame_id)
+  long pose_count = 0;       // the poses the topic gave
 };
 
 // The pose topic's messages and /tf_static's into a tree; `mounted`: the camera is held by a
@@ -70,11 +71,11 @@ BagFrames ReadFrames(BagReader& reader, const std::string& bag_path, const BagTo
                             pose_topic.type == "geometry_msgs/msg/PoseWithCovarianceStamped";
   BagFrames frames;
   if (unnamed_body) frames.body = pose_topic.name;
-  long index = 0;
+  long index = 0, static_index = 0;  // each topic's messages, for the errors
   while (const std::optional<BagMessage> m = reader.Next()) {
     const bool is_static = m->topic == kTfStatic && m->topic != pose_topic.name;
     const std::string source = "bag '" + bag_path + "' " + m->topic + " message " +
-                               std::to_string(is_static ? 0 : index++);
+                               std::to_string(is_static ? static_index++ : index++);
     const std::string& type = is_static ? tf_static->type : pose_topic.type;
     for (const RosFramePose& pose : DecodeFramePoses(m->data, type, source)) {
       const std::string child = unnamed_body && !is_static ? pose_topic.name : pose.child_frame_id;
@@ -85,7 +86,7 @@ BagFrames ReadFrames(BagReader& reader, const std::string& bag_path, const BagTo
           AddStaticTransform(frames.tree, pose.header.frame_id, child, pose.X_PB);
           continue;
         }
-        if (frames.first_parent.empty()) frames.first_parent = pose.header.frame_id;
+        if (frames.pose_count++ == 0) frames.first_parent = pose.header.frame_id;
         if (frames.body.empty()) frames.body = child;
         AddDynamicTransform(frames.tree, pose.header.frame_id, child,
                             StampSeconds(pose.header.stamp, m->log_time_ns), pose.X_PB);
@@ -123,7 +124,7 @@ CameraTrajectory CameraTrajectoryFromBag(const std::string& bag_path,
 
   const bool mounted = unnamed_body || options.X_BC.has_value();
   BagFrames frames = ReadFrames(reader, bag_path, *topic, camera, mounted);
-  VANTAGE_THROW_UNLESS(!frames.body.empty(), where << ": no pose message");
+  VANTAGE_THROW_UNLESS(frames.pose_count > 0, where << ": no pose message");
   if (mounted) {
     AddStaticTransform(frames.tree, frames.body, camera,
                        options.X_BC.value_or(Eigen::Isometry3d::Identity()));

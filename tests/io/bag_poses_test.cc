@@ -283,12 +283,19 @@ TEST(BagCameraTrajectory, TfTopicsGiveTheCameraInTheRootOfItsTree) {
 
 TEST(BagCameraTrajectory, BadTopicsAreNamed) {
   const OdometryBag b;
-  const std::string bag = WriteBag(TempFolder(), b.topics, b.messages);
+  const fs::path folder = TempFolder();
+  const std::string bag = WriteBag(folder, b.topics, b.messages);
   BagPoseOptions options;
   options.image_topic = "/cam/image_raw";
   options.pose_topic = "/nothing";
   EXPECT_EQ(InputErrorOf([&] { CameraTrajectoryFromBag(bag, options); }),
             "bag '" + bag + "' topic /nothing: no such topic");
+  options.pose_topic = "/empty";
+  fs::create_directories(folder / "empty");
+  const std::string empty =
+      WriteBag(folder / "empty", {{"/empty", "geometry_msgs/msg/PoseStamped"}}, {});
+  EXPECT_EQ(InputErrorOf([&] { CameraTrajectoryFromBag(empty, options); }),
+            "bag '" + empty + "' topic /empty: no pose message");
   options.pose_topic = "/cam/image_raw";
   EXPECT_EQ(InputErrorOf([&] { CameraTrajectoryFromBag(bag, options); }),
             "bag '" + bag +
