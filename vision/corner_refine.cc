@@ -98,13 +98,12 @@ std::optional<Line> FitLine(std::vector<Eigen::Vector2d> points) {
 // staircase of whole pixels (a point-sampled render, a thresholded or oversharpened image). On
 // each scanline, of the two pixels whose centres bracket the fitted edge, a pixel that integrates
 // light over its area (or optics that blur) is partly covered by each side unless the edge lies
-// on their common boundary: the edge's distance from that boundary (0-0.5 px) is how far the
-// nearer-graded pixel's grey is from the dark or bright side's (their neighbours, 0-0.5 of the
-// contrast). A point sample is on one side. Counts the scanlines with contrast and the ones whose
-// grey is more than 8 % of the contrast off both sides (sensor noise of 3 % stays below it).
+// on their common boundary: the grey of the more mixed one is off both sides' (their outer
+// neighbours') by the edge's distance from that boundary (0-0.5 of the contrast, 0.25 on average
+// over random positions). A point sample is on one side, off only by the noise.
 struct GradedCount {
-  int counted = 0;
-  int graded = 0;
+  int counted = 0;      // scanlines with contrast
+  double graded = 0.0;  // the sum over them of that grey's distance from both sides (0-0.5)
 };
 
 GradedCount CountGraded(const cv::Mat& grey, const Line& line, const Eigen::Vector2d& a,
@@ -139,7 +138,7 @@ GradedCount CountGraded(const cv::Mat& grey, const Line& line, const Eigen::Vect
       const double level = (values[i] - lo) / contrast;
       off_sides = std::max(off_sides, std::min(level, 1.0 - level));
     }
-    if (off_sides > 0.08) ++count.graded;
+    count.graded += off_sides;
   }
   return count;
 }
@@ -198,12 +197,12 @@ std::optional<std::array<Eigen::Vector2d, 4>> RefineTagCorners(
   }
   // An aliased edge's points follow its staircase, not the edge; over the few steps of a small
   // tag's edge they do not average out, and the fitted corners were worse than libapriltag's
-  // (ViSP point-sampled renders: up to 0.77 vs 0.39 px at 3 m). The evidence is pooled over the
-  // four edges. An area-sampled tag whose every edge lies within 0.08 px of a pixel boundary looks
-  // the same as a point-sampled one and also keeps libapriltag's corners.
-  if (config.min_graded_fraction > 0.0 &&
+  // (ViSP point-sampled renders: up to 0.77 vs 0.39 px at 3 m). The evidence is averaged over
+  // the four edges: one edge along a pixel boundary looks the same either way (a level camera
+  // at a tag's height puts both horizontal edges there), the others tell.
+  if (config.min_edge_grey > 0.0 &&
       (graded.counted < 3 ||
-       graded.graded < config.min_graded_fraction * static_cast<double>(graded.counted))) {
+       graded.graded < config.min_edge_grey * static_cast<double>(graded.counted))) {
     return std::nullopt;
   }
   std::array<Eigen::Vector2d, 4> refined;

@@ -159,7 +159,7 @@ TEST(CornerRefineTest, KeepsCornersThatWouldMoveTooFar) {
   EXPECT_FALSE(RefineTagCorners(image, off).has_value());
   CornerRefineConfig loose;
   loose.max_shift_px = 4.0;
-  loose.min_graded_fraction = 0.0;  // its edges lie on pixel boundaries: no evidence of area pixels
+  loose.min_edge_grey = 0.0;  // its edges lie on pixel boundaries: no evidence of area pixels
   const auto refined = RefineTagCorners(image, off, loose);
   ASSERT_TRUE(refined.has_value());
   EXPECT_LT(((*refined)[0] - Eigen::Vector2d(49.5, 149.5)).norm(), 0.05);
@@ -208,7 +208,7 @@ TEST(CornerRefineTest, DeclinesAliasedEdgesAndRefinesAreaSampledOnes) {
 // Views of a point-sampled tag: three found by eval-facing --renderer visp (3 m, 30 and 60
 // degrees off, slightly rolled), where an edge close to a pixel row or column, whose fitted line
 // sits between two pixel centres, let a staircase through (0.77 px against libapriltag's 0.20);
-// then seeded random ones (1-3 m, +-60 degrees of yaw, rolled and pitched by up to 10 degrees).
+// then 40 seeded random ones (1-3 m, +-60 degrees of yaw, rolled and pitched by up to 10 degrees).
 // Whatever the refinement returns is never worse than libapriltag's corners.
 TEST(CornerRefineTest, NeverWorseThanLibapriltagOnAliasedTags) {
   const CameraIntrinsics k;
@@ -232,7 +232,7 @@ TEST(CornerRefineTest, NeverWorseThanLibapriltagOnAliasedTags) {
            {0.037175234, -0.449398182, 2.955164542}),
       pose(0.537021670, {0.115251060, 0.993330755, 0.003347182},
            {0.016328998, -0.177832881, 2.982848712})};
-  for (int view = 0; view < 100; ++view) {
+  for (int view = 0; view < 40; ++view) {
     Eigen::Isometry3d X_CT = Eigen::Isometry3d::Identity();
     X_CT.linear() = (Eigen::AngleAxisd(uniform(-10, 10) * kDeg, Eigen::Vector3d::UnitZ()) *
                      Eigen::AngleAxisd(uniform(-10, 10) * kDeg, Eigen::Vector3d::UnitX()) *
@@ -241,26 +241,37 @@ TEST(CornerRefineTest, NeverWorseThanLibapriltagOnAliasedTags) {
     X_CT.translation() = Eigen::Vector3d(uniform(-0.1, 0.1), uniform(-0.1, 0.1), uniform(1, 3));
     views.push_back(X_CT);
   }
-  int detected = 0;
+  int detected = 0, declined = 0;
   for (size_t view = 0; view < views.size(); ++view) {
     const Eigen::Isometry3d& X_CT = views[view];
-    const cv::Mat grey = sim::RenderTagVisp(k, "tag36h11", 0, 0.2, X_CT, sim::TagSampling::kPoint);
-    const auto found = detector.Detect(grey);
-    if (found.size() != 1u) continue;
-    ++detected;
-    const auto corners_T = TagCornersInTag(0.2);
-    double plain = 0.0, refined = 0.0;
-    const auto result = RefineTagCorners(grey, found[0].corners_px);
-    for (int c = 0; c < 4; ++c) {
-      const Eigen::Vector2d exact = Project(CameraModel{k, {}}, X_CT * corners_T[c]);
-      plain = std::max(plain, (found[0].corners_px[c] - exact).norm());
-      if (result) refined = std::max(refined, ((*result)[c] - exact).norm());
-    }
-    if (result) {
-      EXPECT_LE(refined, plain) << "view " << view << ": " << X_CT.translation().z() << " m";
+    const cv::Mat clean = sim::RenderTagVisp(k, "tag36h11", 0, 0.2, X_CT, sim::TagSampling::kPoint);
+    // Sensor noise does not make a staircase graded: the same view with sigma 6 grey levels.
+    cv::Mat noise(clean.size(), CV_32F);
+    cv::RNG(1000 + view).fill(noise, cv::RNG::NORMAL, 0.0, 6.0);
+    cv::Mat noisy;
+    clean.convertTo(noisy, CV_32F);
+    noisy += noise;
+    noisy.convertTo(noisy, CV_8U);  // saturating
+    for (const cv::Mat& grey : {clean, noisy}) {
+      const auto found = detector.Detect(grey);
+      if (found.size() != 1u) continue;
+      ++detected;
+      const auto corners_T = TagCornersInTag(0.2);
+      double plain = 0.0, refined = 0.0;
+      const auto result = RefineTagCorners(grey, found[0].corners_px);
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector2d exact = Project(CameraModel{k, {}}, X_CT * corners_T[c]);
+        plain = std::max(plain, (found[0].corners_px[c] - exact).norm());
+        if (result) refined = std::max(refined, ((*result)[c] - exact).norm());
+      }
+      declined += !result;
+      if (result) {
+        EXPECT_LE(refined, plain) << "view " << view << ": " << X_CT.translation().z() << " m";
+      }
     }
   }
-  EXPECT_GE(detected, 100);
+  EXPECT_GE(detected, 80);
+  EXPECT_EQ(declined, detected);  // in fact every one is judged aliased
 }
 
 }  // namespace

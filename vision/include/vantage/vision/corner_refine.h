@@ -37,19 +37,21 @@ struct CornerRefineConfig {
   /// corners are kept (a wrong fit from clutter near the tag). > 0.
   double max_shift_px = 1.5;
   /// A tag is aliased (a staircase of whole pixels: a point-sampled render, a thresholded or
-  /// oversharpened image) when, of the scanlines across its four fitted edges, fewer than this
-  /// fraction (0..1) have a pixel next to the edge whose grey is more than 8 % of the contrast off
-  /// both the dark and the bright side, or fewer than three scanlines have contrast; the tag then
-  /// keeps libapriltag's corners, which were the better of the two on such images (ViSP
-  /// point-sampled renders, docs/benchmarks.md). Pixels that integrate over their area, or optics
-  /// that blur, give such a grey wherever the edge is more than 0.08 px from a pixel boundary;
-  /// point samples never do. Higher falls back more often; 0 never does.
-  double min_graded_fraction = 0.25;
+  /// oversharpened image) and keeps libapriltag's corners, which were the better of the two on
+  /// such images (ViSP point-sampled renders, docs/benchmarks.md), when the pixels next to its
+  /// fitted edges are on average closer than this (a fraction of the edge's contrast) to the grey
+  /// of the dark or the bright side, or fewer than three scanlines cross its edges with contrast.
+  /// Pixels that integrate over their area, or optics that blur, are off by the edge's distance
+  /// from a pixel boundary, 0.25 on average (measured: 0.2-0.4 on ViSP area-integrated renders,
+  /// 0.06-0.35 on OSMesa's with edges along pixel rows); point samples only by the noise
+  /// (measured: 0.01 at noise sigma 2, 0.03 at 6 grey levels of a 220-level contrast, so sigma
+  /// above ~10 passes for graded). Higher falls back more often; 0 never does.
+  double min_edge_grey = 0.045;
 };
 
 /// The refined corners (px, pixel-centre convention, same order as `corners_px`), or nothing
 /// when the tag is too small, an edge has too few usable profiles or is aliased
-/// (min_graded_fraction), or the result moved more than max_shift_px (the caller keeps the
+/// (min_edge_grey), or the result moved more than max_shift_px (the caller keeps the
 /// original corners). `grey` is the 8-bit image the corners
 /// were detected in; `corners_px` are a convex quadrilateral of a dark border on a bright
 /// surround (an AprilTag's black border inside its white quiet zone).
