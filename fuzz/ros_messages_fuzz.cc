@@ -30,5 +30,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Try([&] {
       (void)vantage::CameraModelFromCameraInfo(vantage::DecodeCameraInfo(cdr, "fuzz"), "fuzz");
     });
+    for (const char* type : {"nav_msgs/msg/Odometry", "geometry_msgs/msg/PoseStamped",
+                             "geometry_msgs/msg/PoseWithCovarianceStamped",
+                             "geometry_msgs/msg/TransformStamped", "tf2_msgs/msg/TFMessage"}) {
+      Try([&] { (void)vantage::DecodeFramePoses(cdr, type, "fuzz"); });
+    }
   });
 }

@@ -908,6 +908,25 @@ TEST(Cdr, DecodesPayloadsOfAnotherEncoder) {
   const RosCompressedImage jpeg = DecodeCompressedImage(read("compressed_image_le.cdr"), "c");
   EXPECT_EQ(jpeg.format, "jpeg");
   EXPECT_EQ(jpeg.data, (std::vector<std::uint8_t>{0xff, 0xd8, 0xff, 0xe0}));
+  for (const char* name : {"odometry_le.cdr", "odometry_be.cdr"}) {
+    const auto odometry = DecodeFramePoses(read(name), "nav_msgs/msg/Odometry", name);
+    ASSERT_EQ(odometry.size(), 1u) << name;
+    EXPECT_EQ(odometry[0].header.stamp.nanosec, 8u) << name;
+    EXPECT_EQ(odometry[0].header.frame_id, "odom") << name;
+    EXPECT_EQ(odometry[0].child_frame_id, "base_link") << name;
+    EXPECT_EQ(odometry[0].X_PB.translation(), Eigen::Vector3d(1.5, -2.0, 0.1)) << name;
+    const Eigen::Matrix3d R_yaw =
+        Eigen::AngleAxisd(2.0 * std::atan2(0.6, 0.8), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    EXPECT_LT((odometry[0].X_PB.linear() - R_yaw).norm(), 1e-12) << name;
+  }
+  const auto tf = DecodeFramePoses(read("tf_message_le.cdr"), "tf2_msgs/msg/TFMessage", "tf");
+  ASSERT_EQ(tf.size(), 2u);
+  EXPECT_EQ(tf[1].header.frame_id, "base_link");
+  EXPECT_EQ(tf[1].child_frame_id, "camera_optical_frame");
+  EXPECT_EQ(tf[1].X_PB.translation(), Eigen::Vector3d(0.2, 0.0, 0.3));
+  // ROS's optical frame in base_link (x forward, z up): z_C along x_B, x_C along -y_B.
+  EXPECT_LT((tf[1].X_PB.linear().col(2) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_LT((tf[1].X_PB.linear().col(0) + Eigen::Vector3d::UnitY()).norm(), 1e-12);
 }
 
 TEST(Cdr, TimesAreExact) {

@@ -79,6 +79,37 @@ def string(little):
     return c.b
 
 
+def pose(c, xyz, quaternion):  # geometry_msgs Pose / Transform: 3 then 4 doubles (x y z w)
+    for v in list(xyz) + list(quaternion):
+        c.put("d", v)
+
+
+def odometry(little):
+    c = Cdr(little)
+    c.header(1700000000, 8, "odom")
+    c.string("base_link")
+    pose(c, (1.5, -2.0, 0.1), (0.0, 0.0, 0.6, 0.8))  # pose.pose: yaw 2 atan2(0.6, 0.8)
+    for i in range(36):  # pose.covariance
+        c.put("d", 0.01 * i)
+    for v in range(6):  # twist.twist: linear, angular
+        c.put("d", float(v))
+    for i in range(36):  # twist.covariance
+        c.put("d", 0.0)
+    return c.b
+
+
+def tf_message(little):
+    c = Cdr(little)
+    c.put("I", 2)  # transforms: sequence<TransformStamped>
+    c.header(1700000001, 9, "odom")
+    c.string("base_link")
+    pose(c, (0.5, 0.25, 0.0), (0.0, 0.0, 0.0, 1.0))
+    c.header(1700000001, 9, "base_link")
+    c.string("camera_optical_frame")
+    pose(c, (0.2, 0.0, 0.3), (-0.5, 0.5, -0.5, 0.5))
+    return c.b
+
+
 here = os.path.dirname(os.path.abspath(__file__))
 files = {
     "image_mono8_le.cdr": image(True, 4, 3, "mono8", 1),
@@ -88,6 +119,9 @@ files = {
     "camera_info_be.cdr": camera_info(False),
     "compressed_image_le.cdr": compressed_image(True),
     "string_le.cdr": string(True),
+    "odometry_le.cdr": odometry(True),
+    "odometry_be.cdr": odometry(False),
+    "tf_message_le.cdr": tf_message(True),
 }
 for name, data in files.items():
     with open(os.path.join(here, name), "wb") as f:
