@@ -27,6 +27,12 @@ std::string Joined(const std::vector<std::string>& names) {
   return text.empty() ? "none" : text;
 }
 
+// PoseStamped and PoseWithCovarianceStamped say whose pose they are only through their topic.
+bool HasUnnamedBody(const std::string& type) {
+  return type == "geometry_msgs/msg/PoseStamped" ||
+         type == "geometry_msgs/msg/PoseWithCovarianceStamped";
+}
+
 // The same clock as the bag's frames (frame_source.cc): equal stamps give equal doubles, so a
 // frame finds the pose recorded at its own stamp exactly.
 double StampSeconds(const RosTime& stamp, std::int64_t log_time_ns) {
@@ -67,8 +73,7 @@ BagFrames ReadFrames(BagReader& reader, const std::string& bag_path, const BagTo
   std::vector<std::string> topics{pose_topic.name};
   if (tf_static && tf_static->name != pose_topic.name) topics.push_back(kTfStatic);
   reader.Select(topics);
-  const bool unnamed_body = pose_topic.type == "geometry_msgs/msg/PoseStamped" ||
-                            pose_topic.type == "geometry_msgs/msg/PoseWithCovarianceStamped";
+  const bool unnamed_body = HasUnnamedBody(pose_topic.type);
   BagFrames frames;
   if (unnamed_body) frames.body = pose_topic.name;
   long index = 0, static_index = 0;  // each topic's messages, for the errors
@@ -115,8 +120,7 @@ CameraTrajectory CameraTrajectoryFromBag(const std::string& bag_path,
   VANTAGE_THROW_UNLESS(!tf || !options.X_BC,
                        where << ": a camera mount cannot be given with a " << kTfMessage
                              << " topic (the camera's frame is in the tf tree)");
-  const bool unnamed_body = topic->type == "geometry_msgs/msg/PoseStamped" ||
-                            topic->type == "geometry_msgs/msg/PoseWithCovarianceStamped";
+  const bool unnamed_body = HasUnnamedBody(topic->type);
   std::string camera = options.camera_frame;
   // An unnamed body's camera is only ever reached through its mount, so its name is free.
   if (camera.empty() && unnamed_body) camera = options.pose_topic + " camera";
