@@ -540,19 +540,30 @@ TEST_F(FootageCliTest, HostilePatternsAndFlagsExitTwo) {
 
 // ---- A moving camera
 
+// A still target (id 1) with one front tag (id 7) for a camera to circle: X_WT is the tag.
+struct OrbitScene {
+  OrbitScene() {
+    scene.region = MakeBoxRegion(-10, -10, 10, 10);
+    TargetBody body;
+    body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
+    scene.targets.push_back(sim::RenderTarget{1, TargetPose(X_WG), body});
+    X_WT = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+  }
+  sim::RenderScene scene;
+  Pose2 X_WG{0.5, -0.3, 0.2};
+  Eigen::Isometry3d X_WT = Eigen::Isometry3d::Identity();
+};
+
 // The camera circles a still target, its poses recorded beside the frames: the target's world
 // position and facing stay where they are, though the camera sees it move; frames the poses do
 // not cover are skipped and reported.
 TEST_F(FootageCliTest, AMovingCameraGivesWorldEstimates) {
   fs::create_directories(dir_ / "orbit");
   sim::Renderer renderer{CameraIntrinsics{}};
-  sim::RenderScene scene;
-  scene.region = MakeBoxRegion(-10, -10, 10, 10);
-  TargetBody body;
-  body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
-  const Pose2 X_WG{0.5, -0.3, 0.2};
-  scene.targets.push_back(sim::RenderTarget{1, TargetPose(X_WG), body});
-  const Eigen::Isometry3d X_WT = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+  const OrbitScene orbit;
+  const sim::RenderScene& scene = orbit.scene;
+  const Pose2& X_WG = orbit.X_WG;
+  const Eigen::Isometry3d& X_WT = orbit.X_WT;
   std::ofstream poses(dir_ / "poses.csv");
   poses << "time_s,x,y,z,qw,qx,qy,qz\n";
   for (int k = 0; k < kFrames; ++k) {
@@ -613,13 +624,10 @@ TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
   fs::create_directories(dir_ / "orbit");
   fs::create_directories(dir_ / "bag");
   sim::Renderer renderer{CameraIntrinsics{}};
-  sim::RenderScene scene;
-  scene.region = MakeBoxRegion(-10, -10, 10, 10);
-  TargetBody body;
-  body.tags.push_back(TagSpec{7, Face::kFront, kTagSize, 1.0});
-  const Pose2 X_WG{0.5, -0.3, 0.2};
-  scene.targets.push_back(sim::RenderTarget{1, TargetPose(X_WG), body});
-  const Eigen::Isometry3d X_WT = TargetPose(X_WG) * TagPoseInTarget(body, body.tags[0]);
+  const OrbitScene orbit;
+  const sim::RenderScene& scene = orbit.scene;
+  const Pose2& X_WG = orbit.X_WG;
+  const Eigen::Isometry3d& X_WT = orbit.X_WT;
   // The camera 0.1 m ahead of the base and 0.3 m above it, looking along the base's x.
   Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
   X_BC.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
