@@ -1,6 +1,7 @@
 // sensor_msgs/msg/CameraInfo as vantage's camera model (camera_info_manager's conventions:
 // the same pinhole and distortion as OpenCV's, which calibration_io.h describes).
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -33,20 +34,55 @@ void CheckDistortion(const RosCameraInfo& info, const std::string& source) {
   }
 }
 
-// Binning and a region of interest change which pixels an image holds; vantage would need the
-// calibration of those pixels, so only the full, unbinned image is taken.
-void CheckFullImage(const RosCameraInfo& info, const std::string& source) {
-  VANTAGE_THROW_UNLESS(info.binning_x <= 1 && info.binning_y <= 1,
+// The pixels an image of this CameraInfo holds, in the full sensor's pixels (REP 104): the
+// region of interest cut out of the full image, then binned. Binned pixel u covers sensor pixels
+// b u + x0 .. b u + x0 + b - 1, so with centred pixels u_sensor = b u + x0 + (b - 1) / 2.
+// image_geometry's PinholeCameraModel leaves out the (b - 1) / 2, which puts its principal point
+// a quarter pixel off at binning 2.
+struct PixelWindow {
+  double x0 = 0.0, y0 = 0.0;            // sensor column and row of the window's first pixel
+  double bx = 1.0, by = 1.0;            // sensor pixels per image pixel
+  std::uint32_t width = 0, height = 0;  // image pixels
+};
+
+PixelWindow WindowOf(const RosCameraInfo& info, const std::string& source) {
+  VANTAGE_THROW_UNLESS(info.binning_x <= 64 && info.binning_y <= 64,
                        source << ": CameraInfo binning " << info.binning_x << " x "
-                              << info.binning_y << " is not supported (0 or 1)");
+                              << info.binning_y << " is more than 64");
   const RosRegionOfInterest& roi = info.roi;
-  const bool whole = roi.x_offset == 0 && roi.y_offset == 0 &&
-                     ((roi.width == 0 && roi.height == 0) ||
-                      (roi.width == info.width && roi.height == info.height));
-  VANTAGE_THROW_UNLESS(whole, source << ": CameraInfo roi " << roi.width << "x" << roi.height
-                                     << " at (" << roi.x_offset << ", " << roi.y_offset
-                                     << ") is not the whole " << info.width << "x" << info.height
-                                     << " image (not supported)");
+  // An all-zero roi is the whole image (sensor_msgs/msg/RegionOfInterest).
+  const bool whole = roi.width == 0 && roi.height == 0;
+  const std::uint64_t x = roi.x_offset, y = roi.y_offset;
+  const std::uint64_t w = whole ? info.width : roi.width;
+  const std::uint64_t h = whole ? info.height : roi.height;
+  VANTAGE_THROW_UNLESS((!whole || (x == 0 && y == 0)) && w > 0 && h > 0 && x + w <= info.width &&
+                           y + h <= info.height,
+                       source << ": CameraInfo roi " << roi.width << "x" << roi.height << " at ("
+                              << roi.x_offset << ", " << roi.y_offset << ") is not inside the "
+                              << info.width << "x" << info.height << " image");
+  PixelWindow window;
+  window.bx = std::max<std::uint32_t>(info.binning_x, 1);
+  window.by = std::max<std::uint32_t>(info.binning_y, 1);
+  window.x0 = static_cast<double>(x);
+  window.y0 = static_cast<double>(y);
+  window.width = static_cast<std::uint32_t>(w / static_cast<std::uint64_t>(window.bx));
+  window.height = static_cast<std::uint32_t>(h / static_cast<std::uint64_t>(window.by));
+  VANTAGE_THROW_UNLESS(window.width > 0 && window.height > 0,
+                       source << ": CameraInfo binning " << info.binning_x << " x "
+                              << info.binning_y << " leaves no pixel of the " << w << "x" << h
+                              << " region");
+  return window;
+}
+
+// The intrinsics of the window's pixels from the sensor's: u = (u_sensor - x0 - (b - 1) / 2) / b.
+// Distortion acts before the intrinsics, on normalised coordinates, so it is unchanged.
+void ToWindow(const PixelWindow& w, CameraIntrinsics& k) {
+  k.fx /= w.bx;
+  k.fy /= w.by;
+  k.cx = (k.cx - w.x0 - 0.5 * (w.bx - 1.0)) / w.bx;
+  k.cy = (k.cy - w.y0 - 0.5 * (w.by - 1.0)) / w.by;
+  k.width = static_cast<int>(w.width);
+  k.height = static_cast<int>(w.height);
 }
 
 }  // namespace
@@ -54,7 +90,6 @@ void CheckFullImage(const RosCameraInfo& info, const std::string& source) {
 CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source,
                                       bool rectified) {
   CheckDistortion(info, source);
-  CheckFullImage(info, source);
   const auto& k = info.k;
   VANTAGE_THROW_UNLESS(k[1] == 0.0, source << ": CameraInfo k[1] (skew) is " << k[1]
                                            << ", vantage's cameras have none");
@@ -94,6 +129,8 @@ CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::stri
     camera.distortion.clear();
     camera.distortion_model = DistortionModel::kRadialTangential;
   }
+  // P maps into the same sensor pixels as K (image_geometry bins and offsets both alike).
+  ToWindow(WindowOf(info, source), camera.intrinsics);
   ValidateCameraModel(camera, source + ": CameraInfo");
   return camera;
 }

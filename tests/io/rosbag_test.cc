@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -1062,6 +1063,61 @@ TEST(RosCameraInfo, FisheyeAndRectifiedCameras) {
             "ci: CameraInfo p has fx 0, fy 0; rectified images need the projection matrix P");
 }
 
+// A camera driver that cuts a region of interest and bins it publishes the full sensor's K:
+// the camera of the published pixels must put a point where those pixels see it.
+TEST(RosCameraInfo, RegionOfInterestAndBinningGiveThePublishedPixelsCamera) {
+  RosCameraInfo info = MakeCameraInfo(0);
+  info.roi = {96, 64, 320, 400, false};  // x_offset, y_offset, height, width
+  info.binning_x = 2;
+  info.binning_y = 4;
+  const CameraModel sensor = CameraModelFromCameraInfo(MakeCameraInfo(0), "ci");
+  const CameraModel window = CameraModelFromCameraInfo(info, "ci");
+  EXPECT_EQ(window.intrinsics.width, 200);
+  EXPECT_EQ(window.intrinsics.height, 80);
+  EXPECT_DOUBLE_EQ(window.intrinsics.fx, 600.5 / 2);
+  EXPECT_DOUBLE_EQ(window.intrinsics.fy, 601.75 / 4);
+  EXPECT_DOUBLE_EQ(window.intrinsics.cx, (319.25 - 96 - 0.5) / 2);
+  EXPECT_DOUBLE_EQ(window.intrinsics.cy, (239.5 - 64 - 1.5) / 4);
+  EXPECT_EQ(window.distortion, sensor.distortion);
+  // Images of the sensor's own column and row numbers, cut and binned as a driver does (the mean
+  // of each block): read at the window camera's projection of a point, they give the sensor
+  // pixel where the sensor's camera projects it. Both are linear, so bilinear reads are exact.
+  cv::Mat column(480, 640, CV_64F), row(480, 640, CV_64F);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      column.at<double>(v, u) = u;
+      row.at<double>(v, u) = v;
+    }
+  }
+  cv::Mat binned_column, binned_row;
+  const cv::Rect region(96, 64, 400, 320);
+  cv::resize(column(region), binned_column, cv::Size(200, 80), 0, 0, cv::INTER_AREA);
+  cv::resize(row(region), binned_row, cv::Size(200, 80), 0, 0, cv::INTER_AREA);
+  const auto read = [](const cv::Mat& image, const Eigen::Vector2d& u) {
+    const int u0 = static_cast<int>(std::floor(u.x())), v0 = static_cast<int>(std::floor(u.y()));
+    const double a = u.x() - u0, b = u.y() - v0;
+    return (1 - a) * (1 - b) * image.at<double>(v0, u0) +
+           a * (1 - b) * image.at<double>(v0, u0 + 1) + (1 - a) * b * image.at<double>(v0 + 1, u0) +
+           a * b * image.at<double>(v0 + 1, u0 + 1);
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> x(-0.25, 0.25), y(-0.08, 0.08);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d p_C(x(rng), y(rng), 1.0);
+    const Eigen::Vector2d u_sensor = Project(sensor, p_C);
+    const Eigen::Vector2d u_window = Project(window, p_C);
+    ASSERT_TRUE(u_window.x() >= 0 && u_window.x() < 199 && u_window.y() >= 0 && u_window.y() < 79)
+        << trial << ": " << u_window.transpose();
+    EXPECT_NEAR(read(binned_column, u_window), u_sensor.x(), 1e-6) << trial;
+    EXPECT_NEAR(read(binned_row, u_window), u_sensor.y(), 1e-6) << trial;
+  }
+  // Rectified images: P is binned and offset alike.
+  const CameraModel rectified = CameraModelFromCameraInfo(info, "ci", true);
+  EXPECT_DOUBLE_EQ(rectified.intrinsics.fx, 590.0 / 2);
+  EXPECT_DOUBLE_EQ(rectified.intrinsics.cx, (320.0 - 96 - 0.5) / 2);
+  EXPECT_DOUBLE_EQ(rectified.intrinsics.cy, (240.0 - 64 - 1.5) / 4);
+}
+
 TEST(RosCameraInfo, ModelsVantageCannotUseAreNamed) {
   RosCameraInfo info = MakeCameraInfo(0);
   info.distortion_model = "kannala_brandt";
@@ -1074,14 +1130,22 @@ TEST(RosCameraInfo, ModelsVantageCannotUseAreNamed) {
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
             "ci: CameraInfo d has 3 values, plumb_bob has 5 (k1 k2 p1 p2 k3) or 4");
   info = MakeCameraInfo(0);
-  info.binning_x = 2;
+  info.binning_x = 65;
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
-            "ci: CameraInfo binning 2 x 0 is not supported (0 or 1)");
+            "ci: CameraInfo binning 65 x 0 is more than 64");
   info = MakeCameraInfo(0);
-  info.roi = {10, 20, 100, 200, false};
+  info.roi = {600, 20, 100, 200, false};
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
-            "ci: CameraInfo roi 200x100 at (10, 20) is not the whole 640x480 image (not "
-            "supported)");
+            "ci: CameraInfo roi 200x100 at (600, 20) is not inside the 640x480 image");
+  info = MakeCameraInfo(0);
+  info.roi = {10, 20, 0, 0, false};
+  EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
+            "ci: CameraInfo roi 0x0 at (10, 20) is not inside the 640x480 image");
+  info = MakeCameraInfo(0);
+  info.roi = {0, 0, 3, 3, false};
+  info.binning_y = 4;
+  EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),
+            "ci: CameraInfo binning 0 x 4 leaves no pixel of the 3x3 region");
   info = MakeCameraInfo(0);
   info.k[1] = 0.5;
   EXPECT_EQ(InputErrorOf([&] { CameraModelFromCameraInfo(info, "ci"); }),

@@ -164,11 +164,15 @@ cv::Mat CompressedImageToGrey(const RosCompressedImage& image, const std::string
 /// the fisheye model (DistortionModel::kEquidistant); an empty model is taken as no distortion
 /// when `d` is empty. For `rectified` images (image_proc's image_rect) the camera is P's fx, fy,
 /// cx, cy with no distortion instead (the rule of CalibrationOptions::rectified); Tx and Ty are
-/// not used, poses being in the camera's own frame. R is not used.
+/// not used, poses being in the camera's own frame. R is not used. K and P are the full sensor's
+/// (REP 104); an image cut to `roi` and binned by `binning_x` x `binning_y` holds other pixels, so
+/// the camera returned is that image's: width roi.width / binning_x (rounded down), fx / bx and,
+/// pixels being centred, cx' = (cx - x_offset - (bx - 1) / 2) / bx (likewise in y; distortion,
+/// applied to normalised coordinates, is unchanged). image_geometry leaves out the (bx - 1) / 2.
 /// @throws InputError naming `source` and the field: another distortion model, a count of `d`
 /// the model does not have, K with skew or a last row other than (0, 0, 1), for rectified images
-/// a P that is not a projection, binning or a region of interest smaller than the image (the
-/// images would not be in the calibration's pixels), or values that fail ValidateCameraModel
+/// a P that is not a projection, a region of interest outside the image, binning above 64 or
+/// leaving no pixel, or values that fail ValidateCameraModel
 /// (an uncalibrated, all-zero CameraInfo among them).
 CameraModel CameraModelFromCameraInfo(const RosCameraInfo& info, const std::string& source,
                                       bool rectified = false);
