@@ -65,6 +65,8 @@ vantage_test(io bag_poses_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD 
              ZLIB::ZLIB)
 vantage_test(io rosbag_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4
              ZLIB::ZLIB opencv_imgcodecs opencv_imgproc)
+vantage_test(io rosbag_compression_test LIBS vantage::io SQLite::SQLite3 PkgConfig::ZSTD
+             PkgConfig::LZ4 ZLIB::ZLIB)
 
 vantage_test(report plot_test LIBS vantage::report)
 vantage_test(report simulation_video_test LIBS vantage::report opencv_imgproc opencv_imgcodecs

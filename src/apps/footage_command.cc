@@ -779,7 +779,10 @@ void ListBag(const FootageFlags& f) {
                 nlohmann::json{{"storage", info.storage}, {"topics", topics}}.dump().c_str());
     return;
   }
-  std::printf("%s bag, %ld messages\n", info.storage.c_str(), info.message_count);
+  const std::string compressed =
+      info.compression_mode == "NONE" ? "" : " (" + info.compression_mode + " compressed, zstd)";
+  std::printf("%s bag%s, %ld messages\n", info.storage.c_str(), compressed.c_str(),
+              info.message_count);
   for (const BagTopic& t : info.topics) {
     std::printf("%s  %s  %ld\n", t.name.c_str(), t.type.c_str(), t.count);
   }

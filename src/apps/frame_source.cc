@@ -44,7 +44,11 @@ bool IsImageFile(const fs::path& p) {
   return kExtensions.count(Lower(p.extension().string())) > 0;
 }
 
+// A storage file, or its copy compressed by rosbag2's FILE mode (`bag_0.db3.zstd`) or the zstd
+// tool (`.zst`).
 bool IsBagFile(const fs::path& p) {
+  const std::string outer = Lower(p.extension().string());
+  if (outer == ".zstd" || outer == ".zst") return IsBagFile(p.stem());
   const std::string ext = Lower(p.extension().string());
   return ext == ".db3" || ext == ".mcap";
 }

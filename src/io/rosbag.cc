@@ -4,6 +4,8 @@
 #include "vantage/io/rosbag.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -16,7 +18,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <unistd.h>
+
 #include "read_file.h"
+#include "rosbag_compression.h"
 #include "rosbag_storage.h"
 #include "vantage/core/error.h"
 
@@ -56,10 +61,24 @@ std::string StorageOfContent(const std::string& path) {
   return "";
 }
 
-std::string StorageOfExtension(const fs::path& path) {
+// A storage file that rosbag2's FILE compression mode wrote, `bag_0.db3.zstd` (or the zstd
+// tool's `bag_0.db3.zst`).
+bool IsCompressedName(const fs::path& path) {
+  return path.extension() == ".zstd" || path.extension() == ".zst";
+}
+
+std::string StorageOfExtension(fs::path path) {
+  if (IsCompressedName(path)) path = path.stem();
   if (path.extension() == ".db3") return "sqlite3";
   if (path.extension() == ".mcap") return "mcap";
   return "";
+}
+
+bool StartsWithZstd(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  char head[4] = {};
+  file.read(head, sizeof head);
+  return file.gcount() == 4 && std::memcmp(head, detail::kZstdMagic, 4) == 0;
 }
 
 // Checks that `path` is a readable file in `expected` storage (any known one when empty), which
@@ -71,6 +90,16 @@ std::string CheckStorage(const std::string& path, const std::string& expected,
                        "bag file '" << path << "' does not exist or is not a file");
   VANTAGE_THROW_UNLESS(std::ifstream(path, std::ios::binary).good(),
                        "bag file '" << path << "' cannot be read");
+  if (IsCompressedName(path)) {
+    // Its storage is known once it is decompressed (BagReader checks it then).
+    VANTAGE_THROW_UNLESS(StartsWithZstd(path),
+                         path << ": not zstd data (a .zstd file of rosbag2's FILE compression); "
+                              << FirstBytes(path));
+    const std::string named = StorageOfExtension(path);
+    VANTAGE_THROW_UNLESS(!expected.empty() || !named.empty(),
+                         path << ": a zstd file of unknown storage (.db3.zstd or .mcap.zstd)");
+    return expected.empty() ? named : expected;
+  }
   const std::string actual = StorageOfContent(path);
   if (expected.empty()) {
     VANTAGE_THROW_UNLESS(!actual.empty(), path << ": unknown storage: neither an SQLite database "
@@ -87,7 +116,13 @@ std::string CheckStorage(const std::string& path, const std::string& expected,
 struct BagFiles {
   std::string storage;
   std::vector<std::string> files;
+  bool message_compressed = false;  // every payload a zstd stream (compression_mode MESSAGE)
 };
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
 
 std::string YamlWhere(const std::string& path, const YAML::Node& node) {
   return path + ":" + std::to_string(node.Mark().line + 1);
@@ -129,12 +164,16 @@ BagFiles ReadMetadata(const fs::path& folder) {
   VANTAGE_THROW_UNLESS(
       bag.storage == "sqlite3" || bag.storage == "mcap",
       path << ": storage_identifier: unknown storage '" << bag.storage << "' (sqlite3 or mcap)");
-  const std::string mode = ScalarAt(info, "compression_mode", path);
-  VANTAGE_THROW_UNLESS(mode.empty() || mode == "NONE",
-                       path << ": compression_mode: '" << mode << "' (compression_format '"
-                            << ScalarAt(info, "compression_format", path)
-                            << "') is not supported: decompress the bag first "
-                            << "(ros2 bag decompress)");
+  // rosbag2 writes NONE, FILE or MESSAGE (and reads them in any case); zstd is the one format
+  // it ships.
+  const std::string mode = Upper(ScalarAt(info, "compression_mode", path));
+  const std::string format = ScalarAt(info, "compression_format", path);
+  VANTAGE_THROW_UNLESS(mode.empty() || mode == "NONE" || mode == "FILE" || mode == "MESSAGE",
+                       path << ": compression_mode: '" << ScalarAt(info, "compression_mode", path)
+                            << "' is not NONE, FILE or MESSAGE");
+  VANTAGE_THROW_UNLESS(mode.empty() || mode == "NONE" || format == "zstd",
+                       path << ": compression_format: '" << format << "' is not supported (zstd)");
+  bag.message_compressed = mode == "MESSAGE";
   const YAML::Node files = info["relative_file_paths"];
   VANTAGE_THROW_UNLESS(files && files.IsSequence() && files.size() > 0,
                        path << ": relative_file_paths: missing or empty");
@@ -191,10 +230,73 @@ BagFiles FindBag(const std::string& path) {
   return bag;
 }
 
+// A storage file of rosbag2's FILE compression decompressed beside the system's temporary files
+// (TMPDIR), removed with the reader.
+class TempCopy {
+ public:
+  explicit TempCopy(const std::string& compressed) {
+    static std::atomic<int> counter{0};
+    const fs::path name = fs::path(compressed).filename().stem();  // bag_0.db3
+    path_ = (fs::temp_directory_path() / ("vantage-bag-" + std::to_string(getpid()) + "-" +
+                                          std::to_string(counter++) + "-" + name.string()))
+                .string();
+    try {
+      detail::DecompressZstdFile(compressed, path_);
+    } catch (...) {
+      Remove();
+      throw;
+    }
+  }
+  ~TempCopy() { Remove(); }
+  TempCopy(const TempCopy&) = delete;
+  TempCopy& operator=(const TempCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  void Remove() {
+    std::error_code ec;
+    fs::remove(path_, ec);
+  }
+  std::string path_;
+};
+
+// A storage file whose payloads rosbag2's MESSAGE compression stored as zstd streams.
+class DecompressedMessages : public detail::BagFileReader {
+ public:
+  DecompressedMessages(std::unique_ptr<detail::BagFileReader> file, std::string path)
+      : file_(std::move(file)), path_(std::move(path)) {}
+  const std::vector<BagTopic>& Topics() const override { return file_->Topics(); }
+  std::optional<std::int64_t> StartTime() const override { return file_->StartTime(); }
+  std::optional<std::int64_t> EndTime() const override { return file_->EndTime(); }
+  void Select(const std::set<std::string>& topics) override { file_->Select(topics); }
+  const std::string& Damage() const override { return file_->Damage(); }
+  std::optional<BagMessage> Next() override {
+    std::optional<BagMessage> message = file_->Next();
+    if (message) {
+      std::ostringstream where;
+      where << path_ << ": message on " << message->topic << " at log time " << message->log_time_ns
+            << " ns";
+      message->data = detail::DecompressZstdMessage(message->data.data(), message->data.size(),
+                                                    kMaxBagMessageBytes, where.str());
+    }
+    return message;
+  }
+
+ private:
+  std::unique_ptr<detail::BagFileReader> file_;
+  std::string path_;
+};
+
+std::unique_ptr<detail::BagFileReader> OpenStorage(const std::string& storage,
+                                                   const std::string& path) {
+  return storage == "sqlite3" ? detail::OpenSqliteBag(path) : detail::OpenMcapBag(path);
+}
+
 }  // namespace
 
 struct BagReader::Impl {
   BagInfo info;
+  std::vector<std::unique_ptr<TempCopy>> copies;  // before `files`: outlives their readers
   std::vector<std::unique_ptr<detail::BagFileReader>> files;
   std::vector<std::optional<BagMessage>> heads;  // the next message of each active file
   std::vector<std::size_t> order;                // files with messages, by start time
@@ -216,9 +318,23 @@ void BagReader::Impl::Open(const std::string& path) {
   info.storage = bag.storage;
   info.files = bag.files;
   std::map<std::string, std::size_t> index;  // topic name -> info.topics
+  info.compression_mode = bag.message_compressed ? "MESSAGE" : "NONE";
   for (const std::string& file : bag.files) {
-    files.push_back(bag.storage == "sqlite3" ? detail::OpenSqliteBag(file)
-                                             : detail::OpenMcapBag(file));
+    std::string stored = file;
+    if (IsCompressedName(file)) {
+      info.compression_mode = "FILE";
+      copies.push_back(std::make_unique<TempCopy>(file));
+      stored = copies.back()->path();
+      VANTAGE_THROW_UNLESS(
+          StorageOfContent(stored) == bag.storage,
+          file << ": decompressed, not "
+               << (bag.storage == "sqlite3" ? "an SQLite database" : "an MCAP file") << " ("
+               << bag.storage << ")");
+    }
+    files.push_back(OpenStorage(bag.storage, stored));
+    if (bag.message_compressed) {
+      files.back() = std::make_unique<DecompressedMessages>(std::move(files.back()), file);
+    }
     const detail::BagFileReader& reader = *files.back();
     if (info.damage.empty()) info.damage = reader.Damage();
     for (const BagTopic& topic : reader.Topics()) {

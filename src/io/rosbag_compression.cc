@@ -7,6 +7,8 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "vantage/core/error.h"
@@ -115,6 +117,103 @@ std::vector<std::uint8_t> Decompress(const std::string& compression, const std::
   if (compression == "lz4") return DecompressLz4(data, size, uncompressed_size, where);
   VANTAGE_THROW(where << ": compression '" << compression
                       << "' is not supported (\"\" for none, zstd or lz4)");
+}
+
+std::vector<std::uint8_t> DecompressZstdMessage(const std::uint8_t* data, std::size_t size,
+                                                std::size_t max_bytes, const std::string& where) {
+  VANTAGE_THROW_UNLESS(size >= 4 && std::memcmp(data, kZstdMagic, 4) == 0,
+                       where << ": not zstd data (the bag's compression_mode is MESSAGE)");
+  std::unique_ptr<ZSTD_DCtx, FreeZstd> context(ZSTD_createDCtx());
+  VANTAGE_DEMAND(context != nullptr);
+  // The frame's content size, when the writer stored it (rosbag2's ZSTD_compress does), sizes
+  // the output once; it is a claim, so the output still only grows as data decompresses.
+  const unsigned long long claimed = ZSTD_getFrameContentSize(data, size);
+  const bool known = claimed != ZSTD_CONTENTSIZE_UNKNOWN && claimed != ZSTD_CONTENTSIZE_ERROR;
+  const unsigned long long first =
+      known ? std::min(claimed + 1, size * 256ULL + 4096) : size * 8ULL + 4096;
+  std::vector<std::uint8_t> out(
+      static_cast<std::size_t>(std::min<unsigned long long>(first, max_bytes + 1ULL)));
+  std::size_t written = 0;
+  ZSTD_inBuffer in{data, size, 0};
+  std::size_t hint = 1;
+  while (in.pos < in.size || hint != 0) {
+    if (written == out.size()) {
+      VANTAGE_THROW_UNLESS(
+          out.size() <= max_bytes,
+          where << ": zstd message decompresses to more than " << max_bytes << " bytes");
+      out.resize(std::min<std::size_t>(max_bytes + 1, 2 * out.size()));
+    }
+    ZSTD_outBuffer o{out.data() + written, out.size() - written, 0};
+    const std::size_t consumed = in.pos;
+    hint = ZSTD_decompressStream(context.get(), &o, &in);
+    VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), where << ": zstd: " << ZSTD_getErrorName(hint));
+    written += o.pos;
+    VANTAGE_THROW_UNLESS(hint == 0 || o.pos > 0 || in.pos > consumed,
+                         where << ": zstd data ends inside a frame (truncated)");
+  }
+  VANTAGE_THROW_UNLESS(written <= max_bytes, where << ": zstd message decompresses to more than "
+                                                   << max_bytes << " bytes");
+  out.resize(written);
+  return out;
+}
+
+namespace {
+
+struct CloseFile {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+}  // namespace
+
+void DecompressZstdFile(const std::string& path, const std::string& out_path) {
+  std::unique_ptr<std::FILE, CloseFile> source(std::fopen(path.c_str(), "rb"));
+  VANTAGE_THROW_UNLESS(source != nullptr, path << ": cannot be read");
+  std::unique_ptr<std::FILE, CloseFile> sink(std::fopen(out_path.c_str(), "wb"));
+  VANTAGE_THROW_UNLESS(sink != nullptr,
+                       path << ": cannot write its decompressed copy '" << out_path << "'");
+  std::unique_ptr<ZSTD_DCtx, FreeZstd> context(ZSTD_createDCtx());
+  VANTAGE_DEMAND(context != nullptr);
+  std::vector<std::uint8_t> in_bytes(ZSTD_DStreamInSize()), out_bytes(ZSTD_DStreamOutSize());
+  std::size_t hint = 1;  // 0 exactly when a frame has ended and been flushed whole
+  bool first = true;
+  long long offset = 0;
+  for (;;) {
+    const std::size_t n = std::fread(in_bytes.data(), 1, in_bytes.size(), source.get());
+    VANTAGE_THROW_UNLESS(!std::ferror(source.get()), path << ": read error at byte " << offset);
+    if (first) {
+      VANTAGE_THROW_UNLESS(n >= 4 && std::memcmp(in_bytes.data(), kZstdMagic, 4) == 0,
+                           path << ": not zstd data (the bag's compression_mode is FILE)");
+      first = false;
+    }
+    if (n == 0) break;
+    ZSTD_inBuffer in{in_bytes.data(), n, 0};
+    while (in.pos < in.size) {
+      ZSTD_outBuffer o{out_bytes.data(), out_bytes.size(), 0};
+      hint = ZSTD_decompressStream(context.get(), &o, &in);
+      VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), path << ": zstd: " << ZSTD_getErrorName(hint)
+                                                     << " (in the bytes from " << offset << ")");
+      VANTAGE_THROW_UNLESS(
+          std::fwrite(out_bytes.data(), 1, o.pos, sink.get()) == o.pos,
+          path << ": cannot write its decompressed copy '" << out_path << "' (disk full?)");
+    }
+    offset += static_cast<long long>(n);
+  }
+  // Flush what the last frame still holds.
+  while (hint != 0) {
+    ZSTD_inBuffer in{in_bytes.data(), 0, 0};
+    ZSTD_outBuffer o{out_bytes.data(), out_bytes.size(), 0};
+    hint = ZSTD_decompressStream(context.get(), &o, &in);
+    VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), path << ": zstd: " << ZSTD_getErrorName(hint));
+    if (o.pos == 0) break;
+    VANTAGE_THROW_UNLESS(
+        std::fwrite(out_bytes.data(), 1, o.pos, sink.get()) == o.pos,
+        path << ": cannot write its decompressed copy '" << out_path << "' (disk full?)");
+  }
+  VANTAGE_THROW_UNLESS(
+      hint == 0, path << ": zstd data ends inside a frame (truncated, " << offset << " bytes)");
+  VANTAGE_THROW_UNLESS(
+      std::fclose(sink.release()) == 0,
+      path << ": cannot write its decompressed copy '" << out_path << "' (disk full?)");
 }
 
 std::uint32_t Crc32(const std::uint8_t* data, std::size_t size) {

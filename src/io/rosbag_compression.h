@@ -18,6 +18,22 @@ std::vector<std::uint8_t> Decompress(const std::string& compression, const std::
                                      std::size_t size, std::size_t uncompressed_size,
                                      const std::string& where);
 
+// Decompresses one message that rosbag2's MESSAGE compression mode stored as a zstd stream (one
+// or more frames, with or without their content size), to at most `max_bytes`.
+// @throws InputError naming `where`: not zstd data, a corrupt or truncated stream, or more than
+// `max_bytes` bytes.
+std::vector<std::uint8_t> DecompressZstdMessage(const std::uint8_t* data, std::size_t size,
+                                                std::size_t max_bytes, const std::string& where);
+
+// Decompresses the file at `path` that rosbag2's FILE compression mode wrote (the storage file
+// as one zstd stream) to `out_path`, streaming, so neither is held in memory.
+// @throws InputError naming `path`: unreadable, not zstd, corrupt or truncated, or `out_path`
+// not writable (the disk full among others).
+void DecompressZstdFile(const std::string& path, const std::string& out_path);
+
+// The first four bytes of every zstd frame.
+constexpr unsigned char kZstdMagic[4] = {0x28, 0xB5, 0x2F, 0xFD};
+
 // The CRC-32 (ISO-HDLC, zlib's crc32) of `size` bytes at `data`, as MCAP stores it.
 std::uint32_t Crc32(const std::uint8_t* data, std::size_t size);
 

@@ -825,11 +825,10 @@ TEST(BadBag, UnknownStoragesAndMissingFilesAreNamed) {
       "bag file '" + (folder / "missing.mcap").string() + "' does not exist or is not a file");
   std::ofstream(folder / "metadata.yaml")
       << "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths: "
-         "[a.db3.zstd]\n  compression_format: zstd\n  compression_mode: FILE\n";
-  EXPECT_EQ(InputErrorOf([&] { ReadBagInfo(folder.string()); }),
-            (folder / "metadata.yaml").string() +
-                ": compression_mode: 'FILE' (compression_format 'zstd') is not supported: "
-                "decompress the bag first (ros2 bag decompress)");
+         "[a.db3.lz4]\n  compression_format: lz4\n  compression_mode: FILE\n";
+  EXPECT_EQ(
+      InputErrorOf([&] { ReadBagInfo(folder.string()); }),
+      (folder / "metadata.yaml").string() + ": compression_format: 'lz4' is not supported (zstd)");
   std::ofstream(folder / "data.bag") << "#ROSBAG V2.0\n";
   EXPECT_EQ(InputErrorOf([&] { ReadBagInfo((folder / "data.bag").string()); }),
             (folder / "data.bag").string() +

@@ -405,14 +405,18 @@ class McapWriter {
   int channels_ = 0;
 };
 
-// A bag folder's metadata.yaml naming `storage` and `files` (the parts the reader uses).
+// A bag folder's metadata.yaml naming `storage`, `files` and rosbag2's compression (the parts
+// the reader uses).
 inline void WriteBagMetadata(const std::filesystem::path& folder, const std::string& storage,
-                             const std::vector<std::string>& files) {
+                             const std::vector<std::string>& files,
+                             const std::string& compression_format = "",
+                             const std::string& compression_mode = "") {
   std::ofstream out(folder / "metadata.yaml");
   out << "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: " << storage
       << "\n  relative_file_paths:\n";
   for (const auto& f : files) out << "    - " << f << "\n";
-  out << "  compression_format: \"\"\n  compression_mode: \"\"\n";
+  out << "  compression_format: \"" << compression_format << "\"\n  compression_mode: \""
+      << compression_mode << "\"\n";
 }
 
 }  // namespace vantage::test

@@ -9,7 +9,10 @@
 ///   a read-only medium reads and nothing is ever written beside it;
 /// - MCAP (`.mcap`, the published specification, mcap.dev/spec): chunks uncompressed, zstd or
 ///   lz4 (frame format) compressed, their CRC checked when the writer stored one. The file is
-///   read front to back and needs no summary section (a bag whose recorder died has none).
+///   read front to back and needs no summary section (a bag whose recorder died has none);
+///
+/// and with rosbag2's own zstd compression (`ros2 bag record --compression-mode file|message`)
+/// of either storage, as metadata.yaml tells it.
 ///
 /// Messages come in log time order (the time the recorder received them, ns since the epoch),
 /// stable: messages of equal time keep their order in the files. Memory stays bounded by the
@@ -44,7 +47,11 @@ struct BagTopic {
 
 /// What a bag holds.
 struct BagInfo {
-  std::string storage;             ///< "sqlite3" or "mcap"
+  std::string storage;  ///< "sqlite3" or "mcap"
+  /// rosbag2's compression of the bag: "NONE", "FILE" (each storage file a zstd stream,
+  /// `bag_0.db3.zstd`, decompressed to a temporary file while the bag is open) or "MESSAGE"
+  /// (each payload a zstd stream, returned decompressed).
+  std::string compression_mode = "NONE";
   std::vector<std::string> files;  ///< the storage files, in the order the bag lists them
   /// Every topic, also those without messages: sqlite3 in the order of their ids, MCAP in the
   /// order of their channel ids; topics of several files merged by name (counts summed).
@@ -67,13 +74,14 @@ struct BagMessage {
 };
 
 /// Lists what the bag at `path` holds: a bag folder (with metadata.yaml naming its storage and
-/// files, or else every `.db3` or `.mcap` file in it, by name), or one `.db3` or `.mcap` file
+/// files, or else every `.db3` or `.mcap` file in it, by name, or their `.zstd` copies), or one
+/// `.db3` or `.mcap` file
 /// (the storage is told by the file's first bytes; the extension only names what was expected).
 /// An MCAP file is read whole, one chunk at a time, to count its messages.
 /// @throws InputError naming the file (and for MCAP the record's offset) and the value: a path
 /// that does not exist, an unknown storage, a file that is not what the bag says it is, a bad
-/// metadata.yaml, file-compressed bags (rosbag2's `compression_mode`), or a corrupt or truncated
-/// storage file.
+/// metadata.yaml (a compression other than rosbag2's zstd among them), or a corrupt or truncated
+/// storage file (or zstd stream of a FILE-compressed one).
 BagInfo ReadBagInfo(const std::string& path);
 
 /// Reads the messages of a bag one at a time, in log time order (see the file comment).
@@ -101,7 +109,8 @@ class BagReader {
 
   /// The next message of the selected topics, or nullopt after the last.
   /// @throws InputError naming the file and the record (MCAP offset, sqlite3 row) when the file
-  /// turns out to be corrupt: a CRC mismatch, a failed decompression, a message of an unknown
+  /// turns out to be corrupt: a CRC mismatch, a failed decompression (of a chunk, or of a payload
+  /// of a MESSAGE-compressed bag), a message of an unknown
   /// channel, a message larger than kMaxBagMessageBytes, a file changed since it was opened.
   std::optional<BagMessage> Next();
 
