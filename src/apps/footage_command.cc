@@ -45,20 +45,22 @@ namespace {
 // Region-of-interest mode searches around the last detections (vision::RegionAroundDetection).
 
 struct FootageFlags {
-  std::vector<std::string> inputs;        // one or more, fused into one tracker
-  std::string image_topic;                // a bag's; empty: its only image topic
-  std::string camera_info_topic;          // a bag's; empty: beside the image topic
-  bool list = false;                      // list the bag's topics and stop
-  bool show = false;                      // show the annotated frames in a window
+  std::vector<std::string> inputs;  // one or more, fused into one tracker
+  // The flags below with a list are given once for all inputs or once per input (ForInput).
+  std::vector<std::string> image_topics;        // a bag's; none: its only image topic
+  std::vector<std::string> camera_info_topics;  // a bag's; none: beside the image topic
+  bool list = false;                            // list the bag's topics and stop
+  bool show = false;                            // show the annotated frames in a window
   std::vector<std::string> camera_poses;  // CSVs of X_WC over time, one per input; none: still
   bool json = false;                      // with list: as one JSON object
   std::vector<std::string> cameras;       // one for every input, or one per input; none: bags' own
 
   std::vector<std::string> camera_pose_topics;  // bags' pose topics, one per input
-  std::string camera_frame;  // with camera_pose_topics; empty: the images' frame_id
-  std::string world_frame;   // with camera_pose_topics; empty: the poses' frame_id
-  std::string camera_mount;  // x,y,z,qx,qy,qz,qw: X_BC; empty: /tf_static's
-  std::string camera_name;
+  std::vector<std::string> camera_frames;  // with camera_pose_topics; none: the images' frame_id
+  std::vector<std::string> world_frames;   // with camera_pose_topics; none: the poses' frame_id
+  std::vector<std::string> camera_mounts;  // x,y,z,qx,qy,qz,qw: X_BC; none: /tf_static's
+  std::vector<std::string> camera_names;
+  std::string image_topic;  // the first input's image topic once opened (a bag's), for summary
   bool rectified = false;
   double tag_size = 0.0;  // 0: not given
   bool tag_size_given = false;
@@ -694,6 +696,20 @@ FootageTally ProcessFrames(const FootagePipeline& p, std::vector<FootageFeed>& f
   return tally;
 }
 
+// The value of a flag given once for all inputs or once per input, for input `i` ("" when the
+// flag is absent).
+const std::string& ForInput(const std::vector<std::string>& values, std::size_t i) {
+  static const std::string kAbsent;
+  if (values.empty()) return kAbsent;
+  return values[values.size() == 1 ? 0 : i];
+}
+
+void CheckForInputs(const std::vector<std::string>& values, std::size_t n, const char* flag) {
+  VANTAGE_THROW_UNLESS(
+      values.size() <= 1 || values.size() == n,
+      values.size() << " " << flag << " for " << n << " inputs: give one for all or one per input");
+}
+
 // ---- The summary
 
 void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
@@ -744,21 +760,22 @@ void WriteSummary(const FootageFlags& f, const FootageTally& tally, double fps,
 
 // The calibration: --camera, or a bag's CameraInfo (on --camera-info-topic, or beside the
 // image topic; rectified by --rectified or by the topic's name).
-CameraModel CameraOf(const FootageFlags& f, const std::string& input,
-                     const std::string& calibration_file, const FrameSource& source) {
+CameraModel CameraOf(const FootageFlags& f, std::size_t i, const FrameSource& source) {
+  const std::string& input = f.inputs[i];
+  const std::string& calibration_file = ForInput(f.cameras, i);
+  const std::string& info_topic = ForInput(f.camera_info_topics, i);
   if (calibration_file.empty()) {
     VANTAGE_THROW_UNLESS(source.is_bag(),
                          "--camera is required (a calibration file) for a video or images");
-    const std::string topic = f.camera_info_topic.empty()
-                                  ? CameraInfoTopicBeside(source.image_topic())
-                                  : f.camera_info_topic;
+    const std::string topic =
+        info_topic.empty() ? CameraInfoTopicBeside(source.image_topic()) : info_topic;
     return CameraFromBag(input, topic, f.rectified || IsRectifiedTopic(source.image_topic()));
   }
-  VANTAGE_THROW_UNLESS(
-      f.camera_info_topic.empty(),
-      "--camera-info-topic '" << f.camera_info_topic << "' and --camera both give the calibration");
+  VANTAGE_THROW_UNLESS(info_topic.empty(), "--camera-info-topic '"
+                                               << info_topic
+                                               << "' and --camera both give the calibration");
   CalibrationOptions calibration;
-  calibration.camera_name = f.camera_name;
+  calibration.camera_name = ForInput(f.camera_names, i);
   calibration.rectified = f.rectified;
   return LoadCalibration(calibration_file, calibration);
 }
@@ -825,12 +842,18 @@ void CheckPoseFlags(const FootageFlags& f) {
   VANTAGE_THROW_UNLESS(f.camera_poses.empty() || f.camera_pose_topics.empty(),
                        "--camera-poses and --camera-pose-topic both give the camera's poses");
   const bool topics = !f.camera_pose_topics.empty();
-  VANTAGE_THROW_UNLESS(topics || f.camera_frame.empty(),
-                       "--camera-frame '" << f.camera_frame << "' needs --camera-pose-topic");
-  VANTAGE_THROW_UNLESS(topics || f.world_frame.empty(),
-                       "--world-frame '" << f.world_frame << "' needs --camera-pose-topic");
-  VANTAGE_THROW_UNLESS(topics || f.camera_mount.empty(),
-                       "--camera-mount '" << f.camera_mount << "' needs --camera-pose-topic");
+  VANTAGE_THROW_UNLESS(topics || f.camera_frames.empty(), "--camera-frame '"
+                                                              << f.camera_frames.front()
+                                                              << "' needs --camera-pose-topic");
+  VANTAGE_THROW_UNLESS(topics || f.world_frames.empty(), "--world-frame '"
+                                                             << f.world_frames.front()
+                                                             << "' needs --camera-pose-topic");
+  VANTAGE_THROW_UNLESS(topics || f.camera_mounts.empty(), "--camera-mount '"
+                                                              << f.camera_mounts.front()
+                                                              << "' needs --camera-pose-topic");
+  CheckForInputs(f.camera_frames, n, "--camera-frame");
+  CheckForInputs(f.world_frames, n, "--world-frame");
+  CheckForInputs(f.camera_mounts, n, "--camera-mount");
 }
 
 // The feed's recorded poses: its --camera-poses CSV or its bag's --camera-pose-topic.
@@ -842,10 +865,11 @@ void LoadTrajectory(const FootageFlags& f, std::size_t i, FootageFeed& feed) {
                                                                       << "' is not a ROS 2 bag");
   BagPoseOptions options;
   options.pose_topic = f.camera_pose_topics[i];
-  options.camera_frame = f.camera_frame;
+  options.camera_frame = ForInput(f.camera_frames, i);
   options.image_topic = feed.source->image_topic();
-  options.world_frame = f.world_frame;
-  if (!f.camera_mount.empty()) options.X_BC = ParseCameraMount(f.camera_mount);
+  options.world_frame = ForInput(f.world_frames, i);
+  const std::string& mount = ForInput(f.camera_mounts, i);
+  if (!mount.empty()) options.X_BC = ParseCameraMount(mount);
   feed.trajectory = CameraTrajectoryFromBag(feed.input, options);
   feed.trajectory_flag = "--camera-pose-topic " + options.pose_topic;
   feed.trajectory_absolute = true;
@@ -855,9 +879,10 @@ void LoadTrajectory(const FootageFlags& f, std::size_t i, FootageFeed& feed) {
 // --camera-poses or --camera-pose-topic per input, or one --camera for all).
 std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
   const std::size_t n = f.inputs.size();
-  VANTAGE_THROW_UNLESS(
-      f.cameras.size() <= 1 || f.cameras.size() == n,
-      f.cameras.size() << " --camera for " << n << " inputs: give one for all or one per input");
+  CheckForInputs(f.cameras, n, "--camera");
+  CheckForInputs(f.camera_names, n, "--camera-name");
+  CheckForInputs(f.image_topics, n, "--image-topic");
+  CheckForInputs(f.camera_info_topics, n, "--camera-info-topic");
   CheckPoseFlags(f);
   VANTAGE_THROW_UNLESS(n == 1 || f.camera_poses.size() == n || f.camera_pose_topics.size() == n,
                        n << " inputs need --camera-poses for each (or --camera-pose-topic: "
@@ -869,14 +894,12 @@ std::vector<FootageFeed> OpenFeeds(FootageFlags& f) {
   for (std::size_t i = 0; i < n; ++i) {
     FootageFeed& feed = feeds[i];
     feed.input = f.inputs[i];
-    const std::string calibration =
-        f.cameras.empty() ? "" : f.cameras[f.cameras.size() == 1 ? 0 : i];
-    feed.source = std::make_unique<FrameSource>(feed.input, f.image_topic);
-    feed.camera = CameraOf(f, feed.input, calibration, *feed.source);
+    feed.source = std::make_unique<FrameSource>(feed.input, ForInput(f.image_topics, i));
+    feed.camera = CameraOf(f, i, *feed.source);
     LoadTrajectory(f, i, feed);
     feed.fps = f.fps > 0.0 ? f.fps : (feed.source->fps() > 0.0 ? feed.source->fps() : 30.0);
   }
-  if (n == 1) f.image_topic = feeds.front().source->image_topic();
+  f.image_topic = feeds.front().source->image_topic();
   return feeds;
 }
 
@@ -947,11 +970,16 @@ void AddFootageCommand(CLI::App& app) {
                   "(/dev/video0) or a GStreamer pipeline ending in appsink; several inputs "
                   "(one camera each, with --camera-poses) are fused into one tracker")
       ->required();
-  cmd->add_option("--image-topic", flags->image_topic,
-                  "A bag's sensor_msgs/msg/Image or CompressedImage topic [default: its only one]");
-  cmd->add_option("--camera-info-topic", flags->camera_info_topic,
-                  "A bag's CameraInfo topic, the calibration when --camera is absent [default: "
-                  "camera_info beside the image topic]");
+  cmd->add_option("--image-topic", flags->image_topics,
+                  "A bag's sensor_msgs/msg/Image or CompressedImage topic; one for all inputs or "
+                  "one per input [default: its only one]")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--camera-info-topic", flags->camera_info_topics,
+                  "A bag's CameraInfo topic, the calibration when --camera is absent; one for all "
+                  "inputs or one per input [default: camera_info beside the image topic]")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--list", flags->list, "List a bag's topics, types and message counts, and stop");
   cmd->add_option("--camera-poses", flags->camera_poses,
                   "CSV of the camera's pose over time (time_s,x,y,z,qw,qx,qy,qz: X_WC, the camera "
@@ -966,15 +994,22 @@ void AddFootageCommand(CLI::App& app) {
                   "--camera-poses gives them (docs/rosbag.md); one per input")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-frame", flags->camera_frame,
-                  "With --camera-pose-topic: the camera's optical frame [default: the images' "
-                  "frame_id]");
-  cmd->add_option("--world-frame", flags->world_frame,
-                  "With --camera-pose-topic: the world frame [default: the poses' frame_id, or "
-                  "for tf the root of the camera's tree]");
-  cmd->add_option("--camera-mount", flags->camera_mount,
+  cmd->add_option("--camera-frame", flags->camera_frames,
+                  "With --camera-pose-topic: the camera's optical frame; one for all inputs or "
+                  "one per input [default: the images' frame_id]")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--world-frame", flags->world_frames,
+                  "With --camera-pose-topic: the world frame; one for all inputs or one per "
+                  "input [default: the poses' frame_id, or for tf the root of the camera's tree]")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--camera-mount", flags->camera_mounts,
                   "With --camera-pose-topic: x,y,z,qx,qy,qz,qw, the camera's optical frame on the "
-                  "body whose pose the topic gives (m, unit quaternion; in place of /tf_static)");
+                  "body whose pose the topic gives (m, unit quaternion; in place of /tf_static); "
+                  "one for all inputs or one per input")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--show", flags->show,
                 "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");
@@ -985,9 +1020,12 @@ void AddFootageCommand(CLI::App& app) {
                   "all inputs or one per input")
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-name", flags->camera_name,
+  cmd->add_option("--camera-name", flags->camera_names,
                   "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
-                  "cam1); in a ROS YAML it must match camera_name");
+                  "cam1); in a ROS YAML it must match camera_name; one for all inputs or one per "
+                  "input (one camchain, --camera-name cam0 --camera-name cam1)")
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_flag("--rectified", flags->rectified,
                 "The images are rectified (ROS image_rect): use the calibration's projection "
                 "matrix P and no distortion");

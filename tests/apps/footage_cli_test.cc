@@ -618,8 +618,9 @@ TEST_F(FootageCliTest, AMovingCameraGivesWorldEstimates) {
 // The orbit of AMovingCameraGivesWorldEstimates recorded as a robot would record it: the frames
 // on /cam/image_raw, the base's odometry on /odom (odom -> base_link) and the camera's mount on
 // /tf_static (base_link -> camera_optical_frame). The bag's poses place the target where the
-// same poses as a CSV beside the same frames as files do; a bag topic that holds no poses is
-// refused on one line.
+// same poses as a CSV beside the same frames as files do, also as the second of two robots'
+// bags with topics and frames of their own (each flag given per input); a bag topic that holds
+// no poses is refused on one line.
 TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
   fs::create_directories(dir_ / "orbit");
   fs::create_directories(dir_ / "bag");
@@ -632,22 +633,34 @@ TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
   Eigen::Isometry3d X_BC = Eigen::Isometry3d::Identity();
   X_BC.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
   X_BC.translation() = Eigen::Vector3d(0.1, 0.0, 0.3);
-  test::SqliteBagWriter bag((dir_ / "bag" / "orbit.db3").string());
-  const int images = bag.AddTopic("/cam/image_raw", "sensor_msgs/msg/Image");
-  const int infos = bag.AddTopic("/cam/camera_info", "sensor_msgs/msg/CameraInfo");
-  const int odom = bag.AddTopic("/odom", "nav_msgs/msg/Odometry");
-  const int tf_static = bag.AddTopic("/tf_static", "tf2_msgs/msg/TFMessage");
+  // The same recording as a second robot's bag: its topics under /r2, its frames r2_*.
+  struct RobotBag {
+    RobotBag(const fs::path& path, const std::string& ns, const std::string& frames)
+        : bag(path.string()), ns(ns), frames(frames) {
+      images = bag.AddTopic(ns + "/cam/image_raw", "sensor_msgs/msg/Image");
+      infos = bag.AddTopic(ns + "/cam/camera_info", "sensor_msgs/msg/CameraInfo");
+      odom = bag.AddTopic(ns + "/odom", "nav_msgs/msg/Odometry");
+      tf_static = bag.AddTopic("/tf_static", "tf2_msgs/msg/TFMessage");
+    }
+    test::SqliteBagWriter bag;
+    std::string ns, frames;
+    int images = 0, infos = 0, odom = 0, tf_static = 0;
+  };
+  RobotBag robots[2] = {{dir_ / "bag" / "orbit.db3", "", ""},
+                        {dir_ / "bag" / "orbit_r2.db3", "/r2", "r2_"}};
   const std::int64_t t0 = 1'700'000'000'000'000'000;
   RosCameraInfo info;
   info.width = 640;
   info.height = 480;
   info.k = {600, 0, 319.5, 0, 600, 239.5, 0, 0, 1};
-  bag.Write(infos, t0, test::EncodeCameraInfo(info));
-  RosFramePose mount;
-  mount.header.frame_id = "base_link";
-  mount.child_frame_id = "camera_optical_frame";
-  mount.X_PB = X_BC;
-  bag.Write(tf_static, t0, test::EncodeTFMessage({mount}));
+  for (RobotBag& r : robots) {
+    r.bag.Write(r.infos, t0, test::EncodeCameraInfo(info));
+    RosFramePose mount;
+    mount.header.frame_id = r.frames + "base_link";
+    mount.child_frame_id = r.frames + "camera_optical_frame";
+    mount.X_PB = X_BC;
+    r.bag.Write(r.tf_static, t0, test::EncodeTFMessage({mount}));
+  }
   std::ofstream poses(dir_ / "poses.csv");
   poses << "time_s,x,y,z,qw,qx,qy,qz\n";
   // One pose beyond the last frame, so that every frame lies between two poses.
@@ -659,11 +672,13 @@ TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
     const Eigen::Isometry3d X_WC = CameraPose(base, 0.0, 1.0);
     const std::int64_t ns = static_cast<std::int64_t>(std::llround(k * 1e9 / 30.0));
     const RosTime stamp{1700000000, static_cast<std::uint32_t>(ns)};
-    RosFramePose odometry;
-    odometry.header = {stamp, "odom"};
-    odometry.child_frame_id = "base_link";
-    odometry.X_PB = X_WC * X_BC.inverse();  // X_OB, the base in odom
-    bag.Write(odom, t0 + ns + 1, test::EncodeOdometry(odometry));
+    for (RobotBag& r : robots) {
+      RosFramePose odometry;
+      odometry.header = {stamp, r.frames + "odom"};
+      odometry.child_frame_id = r.frames + "base_link";
+      odometry.X_PB = X_WC * X_BC.inverse();  // X_OB, the base in odom
+      r.bag.Write(r.odom, t0 + ns + 1, test::EncodeOdometry(odometry));
+    }
     const Eigen::Quaterniond q(X_WC.linear());
     poses << FormatNumber(k / 30.0, 17) << "," << FormatNumber(X_WC.translation().x(), 17) << ","
           << FormatNumber(X_WC.translation().y(), 17) << ","
@@ -676,14 +691,16 @@ TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
     std::snprintf(name, sizeof(name), "img_%04d.png", k);
     cv::imwrite((dir_ / "orbit" / name).string(), grey);
     const cv::Mat png = cv::imread((dir_ / "orbit" / name).string(), cv::IMREAD_GRAYSCALE);
-    RosImage image;
-    image.header = {stamp, "camera_optical_frame"};
-    image.height = 480;
-    image.width = 640;
-    image.encoding = "mono8";
-    image.step = 640;
-    image.data.assign(png.data, png.data + png.total());
-    bag.Write(images, t0 + ns, test::EncodeImage(image));
+    for (RobotBag& r : robots) {
+      RosImage image;
+      image.header = {stamp, r.frames + "camera_optical_frame"};
+      image.height = 480;
+      image.width = 640;
+      image.encoding = "mono8";
+      image.step = 640;
+      image.data.assign(png.data, png.data + png.total());
+      r.bag.Write(r.images, t0 + ns, test::EncodeImage(image));
+    }
   }
   poses.close();
   const fs::path calib = WriteCalibration();
@@ -716,6 +733,34 @@ TEST_F(FootageCliTest, ABagsOdometryAndTfStaticPlaceTheCameraAsItsCsvDoes) {
       }
     }
   }
+  // Both robots' bags as two inputs, each flag once per input (the first robot's mount from
+  // --camera-mount, the second's from its /tf_static: an empty value is the flag's default).
+  const std::string r2_path = (dir_ / "bag" / "orbit_r2.db3").string();
+  const std::string two =
+      "footage '" + bag_path + "' '" + r2_path +
+      "' --image-topic /cam/image_raw --image-topic /r2/cam/image_raw "
+      "--camera-pose-topic /odom --camera-pose-topic /r2/odom "
+      "--camera-frame camera_optical_frame --camera-frame r2_camera_optical_frame "
+      "--world-frame odom --world-frame r2_odom --camera-mount " +
+      mount_text + " --camera-mount '' --tag-size 0.2 --out '" + (dir_ / "two").string() + "'";
+  const auto fused = Run(two);
+  ASSERT_EQ(fused.exit_code, 0) << fused.err;
+  const auto fused_rows = ReadCsv(dir_ / "two/targets.csv");
+  ASSERT_EQ(fused_rows.size(), 2 * reference.size());
+  for (const auto& row : fused_rows) {
+    const auto same = std::find_if(reference.begin(), reference.end(), [&](const auto& ref) {
+      return ref.at("frame") == row.at("frame");
+    });
+    ASSERT_NE(same, reference.end()) << row.at("frame");
+    for (const char* column : {"world_x", "world_y", "tx", "tz"}) {
+      EXPECT_NEAR(std::stod(row.at(column)), std::stod(same->at(column)), 1e-6)
+          << column << ", camera " << row.at("camera") << ", frame " << row.at("frame");
+    }
+  }
+  const auto three_topics = Run(two + " --image-topic /cam/image_raw");
+  EXPECT_EQ(three_topics.exit_code, 2);
+  EXPECT_THAT(three_topics.err,
+              HasSubstr("3 --image-topic for 2 inputs: give one for all or one per input"));
   const auto not_poses = Run("footage '" + bag_path +
                              "' --image-topic /cam/image_raw --tag-size "
                              "0.2 --camera-pose-topic /cam/camera_info --out '" +
