@@ -17,9 +17,6 @@
 namespace vantage::sim {
 namespace {
 
-// Samples per pixel side in TagSampling::kArea.
-constexpr int kSupersample = 4;
-
 // The tag's bitmap as vpImageSimulator's texture. vpImageSimulator looks a plane point (u, v)
 // in [0, 1) up at texel floor(u * (width - 1)), so a texture of n + 1 texels per side (the last
 // row and column repeated, never read) puts texel c exactly on [c / n, (c + 1) / n): the cell
@@ -86,6 +83,9 @@ cv::Mat RenderTagVisp(const CameraIntrinsics& intrinsics, const std::string& fam
                                                  << " (expected 0 <= black < white <= 255)");
   VANTAGE_THROW_UNLESS(look.background >= 0 && look.background <= 255,
                        "ViSP tag render: background is " << look.background);
+  VANTAGE_THROW_UNLESS(
+      look.area_samples >= 1 && look.area_samples <= 16,
+      "ViSP tag render: area_samples is " << look.area_samples << " (expected 1..16)");
   const internal::TagPattern pattern = internal::MakeTagPattern(family, id);
   const vpImage<unsigned char> texture = TagTexture(pattern, look);
   const double half_width = 0.5 * tag_size * pattern.total_width / pattern.width_at_border;
@@ -94,13 +94,14 @@ cv::Mat RenderTagVisp(const CameraIntrinsics& intrinsics, const std::string& fam
   }
   // Sub-pixel s of pixel u sits at u + (s + 0.5) / n - 0.5; in the n-times image it is pixel
   // n u + s, so that image's principal point is n cx + (n - 1) / 2.
+  const int n = look.area_samples;
   CameraIntrinsics fine = intrinsics;
-  fine.width = intrinsics.width * kSupersample;
-  fine.height = intrinsics.height * kSupersample;
-  fine.fx = intrinsics.fx * kSupersample;
-  fine.fy = intrinsics.fy * kSupersample;
-  fine.cx = kSupersample * intrinsics.cx + 0.5 * (kSupersample - 1);
-  fine.cy = kSupersample * intrinsics.cy + 0.5 * (kSupersample - 1);
+  fine.width = intrinsics.width * n;
+  fine.height = intrinsics.height * n;
+  fine.fx = intrinsics.fx * n;
+  fine.fy = intrinsics.fy * n;
+  fine.cx = n * intrinsics.cx + 0.5 * (n - 1);
+  fine.cy = n * intrinsics.cy + 0.5 * (n - 1);
   const cv::Mat big = RenderPoint(fine, texture, half_width, X_CT, look.background);
   cv::Mat big_float, small;
   big.convertTo(big_float, CV_32F);

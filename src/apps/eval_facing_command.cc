@@ -69,6 +69,7 @@ struct EvalFlags {
   std::string sampling = "both";
   std::string family = "tag36h11";
   double tilt = 10.0;
+  int area_samples = 8;
 };
 
 struct Resolution {
@@ -558,6 +559,7 @@ CompareSettings CompareSettingsOf(const EvalFlags& flags) {
   s.tag_size = flags.tag_size;
   s.family = flags.family;
   s.tilt = flags.tilt;
+  s.area_samples = flags.area_samples;
   s.seed = flags.seed;
   s.threads = flags.threads;
   const std::vector<Resolution> resolutions = ParseResolutions(flags.resolutions);
@@ -579,9 +581,10 @@ void RunCompare(const EvalFlags& flags) {
   }
   folder.Publish();
   std::printf(
-      "eval-facing comparison: %zu cells x %d frames in %.1f s, %s, %dx%d, tilt <= %g deg\n",
+      "eval-facing comparison: %zu cells x %d frames in %.1f s, %s, %dx%d, tilt <= %g deg, "
+      "area pixels of %dx%d samples\n",
       cells.size(), settings.frames, wall, settings.family.c_str(), settings.width,
-      settings.width * 3 / 4, settings.tilt);
+      settings.width * 3 / 4, settings.tilt, settings.area_samples, settings.area_samples);
   PrintComparison(cells);
   std::printf("wrote %s/facing_compare.csv\n", flags.out.c_str());
 }
@@ -663,14 +666,19 @@ void AddEvalFacingCommand(CLI::App& app) {
                   "by ViSP's vpImageSimulator (and OSMesa), vantage's corners and pose against "
                   "bare libapriltag + IPPE, to facing_compare.csv [default osmesa]");
   cmd->add_option("--sampling", flags->sampling,
-                  "ViSP's pixels: point (one sample per pixel, aliased), area (4x4 samples "
-                  "averaged) or both [default both]");
+                  "ViSP's pixels: point (one sample per pixel, aliased), area (--area-samples "
+                  "squared, averaged) or both [default both]");
   cmd->add_option("--family", flags->family,
                   "Tag family of the comparison (--renderer visp|both) [default tag36h11]");
   cmd->add_option("--tilt", flags->tilt,
                   "Comparison only: each frame's camera rolls and pitches by up to this (deg) "
                   "[default 10]")
       ->check(DecimalNumber());
+  cmd->add_option("--area-samples", flags->area_samples,
+                  "Comparison only: point samples per pixel side of ViSP's area-integrated "
+                  "pixels (1..16; an edge along a pixel row is drawn up to 1/(2n) px off) "
+                  "[default 8]")
+      ->check(DecimalNumber(true));
   cmd->callback([flags] { Run(*flags); });
 }
 

@@ -57,6 +57,8 @@ void Check(const CompareSettings& s) {
                        "--tag-size is " << s.tag_size << " m, expected > 0 and <= 0.24");
   VANTAGE_THROW_UNLESS(std::isfinite(s.tilt) && s.tilt >= 0.0 && s.tilt <= 30.0,
                        "--tilt is " << s.tilt << " deg, expected 0 .. 30");
+  VANTAGE_THROW_UNLESS(s.area_samples >= 1 && s.area_samples <= 16,
+                       "--area-samples is " << s.area_samples << ", expected 1 .. 16");
   VANTAGE_THROW_UNLESS(s.width >= 64 && s.width <= 4096 && s.width % 4 == 0,
                        "--width is " << s.width << ", expected a multiple of 4 in 64 .. 4096");
 }
@@ -154,7 +156,9 @@ cv::Mat RenderView(const std::string& renderer, const View& view, const CompareS
   }
   const sim::TagSampling sampling =
       renderer == "visp-area" ? sim::TagSampling::kArea : sim::TagSampling::kPoint;
-  return sim::RenderTagVisp(camera.intrinsics, s.family, 0, s.tag_size, view.X_CT, sampling);
+  sim::VispTagLook look;
+  look.area_samples = s.area_samples;
+  return sim::RenderTagVisp(camera.intrinsics, s.family, 0, s.tag_size, view.X_CT, sampling, look);
 }
 
 CompareCell RunCell(const CompareCell& spec, size_t geometry, const CompareSettings& s,

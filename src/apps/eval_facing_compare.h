@@ -24,6 +24,9 @@ struct CompareSettings {
   /// Each frame's camera is rolled and pitched by up to this (deg, uniform), so tag edges take
   /// every slant and the tag sits off the image centre; 0 keeps the camera level.
   double tilt = 10.0;
+  /// Point samples per pixel side of "visp-area" (sim::VispTagLook::area_samples): more is a
+  /// closer approximation of a sensor's integral and costs n^2 samples per pixel.
+  int area_samples = 8;
   int width = 640;         ///< image width (px); fx = 600 px per 640 px, height 3/4 of it
   std::uint64_t seed = 1;  ///< seeds the poses and the noise (the same for every renderer)
   int threads = 2;         ///< worker threads

@@ -94,9 +94,10 @@ std::array<Eigen::Vector2d, 4> MeasureCorners(const cv::Mat& grey,
 }
 
 // Views with cells of at least 4 px across every scanline, so a +-2 px window holds one edge.
-double MaxCornerError(TagSampling sampling) {
+double MaxCornerError(TagSampling sampling, int area_samples = 8) {
   const CameraIntrinsics k = Intrinsics();
-  const VispTagLook look;
+  VispTagLook look;
+  look.area_samples = area_samples;
   double max_error = 0.0;
   for (double distance : {1.0, 1.5, 2.0}) {
     for (double yaw_deg : {-40.0, -15.0, 0.0, 20.0, 45.0}) {
@@ -116,13 +117,19 @@ double MaxCornerError(TagSampling sampling) {
   return max_error;
 }
 
-// Area-integrated: within 0.06 px of the projection (measured 0.048 px; 4 x 4 samples quantise
-// each pixel's coverage to 1/16, which nearly axis-aligned edges do not average away). A half-
-// pixel error in the principal point of the 4x image would show as 0.375 px.
+// Area-integrated: n x n samples quantise each pixel's coverage to 1/n^2, and an edge nearly
+// along a pixel axis to steps of 1/n of a pixel that it does not average away: at 4 samples a
+// side within 0.06 px of the projection (measured 0.048 px), at 8 (the default) within 0.015
+// (measured 0.009), at 1 (point samples) it is the 0.285 px below. A half-pixel error in the
+// principal point of the n-times image would show as 0.375 px at 4.
 TEST(VispTagRendererTest, AreaSampledBorderIsWhereItProjects) {
-  const double error = MaxCornerError(TagSampling::kArea);
-  std::printf("ViSP area-sampled border corners vs projection: max %.4f px\n", error);
-  EXPECT_LE(error, 0.06);
+  const double error4 = MaxCornerError(TagSampling::kArea, 4);
+  const double error8 = MaxCornerError(TagSampling::kArea, 8);
+  std::printf("ViSP area-sampled border corners vs projection: max %.4f px (4x4), %.4f (8x8)\n",
+              error4, error8);
+  EXPECT_LE(error4, 0.06);
+  EXPECT_LE(error8, 0.015);
+  EXPECT_NEAR(MaxCornerError(TagSampling::kArea, 1), MaxCornerError(TagSampling::kPoint), 1e-12);
 }
 
 // Point-sampled: each scanline's edge is whole pixels, so only the fit over the edge's
@@ -170,6 +177,13 @@ TEST(VispTagRendererTest, RejectsBadInput) {
   look.white = look.black;
   EXPECT_THROW(RenderTagVisp(k, "tag36h11", 0, kTagSize, X_CT, TagSampling::kPoint, look),
                InputError);
+  for (int n : {0, 17}) {
+    look = VispTagLook{};
+    look.area_samples = n;
+    EXPECT_THROW(RenderTagVisp(k, "tag36h11", 0, kTagSize, X_CT, TagSampling::kArea, look),
+                 InputError)
+        << n;
+  }
   CameraIntrinsics zero = k;
   zero.fx = 0.0;
   EXPECT_THROW(RenderTagVisp(zero, "tag36h11", 0, kTagSize, X_CT, TagSampling::kPoint), InputError);

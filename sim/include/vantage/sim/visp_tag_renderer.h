@@ -22,8 +22,9 @@ enum class TagSampling {
   /// whose cell edges fall exactly on the tag's): hard, aliased edges, as a renderer without
   /// anti-aliasing draws them.
   kPoint,
-  /// The mean of 4 x 4 point samples spread evenly over the pixel's area (rendered at 4x the
-  /// resolution and averaged), as a sensor integrates light over a pixel.
+  /// The mean of n x n point samples spread evenly over the pixel's area (rendered at n times
+  /// the resolution and averaged; n is VispTagLook::area_samples), as a sensor integrates light
+  /// over a pixel.
   kArea,
 };
 
@@ -37,6 +38,13 @@ struct VispTagLook {
   /// Grey level everywhere outside the tag's quiet zone (0..255): a surface between the two, so
   /// the quiet zone's outer edge is a real edge, as on a tag printed on a wall.
   int background = 120;
+  /// Point samples per pixel side of TagSampling::kArea (1..16; 1 is kPoint). An edge along a
+  /// pixel row covers its pixels in steps of 1/n, so the image puts such an edge up to 1/(2n) px
+  /// from where it is. Measured on noise-free tags: border lines fitted to the image put the
+  /// corners up to 0.048 px from the projection at 4, 0.009 px at 8; vision's refined corners
+  /// over eval-facing's sweep are 0.020 px off on average (0.24 px max) at 4, 0.008 (0.14) at 8.
+  /// The cost is n^2 point samples per pixel.
+  int area_samples = 8;
 };
 
 /// The image (CV_8UC1, intrinsics' size; pixel (u, v) centred at (u, v) as in Project) of tag
