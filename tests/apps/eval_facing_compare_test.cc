@@ -26,9 +26,7 @@ CompareSettings SmallSweep() {
 // Area-integrated pixels: vantage's refined corners and pose are at least as good as bare
 // libapriltag + IPPE in every cell (yaw RMS and max, mean corner error), worst case included.
 // Point-sampled (aliased) pixels: the refinement declines every tag, so vantage's corners are
-// libapriltag's, exactly; its pose is the reprojection minimum from them, whose yaw can be worse
-// than IPPE's own pose from the same corners: the goal is not met there, and this holds the gap
-// to what was measured (up to 0.41 deg in the worst cell's max, docs/benchmarks.md).
+// libapriltag's, exactly, and a single tag with them keeps IPPE's poses: the same yaw.
 TEST(EvalFacingCompareTest, VantageIsNotWorseThanBareLibapriltag) {
   const std::vector<CompareCell> cells = RunComparison(SmallSweep());
   ASSERT_EQ(cells.size(), 24u);
@@ -46,7 +44,9 @@ TEST(EvalFacingCompareTest, VantageIsNotWorseThanBareLibapriltag) {
       EXPECT_TRUE(VantageNotWorse(c));
     } else {
       EXPECT_EQ(c.vantage.corner_px, c.bare.corner_px);
-      EXPECT_LE(MaxOf(c.vantage.yaw_deg), MaxOf(c.bare.yaw_deg) + 0.5);
+      for (std::size_t f = 0; f < c.vantage.yaw_deg.size(); ++f) {
+        EXPECT_NEAR(c.vantage.yaw_deg[f], c.bare.yaw_deg[f], 1e-9) << "frame " << f;
+      }
     }
   }
 }
@@ -63,6 +63,9 @@ TEST(EvalFacingCompareTest, RejectsBadSettings) {
   EXPECT_THROW(RunComparison(s), InputError);
   s = SmallSweep();
   s.width = 642;
+  EXPECT_THROW(RunComparison(s), InputError);
+  s = SmallSweep();
+  s.area_samples = 0;
   EXPECT_THROW(RunComparison(s), InputError);
 }
 
