@@ -10,11 +10,13 @@
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
+#include <zstd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -81,6 +83,18 @@ std::vector<std::uint8_t> PngMessage(const std::vector<std::uint8_t>& png, int i
   return test::EncodeCompressedImage(image);
 }
 
+// zstd as rosbag2's compressor writes it (ZSTD_compress at the library's default level).
+std::vector<std::uint8_t> Zstd(const std::vector<std::uint8_t>& data) {
+  std::vector<std::uint8_t> out(ZSTD_compressBound(data.size()));
+  out.resize(ZSTD_compress(out.data(), out.size(), data.data(), data.size(), ZSTD_CLEVEL_DEFAULT));
+  return out;
+}
+
+std::vector<std::uint8_t> Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 // The inputs, written once: name -> path.
 const std::map<std::string, std::string>& Inputs() {
   static const std::map<std::string, std::string> inputs = [] {
@@ -101,6 +115,22 @@ const std::map<std::string, std::string>& Inputs() {
       for (int i = 0; i < kFrames; ++i)
         bag.Write(topic, kStart + i * kPeriod, RawMessage(frames[i], i));
     }
+    // rosbag2's own compression of the same sqlite3 bag: each payload, or the whole file.
+    fs::create_directories(Folder() / "message_zstd");
+    {
+      test::SqliteBagWriter bag((Folder() / "message_zstd" / "raw.db3").string());
+      const int topic = bag.AddTopic("/cam/image_raw", "sensor_msgs/msg/Image");
+      for (int i = 0; i < kFrames; ++i)
+        bag.Write(topic, kStart + i * kPeriod, Zstd(RawMessage(frames[i], i)));
+    }
+    test::WriteBagMetadata(Folder() / "message_zstd", "sqlite3", {"raw.db3"}, "zstd", "MESSAGE");
+    fs::create_directories(Folder() / "file_zstd");
+    {
+      const std::vector<std::uint8_t> z = Zstd(Slurp(Folder() / "raw.db3"));
+      std::ofstream(Folder() / "file_zstd" / "raw.db3.zstd", std::ios::binary)
+          .write(reinterpret_cast<const char*>(z.data()), static_cast<std::streamsize>(z.size()));
+    }
+    test::WriteBagMetadata(Folder() / "file_zstd", "sqlite3", {"raw.db3.zstd"}, "zstd", "FILE");
     for (const std::string compression : {"zstd", "lz4", "png"}) {
       const bool png = compression == "png";
       test::McapWriter bag((Folder() / (compression + ".mcap")).string(),
@@ -115,6 +145,10 @@ const std::map<std::string, std::string>& Inputs() {
     }
     return std::map<std::string, std::string>{{"png_folder", (Folder() / "png").string()},
                                               {"sqlite3_raw", (Folder() / "raw.db3").string()},
+                                              {"sqlite3_message_zstd_raw",
+                                               (Folder() / "message_zstd").string()},
+                                              {"sqlite3_file_zstd_raw",
+                                               (Folder() / "file_zstd").string()},
                                               {"mcap_zstd_raw", (Folder() / "zstd.mcap").string()},
                                               {"mcap_lz4_raw", (Folder() / "lz4.mcap").string()},
                                               {"mcap_png", (Folder() / "png.mcap").string()}};
@@ -144,6 +178,10 @@ void ReadAll(benchmark::State& state, const std::string& name) {
 
 BENCHMARK_CAPTURE(ReadAll, png_folder, "png_folder")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReadAll, sqlite3_raw, "sqlite3_raw")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReadAll, sqlite3_message_zstd_raw, "sqlite3_message_zstd_raw")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReadAll, sqlite3_file_zstd_raw, "sqlite3_file_zstd_raw")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReadAll, mcap_zstd_raw, "mcap_zstd_raw")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReadAll, mcap_lz4_raw, "mcap_lz4_raw")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(ReadAll, mcap_png, "mcap_png")->Unit(benchmark::kMillisecond);
