@@ -143,15 +143,14 @@ const std::map<std::string, std::string>& Inputs() {
       }
       bag.Close();
     }
-    return std::map<std::string, std::string>{{"png_folder", (Folder() / "png").string()},
-                                              {"sqlite3_raw", (Folder() / "raw.db3").string()},
-                                              {"sqlite3_message_zstd_raw",
-                                               (Folder() / "message_zstd").string()},
-                                              {"sqlite3_file_zstd_raw",
-                                               (Folder() / "file_zstd").string()},
-                                              {"mcap_zstd_raw", (Folder() / "zstd.mcap").string()},
-                                              {"mcap_lz4_raw", (Folder() / "lz4.mcap").string()},
-                                              {"mcap_png", (Folder() / "png.mcap").string()}};
+    return std::map<std::string, std::string>{
+        {"png_folder", (Folder() / "png").string()},
+        {"sqlite3_raw", (Folder() / "raw.db3").string()},
+        {"sqlite3_message_zstd_raw", (Folder() / "message_zstd").string()},
+        {"sqlite3_file_zstd_raw", (Folder() / "file_zstd").string()},
+        {"mcap_zstd_raw", (Folder() / "zstd.mcap").string()},
+        {"mcap_lz4_raw", (Folder() / "lz4.mcap").string()},
+        {"mcap_png", (Folder() / "png.mcap").string()}};
   }();
   return inputs;
 }
