@@ -63,6 +63,19 @@ void BM_RenderOneView(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderOneView)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+// The same view rendered only around its two targets' tags, as a tracking camera's search asks
+// (Renderer::RenderRegions): `range(0)` px regions square, one per target.
+void BM_RenderTwoRegions(benchmark::State& state) {
+  const RenderScene scene = Hallway();
+  const Eigen::Isometry3d X_WC = ViewCamera();
+  Renderer& renderer = SharedRenderer();
+  const int side = static_cast<int>(state.range(0));
+  const std::vector<cv::Rect> regions = {cv::Rect(200, 150, side, side),
+                                         cv::Rect(380, 170, side, side)};
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderRegions(scene, X_WC, regions));
+}
+BENCHMARK(BM_RenderTwoRegions)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
+
 void BM_RenderEightViews(benchmark::State& state) {
   const RenderScene scene = Hallway();
   const std::vector<Eigen::Isometry3d> cameras = StepCameras();

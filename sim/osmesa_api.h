@@ -48,6 +48,7 @@ namespace vantage::sim::internal {
   X(LoadMatrixd, void, (const GLdouble*))                                           \
   X(MatrixMode, void, (GLenum))                                                     \
   X(PixelStorei, void, (GLenum, GLint))                                             \
+  X(Scissor, void, (GLint, GLint, GLsizei, GLsizei))                                \
   X(ShadeModel, void, (GLenum))                                                     \
   X(TexImage2D, void,                                                               \
     (GLenum, GLint, GLint, GLsizei, GLsizei, GLint, GLenum, GLenum, const GLvoid*)) \

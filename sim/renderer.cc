@@ -253,6 +253,26 @@ struct Renderer::Impl {
     gl->TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
     return tag_textures.emplace(key, entry).first->second;
   }
+
+  // The scene's meshes: nearest first (bodies, tags, then obstacles, walls, floor), so early
+  // depth tests discard most of the large surfaces behind the targets before they are shaded.
+  void DrawMesh(const SceneMesh& mesh) {
+    Draw(*gl, mesh.bodies);
+    if (!mesh.tags.empty()) {
+      gl->UseProgram(tag_program);
+      for (const internal::TagQuad& quad : mesh.tags) {
+        const TagTexture& tag = FetchTag(quad.family, quad.id);
+        gl->BindTexture(GL_TEXTURE_2D, tag.texture);
+        gl->Uniform1f(tag_cells_uniform, static_cast<float>(tag.geometry.total_width));
+        gl->InterleavedArrays(GL_T2F_C4UB_V3F, 0, quad.vertices.data());
+        gl->DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quad.vertices.size()));
+      }
+      gl->UseProgram(0);
+    }
+    gl->UseProgram(surface_program);
+    Draw(*gl, mesh.surfaces);
+    gl->UseProgram(0);
+  }
 };
 
 Renderer::Renderer(const CameraIntrinsics& intrinsics) : impl_(std::make_unique<Impl>()) {
@@ -305,10 +325,24 @@ const CameraIntrinsics& Renderer::intrinsics() const {
 
 cv::Mat Renderer::Render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, bool rgb) {
   VANTAGE_DEMAND(impl_ != nullptr);
+  const CameraIntrinsics& k = impl_->intrinsics;
+  return RenderRegions(scene, X_WC, {cv::Rect(0, 0, k.width, k.height)}, rgb);
+}
+
+cv::Mat Renderer::RenderRegions(const RenderScene& scene, const Eigen::Isometry3d& X_WC,
+                                const std::vector<cv::Rect>& regions, bool rgb) {
+  VANTAGE_DEMAND(impl_ != nullptr);
   VANTAGE_THROW_UNLESS(X_WC.matrix().allFinite(), "Render: camera pose X_WC is not finite");
   Impl& impl = *impl_;
   const OsMesaApi& gl = *impl.gl;
   const CameraIntrinsics& k = impl.intrinsics;
+  const cv::Rect image_rect(0, 0, k.width, k.height);
+  std::vector<cv::Rect> clipped;
+  for (const cv::Rect& r : regions) {
+    const cv::Rect c = r & image_rect;
+    if (!c.empty()) clipped.push_back(c);
+  }
+  const bool whole = clipped.size() == 1 && clipped.front() == image_rect;
 
   const bool with_tags = [&] {
     for (const RenderTarget& t : scene.targets)
@@ -324,38 +358,36 @@ cv::Mat Renderer::Render(const RenderScene& scene, const Eigen::Isometry3d& X_WC
       scene,
       [&impl](const std::string& family, int id) { return impl.FetchTag(family, id).geometry; });
 
-  gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   const Eigen::Matrix4d projection = Projection(k, kNear, FarPlane(scene, X_WC.translation()));
   gl.MatrixMode(GL_PROJECTION);
   gl.LoadMatrixd(projection.data());
   const Eigen::Matrix4d X_CW = X_WC.inverse().matrix();
   gl.MatrixMode(GL_MODELVIEW);
   gl.LoadMatrixd(X_CW.data());
-
-  // Nearest first (bodies, tags, then obstacles, walls, floor), so early depth tests discard
-  // most of the large surfaces behind the targets before they are shaded.
-  Draw(gl, mesh.bodies);
-  if (!mesh.tags.empty()) {
-    gl.UseProgram(impl.tag_program);
-    for (const internal::TagQuad& quad : mesh.tags) {
-      const Impl::TagTexture& tag = impl.FetchTag(quad.family, quad.id);
-      gl.BindTexture(GL_TEXTURE_2D, tag.texture);
-      gl.Uniform1f(impl.tag_cells_uniform, static_cast<float>(tag.geometry.total_width));
-      gl.InterleavedArrays(GL_T2F_C4UB_V3F, 0, quad.vertices.data());
-      gl.DrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(quad.vertices.size()));
-    }
-    gl.UseProgram(0);
+  if (!whole) gl.Enable(GL_SCISSOR_TEST);
+  for (const cv::Rect& r : clipped) {
+    // Image row v is GL window row v (Projection), so the rectangle needs no flip.
+    if (!whole) gl.Scissor(r.x, r.y, r.width, r.height);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    impl.DrawMesh(mesh);
   }
-  gl.UseProgram(impl.surface_program);
-  Draw(gl, mesh.surfaces);
-  gl.UseProgram(0);
+  if (!whole) gl.Disable(GL_SCISSOR_TEST);
   // OSMesa copies the rendering into the buffer only when the frame is finished.
   gl.Finish();
   VANTAGE_DEMAND(gl.GetError() == GL_NO_ERROR);
 
   const cv::Mat bgra(k.height, k.width, CV_8UC4, impl.buffer.data());
+  const int code = rgb ? cv::COLOR_BGRA2BGR : cv::COLOR_BGRA2GRAY;
   cv::Mat image;
-  cv::cvtColor(bgra, image, rgb ? cv::COLOR_BGRA2BGR : cv::COLOR_BGRA2GRAY);
+  if (whole) {
+    cv::cvtColor(bgra, image, code);
+    return image;
+  }
+  image = cv::Mat::zeros(k.height, k.width, rgb ? CV_8UC3 : CV_8UC1);
+  for (const cv::Rect& r : clipped) {
+    cv::Mat out = image(r);
+    cv::cvtColor(bgra(r), out, code);  // in place: `out` has the type and size cvtColor makes
+  }
   return image;
 }
 

@@ -41,6 +41,7 @@ struct SimulateFlags {
   int threads = 2;
   double snapshot = -1.0;
   bool no_roi = false;
+  bool full_frames = false;
   bool preposition = false;
 };
 
@@ -151,10 +152,10 @@ void Run(const SimulateFlags& f) {
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
     VANTAGE_THROW_UNLESS(f.policy == "paper" && !f.oracle && f.duration < 0.0 && f.seed < 0 &&
-                             f.snapshot < 0.0 && !f.no_roi && !f.preposition,
+                             f.snapshot < 0.0 && !f.no_roi && !f.full_frames && !f.preposition,
                          "--batch takes each run's policy, oracle, duration, seed and "
                          "preposition from the batch file; drop --policy, --oracle, --duration, "
-                         "--seed, --snapshot, --no-roi and --preposition");
+                         "--seed, --snapshot, --no-roi, --full-frames and --preposition");
     RunBatch(f);
     return;
   }
@@ -169,6 +170,7 @@ void Run(const SimulateFlags& f) {
   o.seed = f.seed;
   o.snapshot = f.snapshot;
   o.loop.no_roi = f.no_roi;
+  o.loop.full_frames = f.full_frames;
   o.loop.preposition = f.preposition;
   o.stop = [] { return InterruptSignal() != 0; };
   const SimulationResult result = report::Simulate(scenario, o);
@@ -211,6 +213,9 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--no-roi", flags->no_roi,
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");
+  cmd->add_flag("--full-frames", flags->full_frames,
+                "Render every frame whole, the reference path (default: a tracking camera's "
+                "frame is rendered only inside its search regions, the same pixels there)");
   cmd->add_flag("--preposition", flags->preposition,
                 "balanced: released robots drive to where targets are likely to come (learned "
                 "from where targets have been, doors first) instead of stopping where they are");

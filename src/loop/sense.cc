@@ -53,15 +53,20 @@ std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup, con
   return rois;
 }
 
-// Vision on one camera's frame: every family's detector, the targets as measurements for the
-// tracker, and whether a target of the camera's group was missed.
+// The job of robot i in the current decision, or nullptr when it is released.
+const Assignment* JobOf(const LoopSetup& setup, const LoopState& state, size_t i) {
+  return state.decided ? AssignmentOf(state.decision, setup.scenario.robots[i].id) : nullptr;
+}
+
+// Vision on one camera's frame, searched in `regions` (whole when nullopt): every family's
+// detector, the targets as measurements for the tracker, and whether a target of the camera's
+// group was missed.
 void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopState& state, size_t i,
-                   const Eigen::Isometry3d& X_WC, const cv::Mat& image, CameraFrame& frame,
+                   const Eigen::Isometry3d& X_WC, const cv::Mat& image,
+                   const std::optional<vision::SearchRegions>& regions, CameraFrame& frame,
                    SenseOutput& out) {
   const int robot_id = setup.scenario.robots[i].id;
-  const Assignment* job = state.decided ? AssignmentOf(state.decision, robot_id) : nullptr;
-  const std::optional<vision::SearchRegions> regions =
-      job ? TrackingRegions(setup, state, i, X_WC) : std::nullopt;
+  const Assignment* job = JobOf(setup, state, i);
   out.since_full[i] = regions ? state.since_full[i] + 1 : 0;
   for (const std::string& family : setup.families) {
     // A released camera only has to notice targets: a decimated search is enough.
@@ -103,6 +108,17 @@ void OracleView(const LoopSetup& setup, const sim::GroundTruth& truth,
 }
 
 }  // namespace
+
+std::vector<cv::Rect> RenderedRegions(const Scenario& scenario,
+                                      const std::vector<cv::Rect>& regions) {
+  const double sigma = scenario.degradations.defocus_sigma_px;
+  const int pad = sigma > 0.0 ? static_cast<int>(std::ceil(4.0 * sigma)) + 2 : 0;
+  std::vector<cv::Rect> grown;
+  for (const cv::Rect& r : regions) {
+    grown.emplace_back(r.x - pad, r.y - pad, r.width + 2 * pad, r.height + 2 * pad);
+  }
+  return grown;
+}
 
 bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG) {
   const Vector2 p_WC = X_WC.translation().head<2>();
@@ -156,6 +172,10 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
       if (!input.keep_images) continue;
     }
     const auto r0 = Clock::now();
+    // A tracking camera searches its regions; computed from the estimated camera pose, as
+    // vision knows it.
+    const std::optional<vision::SearchRegions> regions =
+        JobOf(setup, state, i) ? TrackingRegions(setup, state, i, input.X_WC[i]) : std::nullopt;
     const double exposure = setup.scenario.degradations.exposure_time;
     cv::Mat rendered;
     if (exposure > 0.0) {
@@ -163,14 +183,21 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
           sim::RenderExposure(perception.renderer(), setup.scenario, state.world, i, exposure);
     } else {
       if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
-      rendered = perception.renderer().Render(*scene, X_WC_true);
+      // Only what vision reads, unless the whole image is wanted (a recorder's video or
+      // snapshot, or the full-frames reference): the regions' pixels are the same either way.
+      if (regions && !oracle && !input.keep_images && !setup.config.full_frames) {
+        rendered = perception.renderer().RenderRegions(*scene, X_WC_true,
+                                                       RenderedRegions(setup.scenario, *regions));
+      } else {
+        rendered = perception.renderer().Render(*scene, X_WC_true);
+      }
     }
     const cv::Mat image = DegradeFrame(setup.scenario, rendered, i, state.step);
     ++out.frames_rendered;
     const auto r1 = Clock::now();
     out.render_s += Seconds(r1 - r0);
     if (!oracle) {
-      ObserveCamera(setup, perception, state, i, input.X_WC[i], image, frame, out);
+      ObserveCamera(setup, perception, state, i, input.X_WC[i], image, regions, frame, out);
       ++out.frames_processed;
       out.vision_s += Seconds(Clock::now() - r1);
     }

@@ -143,5 +143,52 @@ INSTANTIATE_TEST_SUITE_P(
                   "obstacles_four_targets_paper_oracle"}),
     [](const ::testing::TestParamInfo<GoldenRun>& info) { return std::string(info.param.folder); });
 
+// Rendering a tracking camera's frame only inside its search regions is an optimisation, not a
+// change: the regions' pixels are the whole frame's (defocus included: the regions are grown by
+// the blur's reach), and vision reads nothing else, so the run is the full-frames reference's,
+// byte for byte in any build. Scenarios with defocus, noise and low contrast, and two targets.
+class RegionRenderingTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(RegionRenderingTest, GivesTheFullFramesRun) {
+  const Scenario scenario =
+      LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") + GetParam() + ".yaml");
+  std::string outputs[2][2];
+  for (int full = 0; full < 2; ++full) {
+    SimulationOptions options;
+    options.out = (fs::temp_directory_path() /
+                   ("vantage_regions_" + std::to_string(full) + "_" + std::to_string(::getpid())))
+                      .string();
+    options.loop.full_frames = full == 1;
+    options.duration = 3.0;
+    options.video = false;
+    options.plots = false;
+    options.progress = false;
+    const SimulationResult r = Simulate(scenario, options);
+    if (full == 0) {
+      EXPECT_GT(r.frames_rendered, 0);
+    }
+    outputs[full][0] = ReadAll(fs::path(options.out) / "timeline.csv");
+    outputs[full][1] = ReadAll(fs::path(options.out) / "events.csv");
+    fs::remove_all(options.out);
+  }
+  for (int f = 0; f < 2; ++f) {
+    ASSERT_FALSE(outputs[1][f].empty());
+    EXPECT_EQ(outputs[0][f], outputs[1][f])
+        << (f == 0 ? "timeline.csv" : "events.csv") << " differs, first at "
+        << FirstDifference(outputs[1][f], outputs[0][f]);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, RegionRenderingTest,
+                         ::testing::Values("obstacles_four_targets", "suite/degraded_low_light",
+                                           "paper_fig4"),
+                         [](const ::testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (c == '/') c = '_';
+                           }
+                           return name;
+                         });
+
 }  // namespace
 }  // namespace vantage::report

@@ -13,8 +13,12 @@
 #include <gtest/gtest.h>
 
 #include "vantage/core/error.h"
+#include "vantage/core/frames.h"
 #include "vantage/io/scenario_io.h"
 #include "vantage/loop/loop.h"
+#include "vantage/model/body_frames.h"
+#include "vantage/sim/render_scene.h"
+#include "vantage/sim/renderer.h"
 
 namespace vantage::loop {
 namespace {
@@ -251,6 +255,41 @@ TEST(StagesTest, SensePlacesMeasurementsWithTheGivenCameraPose) {
     EXPECT_NEAR(b.x - a.x, 0.5, 1e-9);
     EXPECT_NEAR(b.y - a.y, 0.0, 1e-9);
   }
+}
+
+// A tracking camera's frame rendered only inside its regions, grown as RenderedRegions says,
+// holds in the regions exactly the pixels of the whole frame after defocus, gain and noise; the
+// regions ungrown do not (the blur reads across their borders).
+TEST(StagesTest, RenderedRegionsHoldTheDegradedWholeFramesPixels) {
+  Scenario scenario =
+      LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/suite/degraded_low_light.yaml");
+  Degradations d = scenario.degradations;
+  ASSERT_GT(d.defocus_sigma_px, 0.0);
+  ASSERT_GT(d.noise_sigma, 0.0);
+  d.exposure_time = 0.0;
+  sim::RenderScene scene;
+  scene.region = MakeBoxRegion(-6.0, -6.0, 6.0, 6.0);
+  TargetBody body;
+  body.tags.push_back(TagSpec{3, Face::kFront, 0.2, 1.1});
+  scene.targets.push_back(sim::RenderTarget{1, TargetPose(Pose2{0.0, 0.0, M_PI}), body});
+  const Eigen::Isometry3d X_WC = CameraPose(Pose2{-2.0, 0.2, -0.1}, 0.0, 1.0);
+  sim::Renderer renderer{CameraIntrinsics{}};
+  const std::vector<cv::Rect> regions = {cv::Rect(250, 160, 140, 150), cv::Rect(0, 0, 60, 40)};
+  const cv::Mat whole = sim::Degrade(renderer.Render(scene, X_WC), d, Eigen::Vector2d::Zero(), 77);
+  const cv::Mat grown =
+      sim::Degrade(renderer.RenderRegions(scene, X_WC, RenderedRegions(scenario, regions)), d,
+                   Eigen::Vector2d::Zero(), 77);
+  const cv::Mat bare =
+      sim::Degrade(renderer.RenderRegions(scene, X_WC, regions), d, Eigen::Vector2d::Zero(), 77);
+  double bare_difference = 0.0;
+  for (const cv::Rect& r : regions) {
+    EXPECT_EQ(cv::norm(whole(r), grown(r), cv::NORM_INF), 0.0) << r;
+    bare_difference = std::max(bare_difference, cv::norm(whole(r), bare(r), cv::NORM_INF));
+  }
+  EXPECT_GT(bare_difference, 10.0);  // grey levels
+  // Without defocus the regions are rendered as they are.
+  scenario.degradations.defocus_sigma_px = 0.0;
+  EXPECT_EQ(RenderedRegions(scenario, regions), regions);
 }
 
 TEST(StagesTest, AnOracleSeesWhatIsInViewWithoutRendering) {

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -392,6 +393,47 @@ TEST(RendererTest, SameSceneGivesTheSameBytesAcrossCallsAndInstances) {
   // Moving a renderer keeps its context and cache.
   Renderer moved = std::move(second);
   EXPECT_EQ(cv::norm(a, moved.Render(scene, X_WC), cv::NORM_INF), 0.0);
+}
+
+// Rendering only some regions (a tracking camera's search) gives exactly the full render's
+// pixels inside them and 0 elsewhere, for grey and colour, regions that overlap, cross the
+// image's border or lie outside it, at seeded random places.
+TEST(RendererTest, RegionsHoldTheFullRendersPixelsExactly) {
+  RenderScene scene = RoomScene();
+  scene.region.obstacles.push_back(
+      MakeObstacle(Polygon{{{1.0, 1.0}, {2.0, 1.0}, {2.0, 1.6}, {1.0, 1.6}}}, 1.0, "obstacle 1"));
+  scene.targets.push_back(Target(1, Pose2{0.0, 0.0, M_PI}));
+  scene.targets.push_back(Target(2, Pose2{1.5, -1.0, 2.5}));
+  const Eigen::Isometry3d X_WC = CameraPose(Pose2{-2.5, 0.3, -0.1}, 0.05, 0.5);
+  Renderer renderer(Intrinsics());
+  std::mt19937 rng(11);
+  const int w = Intrinsics().width, h = Intrinsics().height;
+  std::uniform_int_distribution<int> x(-80, w), y(-80, h), size(1, 260);
+  for (int trial = 0; trial < 12; ++trial) {
+    const bool rgb = trial % 2 == 1;
+    std::vector<cv::Rect> regions;
+    const int n = 1 + trial % 4;
+    for (int i = 0; i < n; ++i) regions.emplace_back(x(rng), y(rng), size(rng), size(rng));
+    regions.front().x = std::clamp(regions.front().x, 0, w - 20);  // one at least partly inside
+    regions.front().y = std::clamp(regions.front().y, 0, h - 20);
+    if (trial == 3) regions.push_back(regions.front());       // the same region twice
+    if (trial == 5) regions.emplace_back(w + 10, 5, 40, 40);  // off the image
+    const cv::Mat full = renderer.Render(scene, X_WC, rgb);
+    const cv::Mat part = renderer.RenderRegions(scene, X_WC, regions, rgb);
+    ASSERT_EQ(part.type(), full.type());
+    ASSERT_EQ(part.size(), full.size());
+    cv::Mat inside(h, w, CV_8UC1, cv::Scalar(0));
+    for (const cv::Rect& r : regions) inside(r & cv::Rect(0, 0, w, h)).setTo(255);
+    cv::Mat expected = cv::Mat::zeros(full.size(), full.type());
+    full.copyTo(expected, inside);
+    EXPECT_EQ(cv::norm(part, expected, cv::NORM_INF), 0.0) << "trial " << trial;
+    EXPECT_GT(cv::countNonZero(inside), 0) << "trial " << trial;
+  }
+  // The whole image as one region is the full render.
+  EXPECT_EQ(cv::norm(renderer.RenderRegions(scene, X_WC, {cv::Rect(0, 0, w, h)}),
+                     renderer.Render(scene, X_WC), cv::NORM_INF),
+            0.0);
+  EXPECT_EQ(cv::countNonZero(renderer.RenderRegions(scene, X_WC, {})), 0);
 }
 
 TEST(RendererTest, ObstacleBetweenCameraAndTagHidesIt) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -43,6 +44,15 @@ class Renderer {
   /// @throws InputError for a non-finite X_WC, an unknown tag family or id, a body or tag size
   /// that is not positive, or a polygon that cannot be triangulated.
   cv::Mat Render(const RenderScene& scene, const Eigen::Isometry3d& X_WC, bool rgb = false);
+
+  /// The same view rendered only inside `regions` (pixel rectangles; each clipped to the image,
+  /// empty ones ignored), for a reader that looks at those pixels only, as a tracking camera's
+  /// search does: the pixels inside any region are exactly Render's (the scene is drawn once per
+  /// region with the GL scissor test, which only discards fragments outside it), every other
+  /// pixel is 0. The cost of shading, clearing and converting scales with the regions' area.
+  /// @throws InputError as Render.
+  cv::Mat RenderRegions(const RenderScene& scene, const Eigen::Isometry3d& X_WC,
+                        const std::vector<cv::Rect>& regions, bool rgb = false);
 
   /// The intrinsics it renders with.
   const CameraIntrinsics& intrinsics() const;

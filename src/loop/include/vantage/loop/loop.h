@@ -48,6 +48,10 @@ struct LoopConfig {
   /// Detect in whole frames only (no search regions around the tracker's predictions): slower
   /// (7.3 against 5.8 ms of vision per step in the hallway), finds new tags in every frame.
   bool no_roi = false;
+  /// Render every frame whole, as the reference path: by default a tracking camera's frame is
+  /// rendered only inside its search regions (sim::Renderer::RenderRegions), whose pixels are
+  /// the whole frame's, so a run gives the same results either way, faster.
+  bool full_frames = false;
   /// Robots are discs of this radius (m) for contacts and the navigation layer. Larger keeps
   /// robots further apart and blocks narrow passages.
   double robot_radius = 0.3;

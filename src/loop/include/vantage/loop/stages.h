@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "vantage/loop/loop.h"
 
@@ -50,9 +51,20 @@ struct SenseOutput {
 /// Renders the due cameras (when vision needs them or images are kept) and runs vision on them:
 /// tracking cameras search regions around the predicted targets (with a full-frame pass every
 /// LoopConfig::full_frame_every frames and after a miss), released ones a decimated full frame.
+/// A tracking camera's frame is rendered only inside RenderedRegions of its search regions
+/// (unless LoopConfig::full_frames, images are kept, or motion blur needs the whole exposure).
 /// @throws InputError as the renderer or the detector.
 SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopState& state,
                   const SenseInput& input);
+
+/// The pixels to render so that, after the scenario's degradations, `regions` hold exactly the
+/// pixels of the whole frame degraded alike: each region grown by the reach of the defocus blur
+/// (4 sigma, OpenCV's Gaussian kernel on float images, plus 2 px), since the blur mixes pixels
+/// from outside a region into it. Noise and gain act per pixel (the noise field is seeded for the
+/// whole frame), so they need no margin. Not for motion blur (exposure_time > 0), which Sense
+/// renders whole.
+std::vector<cv::Rect> RenderedRegions(const Scenario& scenario,
+                                      const std::vector<cv::Rect>& regions);
 
 /// Whether a target at p_WG (m) is in the camera's horizontal field of view `fov` (rad) and line
 /// of sight, for a camera at X_WC.
