@@ -19,13 +19,14 @@ namespace {
 
 constexpr double kSimulated = 6.0;  // s per run: through the hallway's 1 -> 2 camera switch
 
-void Run(benchmark::State& state, bool oracle, bool roi) {
+void Run(benchmark::State& state, bool oracle, bool roi, bool full_frames) {
   const vantage::Scenario scenario = vantage::LoadScenario(
       std::string(VANTAGE_SOURCE_DIR) + "/data/scenarios/paper_fig6_hallway.yaml");
   vantage::report::SimulationOptions options;
   options.out = (std::filesystem::temp_directory_path() / "vantage_simulate_bench").string();
   options.loop.oracle = oracle;
   options.loop.no_roi = !roi;
+  options.loop.full_frames = full_frames;
   options.video = false;
   options.plots = false;
   options.progress = false;
@@ -45,12 +46,19 @@ void Run(benchmark::State& state, bool oracle, bool roi) {
   }
 }
 
-void BM_SimulateFromImages(benchmark::State& state) { Run(state, false, true); }
-void BM_SimulateFromImagesFullFrames(benchmark::State& state) { Run(state, false, false); }
-void BM_SimulateOracle(benchmark::State& state) { Run(state, true, true); }
+// From images: the default (tracking frames rendered only inside their search regions), the
+// reference that renders every frame whole (--full-frames), whole frames searched whole
+// (--no-roi), and the oracle (no rendering).
+void BM_SimulateFromImages(benchmark::State& state) { Run(state, false, true, false); }
+void BM_SimulateFromImagesRenderFullFrames(benchmark::State& state) {
+  Run(state, false, true, true);
+}
+void BM_SimulateFromImagesNoRoi(benchmark::State& state) { Run(state, false, false, false); }
+void BM_SimulateOracle(benchmark::State& state) { Run(state, true, true, false); }
 
 BENCHMARK(BM_SimulateFromImages)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_SimulateFromImagesFullFrames)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SimulateFromImagesRenderFullFrames)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SimulateFromImagesNoRoi)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SimulateOracle)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
