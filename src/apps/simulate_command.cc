@@ -38,12 +38,18 @@ struct SimulateFlags {
   double duration = -1.0;
   long long seed = -1;
   std::string batch;
-  int threads = 2;
+  int threads = 0;  // 0: every core
   double snapshot = -1.0;
   bool no_roi = false;
   bool full_frames = false;
   bool preposition = false;
 };
+
+// --threads: the count given, or with 0 every core (at most 64).
+int CoresOr(int threads) {
+  if (threads > 0) return threads;
+  return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 1, 64);
+}
 
 // The bundled default: the paper's hallway (Fig. 6).
 std::string DefaultScenario() { return DataDir() + "/scenarios/paper_fig6_hallway.yaml"; }
@@ -127,7 +133,7 @@ void RunBatch(const SimulateFlags& f) {
       }
     }
   };
-  const int threads = std::max(1, std::min<int>(f.threads, static_cast<int>(runs.size())));
+  const int threads = std::max(1, std::min<int>(CoresOr(f.threads), static_cast<int>(runs.size())));
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
@@ -147,7 +153,7 @@ void RunBatch(const SimulateFlags& f) {
 }
 
 void Run(const SimulateFlags& f) {
-  VANTAGE_THROW_UNLESS(f.threads >= 1 && f.threads <= 64, "--threads is " << f.threads);
+  VANTAGE_THROW_UNLESS(f.threads >= 0 && f.threads <= 64, "--threads is " << f.threads);
   InstallInterruptHandlers();
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
@@ -171,6 +177,7 @@ void Run(const SimulateFlags& f) {
   o.snapshot = f.snapshot;
   o.loop.no_roi = f.no_roi;
   o.loop.full_frames = f.full_frames;
+  o.loop.threads = CoresOr(f.threads);
   o.loop.preposition = f.preposition;
   o.stop = [] { return InterruptSignal() != 0; };
   const SimulationResult result = report::Simulate(scenario, o);
@@ -208,8 +215,10 @@ void AddSimulateCommand(CLI::App& app) {
       ->check(DecimalNumber(true) & Within(0.0, UINT32_MAX));
   cmd->add_option("--batch", flags->batch,
                   "A batch file of runs (docs/simulate.md); writes DIR/batch_summary.csv");
-  cmd->add_option("--threads", flags->threads, "Parallel runs in a batch [default 2]")
-      ->check(DecimalNumber(true) & Within(1, 64));
+  cmd->add_option("--threads", flags->threads,
+                  "Threads: a run's cameras rendered and detected in parallel (the results do "
+                  "not depend on it), or a batch's runs in parallel [default: every core]")
+      ->check(DecimalNumber(true) & Within(0, 64));
   cmd->add_flag("--no-roi", flags->no_roi,
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");

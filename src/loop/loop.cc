@@ -38,6 +38,8 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
                        "full_frame_every is " << config.full_frame_every << ", expected >= 1");
   VANTAGE_THROW_UNLESS(std::isfinite(config.roi_margin_px) && config.roi_margin_px >= 0.0,
                        "roi_margin_px is " << config.roi_margin_px << " px, expected >= 0");
+  VANTAGE_THROW_UNLESS(config.threads >= 1 && config.threads <= 64,
+                       "threads is " << config.threads << ", expected 1 .. 64");
   VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
                        "robot_radius is " << config.robot_radius << " m, expected > 0");
   sim::Validate(config.proximity);
@@ -95,42 +97,56 @@ LoopState StartLoop(const LoopSetup& setup) {
 }
 
 struct Perception::Impl {
-  std::unique_ptr<sim::Renderer> renderer;
-  std::map<std::string, vision::TagDetector> detectors, survey_detectors;
+  struct Unit {
+    std::unique_ptr<sim::Renderer> renderer;
+    std::map<std::string, vision::TagDetector> detectors, survey_detectors;
+  };
+  std::vector<Unit> units;
+  const Unit& At(int unit) const {
+    VANTAGE_DEMAND(unit >= 0 && unit < static_cast<int>(units.size()));
+    return units[static_cast<size_t>(unit)];
+  }
 };
 
 Perception::Perception(const LoopSetup& setup, bool render) : impl_(std::make_unique<Impl>()) {
-  for (const std::string& family : setup.families) {
-    vision::DetectorConfig c;
-    c.family = family;
-    c.max_hamming = vision::FittingMaxHamming(family, c.max_hamming);
-    impl_->detectors.emplace(family, vision::TagDetector(c));
-    c.decimate = 2.0;
-    impl_->survey_detectors.emplace(family, vision::TagDetector(c));
+  impl_->units.resize(static_cast<size_t>(std::max(1, setup.config.threads)));
+  for (Impl::Unit& unit : impl_->units) {
+    for (const std::string& family : setup.families) {
+      vision::DetectorConfig c;
+      c.family = family;
+      c.max_hamming = vision::FittingMaxHamming(family, c.max_hamming);
+      unit.detectors.emplace(family, vision::TagDetector(c));
+      c.decimate = 2.0;
+      unit.survey_detectors.emplace(family, vision::TagDetector(c));
+    }
+    if (render) unit.renderer = std::make_unique<sim::Renderer>(setup.camera.intrinsics);
   }
-  if (render) impl_->renderer = std::make_unique<sim::Renderer>(setup.camera.intrinsics);
 }
 
 Perception::~Perception() = default;
 Perception::Perception(Perception&&) noexcept = default;
 Perception& Perception::operator=(Perception&&) noexcept = default;
 
-sim::Renderer& Perception::renderer() {
-  VANTAGE_THROW_UNLESS(impl_->renderer != nullptr,
+int Perception::units() const { return static_cast<int>(impl_->units.size()); }
+
+sim::Renderer& Perception::renderer(int unit) {
+  const Impl::Unit& u = impl_->At(unit);
+  VANTAGE_THROW_UNLESS(u.renderer != nullptr,
                        "this run was set up without a renderer (an oracle run keeping no images)");
-  return *impl_->renderer;
+  return *u.renderer;
 }
 
-const vision::TagDetector& Perception::detector(const std::string& family) const {
-  const auto it = impl_->detectors.find(family);
-  VANTAGE_THROW_UNLESS(it != impl_->detectors.end(), "no detector for tag family " << family);
+const vision::TagDetector& Perception::detector(const std::string& family, int unit) const {
+  const Impl::Unit& u = impl_->At(unit);
+  const auto it = u.detectors.find(family);
+  VANTAGE_THROW_UNLESS(it != u.detectors.end(), "no detector for tag family " << family);
   return it->second;
 }
 
-const vision::TagDetector& Perception::survey_detector(const std::string& family) const {
-  const auto it = impl_->survey_detectors.find(family);
-  VANTAGE_THROW_UNLESS(it != impl_->survey_detectors.end(),
-                       "no detector for tag family " << family);
+const vision::TagDetector& Perception::survey_detector(const std::string& family, int unit) const {
+  const Impl::Unit& u = impl_->At(unit);
+  const auto it = u.survey_detectors.find(family);
+  VANTAGE_THROW_UNLESS(it != u.survey_detectors.end(), "no detector for tag family " << family);
   return it->second;
 }
 

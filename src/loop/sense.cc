@@ -1,9 +1,12 @@
 // The sense stage: which cameras capture, rendering, and vision on each frame.
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <optional>
+#include <thread>
 
 #include "vantage/core/error.h"
 #include "vantage/core/frames.h"
@@ -61,17 +64,17 @@ const Assignment* JobOf(const LoopSetup& setup, const LoopState& state, size_t i
 // Vision on one camera's frame, searched in `regions` (whole when nullopt): every family's
 // detector, the targets as measurements for the tracker, and whether a target of the camera's
 // group was missed.
-void ObserveCamera(const LoopSetup& setup, Perception& perception, const LoopState& state, size_t i,
-                   const Eigen::Isometry3d& X_WC, const cv::Mat& image,
-                   const std::optional<vision::SearchRegions>& regions, CameraFrame& frame,
-                   SenseOutput& out) {
+void ObserveCamera(const LoopSetup& setup, const Perception& perception, int unit,
+                   const LoopState& state, size_t i, const Eigen::Isometry3d& X_WC,
+                   const cv::Mat& image, const std::optional<vision::SearchRegions>& regions,
+                   CameraFrame& frame, SenseOutput& out) {
   const int robot_id = setup.scenario.robots[i].id;
   const Assignment* job = JobOf(setup, state, i);
   out.since_full[i] = regions ? state.since_full[i] + 1 : 0;
   for (const std::string& family : setup.families) {
     // A released camera only has to notice targets: a decimated search is enough.
     const vision::TagDetector& detector =
-        job ? perception.detector(family) : perception.survey_detector(family);
+        job ? perception.detector(family, unit) : perception.survey_detector(family, unit);
     vision::FrameObservation seen =
         vision::ObserveFrame(detector, image, setup.bundles, 0.0, setup.camera, {}, regions);
     for (auto& tag : seen.tags) frame.observation.tags.push_back(std::move(tag));
@@ -105,6 +108,48 @@ void OracleView(const LoopSetup& setup, const sim::GroundTruth& truth,
       frame.seen.emplace_back(tt.id, X_WC.inverse() * tt.X_WG);
     }
   }
+}
+
+// Renders camera i (as `unit`) and runs vision on it, into `part` (its frame is part.frames[0];
+// its measurements, since_full[i], missed[i], counts and times).
+void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const LoopState& state,
+                 const SenseInput& input, size_t i, const sim::RenderScene* scene,
+                 SenseOutput& part) {
+  CameraFrame& frame = part.frames.front();
+  frame.captured = true;
+  const bool oracle = setup.config.oracle;
+  const Eigen::Isometry3d& X_WC_true = input.truth->robots[i].X_WC;
+  if (oracle) {
+    OracleView(setup, *input.truth, X_WC_true, frame);
+    if (!input.keep_images) return;
+  }
+  const auto r0 = Clock::now();
+  // A tracking camera searches its regions; computed from the estimated camera pose, as vision
+  // knows it.
+  const std::optional<vision::SearchRegions> regions =
+      JobOf(setup, state, i) ? TrackingRegions(setup, state, i, input.X_WC[i]) : std::nullopt;
+  const double exposure = setup.scenario.degradations.exposure_time;
+  sim::Renderer& renderer = perception.renderer(unit);
+  cv::Mat rendered;
+  if (exposure > 0.0) {
+    rendered = sim::RenderExposure(renderer, setup.scenario, state.world, i, exposure);
+  } else if (regions && !oracle && !input.keep_images && !setup.config.full_frames) {
+    // Only what vision reads, unless the whole image is wanted (a recorder's video or
+    // snapshot, or the full-frames reference): the regions' pixels are the same either way.
+    rendered = renderer.RenderRegions(*scene, X_WC_true, RenderedRegions(setup.scenario, *regions));
+  } else {
+    rendered = renderer.Render(*scene, X_WC_true);
+  }
+  const cv::Mat image = DegradeFrame(setup.scenario, rendered, i, state.step);
+  ++part.frames_rendered;
+  const auto r1 = Clock::now();
+  part.render_s += Seconds(r1 - r0);
+  if (!oracle) {
+    ObserveCamera(setup, perception, unit, state, i, input.X_WC[i], image, regions, frame, part);
+    ++part.frames_processed;
+    part.vision_s += Seconds(Clock::now() - r1);
+  }
+  if (input.keep_images) frame.image = image;
 }
 
 }  // namespace
@@ -160,48 +205,58 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
     out.proximity.push_back(
         sim::SenseProximity(setup.scenario, *input.truth, i, setup.config.proximity, seed));
   }
-  const bool oracle = setup.config.oracle;
-  std::optional<sim::RenderScene> scene;  // made on the first frame rendered this step
+  // The scene once for every camera; the cameras then in parallel, each filling its own part,
+  // merged in scenario order so that the thread count changes nothing.
+  const bool render = !setup.config.oracle || input.keep_images;
+  std::optional<sim::RenderScene> scene;
+  std::vector<size_t> cameras;
   for (size_t i = 0; i < n; ++i) {
     if (!input.due[i]) continue;
-    CameraFrame& frame = out.frames[i];
-    frame.captured = true;
-    const Eigen::Isometry3d& X_WC_true = input.truth->robots[i].X_WC;
-    if (oracle) {
-      OracleView(setup, *input.truth, X_WC_true, frame);
-      if (!input.keep_images) continue;
+    cameras.push_back(i);
+    if (render && !scene && setup.scenario.degradations.exposure_time <= 0.0) {
+      scene = sim::MakeRenderScene(setup.scenario, state.world);
     }
-    const auto r0 = Clock::now();
-    // A tracking camera searches its regions; computed from the estimated camera pose, as
-    // vision knows it.
-    const std::optional<vision::SearchRegions> regions =
-        JobOf(setup, state, i) ? TrackingRegions(setup, state, i, input.X_WC[i]) : std::nullopt;
-    const double exposure = setup.scenario.degradations.exposure_time;
-    cv::Mat rendered;
-    if (exposure > 0.0) {
-      rendered =
-          sim::RenderExposure(perception.renderer(), setup.scenario, state.world, i, exposure);
-    } else {
-      if (!scene) scene = sim::MakeRenderScene(setup.scenario, state.world);
-      // Only what vision reads, unless the whole image is wanted (a recorder's video or
-      // snapshot, or the full-frames reference): the regions' pixels are the same either way.
-      if (regions && !oracle && !input.keep_images && !setup.config.full_frames) {
-        rendered = perception.renderer().RenderRegions(*scene, X_WC_true,
-                                                       RenderedRegions(setup.scenario, *regions));
-      } else {
-        rendered = perception.renderer().Render(*scene, X_WC_true);
+  }
+  std::vector<SenseOutput> parts(n);
+  const auto sense_one = [&](size_t i, int unit) {
+    parts[i].since_full = state.since_full;
+    parts[i].missed = state.missed;
+    parts[i].frames.resize(1);
+    SenseCamera(setup, perception, unit, state, input, i, scene ? &*scene : nullptr, parts[i]);
+  };
+  const int threads = std::min<int>(perception.units(), static_cast<int>(cameras.size()));
+  if (threads <= 1) {
+    for (size_t i : cameras) sense_one(i, 0);
+  } else {
+    std::atomic<size_t> next{0};
+    std::vector<std::exception_ptr> failed(n);
+    const auto work = [&](int unit) {
+      for (size_t k = next++; k < cameras.size(); k = next++) {
+        try {
+          sense_one(cameras[k], unit);
+        } catch (...) {
+          failed[cameras[k]] = std::current_exception();
+        }
       }
+    };
+    std::vector<std::thread> pool;
+    for (int unit = 1; unit < threads; ++unit) pool.emplace_back(work, unit);
+    work(0);
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : failed) {
+      if (e) std::rethrow_exception(e);  // the first camera's, whatever the thread count
     }
-    const cv::Mat image = DegradeFrame(setup.scenario, rendered, i, state.step);
-    ++out.frames_rendered;
-    const auto r1 = Clock::now();
-    out.render_s += Seconds(r1 - r0);
-    if (!oracle) {
-      ObserveCamera(setup, perception, state, i, input.X_WC[i], image, regions, frame, out);
-      ++out.frames_processed;
-      out.vision_s += Seconds(Clock::now() - r1);
-    }
-    if (input.keep_images) frame.image = image;
+  }
+  for (size_t i : cameras) {
+    SenseOutput& part = parts[i];
+    out.frames[i] = std::move(part.frames.front());
+    for (auto& m : part.measurements) out.measurements.push_back(std::move(m));
+    out.since_full[i] = part.since_full[i];
+    out.missed[i] = part.missed[i];
+    out.frames_rendered += part.frames_rendered;
+    out.frames_processed += part.frames_processed;
+    out.render_s += part.render_s;
+    out.vision_s += part.vision_s;
   }
   return out;
 }

@@ -376,6 +376,8 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["frames_processed"] = frames_processed;
   j["wall_time_s"] = result.wall_time;
   j["realtime_factor"] = result.realtime_factor;
+  // With several threads, render and vision are the threads' summed time, up to threads x wall.
+  j["threads"] = setup.config.threads;
   j["step_cost_s"] = {{"render", cost.render},   {"vision", cost.vision},
                       {"tracker", cost.tracker}, {"scheduler", cost.scheduler},
                       {"servo", cost.servo},     {"world", cost.world},

@@ -213,7 +213,10 @@ TEST_F(SimulateCliTest, HallwayCallsInASecondCameraForObject1AtFiveSeconds) {
   }
   EXPECT_GT(s["step_cost_s"]["render"].get<double>(), 0.0);
   EXPECT_GT(s["step_cost_s"]["vision"].get<double>(), 0.0);
-  EXPECT_LE(cost, wall);
+  // Render and vision are summed over the threads that ran the cameras.
+  const int threads = s["threads"].get<int>();
+  EXPECT_GE(threads, 1);
+  EXPECT_LE(cost, wall * threads);
 
   // timeline.csv: one row per step with the documented columns.
   const Csv timeline = ReadCsv(out / "timeline.csv");

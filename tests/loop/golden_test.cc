@@ -190,5 +190,35 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, RegionRenderingTest,
                            return name;
                          });
 
+// Cameras rendered and detected on several threads give the one-thread run byte for byte (each
+// thread has its own renderer and detectors; the cameras are merged in scenario order).
+TEST(ThreadsTest, ARunIsTheSameOnAnyNumberOfThreads) {
+  const Scenario scenario =
+      LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/obstacles_four_targets.yaml"));
+  std::string outputs[2][2];
+  const int threads[2] = {1, 3};
+  for (int k = 0; k < 2; ++k) {
+    SimulationOptions options;
+    options.out = (fs::temp_directory_path() / ("vantage_threads_" + std::to_string(threads[k]) +
+                                                "_" + std::to_string(::getpid())))
+                      .string();
+    options.loop.threads = threads[k];
+    options.duration = 2.5;
+    options.video = false;
+    options.plots = false;
+    options.progress = false;
+    Simulate(scenario, options);
+    outputs[k][0] = ReadAll(fs::path(options.out) / "timeline.csv");
+    outputs[k][1] = ReadAll(fs::path(options.out) / "events.csv");
+    fs::remove_all(options.out);
+  }
+  for (int f = 0; f < 2; ++f) {
+    ASSERT_FALSE(outputs[0][f].empty());
+    EXPECT_EQ(outputs[0][f], outputs[1][f])
+        << (f == 0 ? "timeline.csv" : "events.csv") << " differs, first at "
+        << FirstDifference(outputs[0][f], outputs[1][f]);
+  }
+}
+
 }  // namespace
 }  // namespace vantage::report

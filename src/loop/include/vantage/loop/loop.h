@@ -52,6 +52,10 @@ struct LoopConfig {
   /// rendered only inside its search regions (sim::Renderer::RenderRegions), whose pixels are
   /// the whole frame's, so a run gives the same results either way, faster.
   bool full_frames = false;
+  /// Threads that render and detect the cameras due in a step, each with its own renderer and
+  /// detectors (>= 1). The results are the same for every count (cameras are merged in
+  /// scenario order); more is faster with several cameras due, up to the cores.
+  int threads = 1;
   /// Robots are discs of this radius (m) for contacts and the navigation layer. Larger keeps
   /// robots further apart and blocks narrow passages.
   double robot_radius = 0.3;
@@ -206,20 +210,23 @@ struct StepRequest {
 /// the tag detectors. Owned by the caller, one per run (not thread-safe).
 class Perception {
  public:
-  /// Detectors for every family of the setup; a renderer when `render` (an oracle run that keeps
-  /// no images needs none).
+  /// Detectors for every family of the setup and a renderer when `render` (an oracle run that
+  /// keeps no images needs none), once per LoopConfig::threads: unit k is thread k's.
   /// @throws InputError when OSMesa cannot be loaded.
   Perception(const LoopSetup& setup, bool render);
   ~Perception();
   Perception(Perception&&) noexcept;
   Perception& operator=(Perception&&) noexcept;
 
-  /// The renderer; throws InputError when this Perception was made without one.
-  sim::Renderer& renderer();
-  /// The full-resolution detector of `family` (tracking cameras).
-  const vision::TagDetector& detector(const std::string& family) const;
-  /// The decimated detector of `family` (released cameras only have to notice targets).
-  const vision::TagDetector& survey_detector(const std::string& family) const;
+  /// How many units (threads' renderers and detectors) it holds.
+  int units() const;
+  /// Unit `unit`'s renderer; throws InputError when this Perception was made without one.
+  sim::Renderer& renderer(int unit = 0);
+  /// Unit `unit`'s full-resolution detector of `family` (tracking cameras).
+  const vision::TagDetector& detector(const std::string& family, int unit = 0) const;
+  /// Unit `unit`'s decimated detector of `family` (released cameras only have to notice
+  /// targets).
+  const vision::TagDetector& survey_detector(const std::string& family, int unit = 0) const;
 
  private:
   struct Impl;

@@ -45,7 +45,9 @@ struct SenseOutput {
   std::vector<std::vector<sim::ProximityDetection>> proximity;
   long frames_rendered = 0;               ///< images rendered
   long frames_processed = 0;              ///< images through vision
-  double render_s = 0.0, vision_s = 0.0;  ///< wall time (s)
+  /// Time spent (s), summed over the cameras: with LoopConfig::threads > 1 the threads' time,
+  /// which can exceed the step's wall time.
+  double render_s = 0.0, vision_s = 0.0;
 };
 
 /// Renders the due cameras (when vision needs them or images are kept) and runs vision on them:
