@@ -43,8 +43,8 @@ struct SenseOutput {
   std::vector<bool> missed;                             ///< next LoopState::missed
   /// Per robot, what its proximity sensor reports (LoopConfig::proximity).
   std::vector<std::vector<sim::ProximityDetection>> proximity;
-  long frames_rendered = 0;               ///< images rendered
-  long frames_processed = 0;              ///< images through vision
+  long frames_rendered = 0;   ///< images rendered
+  long frames_processed = 0;  ///< images through vision
   /// Time spent (s), summed over the cameras: with LoopConfig::threads > 1 the threads' time,
   /// which can exceed the step's wall time.
   double render_s = 0.0, vision_s = 0.0;
