@@ -1,7 +1,8 @@
 // The closed loop's speed: simulated seconds per wall second of `vantage simulate` on
 // the bundled hallway (8 robots, 640x480 at 30 Hz per active camera, released cameras at 5 Hz),
 // from images and with the oracle, and the per-step cost split (render, vision, tracker,
-// scheduler, servo, world, outputs) from the run's summary.json. Single thread.
+// scheduler, servo, world, outputs) from the run's summary.json. One thread, and the default
+// run on two (--threads 2).
 //
 //   build/bench/simulate_bench --benchmark_repetitions=3
 
@@ -19,7 +20,7 @@ namespace {
 
 constexpr double kSimulated = 6.0;  // s per run: through the hallway's 1 -> 2 camera switch
 
-void Run(benchmark::State& state, bool oracle, bool roi, bool full_frames) {
+void Run(benchmark::State& state, bool oracle, bool roi, bool full_frames, int threads = 1) {
   const vantage::Scenario scenario = vantage::LoadScenario(
       std::string(VANTAGE_SOURCE_DIR) + "/data/scenarios/paper_fig6_hallway.yaml");
   vantage::report::SimulationOptions options;
@@ -27,6 +28,7 @@ void Run(benchmark::State& state, bool oracle, bool roi, bool full_frames) {
   options.loop.oracle = oracle;
   options.loop.no_roi = !roi;
   options.loop.full_frames = full_frames;
+  options.loop.threads = threads;
   options.video = false;
   options.plots = false;
   options.progress = false;
@@ -54,11 +56,15 @@ void BM_SimulateFromImagesRenderFullFrames(benchmark::State& state) {
   Run(state, false, true, true);
 }
 void BM_SimulateFromImagesNoRoi(benchmark::State& state) { Run(state, false, false, false); }
+void BM_SimulateFromImagesTwoThreads(benchmark::State& state) {
+  Run(state, false, true, false, 2);
+}
 void BM_SimulateOracle(benchmark::State& state) { Run(state, true, true, false); }
 
 BENCHMARK(BM_SimulateFromImages)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SimulateFromImagesRenderFullFrames)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SimulateFromImagesNoRoi)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_SimulateFromImagesTwoThreads)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_SimulateOracle)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
