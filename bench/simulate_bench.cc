@@ -56,9 +56,7 @@ void BM_SimulateFromImagesRenderFullFrames(benchmark::State& state) {
   Run(state, false, true, true);
 }
 void BM_SimulateFromImagesNoRoi(benchmark::State& state) { Run(state, false, false, false); }
-void BM_SimulateFromImagesTwoThreads(benchmark::State& state) {
-  Run(state, false, true, false, 2);
-}
+void BM_SimulateFromImagesTwoThreads(benchmark::State& state) { Run(state, false, true, false, 2); }
 void BM_SimulateOracle(benchmark::State& state) { Run(state, true, true, false); }
 
 BENCHMARK(BM_SimulateFromImages)->Unit(benchmark::kSecond)->Iterations(1);
