@@ -16,13 +16,18 @@
 namespace vantage::detail {
 namespace {
 
-// A decoder's output, grown as it fills up to one byte more than the chunk's uncompressed_size
-// (that byte tells a stream that holds more). Memory follows what the data really decompresses
-// to, not what the chunk's header claims: a few kB cannot make the reader allocate 512 MiB.
+// A decoder's output, grown as it fills up to one byte more than its limit (that byte tells a
+// stream that holds more): the chunk's uncompressed_size, exactly, or for a message at most
+// `max_bytes`. Memory follows what the data really decompresses to, not what a header claims:
+// a few kB cannot make the reader allocate 512 MiB.
 class Output {
  public:
-  Output(std::size_t expected, std::size_t compressed) : expected_(expected), cap_(expected + 1) {
-    bytes_.resize(std::min(cap_, compressed * 8 + 4096));
+  // Exactly `expected` bytes, from `compressed` bytes.
+  Output(std::size_t expected, std::size_t compressed)
+      : Output(expected, compressed * 8 + 4096, true) {}
+  // At most `max_bytes` bytes, `first` of them allocated at once.
+  static Output AtMost(std::size_t max_bytes, std::size_t first) {
+    return Output(max_bytes, first, false);
   }
   // Makes room for the decoder; false when the output is full at its cap.
   bool MakeRoom() {
@@ -36,20 +41,30 @@ class Output {
   void Advance(std::size_t n) { written_ += n; }
   std::size_t written() const { return written_; }
 
-  // The output, checked to be exactly `expected` bytes.
+  // The output, checked against the limit (and to be exactly it for a chunk).
   std::vector<std::uint8_t> Take(const char* codec, const std::string& where) {
-    VANTAGE_THROW_UNLESS(written_ <= expected_,
-                         where << ": " << codec << " data decompresses to more than "
-                               << "uncompressed_size " << expected_ << " bytes");
-    VANTAGE_THROW_UNLESS(written_ == expected_, where << ": " << codec << " data decompresses to "
-                                                      << written_ << " bytes, uncompressed_size "
-                                                      << "is " << expected_);
+    if (!exact_) {
+      VANTAGE_THROW_UNLESS(written_ <= limit_, where << ": " << codec << " message decompresses to "
+                                                     << "more than " << limit_ << " bytes");
+    } else {
+      VANTAGE_THROW_UNLESS(written_ <= limit_, where << ": " << codec
+                                                     << " data decompresses to more than "
+                                                     << "uncompressed_size " << limit_ << " bytes");
+      VANTAGE_THROW_UNLESS(written_ == limit_, where << ": " << codec << " data decompresses to "
+                                                     << written_ << " bytes, uncompressed_size "
+                                                     << "is " << limit_);
+    }
     bytes_.resize(written_);
     return std::move(bytes_);
   }
 
  private:
-  std::size_t expected_, cap_;
+  Output(std::size_t limit, std::size_t first, bool exact)
+      : limit_(limit), cap_(limit + 1), exact_(exact) {
+    bytes_.resize(std::min(cap_, std::max<std::size_t>(first, 1)));
+  }
+  std::size_t limit_, cap_;
+  bool exact_;
   std::vector<std::uint8_t> bytes_;
   std::size_t written_ = 0;
 };
@@ -58,11 +73,11 @@ struct FreeZstd {
   void operator()(ZSTD_DCtx* context) const { ZSTD_freeDCtx(context); }
 };
 
-std::vector<std::uint8_t> DecompressZstd(const std::uint8_t* data, std::size_t size,
-                                         std::size_t uncompressed_size, const std::string& where) {
+// Decodes a zstd stream (frames one after the other) into `out`.
+std::vector<std::uint8_t> DecompressZstdInto(Output out, const std::uint8_t* data, std::size_t size,
+                                             const std::string& where) {
   std::unique_ptr<ZSTD_DCtx, FreeZstd> context(ZSTD_createDCtx());
   VANTAGE_DEMAND(context != nullptr);
-  Output out(uncompressed_size, size);
   ZSTD_inBuffer in{data, size, 0};
   std::size_t hint = 1;  // 0 exactly when a frame has ended and been flushed whole
   while (in.pos < in.size || hint != 0) {
@@ -73,10 +88,15 @@ std::vector<std::uint8_t> DecompressZstd(const std::uint8_t* data, std::size_t s
     VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), where << ": zstd: " << ZSTD_getErrorName(hint));
     out.Advance(o.pos);
     // No progress with room to write and nothing left to read: the frame is cut off.
-    VANTAGE_THROW_UNLESS(o.pos > 0 || in.pos > consumed,
+    VANTAGE_THROW_UNLESS(hint == 0 || o.pos > 0 || in.pos > consumed,
                          where << ": zstd data ends inside a frame (truncated)");
   }
   return out.Take("zstd", where);
+}
+
+std::vector<std::uint8_t> DecompressZstd(const std::uint8_t* data, std::size_t size,
+                                         std::size_t uncompressed_size, const std::string& where) {
+  return DecompressZstdInto(Output(uncompressed_size, size), data, size, where);
 }
 
 struct FreeLz4 {
@@ -123,38 +143,14 @@ std::vector<std::uint8_t> DecompressZstdMessage(const std::uint8_t* data, std::s
                                                 std::size_t max_bytes, const std::string& where) {
   VANTAGE_THROW_UNLESS(size >= 4 && std::memcmp(data, kZstdMagic, 4) == 0,
                        where << ": not zstd data (the bag's compression_mode is MESSAGE)");
-  std::unique_ptr<ZSTD_DCtx, FreeZstd> context(ZSTD_createDCtx());
-  VANTAGE_DEMAND(context != nullptr);
   // The frame's content size, when the writer stored it (rosbag2's ZSTD_compress does), sizes
-  // the output once; it is a claim, so the output still only grows as data decompresses.
+  // the output once; it is a claim, so the output still grows only as the data decompresses.
   const unsigned long long claimed = ZSTD_getFrameContentSize(data, size);
   const bool known = claimed != ZSTD_CONTENTSIZE_UNKNOWN && claimed != ZSTD_CONTENTSIZE_ERROR;
-  const unsigned long long first =
-      known ? std::min(claimed + 1, size * 256ULL + 4096) : size * 8ULL + 4096;
-  std::vector<std::uint8_t> out(
-      static_cast<std::size_t>(std::min<unsigned long long>(first, max_bytes + 1ULL)));
-  std::size_t written = 0;
-  ZSTD_inBuffer in{data, size, 0};
-  std::size_t hint = 1;
-  while (in.pos < in.size || hint != 0) {
-    if (written == out.size()) {
-      VANTAGE_THROW_UNLESS(
-          out.size() <= max_bytes,
-          where << ": zstd message decompresses to more than " << max_bytes << " bytes");
-      out.resize(std::min<std::size_t>(max_bytes + 1, 2 * out.size()));
-    }
-    ZSTD_outBuffer o{out.data() + written, out.size() - written, 0};
-    const std::size_t consumed = in.pos;
-    hint = ZSTD_decompressStream(context.get(), &o, &in);
-    VANTAGE_THROW_UNLESS(!ZSTD_isError(hint), where << ": zstd: " << ZSTD_getErrorName(hint));
-    written += o.pos;
-    VANTAGE_THROW_UNLESS(hint == 0 || o.pos > 0 || in.pos > consumed,
-                         where << ": zstd data ends inside a frame (truncated)");
-  }
-  VANTAGE_THROW_UNLESS(written <= max_bytes, where << ": zstd message decompresses to more than "
-                                                   << max_bytes << " bytes");
-  out.resize(written);
-  return out;
+  const std::size_t first =
+      known ? static_cast<std::size_t>(std::min<unsigned long long>(claimed + 1, size * 256ULL))
+            : size * 8 + 4096;
+  return DecompressZstdInto(Output::AtMost(max_bytes, first), data, size, where);
 }
 
 namespace {
