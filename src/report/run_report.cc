@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -88,6 +94,80 @@ std::string RunTitle(const loop::LoopSetup& setup) {
   return PolicyName(setup.config.policy) + std::string(setup.config.oracle ? ", oracle" : "");
 }
 
+// Draws and encodes the video's frames on a thread of its own, in order, so that the loop does not
+// wait for them: at most kQueued frames wait (each holds its camera images), and a failure is
+// rethrown by the next Push, or by Finish.
+class VideoWorker {
+ public:
+  struct Job {
+    TopDownScene scene;
+    std::vector<std::pair<std::string, cv::Mat>> images;
+  };
+
+  explicit VideoWorker(VideoSink sink) : sink_(std::move(sink)), thread_([this] { Run(); }) {}
+  ~VideoWorker() { Stop(); }  // the sink, unfinished, discards its temporary
+  VideoWorker(const VideoWorker&) = delete;
+  VideoWorker& operator=(const VideoWorker&) = delete;
+
+  void Push(Job job) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [this] { return queue_.size() < kQueued || failure_; });
+    if (failure_) std::rethrow_exception(failure_);
+    queue_.push_back(std::move(job));
+    work_.notify_one();
+  }
+
+  // Writes the frames still queued and closes the video.
+  void Finish() {
+    Stop();
+    if (failure_) std::rethrow_exception(failure_);
+    sink_.Finish();
+  }
+
+ private:
+  static constexpr std::size_t kQueued = 8;
+
+  void Run() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        work_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      space_.notify_one();
+      try {
+        sink_.Write(ComposeVideoFrame(DrawTopDown(job.scene, 720, 480), job.images, 480));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        failure_ = std::current_exception();
+        queue_.clear();
+        space_.notify_all();
+        return;
+      }
+    }
+  }
+
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    work_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+  VideoSink sink_;
+  std::mutex mutex_;
+  std::condition_variable work_, space_;
+  std::deque<Job> queue_;
+  bool stop_ = false;
+  std::exception_ptr failure_;
+  std::thread thread_;  // last: starts once the rest is made
+};
+
 }  // namespace
 
 struct RunRecorder::Impl {
@@ -96,7 +176,7 @@ struct RunRecorder::Impl {
   OutputFolder folder;  // first: published after the files below are closed
   CsvWriter timeline;
   CsvWriter events;
-  std::optional<VideoSink> video;
+  std::unique_ptr<VideoWorker> video;
   int video_every = 1;
   int snapshot_step = -1;
   Clock::time_point start = Clock::now();
@@ -154,7 +234,10 @@ RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& 
       "video frame rate is " << options.video_fps << " Hz, expected in (0, " << rate << "]");
   impl_ = std::make_unique<Impl>(setup, options);
   Impl& m = *impl_;
-  if (options.video) m.video.emplace(m.folder.Path("simulation.mp4"), options.video_fps);
+  if (options.video) {
+    m.video = std::make_unique<VideoWorker>(
+        VideoSink(m.folder.Path("simulation.mp4"), options.video_fps));
+  }
   m.video_every = std::max(1, static_cast<int>(std::lround(rate / options.video_fps)));
   if (options.snapshot >= 0.0)
     m.snapshot_step = static_cast<int>(std::lround(options.snapshot * rate));
@@ -252,9 +335,11 @@ void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, b
     scene.targets.push_back(drawn);
   }
   scene.paths = Paths(/*with_optimum=*/false);
-  const cv::Mat composed = ComposeVideoFrame(DrawTopDown(scene, 720, 480), images, 480);
-  if (video_step) video->Write(composed);
-  if (snapshot) WriteImageAtomically(folder.Path("snapshot.png"), composed);
+  if (snapshot) {
+    WriteImageAtomically(folder.Path("snapshot.png"),
+                         ComposeVideoFrame(DrawTopDown(scene, 720, 480), images, 480));
+  }
+  if (video_step) video->Push({std::move(scene), std::move(images)});
 }
 
 void RunRecorder::Record(const loop::StepRecord& record) {
