@@ -1,5 +1,6 @@
 #include "vantage/loop/loop.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -109,7 +110,10 @@ struct Perception::Impl {
 };
 
 Perception::Perception(const LoopSetup& setup, bool render) : impl_(std::make_unique<Impl>()) {
-  impl_->units.resize(static_cast<size_t>(std::max(1, setup.config.threads)));
+  // No more units than cameras: a thread beyond them would have nothing to do.
+  const int cameras = static_cast<int>(setup.scenario.robots.size());
+  impl_->units.resize(
+      static_cast<size_t>(std::clamp(setup.config.threads, 1, std::max(1, cameras))));
   for (Impl::Unit& unit : impl_->units) {
     for (const std::string& family : setup.families) {
       vision::DetectorConfig c;

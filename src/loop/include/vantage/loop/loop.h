@@ -211,7 +211,8 @@ struct StepRequest {
 class Perception {
  public:
   /// Detectors for every family of the setup and a renderer when `render` (an oracle run that
-  /// keeps no images needs none), once per LoopConfig::threads: unit k is thread k's.
+  /// keeps no images needs none), once per LoopConfig::threads (at most one per robot): unit k
+  /// is thread k's.
   /// @throws InputError when OSMesa cannot be loaded.
   Perception(const LoopSetup& setup, bool render);
   ~Perception();
