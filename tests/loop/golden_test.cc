@@ -143,6 +143,39 @@ INSTANTIATE_TEST_SUITE_P(
                   "obstacles_four_targets_paper_oracle"}),
     [](const ::testing::TestParamInfo<GoldenRun>& info) { return std::string(info.param.folder); });
 
+// The timeline.csv and events.csv of `scenario` run for `duration` s from images with `loop`.
+struct RunOutput {
+  std::string timeline, events;
+  long frames_rendered = 0;
+};
+
+RunOutput RunWith(const Scenario& scenario, const loop::LoopConfig& loop, double duration,
+                  const std::string& tag) {
+  SimulationOptions options;
+  options.out =
+      (fs::temp_directory_path() / ("vantage_" + tag + "_" + std::to_string(::getpid()))).string();
+  options.loop = loop;
+  options.duration = duration;
+  options.video = false;
+  options.plots = false;
+  options.progress = false;
+  RunOutput files;
+  files.frames_rendered = Simulate(scenario, options).frames_rendered;
+  files.timeline = ReadAll(fs::path(options.out) / "timeline.csv");
+  files.events = ReadAll(fs::path(options.out) / "events.csv");
+  fs::remove_all(options.out);
+  return files;
+}
+
+void ExpectSameRun(const RunOutput& reference, const RunOutput& run) {
+  ASSERT_FALSE(reference.timeline.empty());
+  ASSERT_FALSE(reference.events.empty());
+  EXPECT_EQ(run.timeline, reference.timeline)
+      << "timeline.csv differs, first at " << FirstDifference(reference.timeline, run.timeline);
+  EXPECT_EQ(run.events, reference.events)
+      << "events.csv differs, first at " << FirstDifference(reference.events, run.events);
+}
+
 // Rendering a tracking camera's frame only inside its search regions is an optimisation, not a
 // change: the regions' pixels are the whole frame's (defocus included: the regions are grown by
 // the blur's reach), and vision reads nothing else, so the run is the full-frames reference's,
@@ -152,31 +185,11 @@ class RegionRenderingTest : public ::testing::TestWithParam<const char*> {};
 TEST_P(RegionRenderingTest, GivesTheFullFramesRun) {
   const Scenario scenario =
       LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") + GetParam() + ".yaml");
-  std::string outputs[2][2];
-  for (int full = 0; full < 2; ++full) {
-    SimulationOptions options;
-    options.out = (fs::temp_directory_path() /
-                   ("vantage_regions_" + std::to_string(full) + "_" + std::to_string(::getpid())))
-                      .string();
-    options.loop.full_frames = full == 1;
-    options.duration = 3.0;
-    options.video = false;
-    options.plots = false;
-    options.progress = false;
-    const SimulationResult r = Simulate(scenario, options);
-    if (full == 0) {
-      EXPECT_GT(r.frames_rendered, 0);
-    }
-    outputs[full][0] = ReadAll(fs::path(options.out) / "timeline.csv");
-    outputs[full][1] = ReadAll(fs::path(options.out) / "events.csv");
-    fs::remove_all(options.out);
-  }
-  for (int f = 0; f < 2; ++f) {
-    ASSERT_FALSE(outputs[1][f].empty());
-    EXPECT_EQ(outputs[0][f], outputs[1][f])
-        << (f == 0 ? "timeline.csv" : "events.csv") << " differs, first at "
-        << FirstDifference(outputs[1][f], outputs[0][f]);
-  }
+  loop::LoopConfig full;
+  full.full_frames = true;
+  const RunOutput regions = RunWith(scenario, loop::LoopConfig{}, 3.0, "regions");
+  EXPECT_GT(regions.frames_rendered, 0);
+  ExpectSameRun(RunWith(scenario, full, 3.0, "full_frames"), regions);
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, RegionRenderingTest,
@@ -195,29 +208,10 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, RegionRenderingTest,
 TEST(ThreadsTest, ARunIsTheSameOnAnyNumberOfThreads) {
   const Scenario scenario =
       LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/obstacles_four_targets.yaml"));
-  std::string outputs[2][2];
-  const int threads[2] = {1, 3};
-  for (int k = 0; k < 2; ++k) {
-    SimulationOptions options;
-    options.out = (fs::temp_directory_path() / ("vantage_threads_" + std::to_string(threads[k]) +
-                                                "_" + std::to_string(::getpid())))
-                      .string();
-    options.loop.threads = threads[k];
-    options.duration = 2.5;
-    options.video = false;
-    options.plots = false;
-    options.progress = false;
-    Simulate(scenario, options);
-    outputs[k][0] = ReadAll(fs::path(options.out) / "timeline.csv");
-    outputs[k][1] = ReadAll(fs::path(options.out) / "events.csv");
-    fs::remove_all(options.out);
-  }
-  for (int f = 0; f < 2; ++f) {
-    ASSERT_FALSE(outputs[0][f].empty());
-    EXPECT_EQ(outputs[0][f], outputs[1][f])
-        << (f == 0 ? "timeline.csv" : "events.csv") << " differs, first at "
-        << FirstDifference(outputs[0][f], outputs[1][f]);
-  }
+  loop::LoopConfig three;
+  three.threads = 3;
+  ExpectSameRun(RunWith(scenario, loop::LoopConfig{}, 2.5, "one_thread"),
+                RunWith(scenario, three, 2.5, "three_threads"));
 }
 
 }  // namespace
