@@ -112,6 +112,16 @@ RenderTarget Target(int id, const Pose2& pose, TargetBody body = BoxBody()) {
   return RenderTarget{id, TargetPose(pose), std::move(body)};
 }
 
+// The room with an obstacle and two targets, seen whole from (-2.5, 0.3).
+RenderScene RoomWithTwoTargets() {
+  RenderScene scene = RoomScene();
+  scene.region.obstacles.push_back(
+      MakeObstacle(Polygon{{{1.0, 1.0}, {2.0, 1.0}, {2.0, 1.6}, {1.0, 1.6}}}, 1.0, "obstacle 1"));
+  scene.targets.push_back(Target(1, Pose2{0.0, 0.0, M_PI}));
+  scene.targets.push_back(Target(2, Pose2{1.5, -1.0, 2.5}));
+  return scene;
+}
+
 // A camera `distance` m from the target's front tag, on a horizontal ray `yaw` rad from the
 // tag's outward normal, at `height` m, aimed at the tag centre and then turned by `offset_yaw`
 // (rad, left) and `offset_pitch` (rad, up) so the tag is not always at the image centre. No roll.
@@ -374,11 +384,7 @@ TEST(RendererTest, ImageHasTheIntrinsicsSizeAndIsUpright) {
 }
 
 TEST(RendererTest, SameSceneGivesTheSameBytesAcrossCallsAndInstances) {
-  RenderScene scene = RoomScene();
-  scene.region.obstacles.push_back(
-      MakeObstacle(Polygon{{{1.0, 1.0}, {2.0, 1.0}, {2.0, 1.6}, {1.0, 1.6}}}, 1.0, "obstacle 1"));
-  scene.targets.push_back(Target(1, Pose2{0.0, 0.0, M_PI}));
-  scene.targets.push_back(Target(2, Pose2{1.5, -1.0, 2.5}));
+  const RenderScene scene = RoomWithTwoTargets();
   const Eigen::Isometry3d X_WC = CameraPose(Pose2{-2.5, 0.3, -0.1}, 0.05, 0.5);
   Renderer first(Intrinsics());
   const cv::Mat a = first.Render(scene, X_WC);
@@ -399,11 +405,7 @@ TEST(RendererTest, SameSceneGivesTheSameBytesAcrossCallsAndInstances) {
 // pixels inside them and 0 elsewhere, for grey and colour, regions that overlap, cross the
 // image's border or lie outside it, at seeded random places.
 TEST(RendererTest, RegionsHoldTheFullRendersPixelsExactly) {
-  RenderScene scene = RoomScene();
-  scene.region.obstacles.push_back(
-      MakeObstacle(Polygon{{{1.0, 1.0}, {2.0, 1.0}, {2.0, 1.6}, {1.0, 1.6}}}, 1.0, "obstacle 1"));
-  scene.targets.push_back(Target(1, Pose2{0.0, 0.0, M_PI}));
-  scene.targets.push_back(Target(2, Pose2{1.5, -1.0, 2.5}));
+  const RenderScene scene = RoomWithTwoTargets();
   const Eigen::Isometry3d X_WC = CameraPose(Pose2{-2.5, 0.3, -0.1}, 0.05, 0.5);
   Renderer renderer(Intrinsics());
   std::mt19937 rng(11);
