@@ -955,6 +955,15 @@ void Run(FootageFlags f) {
                                  << " frames could be used (" << tally.problems.front() << ")");
 }
 
+// An option given once per occurrence, as often as wanted (one value each: values may hold
+// commas, as --camera-mount's do).
+void AddRepeatable(CLI::App* cmd, const char* name, std::vector<std::string>& values,
+                   const std::string& help) {
+  cmd->add_option(name, values, help)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 }  // namespace
 
 void AddFootageCommand(CLI::App& app) {
@@ -970,62 +979,44 @@ void AddFootageCommand(CLI::App& app) {
                   "(/dev/video0) or a GStreamer pipeline ending in appsink; several inputs "
                   "(one camera each, with --camera-poses) are fused into one tracker")
       ->required();
-  cmd->add_option("--image-topic", flags->image_topics,
-                  "A bag's sensor_msgs/msg/Image or CompressedImage topic; one for all inputs or "
-                  "one per input [default: its only one]")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-info-topic", flags->camera_info_topics,
-                  "A bag's CameraInfo topic, the calibration when --camera is absent; one for all "
-                  "inputs or one per input [default: camera_info beside the image topic]")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddRepeatable(cmd, "--image-topic", flags->image_topics,
+                "A bag's sensor_msgs/msg/Image or CompressedImage topic; one for all inputs or "
+                "one per input [default: its only one]");
+  AddRepeatable(cmd, "--camera-info-topic", flags->camera_info_topics,
+                "A bag's CameraInfo topic, the calibration when --camera is absent; one for all "
+                "inputs or one per input [default: camera_info beside the image topic]");
   cmd->add_flag("--list", flags->list, "List a bag's topics, types and message counts, and stop");
-  cmd->add_option("--camera-poses", flags->camera_poses,
-                  "CSV of the camera's pose over time (time_s,x,y,z,qw,qx,qy,qz: X_WC, the camera "
-                  "in the world), for a moving camera; world_x, world_y in targets.csv are then "
-                  "in that world; one per input")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-pose-topic", flags->camera_pose_topics,
-                  "A bag's topic of poses (nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, "
-                  "PoseWithCovarianceStamped, TransformStamped, tf2_msgs/msg/TFMessage), joined "
-                  "with its /tf_static to the camera's optical frame: the camera's poses as "
-                  "--camera-poses gives them (docs/rosbag.md); one per input")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-frame", flags->camera_frames,
-                  "With --camera-pose-topic: the camera's optical frame; one for all inputs or "
-                  "one per input [default: the images' frame_id]")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--world-frame", flags->world_frames,
-                  "With --camera-pose-topic: the world frame; one for all inputs or one per "
-                  "input [default: the poses' frame_id, or for tf the root of the camera's tree]")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-mount", flags->camera_mounts,
-                  "With --camera-pose-topic: x,y,z,qx,qy,qz,qw, the camera's optical frame on the "
-                  "body whose pose the topic gives (m, unit quaternion; in place of /tf_static); "
-                  "one for all inputs or one per input")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddRepeatable(cmd, "--camera-poses", flags->camera_poses,
+                "CSV of the camera's pose over time (time_s,x,y,z,qw,qx,qy,qz: X_WC, the camera "
+                "in the world), for a moving camera; world_x, world_y in targets.csv are then "
+                "in that world; one per input");
+  AddRepeatable(cmd, "--camera-pose-topic", flags->camera_pose_topics,
+                "A bag's topic of poses (nav_msgs/msg/Odometry, geometry_msgs/msg/PoseStamped, "
+                "PoseWithCovarianceStamped, TransformStamped, tf2_msgs/msg/TFMessage), joined "
+                "with its /tf_static to the camera's optical frame: the camera's poses as "
+                "--camera-poses gives them (docs/rosbag.md); one per input");
+  AddRepeatable(cmd, "--camera-frame", flags->camera_frames,
+                "With --camera-pose-topic: the camera's optical frame; one for all inputs or "
+                "one per input [default: the images' frame_id]");
+  AddRepeatable(cmd, "--world-frame", flags->world_frames,
+                "With --camera-pose-topic: the world frame; one for all inputs or one per "
+                "input [default: the poses' frame_id, or for tf the root of the camera's tree]");
+  AddRepeatable(cmd, "--camera-mount", flags->camera_mounts,
+                "With --camera-pose-topic: x,y,z,qx,qy,qz,qw, the camera's optical frame on the "
+                "body whose pose the topic gives (m, unit quaternion; in place of /tf_static); "
+                "one for all inputs or one per input");
   cmd->add_flag("--show", flags->show,
                 "Show the annotated frames in a window as they are processed");
   cmd->add_flag("--json", flags->json, "With --list: one JSON object {storage, topics}");
-  cmd->add_option("--camera", flags->cameras,
-                  "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "
-                  "distortion_coefficients; plumb_bob, rational_polynomial or equidistant) or a "
-                  "Kalibr camchain (cam0, cam1, ...); a bag's CameraInfo when absent; one for "
-                  "all inputs or one per input")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  cmd->add_option("--camera-name", flags->camera_names,
-                  "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
-                  "cam1); in a ROS YAML it must match camera_name; one for all inputs or one per "
-                  "input (one camchain, --camera-name cam0 --camera-name cam1)")
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  AddRepeatable(cmd, "--camera", flags->cameras,
+                "Calibration: ViSP XML (.xml), OpenCV/ROS YAML (camera_matrix, "
+                "distortion_coefficients; plumb_bob, rational_polynomial or equidistant) or a "
+                "Kalibr camchain (cam0, cam1, ...); a bag's CameraInfo when absent; one for "
+                "all inputs or one per input");
+  AddRepeatable(cmd, "--camera-name", flags->camera_names,
+                "The camera to load from a calibration with several (a ViSP <name>, a Kalibr "
+                "cam1); in a ROS YAML it must match camera_name; one for all inputs or one per "
+                "input (one camchain, --camera-name cam0 --camera-name cam1)");
   cmd->add_flag("--rectified", flags->rectified,
                 "The images are rectified (ROS image_rect): use the calibration's projection "
                 "matrix P and no distortion");
