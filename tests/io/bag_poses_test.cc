@@ -18,6 +18,7 @@
 
 #include "support/input_error.h"
 #include "support/rosbag_writer.h"
+#include "support/temp_folder.h"
 #include "vantage/core/error.h"
 #include "vantage/io/ros_messages.h"
 
@@ -140,14 +141,7 @@ TEST(FramePoses, UnknownTypesAndShortPayloadsAreNamed) {
 
 // ---- Trajectories from bags
 
-fs::path TempFolder() {
-  const fs::path folder = fs::path(::testing::TempDir()) /
-                          ("vantage_bag_poses_test_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
+fs::path TempFolder() { return test::FreshTestFolder("vantage_bag_poses_test"); }
 
 struct Message {
   std::string topic;

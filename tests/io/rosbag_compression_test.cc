@@ -17,6 +17,7 @@
 
 #include "support/input_error.h"
 #include "support/rosbag_writer.h"
+#include "support/temp_folder.h"
 #include "vantage/io/rosbag.h"
 
 namespace vantage {
@@ -27,14 +28,7 @@ using test::InputErrorOf;
 
 const fs::path kRealBags = fs::path(VANTAGE_TEST_DATA_DIR) / "rosbag2";
 
-fs::path TempFolder() {
-  const fs::path folder = fs::path(::testing::TempDir()) /
-                          ("vantage_rosbag_compression_test_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
+fs::path TempFolder() { return test::FreshTestFolder("vantage_rosbag_compression_test"); }
 
 std::vector<std::uint8_t> ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);

@@ -27,6 +27,7 @@
 
 #include "support/input_error.h"
 #include "support/rosbag_writer.h"
+#include "support/temp_folder.h"
 
 #include "vantage/core/error.h"
 #include "vantage/io/ros_messages.h"
@@ -41,16 +42,7 @@ using ::testing::HasSubstr;
 
 const fs::path kRealBags = fs::path(VANTAGE_TEST_DATA_DIR) / "rosbag2";
 
-// A fresh folder for this test (the name holds the process and the test: ctest -j runs tests in
-// parallel).
-fs::path TempFolder() {
-  const fs::path folder = fs::path(::testing::TempDir()) /
-                          ("vantage_rosbag_test_" + std::to_string(::getpid()) + "_" +
-                           ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
+fs::path TempFolder() { return test::FreshTestFolder("vantage_rosbag_test"); }
 
 void WriteBytes(const fs::path& path, const std::vector<std::uint8_t>& bytes) {
   std::ofstream(path, std::ios::binary)
