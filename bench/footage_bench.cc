@@ -134,7 +134,7 @@ const std::map<std::string, std::string>& Inputs() {
     for (const std::string compression : {"zstd", "lz4", "png"}) {
       const bool png = compression == "png";
       test::McapWriter bag((Folder() / (compression + ".mcap")).string(),
-                           png ? "zstd" : compression, 8);
+                           png ? "zstd" : compression, 8, test::McapSummary::kComplete);
       const std::uint16_t channel = bag.AddChannel(
           "/cam/image_raw", png ? "sensor_msgs/msg/CompressedImage" : "sensor_msgs/msg/Image");
       for (int i = 0; i < kFrames; ++i) {
@@ -175,15 +175,23 @@ void ReadAll(benchmark::State& state, const std::string& name) {
       kFrames / 1e3, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-BENCHMARK_CAPTURE(ReadAll, png_folder, "png_folder")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReadAll, sqlite3_raw, "sqlite3_raw")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ReadAll, png_folder, "png_folder")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(ReadAll, sqlite3_raw, "sqlite3_raw")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(ReadAll, sqlite3_message_zstd_raw, "sqlite3_message_zstd_raw")
-    ->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(ReadAll, sqlite3_file_zstd_raw, "sqlite3_file_zstd_raw")
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReadAll, mcap_zstd_raw, "mcap_zstd_raw")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReadAll, mcap_lz4_raw, "mcap_lz4_raw")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(ReadAll, mcap_png, "mcap_png")->Unit(benchmark::kMillisecond);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(ReadAll, mcap_zstd_raw, "mcap_zstd_raw")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(ReadAll, mcap_lz4_raw, "mcap_lz4_raw")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(ReadAll, mcap_png, "mcap_png")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace vantage

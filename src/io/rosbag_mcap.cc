@@ -1,14 +1,19 @@
 // MCAP files (mcap.dev/spec): `<magic><Header><records...><Footer><magic>`, each record an
 // opcode (u8), a length (u64) and its body, every integer little-endian. Messages sit at the top
 // level or inside Chunk records; Schema and Channel records, which say what a message's channel
-// is, come before the messages that use them. The file is scanned once when opened, front to back
-// (the summary section is not needed), decompressing each chunk in turn to learn its channels,
-// counts and time range; messages are then read by loading, in log time order, one unit (a chunk,
-// or a run of top-level records) at a time, and only units whose time ranges overlap together.
+// is, come before the messages that use them. When opened, the file's top-level records are
+// walked front to back. If the summary section (after DataEnd) holds every schema and channel and
+// a Statistics record with each channel's message count, as rosbag2 writes it, chunks are not
+// opened then: their time ranges are in their headers. Otherwise (no summary, an incomplete one,
+// a summary CRC mismatch) each chunk is decompressed in turn to learn its channels, counts and time
+// range. Messages are then read by loading, in log time order, one unit (a chunk, or a run of
+// top-level records) at a time, and only units whose time ranges overlap together; a chunk's CRC
+// is checked when it is decompressed.
 
 #include <algorithm>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -31,6 +36,7 @@ enum Opcode : std::uint8_t {
   kChannel = 0x04,
   kMessage = 0x05,
   kChunk = 0x06,
+  kStatistics = 0x0b,
   kDataEnd = 0x0f,
 };
 
@@ -137,6 +143,14 @@ void ForEachRecord(const std::uint8_t* data, std::uint64_t size, Place place, F&
   }
 }
 
+// A time field (ns), which BagMessage holds signed.
+std::int64_t Time(Cursor& c, const Place& place, const char* field) {
+  const auto t = c.Int<std::uint64_t>(field);
+  VANTAGE_THROW_UNLESS(t <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()),
+                       Describe(place) << ": " << field << " " << t << " ns is beyond 2^63");
+  return static_cast<std::int64_t>(t);
+}
+
 // A Message record's fields; `data` points into the record.
 struct MessageRecord {
   std::uint16_t channel = 0;
@@ -150,11 +164,7 @@ MessageRecord ParseMessage(const std::uint8_t* body, std::uint64_t length, const
   MessageRecord m;
   m.channel = c.Int<std::uint16_t>("channel_id");
   c.Skip(4, "sequence");
-  const auto log_time = c.Int<std::uint64_t>("log_time");
-  VANTAGE_THROW_UNLESS(
-      log_time <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()),
-      Describe(place) << ": log_time " << log_time << " ns is beyond 2^63");
-  m.log_time = static_cast<std::int64_t>(log_time);
+  m.log_time = Time(c, place, "log_time");
   c.Skip(8, "publish_time");
   m.data = c.Here();
   m.size = c.Remaining();
@@ -166,6 +176,8 @@ MessageRecord ParseMessage(const std::uint8_t* body, std::uint64_t length, const
 
 // A Chunk record's header; its records follow at `records` (`records_size` bytes).
 struct ChunkHeader {
+  std::int64_t start = 0;  // message_start_time and message_end_time (ns)
+  std::int64_t end = 0;
   std::uint64_t uncompressed_size = 0;
   std::uint32_t uncompressed_crc = 0;
   std::string compression;
@@ -173,18 +185,23 @@ struct ChunkHeader {
   std::uint64_t records_size = 0;
 };
 
-ChunkHeader ParseChunkHeader(const std::uint8_t* body, std::uint64_t length, const Place& place) {
-  Cursor c(body, length, place);
+// Parses the header from the first `available` bytes of a chunk record's `length`-byte body;
+// `records` is set only when the whole body is there.
+ChunkHeader ParseChunkHeader(const std::uint8_t* body, std::uint64_t available,
+                             std::uint64_t length, const Place& place) {
+  Cursor c(body, available, place);
   ChunkHeader h;
-  c.Skip(16, "message_start_time and message_end_time");
+  h.start = Time(c, place, "message_start_time");
+  h.end = Time(c, place, "message_end_time");
   h.uncompressed_size = c.Int<std::uint64_t>("uncompressed_size");
   h.uncompressed_crc = c.Int<std::uint32_t>("uncompressed_crc");
   h.compression = c.String("compression");
   h.records_size = c.Int<std::uint64_t>("records length");
-  VANTAGE_THROW_UNLESS(h.records_size <= c.Remaining(),
-                       Describe(place) << ": records length " << h.records_size << ", only "
-                                       << c.Remaining() << " bytes follow");
-  h.records = c.Here();
+  const std::uint64_t left = length - (available - c.Remaining());
+  VANTAGE_THROW_UNLESS(h.records_size <= left, Describe(place)
+                                                   << ": records length " << h.records_size
+                                                   << ", only " << left << " bytes follow");
+  if (available == length) h.records = c.Here();
   VANTAGE_THROW_UNLESS(h.uncompressed_size <= kMaxBagChunkBytes,
                        Describe(place)
                            << ": uncompressed_size " << h.uncompressed_size << " bytes, more than "
@@ -198,7 +215,7 @@ ChunkHeader ParseChunkHeader(const std::uint8_t* body, std::uint64_t length, con
 // A chunk's records, decompressed and checked against their CRC (when the writer stored one).
 std::vector<std::uint8_t> ChunkRecords(const std::uint8_t* body, std::uint64_t length,
                                        const Place& place) {
-  const ChunkHeader h = ParseChunkHeader(body, length, place);
+  const ChunkHeader h = ParseChunkHeader(body, length, length, place);
   std::vector<std::uint8_t> records =
       h.compression.empty() ? std::vector<std::uint8_t>(h.records, h.records + h.records_size)
                             : Decompress(h.compression, h.records, h.records_size,
@@ -255,6 +272,9 @@ class McapBag final : public BagFileReader {
 
  private:
   std::vector<std::uint8_t> ReadAt(std::uint64_t offset, std::uint64_t size, const Place& place);
+  bool ReadSummary();
+  bool ReadSummaryRecords(const std::vector<std::uint8_t>& bytes, std::uint64_t size,
+                          std::uint64_t offset);
   void Scan();
   std::uint64_t ScanRecord(std::uint64_t pos, std::uint8_t op, std::uint64_t length,
                            const Place& place);
@@ -262,6 +282,7 @@ class McapBag final : public BagFileReader {
   void Define(std::uint8_t op, const std::uint8_t* body, std::uint64_t length, const Place& place);
   void Count(Unit& unit, const MessageRecord& m, const Place& place);
   void CloseRun();
+  std::vector<std::uint8_t> UnitBytes(std::size_t unit);
   void Load(std::size_t unit);
   void CollectMessages(LoadedUnit& loaded, const Place& first);
   void MakeTopics();
@@ -282,6 +303,14 @@ class McapBag final : public BagFileReader {
   std::vector<LoadedUnit> loaded_;
   std::uint64_t held_ = 0;  // bytes of loaded_
   std::string damage_;      // why the scan stopped before the footer; empty when it did not
+  // The summary holds every schema, channel and count: chunks are opened only when read.
+  bool from_summary_ = false;
+  std::optional<std::int64_t> summary_start_, summary_end_;  // its Statistics' time range
+  // The next unit's bytes, read and decompressed on a thread of their own beside the caller's
+  // work on this unit's messages (decoding images, detecting). One at a time, so the file has
+  // one reader; last, so that it is waited for before the file closes.
+  std::future<std::vector<std::uint8_t>> ahead_;
+  std::size_t ahead_unit_ = 0;
 };
 
 McapBag::McapBag(const std::string& path) : path_(path) {
@@ -290,6 +319,16 @@ McapBag::McapBag(const std::string& path) : path_(path) {
   file_.seekg(0, std::ios::end);
   size_ = static_cast<std::uint64_t>(file_.tellg());
   try {
+    from_summary_ = ReadSummary();
+  } catch (const InputError&) {
+    from_summary_ = false;  // an unreadable summary: the scan finds what is wrong, if anything
+  }
+  if (!from_summary_) {
+    schemas_.clear();
+    channels_.clear();
+    counts_.clear();
+  }
+  try {
     Scan();
   } catch (const InputError& e) {
     // A recorder that died, a copy cut short or a corrupt chunk: the messages before the damage
@@ -297,6 +336,10 @@ McapBag::McapBag(const std::string& path) : path_(path) {
     CloseRun();
     if (units_.empty()) throw;
     damage_ = e.what();
+  }
+  if (from_summary_ && damage_.empty()) {
+    start_ = summary_start_;
+    end_ = summary_end_;
   }
   MakeTopics();
   order_.resize(units_.size());
@@ -317,6 +360,65 @@ std::vector<std::uint8_t> McapBag::ReadAt(std::uint64_t offset, std::uint64_t si
                        Describe(place)
                            << ": cannot read " << size << " bytes there (was the file changed?)");
   return bytes;
+}
+
+// Reads the summary section the footer points to. Returns whether it lists every schema and
+// channel (its Statistics' counts) and each channel's message count summing to the file's, which
+// is what opening without the chunks needs; the schemas, channels and counts are then set.
+bool McapBag::ReadSummary() {
+  constexpr std::uint64_t kFooterBytes = kRecordHeaderBytes + 20;
+  if (size_ < 8 + kFooterBytes + 8) return false;
+  const std::uint64_t footer = size_ - 8 - kFooterBytes;
+  Place place{&path_, false, 0, footer, kFooter};
+  const std::vector<std::uint8_t> tail = ReadAt(footer, kFooterBytes, place);
+  Cursor c(tail.data(), kFooterBytes, place);
+  if (c.Int<std::uint8_t>("opcode") != kFooter || c.Int<std::uint64_t>("length") != 20) {
+    return false;
+  }
+  const auto start = c.Int<std::uint64_t>("summary_start");
+  const auto offsets = c.Int<std::uint64_t>("summary_offset_start");
+  const auto crc = c.Int<std::uint32_t>("summary_crc");
+  const std::uint64_t end = offsets != 0 ? offsets : footer;
+  if (start < 8 || start >= end || end > footer || footer - start > kMaxBagChunkBytes) {
+    return false;
+  }
+  // The CRC covers the summary through the footer's summary_offset_start field.
+  std::vector<std::uint8_t> bytes = ReadAt(start, footer - start, place);
+  bytes.insert(bytes.end(), tail.begin(), tail.begin() + kRecordHeaderBytes + 16);
+  if (crc != 0 && Crc32(bytes.data(), bytes.size()) != crc) return false;
+  return ReadSummaryRecords(bytes, end - start, start);
+}
+
+bool McapBag::ReadSummaryRecords(const std::vector<std::uint8_t>& bytes, std::uint64_t size,
+                                 std::uint64_t offset) {
+  std::optional<std::uint64_t> messages;
+  std::uint64_t schemas = 0, channels = 0, counted = 0;
+  ForEachRecord(bytes.data(), size, Place{&path_, false, 0, offset, 0},
+                [&](std::uint8_t op, const std::uint8_t* b, std::uint64_t n, const Place& at) {
+                  if (op == kSchema || op == kChannel) Define(op, b, n, at);
+                  if (op != kStatistics) return;
+                  Cursor c(b, n, at);
+                  messages = c.Int<std::uint64_t>("message_count");
+                  schemas = c.Int<std::uint16_t>("schema_count");
+                  channels = c.Int<std::uint32_t>("channel_count");
+                  c.Skip(12, "attachment_count, metadata_count and chunk_count");
+                  summary_start_ = Time(c, at, "message_start_time");
+                  summary_end_ = Time(c, at, "message_end_time");
+                  const auto map_bytes = c.Int<std::uint32_t>("channel_message_counts");
+                  Cursor map(c.Here(), std::min<std::uint64_t>(map_bytes, c.Remaining()), at);
+                  c.Skip(map_bytes, "channel_message_counts");
+                  while (map.Remaining() > 0) {
+                    const auto id = map.Int<std::uint16_t>("channel_message_counts");
+                    const auto count = map.Int<std::uint64_t>("channel_message_counts");
+                    counts_[id] += static_cast<long>(std::min<std::uint64_t>(count, 1ULL << 62));
+                    counted += count;
+                  }
+                });
+  bool known = messages && schemas == schemas_.size() && channels == channels_.size() &&
+               counted == *messages;
+  for (const auto& entry : counts_) known = known && channels_.count(entry.first) > 0;
+  if (!known || *messages == 0) summary_start_ = summary_end_ = std::nullopt;
+  return known;
 }
 
 void McapBag::Scan() {
@@ -396,6 +498,19 @@ void McapBag::ScanChunk(std::uint64_t pos, std::uint64_t length, const Place& pl
   VANTAGE_THROW_UNLESS(length <= kMaxChunkRecordBytes, Describe(place) << ": length " << length
                                                                        << ", more than "
                                                                        << kMaxChunkRecordBytes);
+  if (from_summary_) {
+    // The header is all the scan needs; the records are checked when the chunk is read.
+    const std::uint64_t available = std::min<std::uint64_t>(length, 4096);
+    const std::vector<std::uint8_t> head = ReadAt(pos + kRecordHeaderBytes, available, place);
+    const ChunkHeader h = ParseChunkHeader(head.data(), available, length, place);
+    const bool known = h.compression.empty() || h.compression == "zstd" || h.compression == "lz4";
+    VANTAGE_THROW_UNLESS(known, Describe(place)
+                                    << ": compression '" << h.compression
+                                    << "' is not supported (\"\" for none, zstd or lz4)");
+    if (h.uncompressed_size > 0)
+      units_.push_back(Unit{pos, kRecordHeaderBytes + length, true, h.start, h.end});
+    return;
+  }
   const std::vector<std::uint8_t> body = ReadAt(pos + kRecordHeaderBytes, length, place);
   const std::vector<std::uint8_t> records = ChunkRecords(body.data(), length, place);
   Unit unit{pos, kRecordHeaderBytes + length, true};
@@ -434,7 +549,7 @@ void McapBag::Count(Unit& unit, const MessageRecord& m, const Place& place) {
   VANTAGE_THROW_UNLESS(channels_.count(m.channel),
                        Describe(place) << ": the message names channel " << m.channel
                                        << ", which no channel record before it defines");
-  ++counts_[m.channel];
+  if (!from_summary_) ++counts_[m.channel];
   unit.start = std::min(unit.start, m.log_time);
   unit.end = std::max(unit.end, m.log_time);
   start_ = std::min(start_.value_or(m.log_time), m.log_time);
@@ -470,26 +585,49 @@ void McapBag::Select(const std::set<std::string>& topics) {
   }
 }
 
+// A chunk's records, decompressed and checked, or a run's records as they are in the file.
+std::vector<std::uint8_t> McapBag::UnitBytes(std::size_t index) {
+  const Unit& unit = units_[index];
+  const Place place{&path_, false, 0, unit.offset, unit.chunk ? kChunk : kMessage};
+  // The scan checked that the unit lies inside the file.
+  if (!unit.chunk) return ReadAt(unit.offset, unit.length, place);
+  const std::uint64_t length = unit.length - kRecordHeaderBytes;
+  const std::vector<std::uint8_t> body = ReadAt(unit.offset + kRecordHeaderBytes, length, place);
+  return ChunkRecords(body.data(), length, place);
+}
+
 void McapBag::Load(std::size_t index) {
   const Unit& unit = units_[index];
   LoadedUnit loaded;
   loaded.unit = index;
-  Place place{&path_, false, 0, unit.offset, unit.chunk ? kChunk : kMessage};
-  // The scan checked that the unit lies inside the file.
-  if (unit.chunk) {
-    const std::uint64_t length = unit.length - kRecordHeaderBytes;
-    const std::vector<std::uint8_t> body = ReadAt(unit.offset + kRecordHeaderBytes, length, place);
-    loaded.bytes = ChunkRecords(body.data(), length, place);
-    place = Place{&path_, true, unit.offset, 0, 0};
-  } else {
-    loaded.bytes = ReadAt(unit.offset, unit.length, place);
+  bool read = false;
+  if (ahead_.valid()) {
+    std::future<std::vector<std::uint8_t>> ahead = std::move(ahead_);
+    read = ahead_unit_ == index;  // always, as Next() loads in order_
+    if (read) loaded.bytes = ahead.get();
   }
+  if (!read) loaded.bytes = UnitBytes(index);
+  if (next_unit_ < order_.size()) {
+    ahead_unit_ = order_[next_unit_];
+    ahead_ = std::async(std::launch::async, [this, u = ahead_unit_] { return UnitBytes(u); });
+  }
+  const Place place = unit.chunk ? Place{&path_, true, unit.offset, 0, 0}
+                                 : Place{&path_, false, 0, unit.offset, kMessage};
   VANTAGE_THROW_UNLESS(held_ + loaded.bytes.size() <= kMaxBagBytesHeld,
                        Describe(place)
                            << ": chunks overlapping in log time need more than " << kMaxBagBytesHeld
                            << " bytes held at once (docs/limits.md)");
   CollectMessages(loaded, place);
   if (loaded.entries.empty()) return;
+  // Messages are merged in time order on the strength of each unit's range: a chunk whose header
+  // understates it would put them out of order.
+  const bool inside =
+      loaded.entries.front().log_time >= unit.start && loaded.entries.back().log_time <= unit.end;
+  VANTAGE_THROW_UNLESS(
+      inside, Describe(Place{&path_, false, 0, unit.offset, kChunk})
+                  << ": message_start_time " << unit.start << " and message_end_time " << unit.end
+                  << " do not hold its messages' log times " << loaded.entries.front().log_time
+                  << " to " << loaded.entries.back().log_time);
   held_ += loaded.bytes.size();
   loaded_.push_back(std::move(loaded));
 }

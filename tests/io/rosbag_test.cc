@@ -593,8 +593,9 @@ struct SmallMcap {
 };
 
 // /chatter with six strings, chunks of three.
-SmallMcap WriteSmallMcap(const fs::path& path, const std::string& compression) {
-  test::McapWriter writer(path.string(), compression, 3);
+SmallMcap WriteSmallMcap(const fs::path& path, const std::string& compression,
+                         test::McapSummary summary = test::McapSummary::kPartial) {
+  test::McapWriter writer(path.string(), compression, 3, summary);
   const std::uint16_t channel = writer.AddChannel("/chatter", "std_msgs/msg/String");
   for (int i = 0; i < 6; ++i)
     writer.Write(channel, 1000 + i, test::EncodeString("s" + std::to_string(i)));
@@ -610,6 +611,99 @@ std::uint64_t U64At(const std::vector<std::uint8_t>& b, std::uint64_t at) {
   std::uint64_t v = 0;
   for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(b[at + i]) << (8 * i);
   return v;
+}
+
+// Opening an MCAP file from its summary.
+
+// Two topics at interleaved times in zstd chunks of four, with the summary rosbag2 writes or one
+// that makes the reader scan every chunk: the same topics, counts, times and messages.
+TEST(McapFromSummary, OpensWithoutTheChunksAndReadsWhatTheScanReads) {
+  const fs::path folder = TempFolder();
+  std::vector<BagInfo> infos;
+  std::vector<std::vector<BagMessage>> reads;
+  for (const test::McapSummary summary :
+       {test::McapSummary::kPartial, test::McapSummary::kComplete}) {
+    const fs::path path = folder / (summary == test::McapSummary::kComplete ? "c.mcap" : "p.mcap");
+    test::McapWriter writer(path.string(), "zstd", 4, summary);
+    const std::uint16_t a = writer.AddChannel("/a", "std_msgs/msg/String");
+    const std::uint16_t b = writer.AddChannel("/b", "std_msgs/msg/String");
+    for (int i = 0; i < 11; ++i) {
+      writer.Write(i % 3 == 0 ? b : a, 5000 + 7 * i - (i % 2) * 3,
+                   test::EncodeString("m" + std::to_string(i)));
+    }
+    writer.Close();
+    infos.push_back(ReadBagInfo(path.string()));
+    reads.push_back(ReadAll(path));
+  }
+  for (const BagInfo& info : infos) {
+    ASSERT_EQ(info.topics.size(), 2u);
+    EXPECT_EQ(info.topics[0].name, "/a");
+    EXPECT_EQ(info.topics[0].count, 7);
+    EXPECT_EQ(info.topics[1].name, "/b");
+    EXPECT_EQ(info.topics[1].count, 4);
+    EXPECT_EQ(info.message_count, 11);
+    EXPECT_EQ(info.start_time_ns, 5000);
+    EXPECT_EQ(info.end_time_ns, 5070);
+    EXPECT_EQ(info.damage, "");
+  }
+  ASSERT_EQ(reads[0].size(), 11u);
+  ASSERT_EQ(reads[1].size(), 11u);
+  for (std::size_t i = 0; i < reads[0].size(); ++i) {
+    EXPECT_EQ(reads[1][i].topic, reads[0][i].topic) << i;
+    EXPECT_EQ(reads[1][i].log_time_ns, reads[0][i].log_time_ns) << i;
+    EXPECT_EQ(reads[1][i].data, reads[0][i].data) << i;
+    if (i > 0) EXPECT_LE(reads[1][i - 1].log_time_ns, reads[1][i].log_time_ns) << i;
+  }
+}
+
+// From the summary, a damaged chunk is found when it is read, after the messages before it; a
+// summary whose CRC fails is not used, and the scan finds the damage when the file is opened.
+TEST(McapFromSummary, ADamagedChunkIsFoundWhenReadAndABadSummaryIsNotUsed) {
+  const fs::path folder = TempFolder();
+  SmallMcap mcap = WriteSmallMcap(folder / "d.mcap", "", test::McapSummary::kComplete);
+  const std::uint64_t at = mcap.chunks[1];
+  mcap.bytes[at + 9 + U64At(mcap.bytes, at + 1) - 1] ^= 0x40;
+  WriteBytes(mcap.path, mcap.bytes);
+  const std::string where =
+      mcap.path.string() + ": MCAP chunk record at offset " + std::to_string(at) + ": ";
+  {
+    const BagInfo info = ReadBagInfo(mcap.path.string());
+    EXPECT_EQ(info.damage, "");
+    ASSERT_EQ(info.topics.size(), 1u);
+    EXPECT_EQ(info.topics[0].count, 6);  // the summary's count
+    BagReader reader(mcap.path.string());
+    for (int i = 0; i < 3; ++i) {
+      const std::optional<BagMessage> m = reader.Next();
+      ASSERT_TRUE(m.has_value());
+      EXPECT_EQ(DecodeString(m->data, "m"), "s" + std::to_string(i));
+    }
+    EXPECT_THAT(InputErrorOf([&] { reader.Next(); }), HasSubstr(where + "uncompressed_crc is "));
+  }
+  // One bit of the Statistics record (its message_count) flipped: the summary CRC fails.
+  const std::uint64_t footer = mcap.bytes.size() - 8 - 29;
+  const std::uint64_t statistics = footer - 9 - 46 - 10;
+  ASSERT_EQ(mcap.bytes[statistics], 0x0b);
+  mcap.bytes[statistics + 9] ^= 0x01;
+  WriteBytes(mcap.path, mcap.bytes);
+  const BagInfo info = ReadBagInfo(mcap.path.string());
+  EXPECT_THAT(info.damage, HasSubstr(where + "uncompressed_crc is "));
+  ASSERT_EQ(info.topics.size(), 1u);
+  EXPECT_EQ(info.topics[0].count, 3);  // the chunk before the damage
+}
+
+// The merge in log time order rests on each chunk's stated range; a chunk whose header
+// understates it is named rather than read out of order.
+TEST(McapFromSummary, AChunkWhoseTimeRangeIsWrongIsNamed) {
+  const fs::path folder = TempFolder();
+  SmallMcap mcap = WriteSmallMcap(folder / "t.mcap", "", test::McapSummary::kComplete);
+  const std::uint64_t at = mcap.chunks[1];
+  mcap.bytes[at + 9] = 0x00;  // message_start_time 1003 (0x3eb) becomes 1024 (0x400)
+  mcap.bytes[at + 10] = 0x04;
+  WriteBytes(mcap.path, mcap.bytes);
+  EXPECT_EQ(InputErrorOf([&] { ReadWhole(mcap.path); }),
+            mcap.path.string() + ": MCAP chunk record at offset " + std::to_string(at) +
+                ": message_start_time 1024 and message_end_time 1005 do not hold its messages' "
+                "log times 1003 to 1005");
 }
 
 TEST(BadBag, EveryTruncationOfAnMcapFileIsAnInputError) {
@@ -666,44 +760,53 @@ TEST(BadBag, AnMcapFileCutShortGivesTheMessagesBeforeTheDamage) {
               HasSubstr("before its footer (truncated"));
 }
 
+// Each damage is found whether the file is opened by scanning its chunks or from its summary.
+const test::McapSummary kSummaries[] = {test::McapSummary::kPartial, test::McapSummary::kComplete};
+
 TEST(BadBag, AnMcapChunkWhoseRecordsFailTheirCrcIsNamed) {
   const fs::path folder = TempFolder();
-  SmallMcap mcap = WriteSmallMcap(folder / "crc.mcap", "");
-  // The last byte of the second chunk's records: the payload of its last message.
-  const std::uint64_t at = mcap.chunks[1];
-  const std::uint64_t end = at + 9 + U64At(mcap.bytes, at + 1);
-  mcap.bytes[end - 1] ^= 0x40;
-  WriteBytes(mcap.path, mcap.bytes);
-  const std::string message = InputErrorOf([&] { ReadWhole(mcap.path); });
-  EXPECT_THAT(message, HasSubstr(mcap.path.string() + ": MCAP chunk record at offset " +
-                                 std::to_string(at) + ": uncompressed_crc is "));
-  EXPECT_THAT(message, HasSubstr(", the records' CRC-32 is "));
+  for (const test::McapSummary summary : kSummaries) {
+    SmallMcap mcap = WriteSmallMcap(folder / "crc.mcap", "", summary);
+    // The last byte of the second chunk's records: the payload of its last message.
+    const std::uint64_t at = mcap.chunks[1];
+    const std::uint64_t end = at + 9 + U64At(mcap.bytes, at + 1);
+    mcap.bytes[end - 1] ^= 0x40;
+    WriteBytes(mcap.path, mcap.bytes);
+    const std::string message = InputErrorOf([&] { ReadWhole(mcap.path); });
+    EXPECT_THAT(message, HasSubstr(mcap.path.string() + ": MCAP chunk record at offset " +
+                                   std::to_string(at) + ": uncompressed_crc is "));
+    EXPECT_THAT(message, HasSubstr(", the records' CRC-32 is "));
+  }
 }
 
 TEST(BadBag, ACorruptCompressedChunkIsNamed) {
   const fs::path folder = TempFolder();
-  for (const std::string compression : {"zstd", "lz4"}) {
-    SmallMcap mcap = WriteSmallMcap(folder / (compression + ".mcap"), compression);
-    const std::uint64_t at = mcap.chunks[0];
-    const std::uint64_t end = at + 9 + U64At(mcap.bytes, at + 1);
-    // Every byte of the compressed stream in turn: a decoder error or the CRC, never a crash.
-    for (std::uint64_t i = at + 9 + 28 + 4 + compression.size() + 8; i < end; ++i) {
-      std::vector<std::uint8_t> bad = mcap.bytes;
-      bad[i] ^= 0x55;
-      WriteBytes(mcap.path, bad);
-      EXPECT_THAT(InputErrorOf([&] { ReadWhole(mcap.path); }),
-                  HasSubstr("MCAP chunk record at offset " + std::to_string(at) + ": "))
-          << compression << " byte " << i;
+  for (const test::McapSummary summary : kSummaries)
+    for (const std::string compression : {"zstd", "lz4"}) {
+      SmallMcap mcap = WriteSmallMcap(folder / (compression + ".mcap"), compression, summary);
+      const std::uint64_t at = mcap.chunks[0];
+      const std::uint64_t end = at + 9 + U64At(mcap.bytes, at + 1);
+      // Every byte of the compressed stream in turn: a decoder error or the CRC, never a crash.
+      for (std::uint64_t i = at + 9 + 28 + 4 + compression.size() + 8; i < end; ++i) {
+        std::vector<std::uint8_t> bad = mcap.bytes;
+        bad[i] ^= 0x55;
+        WriteBytes(mcap.path, bad);
+        EXPECT_THAT(InputErrorOf([&] { ReadWhole(mcap.path); }),
+                    HasSubstr("MCAP chunk record at offset " + std::to_string(at) + ": "))
+            << compression << " byte " << i;
+      }
     }
-  }
 }
 
 TEST(BadBag, AnUnknownChunkCompressionIsNamed) {
   const fs::path folder = TempFolder();
-  const SmallMcap mcap = WriteSmallMcap(folder / "brotli.mcap", "brotli");
-  EXPECT_EQ(InputErrorOf([&] { ReadWhole(mcap.path); }),
-            mcap.path.string() + ": MCAP chunk record at offset " + std::to_string(mcap.chunks[0]) +
-                ": compression 'brotli' is not supported (\"\" for none, zstd or lz4)");
+  for (const test::McapSummary summary : kSummaries) {
+    const SmallMcap mcap = WriteSmallMcap(folder / "brotli.mcap", "brotli", summary);
+    EXPECT_EQ(InputErrorOf([&] { ReadWhole(mcap.path); }),
+              mcap.path.string() + ": MCAP chunk record at offset " +
+                  std::to_string(mcap.chunks[0]) +
+                  ": compression 'brotli' is not supported (\"\" for none, zstd or lz4)");
+  }
 }
 
 TEST(BadBag, AnAbsurdChunkSizeIsRefusedBeforeAnythingIsAllocated) {

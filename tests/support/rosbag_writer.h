@@ -236,14 +236,27 @@ class SqliteBagWriter {
   sqlite3* db_ = nullptr;
 };
 
+// What an MCAP file's summary section holds.
+enum class McapSummary {
+  // A Statistics record without per-channel counts: a reader must scan the chunks.
+  kPartial,
+  // As rosbag2 writes it: copies of every Schema and Channel, Statistics with each channel's
+  // message count and the time range, and the summary CRC.
+  kComplete,
+};
+
 // MCAP: magic, Header, Schema and Channel records, messages in chunks of `chunk_messages` (0:
-// at the top level, unchunked), a MessageIndex after each chunk, DataEnd, a Statistics record
-// as the summary, Footer, magic. `compression` is written as the chunks' compression and, when
-// "zstd" or "lz4", applied; any other name is written with the records left as they are.
+// at the top level, unchunked), a MessageIndex after each chunk, DataEnd, the summary, Footer,
+// magic. `compression` is written as the chunks' compression and, when "zstd" or "lz4", applied;
+// any other name is written with the records left as they are.
 class McapWriter {
  public:
-  McapWriter(const std::string& path, std::string compression, std::size_t chunk_messages)
-      : path_(path), compression_(std::move(compression)), chunk_messages_(chunk_messages) {
+  McapWriter(const std::string& path, std::string compression, std::size_t chunk_messages,
+             McapSummary summary = McapSummary::kPartial)
+      : path_(path),
+        compression_(std::move(compression)),
+        chunk_messages_(chunk_messages),
+        summary_(summary) {
     Raw(out_, kMagic, 8);
     std::vector<std::uint8_t> header;
     Str(header, "ros2");
@@ -260,6 +273,7 @@ class McapWriter {
     Str(schema, "ros2msg");
     Int<std::uint32_t>(schema, 0);
     Record(out_, 0x03, schema);
+    Record(definitions_, 0x03, schema);
     std::vector<std::uint8_t> channel;
     Int<std::uint16_t>(channel, id);
     Int<std::uint16_t>(channel, id);
@@ -267,6 +281,7 @@ class McapWriter {
     Str(channel, "cdr");
     Int<std::uint32_t>(channel, 0);  // no metadata
     Record(out_, 0x04, channel);
+    Record(channel_definitions_, 0x04, channel);
     return id;
   }
 
@@ -277,6 +292,10 @@ class McapWriter {
     Int<std::uint64_t>(m, static_cast<std::uint64_t>(log_time));
     Int<std::uint64_t>(m, static_cast<std::uint64_t>(log_time));
     m.insert(m.end(), data.begin(), data.end());
+    ++counts_[channel];
+    if (sequence_ == 1) start_ = end_ = log_time;
+    start_ = std::min(start_, log_time);
+    end_ = std::max(end_, log_time);
     if (chunk_messages_ == 0) {
       Record(out_, 0x05, m);
       return;
@@ -296,7 +315,11 @@ class McapWriter {
     Int<std::uint32_t>(data_end, 0);
     Record(out_, 0x0f, data_end);
     const std::uint64_t summary_start = out_.size();
-    // A summary the reader does not need: it must skip it.
+    const bool complete = summary_ == McapSummary::kComplete;
+    if (complete) {
+      out_.insert(out_.end(), definitions_.begin(), definitions_.end());
+      out_.insert(out_.end(), channel_definitions_.begin(), channel_definitions_.end());
+    }
     std::vector<std::uint8_t> statistics;
     Int<std::uint64_t>(statistics, sequence_);
     Int<std::uint16_t>(statistics, static_cast<std::uint16_t>(channels_));
@@ -304,15 +327,27 @@ class McapWriter {
     Int<std::uint32_t>(statistics, 0);  // attachments
     Int<std::uint32_t>(statistics, 0);  // metadata
     Int<std::uint32_t>(statistics, static_cast<std::uint32_t>(chunk_offsets_.size()));
-    Int<std::uint64_t>(statistics, 0);  // message start and end times, not tracked here
-    Int<std::uint64_t>(statistics, 0);
-    Int<std::uint32_t>(statistics, 0);  // no per-channel counts
+    Int<std::uint64_t>(statistics, complete ? static_cast<std::uint64_t>(start_) : 0);
+    Int<std::uint64_t>(statistics, complete ? static_cast<std::uint64_t>(end_) : 0);
+    Int<std::uint32_t>(statistics, complete ? static_cast<std::uint32_t>(counts_.size() * 10) : 0);
+    for (const auto& [channel, count] : counts_) {
+      if (!complete) break;
+      Int<std::uint16_t>(statistics, channel);
+      Int<std::uint64_t>(statistics, count);
+    }
     Record(out_, 0x0b, statistics);
     std::vector<std::uint8_t> footer;
     Int<std::uint64_t>(footer, summary_start);
     Int<std::uint64_t>(footer, 0);
-    Int<std::uint32_t>(footer, 0);
-    Record(out_, 0x02, footer);
+    out_.push_back(0x02);
+    Int<std::uint64_t>(out_, 20);
+    out_.insert(out_.end(), footer.begin(), footer.end());
+    // The CRC of the summary through the footer's summary_offset_start.
+    const std::uint32_t crc =
+        complete ? static_cast<std::uint32_t>(crc32(0, out_.data() + summary_start,
+                                                    static_cast<uInt>(out_.size() - summary_start)))
+                 : 0;
+    Int<std::uint32_t>(out_, crc);
     Raw(out_, kMagic, 8);
     std::ofstream(path_, std::ios::binary)
         .write(reinterpret_cast<const char*>(out_.data()),
@@ -396,7 +431,11 @@ class McapWriter {
   std::string path_;
   std::string compression_;
   std::size_t chunk_messages_;
+  McapSummary summary_;
   std::vector<std::uint8_t> out_, chunk_;
+  std::vector<std::uint8_t> definitions_, channel_definitions_;  // Schema and Channel records
+  std::map<std::uint16_t, std::uint64_t> counts_;
+  std::int64_t start_ = 0, end_ = 0;
   std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> index_;
   std::vector<std::uint64_t> chunk_offsets_;
   std::size_t chunk_count_ = 0;
