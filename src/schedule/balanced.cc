@@ -190,6 +190,17 @@ GroupForecast Forecast(const TargetGroup& group, const std::vector<TargetEstimat
         EvaluateInRegion(OptimumAt(group, forecast.velocity, t), poses, config.evaluation, region));
     forecast.poses.push_back(std::move(poses));
   }
+  forecast.drift.assign(group.members.size(), 0.0);
+  for (int m : group.members)
+    forecast.front.push_back(UnitVector(targets[m].pose.theta + config.evaluation.view_angle));
+  for (size_t k = 0; k <= static_cast<size_t>(steps); ++k) {
+    const double weight = (k == 0 || k == static_cast<size_t>(steps) ? 0.5 : 1.0) * forecast.dt;
+    forecast.ideal_view += weight * forecast.ideal[k];
+    for (size_t m = 0; m < group.members.size(); ++m) {
+      const Vector2 moved = forecast.poses[k][m].position() - forecast.poses[0][m].position();
+      forecast.drift[m] = std::max(forecast.drift[m], moved.norm());
+    }
+  }
   return forecast;
 }
 
@@ -397,11 +408,15 @@ bool RecentlyHandedOver(const std::vector<int>& ids, const SchedulerMemory& memo
   return false;
 }
 
+namespace {
+constexpr double kUnreachableCost = 1e12;
+constexpr double kMaxBatteryTerm = 1e6;
+constexpr double kNoView = 1e-3;  // s of full view over a plan: next to nothing
+}  // namespace
+
 double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config) {
-  constexpr double kUnreachableCost = 1e12;
-  constexpr double kMaxBatteryTerm = 1e6;
   const double distance = (robot.pose.position() - group.placement.p_WC).norm();
   const double trip_energy = EnergyDrawn(robot.energy, plan.travel, 0.0,
                                          plan.travel / robot.max_speed, /*camera_on=*/true);
@@ -417,11 +432,67 @@ double InterceptCost(const RobotState& robot, const TargetGroup& group, const Vi
   }
   // The view lost over the plan against a camera at the optimum; robots that see next to
   // nothing in it also pay their straight drive, so they rank by distance.
-  constexpr double kNoView = 1e-3;  // s of full view over the plan
   double lost = plan.lost;
   if (plan.view < kNoView) lost += group.placement.value * distance / robot.max_speed;
   return lost / config.period + config.battery_weight * battery +
          (incumbent ? 0.0 : config.handoff_margin / config.period);
+}
+
+double InterceptCostBound(const RobotState& robot, const TargetGroup& group,
+                          const GroupForecast& forecast, const SchedulerConfig& config) {
+  if (robot.charge <= 0.0) return kUnreachableCost;
+  const Vector2 p_R = robot.pose.position();
+  const double d_opt = config.evaluation.d_opt;
+  const double sigma = config.evaluation.sigma;
+  const size_t steps = forecast.poses.size() - 1;
+  const double horizon = robot.max_speed * static_cast<double>(steps) * forecast.dt;
+  bool far = false;  // from a member at every step: then E stays below exp(-32)
+  for (size_t m = 0; m < forecast.drift.size() && !far; ++m) {
+    const double r = (forecast.poses[0][m].position() - p_R).norm();
+    far = r - forecast.drift[m] - horizon - d_opt > 8.0 * sigma;
+  }
+  double lost = far ? forecast.ideal_view : 0.0;
+  double view = 0.0;  // at most the plan's
+  for (size_t k = 0; k <= steps && !far; ++k) {
+    const double reach = robot.max_speed * static_cast<double>(k) * forecast.dt;
+    double most = 1.0;  // of E at step k
+    for (size_t m = 0; m < forecast.poses[k].size(); ++m) {
+      const Vector2 to_robot = p_R - forecast.poses[k][m].position();
+      const double r = to_robot.norm();
+      const double z = std::max({0.0, r - reach - d_opt, d_opt - r - reach}) / sigma;
+      // exp(-32) is below the bound's margin.
+      if (z > 8.0) {
+        most = 0.0;
+        break;
+      }
+      most *= std::exp(-0.5 * z * z);
+      if (r <= reach) continue;
+      // E_facing = (1 + cos delta) / 2, delta the angle between the target's front and the
+      // direction to the camera; seen from the target, the disc spans alpha either side of the
+      // direction to the robot (sin alpha = reach / r), so delta >= theta - alpha, theta the
+      // angle between the front and that direction.
+      const double cos_theta = to_robot.dot(forecast.front[m]) / r;
+      const double cos_alpha = std::sqrt(std::max(0.0, 1.0 - (reach / r) * (reach / r)));
+      if (cos_theta >= cos_alpha) continue;
+      const double sin_theta = std::sqrt(std::max(0.0, 1.0 - cos_theta * cos_theta));
+      const double cos_delta = cos_theta * cos_alpha + sin_theta * (reach / r);
+      most *= 0.5 * (1.0 + cos_delta);
+    }
+    const double weight = (k == 0 || k == steps ? 0.5 : 1.0) * forecast.dt;
+    lost += weight * std::max(forecast.ideal[k] - most, 0.0);
+    view += weight * most;
+  }
+  if (view + 1e-9 < kNoView) {  // the margin covers the steps cut off at exp(-32)
+    // InterceptCost's straight drive, to the nearest of the maxima the robot might serve.
+    double drive = group.placement.value * (p_R - group.placement.p_WC).norm();
+    for (const LocalMaximum& m : group.placement.maxima)
+      drive = std::min(drive, m.value * (p_R - m.p_WC).norm());
+    lost += drive / robot.max_speed;
+  }
+  const double battery = std::min(robot.energy.capacity / robot.charge - 1.0, kMaxBatteryTerm);
+  // Less a margin for rounding: the bound must never exceed the cost it bounds.
+  return lost / config.period + config.battery_weight * battery +
+         config.handoff_margin / config.period - 1e-9;
 }
 
 void MakeBeforeBreak(const std::vector<RobotState>& robots,

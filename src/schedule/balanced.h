@@ -80,6 +80,9 @@ struct GroupForecast {
   double good = 0.0;                      // the E that counts as a good view
   std::vector<std::vector<Pose2>> poses;  // steps + 1 entries
   std::vector<double> ideal;              // E at the moving optimum, steps + 1 entries
+  double ideal_view = 0.0;     // the integral of `ideal` over the plan (s), as plans integrate
+  std::vector<double> drift;   // per member, the farthest its predicted pose gets from now (m)
+  std::vector<Vector2> front;  // per member, the unit vector of its facing (plus view_angle)
 };
 
 // What a robot serving `group` under `plan` is worth over max_unserved, in periods of full view:
@@ -120,6 +123,16 @@ bool RecentlyHandedOver(const std::vector<int>& ids, const SchedulerMemory& memo
 double InterceptCost(const RobotState& robot, const TargetGroup& group, const ViewPlan& plan,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      bool incumbent, const SchedulerConfig& config);
+
+// A lower bound on InterceptCost for a robot that is not the incumbent, whichever of the
+// group's maxima it serves, needing no plan: at plan step k (t_k s) the robot is within
+// max_speed * t_k of where it stands, so each member's E_dist (eq. 1) and E_facing (eq. 2) there
+// are at most their largest on that disc, E (eq. 5) at most their product, the view lost at
+// least what the moving optimum (`forecast.ideal`) sees beyond that (plus the straight drive to
+// the nearest maximum when even the most it could see is next to nothing), and the trip's energy
+// at least 0.
+double InterceptCostBound(const RobotState& robot, const TargetGroup& group,
+                          const GroupForecast& forecast, const SchedulerConfig& config);
 
 // Make before break: targets handed to a new camera stay on their old camera's watch list while
 // it still sees them better. Updates `decision` and the handovers of `next`.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -342,73 +344,156 @@ struct Service {
   balanced::ViewPlan plan;
 };
 
+// The cost matrix of the balanced assignment, robots by groups, filled lazily: an entry is
+// InterceptCost from the robot's plan (with its Service) or, until that is needed, a lower
+// bound (balanced::InterceptCostBound).
+class CostTable {
+ public:
+  CostTable(const std::vector<RobotState>& available, const std::vector<TargetGroup>& groups,
+            const std::vector<std::vector<int>>& group_ids,
+            const std::vector<TargetEstimate>& targets, const Region& region,
+            const SchedulerConfig& config, const SchedulerMemory& memory)
+      : available_(available),
+        groups_(groups),
+        targets_(targets),
+        region_(region),
+        config_(config),
+        memory_(memory),
+        n_robots_(static_cast<int>(available.size())),
+        entries_(groups.size() * available.size()) {
+    for (size_t g = 0; g < groups.size(); ++g) {
+      incumbents_.push_back(Incumbent(group_ids[g], memory));
+      forecasts_.push_back(balanced::Forecast(groups[g], targets, region, config));
+      held_.push_back(0.0);
+      // A handoff made less than hold_time ago is not undone while the new camera's plan
+      // reaches a good view: the others pay that much more.
+      const bool recent = balanced::RecentlyHandedOver(group_ids[g], memory, config);
+      for (int r = 0; r < n_robots_; ++r) {
+        if (available[r].id != incumbents_[g]) continue;
+        Compute(static_cast<int>(g), r);
+        if (recent && std::isfinite(At(static_cast<int>(g), r).service.plan.first_good))
+          held_[g] = config.hold_time / config.period;
+      }
+    }
+  }
+
+  struct Entry {
+    bool exact = false;
+    double cost = 0.0;
+    Service service;
+  };
+  const Entry& At(int g, int r) const { return entries_[static_cast<size_t>(g) * n_robots_ + r]; }
+
+  // The exact cost of robot r serving group g (its plan simulated once).
+  void Compute(int g, int r) {
+    Entry& e = entries_[static_cast<size_t>(g) * n_robots_ + r];
+    if (e.exact) return;
+    const bool incumbent = available_[r].id == incumbents_[g];
+    e.service.maximum = balanced::NearestMaximum(available_[r], groups_[g]);
+    const TargetGroup served = balanced::AtMaximum(groups_[g], e.service.maximum);
+    e.service.plan = balanced::PlanView(available_[r], served, forecasts_[g], region_, config_);
+    // With more groups than robots, which groups are served matters as much as by whom.
+    const double benefit =
+        static_cast<int>(groups_.size()) > n_robots_
+            ? balanced::ServeBenefit(served, e.service.plan, targets_, region_, config_, memory_)
+            : 0.0;
+    e.cost = balanced::InterceptCost(available_[r], served, e.service.plan, targets_, region_,
+                                     incumbent, config_) -
+             benefit + (incumbent ? 0.0 : held_[g]);
+    e.exact = true;
+  }
+
+  // A lower bound on the cost, or the cost once computed.
+  void Bound(int g, int r) {
+    Entry& e = entries_[static_cast<size_t>(g) * n_robots_ + r];
+    if (!e.exact)
+      e.cost = balanced::InterceptCostBound(available_[r], groups_[g], forecasts_[g], config_) +
+               held_[g];
+  }
+
+ private:
+  const std::vector<RobotState>& available_;
+  const std::vector<TargetGroup>& groups_;
+  const std::vector<TargetEstimate>& targets_;
+  const Region& region_;
+  const SchedulerConfig& config_;
+  const SchedulerMemory& memory_;
+  int n_robots_;
+  std::vector<int> incumbents_;
+  std::vector<balanced::GroupForecast> forecasts_;
+  std::vector<double> held_;
+  std::vector<Entry> entries_;  // [g * n_robots + r]
+};
+
 // Balanced, step 3: the assignment of least total InterceptCost; -1 for a group left without a
 // robot. `service` gets, per group, how its robot serves it.
+//
+// Plans are simulated only where they can matter. With no more groups than robots, every
+// entry starts as its lower bound, and the plans of the kPlanned robots of least bound per group
+// are simulated; the assignment of least total cost over that matrix is then optimal for the
+// exact one as soon as it uses only simulated entries (its cost is exact and no more than any
+// assignment's bound), and each round simulates the bounded entries it used. The result is the
+// assignment of the fully simulated matrix (ties aside).
 std::vector<int> AssignByCost(const std::vector<RobotState>& available,
                               const std::vector<TargetGroup>& groups,
                               const std::vector<std::vector<int>>& group_ids,
                               const std::vector<TargetEstimate>& targets, const Region& region,
                               const SchedulerConfig& config, const SchedulerMemory& memory,
                               std::vector<Service>& service) {
+  constexpr int kPlanned = 3;
   std::vector<int> robot_of_group(groups.size(), -1);
   service.assign(groups.size(), Service{});
   if (available.empty()) return robot_of_group;
-  // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
-  // robots left idle, or of a large cost for groups that get no robot.
   const int n_groups = static_cast<int>(groups.size());
   const int n_robots = static_cast<int>(available.size());
+  CostTable table(available, groups, group_ids, targets, region, config, memory);
+  for (int g = 0; g < n_groups; ++g) {
+    std::vector<std::pair<double, int>> order;
+    for (int r = 0; r < n_robots; ++r) {
+      // ServeBenefit has no bound.
+      if (n_groups > n_robots || !config.prune_plans) table.Compute(g, r);
+      table.Bound(g, r);
+      order.emplace_back(table.At(g, r).cost, r);
+    }
+    const int planned = std::min(kPlanned, n_robots);
+    std::partial_sort(order.begin(), order.begin() + planned, order.end());
+    for (int i = 0; i < planned; ++i) table.Compute(g, order[i].second);
+  }
+  // Hungarian on a square-padded matrix: the smaller side gets dummy entries of cost 0 for
+  // robots left idle, or of a large cost for groups that get no robot.
   const int rows = std::min(n_groups, n_robots);
   const bool groups_are_rows = n_groups <= n_robots;
   const int cols = std::max(n_groups, n_robots);
-  std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
-  std::vector<Service> services(static_cast<size_t>(n_groups) * n_robots);  // [g * n_robots + r]
-  for (int g = 0; g < n_groups; ++g) {
-    const int incumbent = Incumbent(group_ids[g], memory);
-    const balanced::GroupForecast forecast = balanced::Forecast(groups[g], targets, region, config);
-    Service* options = &services[static_cast<size_t>(g) * n_robots];
-    std::vector<TargetGroup> served;  // per robot, the group at its nearest maximum
-    for (int r = 0; r < n_robots; ++r) {
-      options[r].maximum = balanced::NearestMaximum(available[r], groups[g]);
-      served.push_back(balanced::AtMaximum(groups[g], options[r].maximum));
-      options[r].plan = balanced::PlanView(available[r], served.back(), forecast, region, config);
-    }
-    // A handoff made less than hold_time ago is not undone while the new camera's plan reaches
-    // a good view: the others pay that much more.
-    double held = 0.0;
-    if (balanced::RecentlyHandedOver(group_ids[g], memory, config)) {
+  for (;;) {
+    std::vector<double> cost(static_cast<size_t>(rows) * cols, 0.0);
+    for (int g = 0; g < n_groups; ++g) {
       for (int r = 0; r < n_robots; ++r) {
-        if (available[r].id == incumbent && std::isfinite(options[r].plan.first_good))
-          held = config.hold_time / config.period;
+        const double c = table.At(g, r).cost;
+        if (groups_are_rows) {
+          cost[static_cast<size_t>(g) * cols + r] = c;
+        } else {
+          cost[static_cast<size_t>(r) * cols + g] = c;
+        }
       }
     }
-    for (int r = 0; r < n_robots; ++r) {
-      const balanced::ViewPlan& plan = options[r].plan;
-      const TargetGroup& group = served[r];
-      // With more groups than robots, which groups are served matters as much as by whom.
-      const double benefit =
-          n_groups > n_robots ? balanced::ServeBenefit(group, plan, targets, region, config, memory)
-                              : 0.0;
-      const double c = balanced::InterceptCost(available[r], group, plan, targets, region,
-                                               available[r].id == incumbent, config) -
-                       benefit + (available[r].id == incumbent ? 0.0 : held);
+    const std::vector<int> match = MinCostAssignment(cost, rows, cols);
+    for (int i = 0; i < rows; ++i) {
       if (groups_are_rows) {
-        cost[static_cast<size_t>(g) * cols + r] = c;
+        robot_of_group[i] = match[i];
       } else {
-        cost[static_cast<size_t>(r) * cols + g] = c;
+        robot_of_group[match[i]] = i;
       }
     }
-  }
-  const std::vector<int> match = MinCostAssignment(cost, rows, cols);
-  for (int i = 0; i < rows; ++i) {
-    if (groups_are_rows) {
-      robot_of_group[i] = match[i];
-    } else {
-      robot_of_group[match[i]] = i;
+    bool exact = true;
+    for (int g = 0; g < n_groups; ++g) {
+      if (robot_of_group[g] < 0 || table.At(g, robot_of_group[g]).exact) continue;
+      table.Compute(g, robot_of_group[g]);
+      exact = false;
     }
+    if (exact) break;
   }
   for (int g = 0; g < n_groups; ++g) {
-    if (robot_of_group[g] >= 0)
-      service[g] = services[static_cast<size_t>(g) * n_robots + robot_of_group[g]];
+    if (robot_of_group[g] >= 0) service[g] = table.At(g, robot_of_group[g]).service;
   }
   return robot_of_group;
 }

@@ -356,6 +356,81 @@ TEST(ScheduleTest, RejectsBadStates) {
   EXPECT_THROW(ParsePolicy("greedy"), InputError);
 }
 
+// The balanced assignment simulates only the plans that can change it; on seeded random teams
+// (2 to 40 robots, 1 to 12 walkers at up to 1.2 m/s, a pillar, four decisions in a row, so that
+// incumbents, holds and handovers take part) it decides exactly as simulating every plan does.
+TEST(ScheduleTest, BalancedPrunedPlansDecideAsEveryPlanDoes) {
+  std::mt19937 rng(20261221);
+  int compared = 0;
+  for (int scene = 0; scene < 40; ++scene) {
+    const int n_robots = std::uniform_int_distribution<int>(2, 40)(rng);
+    const int n_targets = std::uniform_int_distribution<int>(1, 12)(rng);
+    const double side = 4.0 + 2.0 * std::sqrt(static_cast<double>(n_targets + n_robots));
+    std::uniform_real_distribution<double> coord(-side, side);
+    std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+    std::uniform_real_distribution<double> speed(0.0, 1.2);
+    const Region region =
+        MakeRegion(Polygon{{{-side, -side}, {side, -side}, {side, side}, {-side, side}}},
+                   {MakeObstacle(Polygon{{{-0.5, -0.5}, {0.5, -0.5}, {0.5, 0.5}, {-0.5, 0.5}}}, 1.0,
+                                 "pillar")});
+    std::vector<RobotState> robots;
+    for (int r = 0; r < n_robots; ++r) {
+      RobotState robot = Robot(r, coord(rng), coord(rng), 0.5);
+      robot.charge = std::uniform_real_distribution<double>(300.0, 2000.0)(rng);
+      if (!IsFree(region, robot.pose.position())) robot.pose.x = side - 0.5;
+      robots.push_back(robot);
+    }
+    std::vector<TargetEstimate> targets;
+    for (int t = 0; t < n_targets; ++t) {
+      TargetEstimate target = Walker(t, coord(rng), coord(rng), angle(rng), speed(rng));
+      if (!IsFree(region, target.pose.position())) target.pose.y = side - 0.5;
+      targets.push_back(target);
+    }
+    SchedulerConfig pruned;
+    pruned.policy = Policy::kBalanced;
+    SchedulerConfig every = pruned;
+    every.prune_plans = false;
+    SchedulerMemory memory;
+    for (int step = 0; step < 4; ++step) {
+      const ScheduleResult a = Schedule(robots, targets, region, pruned, memory);
+      const ScheduleResult b = Schedule(robots, targets, region, every, memory);
+      ASSERT_EQ(a.decision.assignments.size(), b.decision.assignments.size()) << scene;
+      for (size_t i = 0; i < a.decision.assignments.size(); ++i) {
+        const Assignment& x = a.decision.assignments[i];
+        const Assignment& y = b.decision.assignments[i];
+        EXPECT_EQ(x.robot_id, y.robot_id) << "scene " << scene << " step " << step;
+        EXPECT_EQ(x.target_ids, y.target_ids) << "scene " << scene << " step " << step;
+        EXPECT_EQ(x.goal.x, y.goal.x) << "scene " << scene << " step " << step;
+        EXPECT_EQ(x.goal.y, y.goal.y) << "scene " << scene << " step " << step;
+        EXPECT_EQ(x.watching, y.watching) << "scene " << scene << " step " << step;
+        ++compared;
+      }
+      EXPECT_EQ(a.decision.released, b.decision.released) << scene;
+      EXPECT_EQ(a.decision.camera_count, b.decision.camera_count) << scene;
+      // One period on: robots drive toward their goals, walkers walk.
+      memory = a.memory;
+      for (const Assignment& job : a.decision.assignments) {
+        RobotState& robot = robots[job.robot_id];
+        const Vector2 to = job.goal.position() - robot.pose.position();
+        const double move = std::min(robot.max_speed * pruned.period, to.norm());
+        const Vector2 next =
+            robot.pose.position() + (to.norm() > 0.0 ? move / to.norm() : 0.0) * to;
+        if (IsFree(region, next)) robot.pose = {next.x(), next.y(), job.goal.theta};
+      }
+      for (TargetEstimate& target : targets) {
+        const Vector2 next = target.pose.position() + pruned.period * target.velocity;
+        if (IsFree(region, next)) {
+          target.pose.x = next.x();
+          target.pose.y = next.y();
+        } else {
+          target.velocity = -target.velocity;
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 200);
+}
+
 TEST(InterceptTimeTest, StationaryFleeingAndApproachingPoints) {
   const Vector2 origin(0.0, 0.0);
   const Vector2 p_0(3.0, 0.0);  // 3 m away

@@ -113,6 +113,11 @@ struct SchedulerConfig {
   /// a view sooner but falls behind, trusts the predicted motion further, and costs time in
   /// proportion. In (0, 600].
   double plan_horizon = 8.0;
+  /// balanced: whether the assignment simulates only the plans that can change it (exactly: the
+  /// others' costs are bounded below, and a bounded entry the assignment picks is simulated and
+  /// the assignment solved again) or every robot's plan for every group, the reference. Pruning
+  /// gives the same assignment (ties aside) in a fraction of the time with many robots.
+  bool prune_plans = true;
   /// balanced: the groups are kept for at least this long (s) after a change, and a change of the
   /// camera count against the last one's direction for twice this long, unless a kept group's E
   /// falls below threshold - hold_margin; a group whose targets changed cameras less than this
