@@ -2,7 +2,8 @@
 # the OSMesa renderer of the robot cameras. Depends on core and model (and the AprilTag family
 # table), never on vision or servo.
 vantage_module(sim
-  SOURCES degrade.cc exposure.cc osmesa_api.cc proximity.cc render_scene.cc renderer.cc scene_mesh.cc tag_pattern.cc
+  SOURCES degrade.cc exposure.cc localization.cc osmesa_api.cc proximity.cc render_scene.cc renderer.cc
+    scene_mesh.cc tag_pattern.cc
     visp_tag_renderer.cc world.cc
   PUBLIC vantage::core vantage::model opencv_core
   # libOSMesa is loaded at run time (osmesa_api.cc), so a machine without it gets a clear error

@@ -51,6 +51,8 @@ vantage_test(model frame_tree_test LIBS vantage::model)
 vantage_test(placement evaluation_test LIBS vantage::placement)
 vantage_test(placement placement_test LIBS vantage::placement)
 
+vantage_test(localization ml_position_test LIBS vantage::localization)
+
 vantage_test(schedule scheduler_test LIBS vantage::schedule)
 vantage_test(schedule metrics_test LIBS vantage::schedule)
 vantage_test(schedule transit_density_test LIBS vantage::schedule)
@@ -76,6 +78,7 @@ vantage_test(sim render_scene_test LIBS vantage::sim)
 vantage_test(sim render_test LIBS vantage::sim vantage::apriltag opencv_imgcodecs)
 vantage_test(sim world_test LIBS vantage::sim vantage::io)
 vantage_test(sim proximity_test LIBS vantage::sim vantage::io)
+vantage_test(sim localization_test LIBS vantage::sim)
 vantage_test(sim exposure_test LIBS vantage::sim vantage::io)
 vantage_test(sim visp_tag_renderer_test LIBS vantage::sim)
 
