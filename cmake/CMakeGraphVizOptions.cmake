@@ -15,7 +15,7 @@ set(GRAPHVIZ_UNKNOWN_LIBS FALSE)
 set(GRAPHVIZ_CUSTOM_TARGETS FALSE)
 # Every target whose name does not start with "vantage" (CMake's regular expressions have no
 # negative look-ahead, so: a name that differs from "vantage" at one of its first 7 characters,
-# or is a prefix of it), then the flags target.
+# or is a prefix of it), then the flags target and the tests' precompiled header.
 set(GRAPHVIZ_IGNORE_TARGETS
     "^[^v]" "^v[^a]" "^va[^n]" "^van[^t]" "^vant[^a]" "^vanta[^g]" "^vantag[^e]"
-    "^(v|va|van|vant|vanta|vantag)$" "^vantage[^_]" "^vantage_options$")
+    "^(v|va|van|vant|vanta|vantag)$" "^vantage[^_]" "^vantage_options$" "^vantage_test_pch$")

@@ -38,6 +38,7 @@ import tempfile
 MODULES = {
     "core": "src/core",
     "placement": "src/placement",
+    "localization": "src/localization",
     "model": "src/model",
     "schedule": "src/schedule",
     "io": "src/io",
@@ -53,6 +54,7 @@ MODULES = {
 ALLOWED = {
     "core": set(),
     "placement": {"core"},
+    "localization": {"core"},
     "model": {"core", "placement"},
     "schedule": {"core", "model", "placement"},
     "io": {"core", "model", "placement", "schedule"},
@@ -60,7 +62,7 @@ ALLOWED = {
     "sim": {"core", "model", "placement", "apriltag"},
     "vision": {"core", "model", "placement", "apriltag"},
     "servo": {"core", "model", "placement"},
-    "loop": {"core", "model", "placement", "schedule", "sim", "vision", "servo"},
+    "loop": {"core", "model", "placement", "localization", "schedule", "sim", "vision", "servo"},
     "report": {"core", "model", "placement", "schedule", "io", "loop"},
 }
 

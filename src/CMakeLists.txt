@@ -3,6 +3,7 @@
 # docs/architecture.md and checked by scripts/check_modules.py.
 add_subdirectory(core)
 add_subdirectory(placement)
+add_subdirectory(localization)
 add_subdirectory(model)
 add_subdirectory(schedule)
 add_subdirectory(io)
