@@ -415,6 +415,133 @@ void ReadDegradations(const YAML::Node& node, Scenario& scenario, Problems& prob
   });
 }
 
+void ReadOdometry(const YAML::Node& node, OdometryNoise& o, Problems& problems) {
+  const std::string path = "localization.odometry";
+  if (!CheckKeys(node, path,
+                 {"translation_sigma", "heading_sigma_per_metre", "heading_sigma_per_radian",
+                  "scale_bias", "heading_bias"},
+                 problems)) {
+    return;
+  }
+  ReadNumber(node, path, "translation_sigma", o.translation_sigma, problems, NonNegative);
+  ReadNumber(node, path, "heading_sigma_per_metre", o.heading_sigma_per_metre, problems,
+             NonNegative);
+  ReadNumber(node, path, "heading_sigma_per_radian", o.heading_sigma_per_radian, problems,
+             NonNegative);
+  ReadNumber(node, path, "scale_bias", o.scale_bias, problems, [](double v) {
+    return std::abs(v) < 1.0 ? std::string() : std::string("must be in (-1, 1)");
+  });
+  ReadNumber(node, path, "heading_bias", o.heading_bias, problems);
+}
+
+void ReadRanging(const YAML::Node& node, RangingConfig& r, Problems& problems) {
+  const std::string path = "localization.ranging";
+  if (!CheckKeys(node, path, {"sigma", "pings", "max_range", "speed_of_sound", "slot_margin"},
+                 problems)) {
+    return;
+  }
+  ReadNumber(node, path, "sigma", r.sigma, problems, NonNegative);
+  long long pings = 0;
+  if (ReadInteger(node, path, "pings", 1, 1000, pings, problems)) r.pings = static_cast<int>(pings);
+  ReadNumber(node, path, "max_range", r.max_range, problems, Positive);
+  ReadNumber(node, path, "speed_of_sound", r.speed_of_sound, problems, Positive);
+  ReadNumber(node, path, "slot_margin", r.slot_margin, problems, NonNegative);
+}
+
+void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsSequence()) {
+    problems.Add(node, "localization.beacons", "expected a list of {name, position: [x, y]}");
+    return;
+  }
+  if (node.size() > static_cast<size_t>(kMaxEntrances)) {
+    problems.Add(node, "localization.beacons",
+                 "has " + std::to_string(node.size()) + " beacons, at most " +
+                     std::to_string(kMaxEntrances) + " (docs/limits.md)");
+    return;
+  }
+  for (size_t b = 0; b < node.size(); ++b) {
+    const YAML::Node entry = node[b];
+    const std::string path = Index("localization.beacons", b);
+    if (!CheckKeys(entry, path, {"name", "position"}, problems)) continue;
+    BeaconSpec beacon;
+    beacon.name = "beacon " + std::to_string(b + 1);
+    if (entry["name"].IsDefined()) {
+      if (!entry["name"].IsScalar()) {
+        problems.Add(entry["name"], Join(path, "name"), "expected a name");
+      } else {
+        beacon.name = entry["name"].Scalar();
+      }
+    }
+    if (!Require(entry, path, "position", problems)) continue;
+    const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
+    if (!p) continue;
+    const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
+    if (!why.empty()) {
+      problems.Add(entry["position"], Join(path, "position"), why);
+      continue;
+    }
+    beacon.p_WB = *p;
+    l.beacons.push_back(beacon);
+  }
+}
+
+void ReadBeaconRobots(const YAML::Node& ids, LocalizationSpec& l, Context& context) {
+  Problems& problems = context.problems;
+  if (!ids.IsSequence()) {
+    problems.Add(ids, "localization.beacon_robots", "expected a list of robot ids");
+    return;
+  }
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const std::string path = Index("localization.beacon_robots", k);
+    long long id = 0;
+    try {
+      id = AsInteger(ids[k]);
+    } catch (const YAML::Exception&) {
+      problems.Add(ids[k], path, "expected a robot id, got '" + YAML::Dump(ids[k]) + "'");
+      continue;
+    }
+    const std::vector<RobotSpec>& robots = context.scenario.robots;
+    const bool known =
+        std::any_of(robots.begin(), robots.end(), [id](const RobotSpec& r) { return r.id == id; });
+    const bool twice = std::count(l.beacon_robots.begin(), l.beacon_robots.end(), id) > 0;
+    if (!known || twice) {
+      problems.Add(
+          ids[k], path,
+          "robot " + std::to_string(id) + (known ? " is listed twice" : " is not in robots"));
+      continue;
+    }
+    l.beacon_robots.push_back(static_cast<int>(id));
+  }
+}
+
+void ReadLocalization(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  const std::string path = "localization";
+  if (!CheckKeys(node, path, {"period", "odometry", "ranging", "beacons", "beacon_robots"},
+                 problems)) {
+    return;
+  }
+  LocalizationSpec& l = context.scenario.localization;
+  l.enabled = true;
+  const bool period_ok =
+      !node["period"].IsDefined() ||
+      ReadNumber(node, path, "period", l.period, problems, Within(1e-3, 3600.0, "s"));
+  if (node["odometry"].IsDefined()) ReadOdometry(node["odometry"], l.odometry, problems);
+  if (node["ranging"].IsDefined()) ReadRanging(node["ranging"], l.ranging, problems);
+  if (node["beacons"].IsDefined()) ReadBeacons(node["beacons"], l, context);
+  if (node["beacon_robots"].IsDefined()) ReadBeaconRobots(node["beacon_robots"], l, context);
+  const int pinging = static_cast<int>(l.beacons.size() + l.beacon_robots.size());
+  const double duration = PingScheduleDuration(pinging, l.ranging);
+  if (period_ok && duration > l.period) {
+    problems.Add(node["ranging"].IsDefined() ? node["ranging"] : node, Join(path, "ranging"),
+                 "the ping schedule (" + std::to_string(pinging) + " beacons x " +
+                     std::to_string(l.ranging.pings) + " pings x " + Format(PingSlot(l.ranging)) +
+                     " s slots = " + Format(duration) + " s) is longer than localization.period, " +
+                     Format(l.period) + " s");
+  }
+}
+
 void ReadBody(const YAML::Node& node, const std::string& path, TargetBody& body,
               Problems& problems) {
   if (!CheckKeys(node, path, {"shape", "length", "width", "height"}, problems)) return;
@@ -937,8 +1064,10 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
   const YAML::Node root = LoadYaml(yaml_text, source);
   Scenario scenario;
   scenario.source = source;
-  if (!CheckKeys(root, "", {"region", "camera", "parameters", "degradations", "targets", "robots"},
-                 problems)) {
+  if (!CheckKeys(
+          root, "",
+          {"region", "camera", "parameters", "degradations", "targets", "robots", "localization"},
+          problems)) {
     problems.ThrowIfAny();
   }
   Context context{scenario, problems, false, {}, true};
@@ -954,6 +1083,9 @@ Scenario ParseScenario(const std::string& yaml_text, const std::string& source) 
   }
   if (root["targets"].IsDefined()) ReadTargets(root["targets"], context);
   if (root["robots"].IsDefined()) ReadRobots(root["robots"], context);
+  if (root["localization"].IsDefined()) {
+    ReadLocalization(root["localization"], context);
+  }
   problems.ThrowIfAny();
   // The model's own checks, which a file that passed the reader's always passes.
   ValidateScenario(scenario);

@@ -154,6 +154,29 @@ void CheckRobots(const Scenario& s, Problems& out) {
   }
 }
 
+void CheckLocalization(const Scenario& s, Problems& out) {
+  const LocalizationSpec& l = s.localization;
+  if (!l.enabled) return;
+  out.Positive("localization.period", l.period, "s");
+  out.Check("localization.odometry", [&] { ValidateOdometryNoise(l.odometry); });
+  for (size_t b = 0; b < l.beacons.size(); ++b) {
+    CheckPlace(s.region, Key("localization.beacons", b, "position"), l.beacons[b].p_WB, out);
+  }
+  std::set<int> robots, beacons;
+  for (const RobotSpec& r : s.robots) robots.insert(r.id);
+  for (size_t k = 0; k < l.beacon_robots.size(); ++k) {
+    const int id = l.beacon_robots[k];
+    const std::string key = "localization.beacon_robots[" + std::to_string(k) + "]";
+    if (!robots.count(id)) out.Add(key, "robot " + std::to_string(id) + " is not in robots");
+    if (!beacons.insert(id).second)
+      out.Add(key, "robot " + std::to_string(id) + " is listed twice");
+  }
+  const int pinging = static_cast<int>(l.beacons.size() + l.beacon_robots.size());
+  if (std::isfinite(l.period) && l.period > 0.0) {
+    out.Check("localization.ranging", [&] { ValidateRanging(l.ranging, pinging, l.period); });
+  }
+}
+
 }  // namespace
 
 void ValidateScenario(const Scenario& s) {
@@ -191,6 +214,7 @@ void ValidateScenario(const Scenario& s) {
   }
   CheckTargets(s, out);
   CheckRobots(s, out);
+  CheckLocalization(s, out);
   out.ThrowIfAny(s.source);
 }
 

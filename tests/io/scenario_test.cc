@@ -152,7 +152,9 @@ TEST(ParseScenarioTest, UnknownTopLevelKey) {
                                      "room.yaml");
   EXPECT_THAT(msg, StartsWith("1 problem in room.yaml"));
   EXPECT_THAT(msg, HasSubstr("room.yaml:5: cameras: unknown key"));
-  EXPECT_THAT(msg, HasSubstr("known: camera, degradations, parameters, region, robots, targets"));
+  EXPECT_THAT(
+      msg,
+      HasSubstr("known: camera, degradations, localization, parameters, region, robots, targets"));
 }
 
 TEST(ParseScenarioTest, UnknownNestedKey) {
@@ -1001,6 +1003,83 @@ TEST(ParseScenarioTest, RobotProblems) {
   const std::string list = ParseError(std::string(kRoom) + "robots: {id: 1}\ntargets: 3\n");
   EXPECT_THAT(list, HasSubstr("bad.yaml:7: robots: expected a list"));
   EXPECT_THAT(list, HasSubstr("bad.yaml:8: targets: expected a list"));
+}
+
+TEST(ParseScenarioTest, LocalizationParsesEveryValue) {
+  const Scenario s =
+      ParseScenario(std::string(kRoom) +
+                        "robots:\n"
+                        "  - {id: 4, start: [1, 1, 0]}\n"
+                        "  - {id: 7, start: [5, 3, 0]}\n"
+                        "localization:\n"
+                        "  period: 0.5\n"
+                        "  odometry: {translation_sigma: 0.03, heading_sigma_per_metre: "
+                        "0.02, heading_sigma_per_radian: 0.04, scale_bias: -0.01, "
+                        "heading_bias: 0.002}\n"
+                        "  ranging: {sigma: 0.05, pings: 2, max_range: 6, "
+                        "speed_of_sound: 340, slot_margin: 0.005}\n"
+                        "  beacons:\n"
+                        "    - {name: door, position: [0.5, 2]}\n"
+                        "    - {position: [5.5, 0.5]}\n"
+                        "  beacon_robots: [7]\n",
+                    "loc.yaml");
+  const LocalizationSpec& l = s.localization;
+  EXPECT_TRUE(l.enabled);
+  EXPECT_EQ(l.period, 0.5);
+  EXPECT_EQ(l.odometry.translation_sigma, 0.03);
+  EXPECT_EQ(l.odometry.heading_sigma_per_metre, 0.02);
+  EXPECT_EQ(l.odometry.heading_sigma_per_radian, 0.04);
+  EXPECT_EQ(l.odometry.scale_bias, -0.01);
+  EXPECT_EQ(l.odometry.heading_bias, 0.002);
+  EXPECT_EQ(l.ranging.sigma, 0.05);
+  EXPECT_EQ(l.ranging.pings, 2);
+  EXPECT_EQ(l.ranging.max_range, 6.0);
+  EXPECT_EQ(l.ranging.speed_of_sound, 340.0);
+  EXPECT_EQ(l.ranging.slot_margin, 0.005);
+  ASSERT_EQ(l.beacons.size(), 2u);
+  EXPECT_EQ(l.beacons[0].name, "door");
+  EXPECT_EQ(l.beacons[0].p_WB, Vector2(0.5, 2.0));
+  EXPECT_EQ(l.beacons[1].name, "beacon 2");
+  EXPECT_THAT(l.beacon_robots, ::testing::ElementsAre(7));
+  // Without the section, robots know their poses.
+  EXPECT_FALSE(ParseScenario(kRoom, "room.yaml").localization.enabled);
+}
+
+TEST(ParseScenarioTest, LocalizationProblems) {
+  const std::string msg = ParseError(std::string(kRoom) +               // 1-6
+                                     "robots:\n"                        // 7
+                                     "  - {id: 4, start: [1, 1, 0]}\n"  // 8
+                                     "localization:\n"                  // 9
+                                     "  period: 0\n"                    // 10
+                                     "  odometry: {translation_sigma: -0.1, scale_bias: 1}\n"  // 11
+                                     "  ranging: {pings: 0, sigma: -1}\n"                      // 12
+                                     "  beacons:\n"                                            // 13
+                                     "    - {name: in_box, position: [2.5, 1.5]}\n"            // 14
+                                     "    - {position: [9, 9]}\n"                              // 15
+                                     "  beacon_robots: [4, 5, 4]\n");                          // 16
+  EXPECT_THAT(msg,
+              HasSubstr("bad.yaml:10: localization.period: must be in [0.001, 3600] s, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: localization.odometry.translation_sigma: must be >= 0, "
+                             "got -0.1"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: localization.odometry.scale_bias: must be in (-1, 1), "
+                             "got 1"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: localization.ranging.pings: must be >= 1, got 0"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: localization.ranging.sigma: must be >= 0, got -1"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:14: localization.beacons[0].position: (2.5, 1.5) lies in "
+                             "region.obstacles[0] or on its edge"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:15: localization.beacons[1].position: (9, 9) lies outside "
+                             "region.boundary"));
+  EXPECT_THAT(msg,
+              HasSubstr("bad.yaml:16: localization.beacon_robots[1]: robot 5 is not in robots"));
+  EXPECT_THAT(msg,
+              HasSubstr("bad.yaml:16: localization.beacon_robots[2]: robot 4 is listed twice"));
+  // A schedule that does not fit: 12 beacons x 3 pings x 33.3 ms = 1.2 s in a 1 s period.
+  std::string many = std::string(kRoom) + "localization:\n  beacons:\n";
+  for (int b = 0; b < 12; ++b)
+    many += "    - {position: [0.5, " + std::to_string(0.25 * (b + 1)) + "]}\n";
+  EXPECT_THAT(ParseError(many), HasSubstr("bad.yaml:8: localization.ranging: the ping schedule (12 "
+                                          "beacons x 3 pings x 0.0333236 s slots = 1.19965 s) is "
+                                          "longer than localization.period, 1 s"));
 }
 
 TEST(ParseScenarioTest, SpatialChecksWaitForAValidRegion) {

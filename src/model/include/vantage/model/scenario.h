@@ -14,6 +14,7 @@
 #include "vantage/core/camera.h"
 #include "vantage/core/geometry.h"
 #include "vantage/model/energy.h"
+#include "vantage/model/localization.h"
 #include "vantage/placement/evaluation.h"
 
 namespace vantage {
@@ -117,6 +118,30 @@ struct Degradations {
   double gain = 1.0;              ///< exposure/gain multiplier on intensities. > 0.
 };
 
+/// A beacon at a fixed, surveyed place: the robots range to it (localization).
+struct BeaconSpec {
+  std::string name;        ///< for messages and outputs
+  Vector2 p_WB{0.0, 0.0};  ///< where it stands, in W (m); inside the region, clear of obstacles
+};
+
+/// How the robots localize themselves, as the paper's Millibots do (Appendix A): dead reckoning
+/// from odometry, and every `period` a fix, eq. (6)'s most likely position given the
+/// dead-reckoned one and the averaged ranges to the beacons in earshot, computed by the team
+/// leader. Absent from a scenario (`enabled` false), every robot knows its pose exactly, the
+/// paper's own assumption in its experiments.
+struct LocalizationSpec {
+  bool enabled = false;  ///< the scenario has a `localization` section
+  /// Time between fixes (s): the leader's ping schedule (PingScheduleDuration) must fit in it.
+  /// Shorter: less drift between fixes, more of the period spent pinging. > 0.
+  double period = 1.0;
+  OdometryNoise odometry;           ///< the robots' odometry
+  RangingConfig ranging;            ///< the ultrasonic ranging
+  std::vector<BeaconSpec> beacons;  ///< fixed beacons
+  /// Ids of robots that also serve as beacons (the paper's robots do): the others range to
+  /// them and take them to be where their own estimate puts them.
+  std::vector<int> beacon_robots;
+};
+
 /// A parsed, validated scenario. Plain value.
 struct Scenario {
   std::string source;        ///< file path (or name) it was read from
@@ -137,6 +162,7 @@ struct Scenario {
   Degradations degradations;        ///< image degradations
   std::vector<TargetSpec> targets;  ///< the targets
   std::vector<RobotSpec> robots;    ///< the camera robots
+  LocalizationSpec localization;    ///< how robots know their poses (exactly, when disabled)
 };
 
 /// Checks a scenario built in code as the file reader checks a file (vantage/io/scenario_io.h,
