@@ -99,6 +99,7 @@ vantage_test(servo navigation_test LIBS vantage::servo)
 
 vantage_test(loop adapters_test LIBS vantage::loop vantage::io)
 vantage_test(loop stages_test LIBS vantage::loop vantage::io)
+vantage_test(loop localization_loop_test LIBS vantage::loop vantage::io)
 vantage_test(loop golden_test LIBS vantage::report vantage::io TIMEOUT 600)
 if(VANTAGE_SANITIZE OR NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   # Recorded from the Release build; other flags round differently in the last digit.

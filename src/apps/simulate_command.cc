@@ -42,6 +42,7 @@ struct SimulateFlags {
   double snapshot = -1.0;
   bool no_roi = false;
   bool full_frames = false;
+  bool perfect_localization = false;
   bool preposition = false;
 };
 
@@ -158,10 +159,12 @@ void Run(const SimulateFlags& f) {
   if (!f.batch.empty()) {
     VANTAGE_THROW_UNLESS(f.scenario.empty(), "pass a SCENARIO or --batch FILE, not both");
     VANTAGE_THROW_UNLESS(f.policy == "paper" && !f.oracle && f.duration < 0.0 && f.seed < 0 &&
-                             f.snapshot < 0.0 && !f.no_roi && !f.full_frames && !f.preposition,
+                             f.snapshot < 0.0 && !f.no_roi && !f.full_frames && !f.preposition &&
+                             !f.perfect_localization,
                          "--batch takes each run's policy, oracle, duration, seed and "
                          "preposition from the batch file; drop --policy, --oracle, --duration, "
-                         "--seed, --snapshot, --no-roi, --full-frames and --preposition");
+                         "--seed, --snapshot, --no-roi, --full-frames, --preposition and "
+                         "--perfect-localization");
     RunBatch(f);
     return;
   }
@@ -177,6 +180,7 @@ void Run(const SimulateFlags& f) {
   o.snapshot = f.snapshot;
   o.loop.no_roi = f.no_roi;
   o.loop.full_frames = f.full_frames;
+  o.loop.perfect_localization = f.perfect_localization;
   o.loop.threads = CoresOr(f.threads);
   o.loop.preposition = f.preposition;
   o.stop = [] { return InterruptSignal() != 0; };
@@ -225,6 +229,9 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--full-frames", flags->full_frames,
                 "Render every frame whole, the reference path (default: a tracking camera's "
                 "frame is rendered only inside its search regions, the same pixels there)");
+  cmd->add_flag("--perfect-localization", flags->perfect_localization,
+                "Every robot knows its pose exactly, as the paper assumes, even when the scenario "
+                "has a localization section (default: robots localize by odometry and beacons)");
   cmd->add_flag("--preposition", flags->preposition,
                 "balanced: released robots drive to where targets are likely to come (learned "
                 "from where targets have been, doors first) instead of stopping where they are");

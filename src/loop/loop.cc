@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "vantage/core/error.h"
+#include "vantage/core/random.h"
 #include "vantage/loop/stages.h"
 #include "vantage/sim/renderer.h"
 
@@ -89,6 +90,9 @@ LoopState StartLoop(const LoopSetup& setup) {
   state.blocked.assign(n, false);
   state.density =
       MakeTransitDensity(setup.scenario.region, setup.scenario.entrances, setup.config.density);
+  state.belief = StartBeliefs(setup, state.world);
+  state.next_fix = setup.scenario.localization.period;
+  state.ranging_rng = Mix64(setup.scenario.parameters.seed ^ 0x72616E67696E67ull);  // "ranging"
   // Before the first decision every camera surveys at the full frame rate, pan still.
   for (servo::ServoCommand& c : state.command) {
     c.camera_on = true;
@@ -165,11 +169,12 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.truth_before = sim::MakeGroundTruth(setup.scenario, state.world);
 
   SenseInput sense_in;
-  for (const sim::RobotTruth& r : record.truth_before.robots) sense_in.X_WC.push_back(r.X_WC);
+  sense_in.X_WC = BelievedCameras(setup, state, record.truth_before);
   sense_in.due = CamerasDue(setup, state);
   sense_in.keep_images = request.keep_images;
   sense_in.truth = &record.truth_before;
   SenseOutput sensed = Sense(setup, perception, state, sense_in);
+  ToBelievedFrame(setup, state, record.truth_before, sensed.proximity);
   for (size_t i = 0; i < sense_in.due.size(); ++i) next.frames[i] += sense_in.due[i] ? 1 : 0;
   next.since_full = sensed.since_full;
   next.missed = sensed.missed;
@@ -182,7 +187,9 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.cost.tracker = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();
-  DecideOutput decided = Decide(setup, state, estimated.estimates);
+  // The scheduler and the controllers work with the robots where they believe they are.
+  DecideOutput decided =
+      Decide(setup, Localizing(setup) ? AsBelieved(setup, state) : state, estimated.estimates);
   next.decision = decided.decision;
   next.decided = state.decided || decided.decided_now;
   next.memory = std::move(decided.memory);
@@ -192,7 +199,9 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.cost.scheduler = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();
-  ActOutput acted = Act(setup, next, estimated.estimates, sensed, sense_in.X_WC);
+  ActOutput acted = Act(setup, Localizing(setup) ? AsBelieved(setup, next) : next,
+                        estimated.estimates, sensed, sense_in.X_WC);
+  ToTrueFrame(setup, state, record.truth_before, acted.robot_commands);
   next.servo = std::move(acted.servo);
   next.command = acted.command;
   record.cost.servo = Seconds(Clock::now() - t0);
@@ -201,6 +210,11 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   auto [world, truth] = sim::StepWorld(state.world, setup.scenario, acted.robot_commands, setup.dt);
   next.world = std::move(world);
   record.cost.world = Seconds(Clock::now() - t0);
+
+  LocalizeOutput localized = Localize(setup, state, record.truth_before, truth);
+  next.belief = localized.belief;
+  next.next_fix = localized.next_fix;
+  next.ranging_rng = localized.ranging_rng;
 
   MeasureOutput measured =
       Measure(setup, state, next.world, record.truth_before, truth, next.decision,
@@ -228,6 +242,8 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.frames_processed = sensed.frames_processed;
   record.cost.render = sensed.render_s;
   record.cost.vision = sensed.vision_s;
+  record.belief = std::move(localized.belief);
+  record.fixed_now = localized.fixed;
   return result;
 }
 

@@ -129,13 +129,6 @@ double ViewOf(const LoopSetup& setup, const Eigen::Isometry3d& X_WC,
   return ETotal(X_WC.translation().head<2>(), target.pose, setup.scheduler.evaluation);
 }
 
-size_t RobotIndex(const LoopSetup& setup, int id) {
-  for (size_t i = 0; i < setup.scenario.robots.size(); ++i) {
-    if (setup.scenario.robots[i].id == id) return i;
-  }
-  VANTAGE_THROW("measure: no robot " << id);
-}
-
 // E of the target with truth `target` from a camera at p_WC that turned toward it: 0 where a
 // wall or an obstacle hides it.
 double ViewFrom(const LoopSetup& setup, const Vector2& p_WC, const sim::TargetTruth& target) {
@@ -239,6 +232,13 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
     }
   }
   return out;
+}
+
+size_t RobotIndex(const LoopSetup& setup, int id) {
+  for (size_t i = 0; i < setup.scenario.robots.size(); ++i) {
+    if (setup.scenario.robots[i].id == id) return i;
+  }
+  VANTAGE_THROW("no robot " << id << " in the scenario");
 }
 
 }  // namespace vantage::loop

@@ -591,10 +591,17 @@ void DrawLabel(const Vector2& at, const std::string& text, PLINT colour) {
 
 void DrawMapPaths(const std::vector<TopDownPath>& paths) {
   for (const TopDownPath& path : paths) {
+    if (path.points.size() < 2) continue;
+    if (path.kind == TopDownPath::Kind::kBelief) {
+      pllsty(2);  // short dashes
+      DrawPolyline(path.points, kRobotBlue, 0.8);
+      pllsty(1);
+      continue;
+    }
     const PLINT colour = path.kind == TopDownPath::Kind::kTarget  ? kTargetRed
                          : path.kind == TopDownPath::Kind::kRobot ? kRobotBlue
                                                                   : kOptimumGreen;
-    if (path.points.size() >= 2) DrawPolyline(path.points, colour, 1.5);
+    DrawPolyline(path.points, colour, 1.5);
   }
 }
 

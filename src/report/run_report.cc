@@ -36,12 +36,16 @@ std::string Join(const std::vector<int>& ids, const char* separator = " ") {
   return out;
 }
 
-std::string TimelineHeader(const Scenario& scenario) {
+std::string TimelineHeader(const Scenario& scenario, bool localizing) {
   std::string header = "time_s";
   for (const RobotSpec& r : scenario.robots) {
     const std::string p = "r" + std::to_string(r.id) + "_";
     header += "," + p + "x," + p + "y," + p + "theta," + p + "pan," + p + "targets," + p +
               "e_true," + p + "e_est," + p + "charge_j," + p + "camera_hz";
+    if (localizing) {
+      header += "," + p + "est_x," + p + "est_y," + p + "est_theta," + p + "cov_xx," + p +
+                "cov_xy," + p + "cov_yy," + p + "cov_thth";
+    }
   }
   for (const TargetSpec& t : scenario.targets) {
     const std::string p = "t" + std::to_string(t.id) + "_";
@@ -64,6 +68,13 @@ std::string TimelineRow(const loop::StepRecord& r) {
         << (job ? FormatNumber(r.robots[i].e_true, 5) : "") << ","
         << (job ? FormatNumber(r.robots[i].e_est, 5) : "") << "," << FormatNumber(robot.charge, 7)
         << "," << FormatNumber(c.camera_on ? c.frame_rate : 0.0, 4);
+    if (!r.belief.empty()) {
+      const sim::DeadReckoning& b = r.belief[i];
+      row << "," << FormatNumber(b.X_WB.x, 7) << "," << FormatNumber(b.X_WB.y, 7) << ","
+          << FormatNumber(b.X_WB.theta, 7) << "," << FormatNumber(b.covariance(0, 0), 5) << ","
+          << FormatNumber(b.covariance(0, 1), 5) << "," << FormatNumber(b.covariance(1, 1), 5)
+          << "," << FormatNumber(b.covariance(2, 2), 5);
+    }
   }
   for (size_t k = 0; k < r.truth.targets.size(); ++k) {
     const sim::TargetTruth& tt = r.truth.targets[k];
@@ -188,7 +199,11 @@ struct RunRecorder::Impl {
   int robot_contacts = 0, target_contacts = 0, depletions = 0;
   int last_count = -1, last_count_change = 0, count_changes = 0, count_reversals = 0;
   std::vector<double> facing_errors;
-  std::vector<std::vector<Vector2>> robot_paths, target_paths;
+  // Localization, every robot every step: |believed - true| position (m) and heading (rad), and
+  // the position's NEES against its covariance.
+  std::vector<double> position_errors, heading_errors, position_nees;
+  int fixes = 0;
+  std::vector<std::vector<Vector2>> robot_paths, believed_paths, target_paths;
   std::vector<Vector2> optimum_path;
   std::vector<std::vector<Vector2>> robot_evaluation, target_evaluation;  // (t, E)
   std::vector<double> handoff_times;
@@ -198,7 +213,7 @@ struct RunRecorder::Impl {
       : setup(s),
         options(o),
         folder(o.out, "--out", RunFiles()),
-        timeline(folder.Path("timeline.csv"), TimelineHeader(s.scenario)),
+        timeline(folder.Path("timeline.csv"), TimelineHeader(s.scenario, loop::Localizing(s))),
         events(folder.Path("events.csv"), "time_s,event,robot,targets,detail") {}
 
   void Accumulate(const loop::StepRecord& r);
@@ -218,6 +233,7 @@ struct RunRecorder::Impl {
   void WriteEvaluation(const std::string& name) const;
   nlohmann::json Summary(const MetricsSummary& summary, const SimulationResult& result,
                          const loop::LoopState& state) const;
+  nlohmann::json LocalizationSummary() const;
 };
 
 const std::vector<std::string>& RunFiles() {
@@ -245,6 +261,7 @@ RunRecorder::RunRecorder(const loop::LoopSetup& setup, const SimulationOptions& 
   m.totals = MakeTotals(static_cast<int>(n_targets), static_cast<int>(n_robots),
                         setup.scenario.parameters.threshold, setup.scenario.parameters.period);
   m.robot_paths.resize(n_robots);
+  m.believed_paths.resize(n_robots);
   m.robot_evaluation.resize(n_robots);
   m.target_paths.resize(n_targets);
   m.target_evaluation.resize(n_targets);
@@ -267,6 +284,15 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
   frames_rendered += r.frames_rendered;
   frames_processed += r.frames_processed;
   facing_errors.insert(facing_errors.end(), r.facing_errors.begin(), r.facing_errors.end());
+  fixes += r.fixed_now ? 1 : 0;
+  for (size_t i = 0; i < r.belief.size(); ++i) {
+    const Pose2& truth = r.truth.robots[i].base;
+    const Vector2 e = r.belief[i].X_WB.position() - truth.position();
+    position_errors.push_back(e.norm());
+    heading_errors.push_back(std::abs(WrapAngle(r.belief[i].X_WB.theta - truth.theta)));
+    const Eigen::Matrix2d P = r.belief[i].covariance.topLeftCorner<2, 2>();
+    if (P.determinant() > 1e-18) position_nees.push_back(e.dot(P.inverse() * e));
+  }
   for (const loop::LoopEvent& e : r.events) {
     if (e.kind == "blocked" || e.kind == "contact") ++collisions;
     if (e.kind == "contact") ++(e.targets.empty() ? robot_contacts : target_contacts);
@@ -288,6 +314,7 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
   }
   for (size_t i = 0; i < r.world.robots.size(); ++i) {
     robot_paths[i].push_back(r.world.robots[i].base.position());
+    if (!r.belief.empty()) believed_paths[i].push_back(r.belief[i].X_WB.position());
     if (r.robots[i].assigned) robot_evaluation[i].emplace_back(r.time, r.robots[i].e_true);
   }
   const int every =
@@ -304,6 +331,9 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
 std::vector<TopDownPath> RunRecorder::Impl::Paths(bool with_optimum) const {
   std::vector<TopDownPath> paths;
   for (const auto& path : robot_paths) paths.push_back({TopDownPath::Kind::kRobot, path});
+  for (const auto& path : believed_paths) {
+    if (!path.empty()) paths.push_back({TopDownPath::Kind::kBelief, path});
+  }
   for (const auto& path : target_paths) paths.push_back({TopDownPath::Kind::kTarget, path});
   if (with_optimum) paths.push_back({TopDownPath::Kind::kOptimum, optimum_path});
   return paths;
@@ -409,6 +439,26 @@ void RunRecorder::Impl::WriteEvaluation(const std::string& name) const {
   WriteLineFigurePng(figure, folder.Path("evaluation.png"));
 }
 
+nlohmann::json RunRecorder::Impl::LocalizationSummary() const {
+  const auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+  };
+  const auto most = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  return {{"position_error_m",
+           {{"mean", mean(position_errors)},
+            {"p95", position_errors.empty() ? 0.0 : Percentile(position_errors, 0.95)},
+            {"max", most(position_errors)}}},
+          {"heading_error_rad", {{"mean", mean(heading_errors)}, {"max", most(heading_errors)}}},
+          {"position_nees_mean", mean(position_nees)},
+          {"fixes", fixes},
+          {"beacons", setup.scenario.localization.beacons.size()},
+          {"beacon_robots", setup.scenario.localization.beacon_robots.size()}};
+}
+
 nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
                                           const SimulationResult& result,
                                           const loop::LoopState& state) const {
@@ -454,6 +504,7 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["total_distance"] = summary.total_distance;
   j["total_energy"] = summary.total_energy;
   j["energy_gini"] = summary.energy_gini;
+  if (loop::Localizing(setup)) j["localization"] = LocalizationSummary();
   j["facing_error_deg"] = {{"mean", result.facing_error_mean_deg},
                            {"p95", result.facing_error_p95_deg},
                            {"samples", facing_errors.size()}};

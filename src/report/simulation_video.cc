@@ -33,6 +33,7 @@ const cv::Scalar kRobotActive(205, 90, 20);
 const cv::Scalar kRobotInactive(170, 170, 170);
 const cv::Scalar kRobotEdge(40, 40, 40);
 const cv::Scalar kRobotPath(190, 100, 30);
+const cv::Scalar kBeliefPath(235, 185, 140);  // a lighter blue: where the robot believed it was
 const cv::Scalar kTarget(30, 30, 215);
 const cv::Scalar kTargetPath(110, 110, 240);
 const cv::Scalar kOptimumPath(60, 160, 40);
@@ -202,6 +203,7 @@ void DrawPaths(cv::Mat& canvas, const TopDownScene& scene, const Mapping& map,
     if (line[0].size() < 2) continue;
     const cv::Scalar colour = path.kind == TopDownPath::Kind::kRobot    ? kRobotPath
                               : path.kind == TopDownPath::Kind::kTarget ? kTargetPath
+                              : path.kind == TopDownPath::Kind::kBelief ? kBeliefPath
                                                                         : kOptimumPath;
     cv::polylines(canvas, line, false, colour, 1, cv::LINE_AA, kShift);
     if (path.kind != TopDownPath::Kind::kRobot) continue;

@@ -16,6 +16,7 @@
 ///
 /// Recorders (vantage/report/run_report.h) consume the records; nothing here writes a file.
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -31,6 +32,7 @@
 #include "vantage/schedule/metrics.h"
 #include "vantage/schedule/scheduler.h"
 #include "vantage/servo/servo.h"
+#include "vantage/sim/localization.h"
 #include "vantage/sim/proximity.h"
 #include "vantage/sim/renderer.h"
 #include "vantage/sim/world.h"
@@ -86,6 +88,9 @@ struct LoopConfig {
   /// one that has gone for good; 0 drops lost targets at once, as the paper does. >= 0.
   double search_time = 5.0;
   TransitDensityConfig density;  ///< how the density learns
+  /// Every robot knows its pose exactly, as the paper assumes, even when the scenario has a
+  /// `localization` section: the reference a localized run is compared with.
+  bool perfect_localization = false;
 };
 
 /// What a run keeps fixed: the scenario and everything derived from it once. Plain value.
@@ -139,6 +144,12 @@ struct LoopState {
   /// target id -> the handoff in progress, for handoffs made while the old camera still saw the
   /// target (E >= kGapLevel), until the new camera sees it as well (MetricsSample)
   std::map<int, OpenHandoff> open_handoffs;
+  /// Per robot, where it believes its base is (Scenario::localization): dead reckoning since
+  /// the last fix, with its covariance. Empty when robots know their poses (no localization, or
+  /// LoopConfig::perfect_localization).
+  std::vector<sim::DeadReckoning> belief;
+  double next_fix = 0.0;          ///< time of the next localization fix (s)
+  std::uint64_t ranging_rng = 0;  ///< the ranges' noise generator (splitmix64)
 };
 
 /// The state at t = 0: the world at its start, every camera surveying at the full frame rate
@@ -197,6 +208,10 @@ struct StepRecord {
   long frames_rendered = 0;                  ///< this step
   long frames_processed = 0;                 ///< this step
   StageCost cost;                            ///< this step
+  /// Per robot, its believed base pose at `time` and covariance (LoopState::belief); empty when
+  /// robots know their poses.
+  std::vector<sim::DeadReckoning> belief;
+  bool fixed_now = false;  ///< the leader computed localization fixes at the end of this step
 };
 
 /// What a caller asks of one step beyond the loop itself.

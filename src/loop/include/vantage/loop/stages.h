@@ -4,6 +4,7 @@
 /// The stages of one loop step (vantage/loop/loop.h), each a function of typed inputs to a typed
 /// output, so each can be tested and replaced alone. `Step` calls them in this order.
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <vector>
@@ -14,6 +15,59 @@
 #include "vantage/loop/loop.h"
 
 namespace vantage::loop {
+
+/// The index in scenario order of the robot with id `id`.
+/// @throws InputError when the scenario has no such robot.
+size_t RobotIndex(const LoopSetup& setup, int id);
+
+// ---- localize (the robots' own poses) ---------------------------------------------------------
+
+/// Whether the robots estimate their poses: the scenario has a localization section and the
+/// run is not LoopConfig::perfect_localization. When not, every function below is the
+/// identity (the truth is what the robots believe).
+bool Localizing(const LoopSetup& setup);
+
+/// The robots' beliefs at the start: dead reckoning from their surveyed start poses, each seeded
+/// from the scenario's seed and its index. Empty when not Localizing.
+std::vector<sim::DeadReckoning> StartBeliefs(const LoopSetup& setup, const sim::WorldState& world);
+
+/// `state` as the robots see it: each robot's base at its believed pose (pan, velocities and
+/// charge as they are: the encoders and the battery gauge are exact). The decide and act stages
+/// run on it.
+LoopState AsBelieved(const LoopSetup& setup, const LoopState& state);
+
+/// Each robot's camera pose X_WC as perception believes it (m): CameraPose of its believed base
+/// with its true pan, or the truth's.
+std::vector<Eigen::Isometry3d> BelievedCameras(const LoopSetup& setup, const LoopState& state,
+                                               const sim::GroundTruth& truth);
+
+/// Puts each robot's proximity detections (sensed relative to the robot) where the robot
+/// believes they are: X_WB_believed X_WB_true^-1 p_W.
+void ToBelievedFrame(const LoopSetup& setup, const LoopState& state, const sim::GroundTruth& truth,
+                     std::vector<std::vector<sim::ProximityDetection>>& proximity);
+
+/// Commands made in the believed frame as the true robots execute them: a holonomic velocity is
+/// the base's own, so it is turned by the heading error (unicycle commands are unchanged).
+void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::GroundTruth& truth,
+                 std::vector<sim::RobotCommand>& commands);
+
+/// What the localize stage produces.
+struct LocalizeOutput {
+  std::vector<sim::DeadReckoning> belief;  ///< next LoopState::belief
+  double next_fix = 0.0;                   ///< next LoopState::next_fix (s)
+  std::uint64_t ranging_rng = 0;           ///< next LoopState::ranging_rng
+  bool fixed = false;                      ///< the leader computed fixes this step
+};
+
+/// The step's odometry for every robot (from its true motion, `before` to `after`), and at
+/// LoopState::next_fix the leader's fixes: for each live robot, the ranges it hears to the fixed
+/// beacons and the beacon robots (sim::MeasureRanges at the true places; a robot beacon is
+/// taken to be where it believes it is), and eq. (6)'s most likely position given its dead
+/// reckoning (localization::MaximumLikelihoodPosition, prior sigmas the dead reckoning's, at
+/// least 1 mm). The heading stays the odometry's. The ranges are taken at the fix time: the
+/// ping schedule's length only bounds how many beacons fit in a period (validated).
+LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
+                        const sim::GroundTruth& before, const sim::GroundTruth& after);
 
 // ---- sense -----------------------------------------------------------------------------------
 

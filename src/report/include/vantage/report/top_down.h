@@ -34,8 +34,9 @@ struct TopDownTarget {
 /// A path drawn from above.
 struct TopDownPath {
   /// Colour and marks: targets red, robots blue (the video marks the start with a hollow
-  /// square, as the paper's Figs. 4 and 6), the single-camera optimum green.
-  enum class Kind { kTarget, kRobot, kOptimum };
+  /// square, as the paper's Figs. 4 and 6), the single-camera optimum green, and where a robot
+  /// believed it was (its own localization) a thin dashed, lighter blue beside its true path.
+  enum class Kind { kTarget, kRobot, kOptimum, kBelief };
   Kind kind = Kind::kTarget;    ///< what moved along it
   std::vector<Vector2> points;  ///< in W (m), oldest first
 };
