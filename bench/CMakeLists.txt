@@ -19,3 +19,6 @@ target_include_directories(footage_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(footage_bench PRIVATE vantage_cli vantage::sim benchmark::benchmark
                                             SQLite::SQLite3 PkgConfig::ZSTD PkgConfig::LZ4 ZLIB::ZLIB
                                             opencv_imgcodecs opencv_imgproc vantage_options)
+add_executable(localization_sweep localization_sweep.cc)
+target_link_libraries(localization_sweep PRIVATE vantage::loop vantage::io vantage_options)
+target_compile_definitions(localization_sweep PRIVATE VANTAGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
