@@ -130,18 +130,6 @@ void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::Grou
   }
 }
 
-void AddPoseUncertainty(const sim::DeadReckoning& belief, vision::TargetMeasurement& measurement) {
-  for (vision::PlanarHypothesis& h : measurement.hypotheses) {
-    // p_WG = p_WB + R(theta_B) p_BG and phi_W = theta_B + phi_B: first order in the robot's
-    // (x, y, theta).
-    const Vector2 d = h.estimate.X_WG.position() - belief.X_WB.position();
-    Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
-    J(0, 2) = -d.y();
-    J(1, 2) = d.x();
-    h.estimate.covariance += J * belief.covariance * J.transpose();
-  }
-}
-
 LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
                         const sim::GroundTruth& before, const sim::GroundTruth& after) {
   LocalizeOutput out;

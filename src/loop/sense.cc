@@ -83,7 +83,6 @@ void ObserveCamera(const LoopSetup& setup, const Perception& perception, int uni
       if (upright.hypotheses.empty()) continue;
       out.measurements.push_back(
           vision::MeasurementFromObservation(upright, X_WC, state.world.time, robot_id));
-      if (!state.belief.empty()) AddPoseUncertainty(state.belief[i], out.measurements.back());
       frame.observation.targets.push_back(std::move(upright));
     }
   }

@@ -146,24 +146,5 @@ TEST(LocalizationLoopTest, PerceptionAndCommandsUseTheBeliefs) {
   EXPECT_NEAR(commands[0].velocity_W.y(), 0.5 * std::sin(-0.1), 1e-12);
 }
 
-// A robot unsure of its heading sees a target 4 m ahead that much less surely across the line
-// of sight, and its facing as unsurely as its own heading; its position uncertainty adds as is.
-TEST(LocalizationLoopTest, ATargetMeasurementCarriesTheRobotsUncertainty) {
-  sim::DeadReckoning belief = sim::StartDeadReckoning({1.0, 2.0, 0.0}, 1);
-  belief.covariance = Eigen::Vector3d(0.01, 0.04, 0.0025).asDiagonal();
-  vision::TargetMeasurement m;
-  vision::PlanarHypothesis h;
-  h.estimate.X_WG = {5.0, 2.0, M_PI};
-  h.estimate.covariance = Eigen::Matrix3d::Identity() * 1e-4;
-  m.hypotheses = {h};
-  AddPoseUncertainty(belief, m);
-  const Eigen::Matrix3d& P = m.hypotheses[0].estimate.covariance;
-  EXPECT_NEAR(P(0, 0), 1e-4 + 0.01, 1e-12);
-  EXPECT_NEAR(P(1, 1), 1e-4 + 0.04 + 16.0 * 0.0025, 1e-12);
-  EXPECT_NEAR(P(2, 2), 1e-4 + 0.0025, 1e-12);
-  EXPECT_NEAR(P(1, 2), 4.0 * 0.0025, 1e-12);
-  EXPECT_NEAR(P(0, 1), 0.0, 1e-12);
-}
-
 }  // namespace
 }  // namespace vantage::loop

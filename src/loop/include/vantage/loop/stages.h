@@ -51,11 +51,6 @@ void ToBelievedFrame(const LoopSetup& setup, const LoopState& state, const sim::
 void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::GroundTruth& truth,
                  std::vector<sim::RobotCommand>& commands);
 
-/// A measurement made by a robot with the pose `belief`, its hypotheses' covariances grown by
-/// the robot's pose uncertainty (its covariance carried through p_WG = p_WB + R(theta) p_BG and
-/// phi_W = theta + phi_B, to first order), so the tracker weighs a lost robot's views less.
-void AddPoseUncertainty(const sim::DeadReckoning& belief, vision::TargetMeasurement& measurement);
-
 /// What the localize stage produces.
 struct LocalizeOutput {
   std::vector<sim::DeadReckoning> belief;  ///< next LoopState::belief
