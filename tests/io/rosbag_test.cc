@@ -652,7 +652,9 @@ TEST(McapFromSummary, OpensWithoutTheChunksAndReadsWhatTheScanReads) {
     EXPECT_EQ(reads[1][i].topic, reads[0][i].topic) << i;
     EXPECT_EQ(reads[1][i].log_time_ns, reads[0][i].log_time_ns) << i;
     EXPECT_EQ(reads[1][i].data, reads[0][i].data) << i;
-    if (i > 0) EXPECT_LE(reads[1][i - 1].log_time_ns, reads[1][i].log_time_ns) << i;
+    if (i > 0) {
+      EXPECT_LE(reads[1][i - 1].log_time_ns, reads[1][i].log_time_ns) << i;
+    }
   }
 }
 
