@@ -26,7 +26,8 @@ Vector2 InBelievedFrame(const Pose2& X_WB_true, const Pose2& X_WB_believed, cons
 
 // The leader's fix for robot i: eq. (6) given its dead reckoning and the ranges it hears.
 sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckoning>& belief,
-                       const sim::GroundTruth& truth, size_t i, std::uint64_t& rng) {
+                       const sim::WorldState& world, const sim::GroundTruth& truth, size_t i,
+                       std::uint64_t& rng) {
   const LocalizationSpec& spec = setup.scenario.localization;
   // The beacons' true places ping; robot beacons are taken to be where they believe they are.
   std::vector<Vector2> heard_from, believed_at;
@@ -36,7 +37,7 @@ sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckon
   }
   for (int id : spec.beacon_robots) {
     const size_t j = RobotIndex(setup, id);
-    if (j == i || truth.robots[j].id != id) continue;
+    if (j == i || world.robots[j].charge <= 0.0) continue;  // a dead robot does not ping
     heard_from.push_back(truth.robots[j].base.position());
     believed_at.push_back(belief[j].X_WB.position());
   }
@@ -146,7 +147,7 @@ LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
   const std::vector<sim::DeadReckoning> dead_reckoned = out.belief;
   for (size_t i = 0; i < dead_reckoned.size(); ++i) {
     if (state.world.robots[i].charge <= 0.0) continue;  // a dead robot hears nothing
-    out.belief[i] = Fix(setup, dead_reckoned, after, i, out.ranging_rng);
+    out.belief[i] = Fix(setup, dead_reckoned, state.world, after, i, out.ranging_rng);
   }
   out.fixed = true;
   while (out.next_fix <= after.time + 1e-9) out.next_fix += spec.period;

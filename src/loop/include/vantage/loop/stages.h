@@ -61,8 +61,8 @@ struct LocalizeOutput {
 
 /// The step's odometry for every robot (from its true motion, `before` to `after`), and at
 /// LoopState::next_fix the leader's fixes: for each live robot, the ranges it hears to the fixed
-/// beacons and the beacon robots (sim::MeasureRanges at the true places; a robot beacon is
-/// taken to be where it believes it is), and eq. (6)'s most likely position given its dead
+/// beacons and the live beacon robots (sim::MeasureRanges at the true places; a robot beacon
+/// is taken to be where it believes it is), and eq. (6)'s most likely position given its dead
 /// reckoning (localization::MaximumLikelihoodPosition, prior sigmas the dead reckoning's, at
 /// least 1 mm). The heading stays the odometry's. The ranges are taken at the fix time: the
 /// ping schedule's length only bounds how many beacons fit in a period (validated).
