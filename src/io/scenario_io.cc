@@ -481,7 +481,7 @@ void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) 
       problems.Add(entry["position"], Join(path, "position"), why);
       continue;
     }
-    beacon.p_WB = *p;
+    beacon.p_WU = *p;
     l.beacons.push_back(beacon);
   }
 }

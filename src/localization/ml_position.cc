@@ -30,8 +30,8 @@ void ValidateRanges(const std::vector<RangeMeasurement>& ranges) {
   const size_t m = ranges.size();
   for (size_t i = 0; i < m; ++i) {
     const RangeMeasurement& r = ranges[i];
-    VANTAGE_THROW_UNLESS(IsFinite(r.p_WB), "range " << i + 1 << " of " << m << " has p_WB ("
-                                                    << r.p_WB.x() << ", " << r.p_WB.y() << ") m");
+    VANTAGE_THROW_UNLESS(IsFinite(r.p_WU), "range " << i + 1 << " of " << m << " has p_WU ("
+                                                    << r.p_WU.x() << ", " << r.p_WU.y() << ") m");
     VANTAGE_THROW_UNLESS(
         std::isfinite(r.range) && r.range >= 0.0,
         "range " << i + 1 << " of " << m << " has range " << r.range << " m (finite, >= 0)");
@@ -59,7 +59,7 @@ double Cost(const Vector2& p_W, const PositionPrior& prior,
   const double ey = (p_W.y() - prior.p_W.y()) / prior.sigma_y;
   double sum = ex * ex + ey * ey;
   for (const RangeMeasurement& r : ranges) {
-    const double e = ((p_W - r.p_WB).norm() - r.range) / MeanRangeSigma(r, config);
+    const double e = ((p_W - r.p_WU).norm() - r.range) / MeanRangeSigma(r, config);
     sum += e * e;
   }
   return 0.5 * sum;
@@ -80,13 +80,13 @@ NormalEquations Linearize(const Vector2& p_W, const PositionPrior& prior,
   n.information << wx * wx, 0.0, 0.0, wy * wy;
   n.gradient = Vector2((p_W.x() - prior.p_W.x()) * wx * wx, (p_W.y() - prior.p_W.y()) * wy * wy);
   for (const RangeMeasurement& r : ranges) {
-    const Vector2 p_BR_W = p_W - r.p_WB;
-    const double distance = p_BR_W.norm();
+    const Vector2 p_UR_W = p_W - r.p_WU;
+    const double distance = p_UR_W.norm();
     // The range has no derivative at the beacon itself; a zero row there lets the other terms
     // move the point off it, after which the ring pulls again.
     if (distance == 0.0) continue;
     const double w = 1.0 / MeanRangeSigma(r, config);
-    const Vector2 row = (w / distance) * p_BR_W;
+    const Vector2 row = (w / distance) * p_UR_W;
     n.information += row * row.transpose();
     n.gradient += (w * (distance - r.range)) * row;
   }
@@ -134,17 +134,17 @@ Run GaussNewton(const Vector2& start, const PositionPrior& prior,
 // their closest approach, which lies on the line through the two beacons.
 void AddCircleCrossings(const RangeMeasurement& a, const RangeMeasurement& b,
                         std::vector<Vector2>& starts) {
-  const Vector2 p_AB_W = b.p_WB - a.p_WB;
-  const double d = p_AB_W.norm();
+  const Vector2 p_U1U2_W = b.p_WU - a.p_WU;
+  const double d = p_U1U2_W.norm();
   if (d == 0.0) return;
-  const Vector2 u = p_AB_W / d;
+  const Vector2 u = p_U1U2_W / d;
   // Distance along u from A to the chord through both crossings (the radical line).
   const double along = (a.range * a.range - b.range * b.range + d * d) / (2.0 * d);
   const double half_chord_squared = a.range * a.range - along * along;
   if (half_chord_squared >= 0.0) {
     const Vector2 offset = std::sqrt(half_chord_squared) * Vector2(-u.y(), u.x());
-    starts.push_back(a.p_WB + along * u + offset);
-    starts.push_back(a.p_WB + along * u - offset);
+    starts.push_back(a.p_WU + along * u + offset);
+    starts.push_back(a.p_WU + along * u - offset);
     return;
   }
   // On the line, circle A is at +-r_a from A and circle B at d +- r_b: the closest pair.
@@ -158,7 +158,7 @@ void AddCircleCrossings(const RangeMeasurement& a, const RangeMeasurement& b,
       }
     }
   }
-  starts.push_back(a.p_WB + best_along * u);
+  starts.push_back(a.p_WU + best_along * u);
 }
 
 std::vector<Vector2> Starts(const PositionPrior& prior,
@@ -168,9 +168,9 @@ std::vector<Vector2> Starts(const PositionPrior& prior,
   const Vector2 loosest = prior.sigma_x >= prior.sigma_y ? Vector2(1.0, 0.0) : Vector2(0.0, 1.0);
   std::vector<Vector2> starts = {prior.p_W};
   for (const RangeMeasurement& r : ranges) {
-    const Vector2 p_BD_W = prior.p_W - r.p_WB;
-    const double distance = p_BD_W.norm();
-    starts.push_back(r.p_WB + r.range * (distance > 0.0 ? Vector2(p_BD_W / distance) : loosest));
+    const Vector2 p_UD_W = prior.p_W - r.p_WU;
+    const double distance = p_UD_W.norm();
+    starts.push_back(r.p_WU + r.range * (distance > 0.0 ? Vector2(p_UD_W / distance) : loosest));
   }
   for (size_t i = 0; i < ranges.size(); ++i) {
     for (size_t j = i + 1; j < ranges.size(); ++j) AddCircleCrossings(ranges[i], ranges[j], starts);

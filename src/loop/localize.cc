@@ -32,8 +32,8 @@ sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckon
   // The beacons' true places ping; robot beacons are taken to be where they believe they are.
   std::vector<Vector2> heard_from, believed_at;
   for (const BeaconSpec& b : spec.beacons) {
-    heard_from.push_back(b.p_WB);
-    believed_at.push_back(b.p_WB);
+    heard_from.push_back(b.p_WU);
+    believed_at.push_back(b.p_WU);
   }
   for (int id : spec.beacon_robots) {
     const size_t j = RobotIndex(setup, id);

@@ -160,7 +160,7 @@ void CheckLocalization(const Scenario& s, Problems& out) {
   out.Positive("localization.period", l.period, "s");
   out.Check("localization.odometry", [&] { ValidateOdometryNoise(l.odometry); });
   for (size_t b = 0; b < l.beacons.size(); ++b) {
-    CheckPlace(s.region, Key("localization.beacons", b, "position"), l.beacons[b].p_WB, out);
+    CheckPlace(s.region, Key("localization.beacons", b, "position"), l.beacons[b].p_WU, out);
   }
   std::set<int> robots, beacons;
   for (const RobotSpec& r : s.robots) robots.insert(r.id);

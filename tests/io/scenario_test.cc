@@ -1038,7 +1038,7 @@ TEST(ParseScenarioTest, LocalizationParsesEveryValue) {
   EXPECT_EQ(l.ranging.slot_margin, 0.005);
   ASSERT_EQ(l.beacons.size(), 2u);
   EXPECT_EQ(l.beacons[0].name, "door");
-  EXPECT_EQ(l.beacons[0].p_WB, Vector2(0.5, 2.0));
+  EXPECT_EQ(l.beacons[0].p_WU, Vector2(0.5, 2.0));
   EXPECT_EQ(l.beacons[1].name, "beacon 2");
   EXPECT_THAT(l.beacon_robots, ::testing::ElementsAre(7));
   // Without the section, robots know their poses.

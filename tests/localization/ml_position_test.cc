@@ -44,7 +44,7 @@ class Problem {
   Problem(const PositionPrior& prior, const std::vector<RangeMeasurement>& ranges, double sigma_b)
       : prior_(prior) {
     for (const RangeMeasurement& r : ranges) {
-      beacons_.push_back({r.p_WB.x(), r.p_WB.y(), r.range, std::sqrt(1.0 * r.samples) / sigma_b});
+      beacons_.push_back({r.p_WU.x(), r.p_WU.y(), r.range, std::sqrt(1.0 * r.samples) / sigma_b});
     }
   }
 
@@ -269,16 +269,16 @@ TEST(MlPositionTest, DeadReckoningOnTheBeaconStillFindsItsRing) {
   // range has no gradient, so Gauss-Newton from the prior alone cannot move; the start on the
   // ring can. The likeliest points are 2 m from the beacon along the prior's looser axis, at
   // 2 / (1 + (sigma / sigma_loose)^2) where the two pulls balance.
-  const Vector2 p_WB(4.0, 3.0);
+  const Vector2 p_WU(4.0, 3.0);
   MlConfig config;
   config.sigma_b = 0.1;
   const double sigma = 0.1 / std::sqrt(4.0);
   for (const bool loose_x : {true, false}) {
-    const PositionPrior prior{p_WB, loose_x ? 1.0 : 0.5, loose_x ? 0.5 : 1.0};
-    const PositionEstimate estimate = MaximumLikelihoodPosition(prior, {{p_WB, 2.0, 4}}, config);
-    const Vector2 p_BR_W = estimate.p_W - p_WB;
-    EXPECT_NEAR(std::abs(p_BR_W[loose_x ? 0 : 1]), 2.0 / (1.0 + sigma * sigma), 1e-9);
-    EXPECT_NEAR(p_BR_W[loose_x ? 1 : 0], 0.0, 1e-9);
+    const PositionPrior prior{p_WU, loose_x ? 1.0 : 0.5, loose_x ? 0.5 : 1.0};
+    const PositionEstimate estimate = MaximumLikelihoodPosition(prior, {{p_WU, 2.0, 4}}, config);
+    const Vector2 p_UR_W = estimate.p_W - p_WU;
+    EXPECT_NEAR(std::abs(p_UR_W[loose_x ? 0 : 1]), 2.0 / (1.0 + sigma * sigma), 1e-9);
+    EXPECT_NEAR(p_UR_W[loose_x ? 1 : 0], 0.0, 1e-9);
     EXPECT_TRUE(estimate.converged);
   }
 }
@@ -375,7 +375,7 @@ TEST(MlPositionTest, CostIsTheNegativeLogOfEq6UpToItsConstant) {
   double constant = std::log(2.0 * M_PI * 0.3 * 0.7);
   for (const RangeMeasurement& r : ranges) {
     const double sigma = 0.4 / std::sqrt(r.samples);
-    likelihood *= normal((p_W - r.p_WB).norm() - r.range, sigma);
+    likelihood *= normal((p_W - r.p_WU).norm() - r.range, sigma);
     constant += std::log(std::sqrt(2.0 * M_PI) * sigma);
   }
   EXPECT_NEAR(NegativeLogLikelihood(p_W, prior, ranges, config), -std::log(likelihood) - constant,
@@ -426,7 +426,7 @@ TEST(MlPositionTest, InvalidInputNamesTheFieldAndItsValue) {
   EXPECT_THAT(with_range(0, {{3.0, 0.0}, 3.0, 0}), HasSubstr("range 1 of 3 has samples 0 (>= 1)"));
   EXPECT_THAT(with_range(1, {{0.0, 4.0}, -0.5, 1}), HasSubstr("range 2 of 3 has range -0.5 m"));
   EXPECT_THAT(with_range(2, {{3.0, 4.0}, nan, 1}), HasSubstr("range 3 of 3 has range nan m"));
-  EXPECT_THAT(with_range(2, {{3.0, -inf}, 5.0, 1}), HasSubstr("range 3 of 3 has p_WB (3, -inf) m"));
+  EXPECT_THAT(with_range(2, {{3.0, -inf}, 5.0, 1}), HasSubstr("range 3 of 3 has p_WU (3, -inf) m"));
   auto at_point = [&](Vector2 p_W, MlConfig c) {
     return InputErrorOf([&] { NegativeLogLikelihood(p_W, prior, ranges, c); });
   };

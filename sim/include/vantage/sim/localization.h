@@ -42,7 +42,7 @@ DeadReckoning IntegrateOdometry(const DeadReckoning& state, const Pose2& X_WB_be
 /// The averaged range from a robot to one beacon.
 struct RangeReading {
   int beacon = 0;          ///< index into the beacons measured
-  Vector2 p_WB{0.0, 0.0};  ///< where the beacon is (m, W)
+  Vector2 p_WU{0.0, 0.0};  ///< where the beacon is (m, W)
   double range = 0.0;      ///< mean of the pings' ranges (m)
   int samples = 0;         ///< pings averaged (RangingConfig::pings)
 };

@@ -21,7 +21,7 @@ namespace vantage::localization {
 
 /// One beacon's range measurement: the paper's rb(i), the sample mean of `samples` pings.
 struct RangeMeasurement {
-  Vector2 p_WB{0.0, 0.0};  ///< position of beacon B in W (m), finite
+  Vector2 p_WU{0.0, 0.0};  ///< position of beacon U in W (m), finite
   double range = 0.0;      ///< mean of the pinged ranges from B to the robot (m), finite, >= 0
   int samples = 1;         ///< pings averaged into `range` (the paper's k), >= 1
 };
@@ -47,7 +47,7 @@ struct MlConfig {
   /// Gauss-Newton iterations allowed from each start, >= 1. More lets the slow, linearly
   /// converging cases (a range that disagrees with dead reckoning) finish, at more time in the
   /// rare inputs that need them.
-  int max_iterations = 100;
+  int max_iterations = 1000;
   /// Gauss-Newton stops when its full step is shorter than this (m), finite, > 0. Smaller gives
   /// a more precise optimum at more iterations; far below sigma_b / sqrt(k) it gains nothing
   /// physical.
@@ -79,7 +79,7 @@ struct PositionEstimate {
 
 /// The negative log of eq. (6) of the paper (Appendix A) at p_W, up to its constant:
 /// 0.5 ((x - x_d) / sigma_x)^2 + 0.5 ((y - y_d) / sigma_y)^2
-/// + sum_i 0.5 ((|p_W - p_WB(i)| - rb(i)) / (sigma_b / sqrt(k_i)))^2 (dimensionless). The constant
+/// + sum_i 0.5 ((|p_W - p_WU(i)| - rb(i)) / (sigma_b / sqrt(k_i)))^2 (dimensionless). The constant
 /// left out is log(2 pi sigma_x sigma_y) + sum_i log(sqrt(2 pi) sigma_b / sqrt(k_i)).
 /// @param p_W a candidate robot position in W (m).
 /// @throws InputError naming the field and its value when p_W or the prior's position is not

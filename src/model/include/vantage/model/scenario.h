@@ -121,7 +121,7 @@ struct Degradations {
 /// A beacon at a fixed, surveyed place: the robots range to it (localization).
 struct BeaconSpec {
   std::string name;        ///< for messages and outputs
-  Vector2 p_WB{0.0, 0.0};  ///< where it stands, in W (m); inside the region, clear of obstacles
+  Vector2 p_WU{0.0, 0.0};  ///< where it stands, in W (m); inside the region, clear of obstacles
 };
 
 /// How the robots localize themselves, as the paper's Millibots do (Appendix A): dead reckoning
