@@ -5,6 +5,7 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "vantage/core/error.h"
 
@@ -57,6 +58,15 @@ std::vector<Observed> Observe(const TargetMeasurement& m, const TrackerConfig& c
   VANTAGE_THROW_UNLESS(!m.hypotheses.empty(),
                        "measurement of target " << m.target_id << " has no hypothesis");
   VANTAGE_THROW_UNLESS(std::isfinite(m.time), "measurement time is " << m.time);
+  VANTAGE_THROW_UNLESS(
+      m.pose_covariance.allFinite() &&
+          (m.pose_covariance - m.pose_covariance.transpose()).norm() <=
+              1e-9 * (1.0 + m.pose_covariance.norm()) &&
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m.pose_covariance, Eigen::EigenvaluesOnly)
+                  .eigenvalues()
+                  .minCoeff() >= -1e-12 * (1.0 + m.pose_covariance.norm()),
+      "camera pose covariance of the measurement of target "
+          << m.target_id << " is not symmetric positive semi-definite");
   std::vector<Observed> out;
   for (const PlanarHypothesis& h : m.hypotheses) {
     Observed o;
@@ -74,6 +84,30 @@ std::vector<Observed> Observe(const TargetMeasurement& m, const TrackerConfig& c
     out.push_back(o);
   }
   return out;
+}
+
+// The symmetric square root of a positive semi-definite matrix.
+Eigen::Matrix3d SquareRoot(const Eigen::Matrix3d& A) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(A);
+  return eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+         eigen.eigenvectors().transpose();
+}
+
+// The pose covariance a track keeps after an update with gain K (6x3) from a camera whose pose
+// covariance is `sigma`. The same camera's pose error is the one the track already holds, fully
+// correlated with it, so the two blend as standard deviations and the track's converges to that
+// camera's; another camera's error is independent of the track's. The part the update leaves in
+// the velocities is dropped (first order in the pose error).
+Eigen::Matrix3d KeptPoseCovariance(const Eigen::Matrix3d& held, const Eigen::Matrix3d& sigma,
+                                   const Eigen::Matrix<double, 6, 3>& K, bool same_camera) {
+  const Matrix36d H = MeasurementMatrix();
+  const Eigen::Matrix3d K3 = H * K;
+  const Eigen::Matrix3d I_K = Eigen::Matrix3d::Identity() - K3;
+  if (same_camera) {
+    const Eigen::Matrix3d A = I_K * SquareRoot(held) + K3 * SquareRoot(sigma);
+    return A * A.transpose();
+  }
+  return I_K * held * I_K.transpose() + K3 * sigma * K3.transpose();
 }
 
 // Normalised weights from log weights.
@@ -118,6 +152,8 @@ TargetTrack Start(const TargetMeasurement& m, const std::vector<Observed>& obser
   track.P(kVx, kVx) = track.P(kVy, kVy) = config.initial_speed_sigma * config.initial_speed_sigma;
   track.P(kOmega, kOmega) = config.initial_rate_sigma * config.initial_rate_sigma;
   track.last_update_time = m.time;
+  track.camera_id = m.camera_id;
+  track.pose_covariance = 0.5 * (m.pose_covariance + m.pose_covariance.transpose());
   track.updates = 1;
   track.rejections_in_row = 0;
   outcome.accepted = outcome.started = true;
@@ -141,6 +177,16 @@ TargetMeasurement MeasurementFromObservation(const TargetObservation& observatio
     m.hypotheses.push_back(PlanarHypothesis{PlanarPoseInWorld(X_WC, h), h.log_likelihood});
   }
   return m;
+}
+
+Eigen::Matrix3d CameraPoseCovariance(const Pose2& X_WB, const Eigen::Matrix3d& covariance_B,
+                                     const Vector2& p_WG) {
+  const Vector2 d = p_WG - X_WB.position();
+  Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+  J(0, 2) = -d.y();
+  J(1, 2) = d.x();
+  const Eigen::Matrix3d C = J * covariance_B * J.transpose();
+  return 0.5 * (C + C.transpose());
 }
 
 TargetTrack PredictTrack(const TargetTrack& track, double time, const TrackerConfig& config) {
@@ -200,25 +246,40 @@ TrackerUpdateResult UpdateTracker(const TrackerState& state,
     }
     // Each hypothesis' Kalman update and its weight: image likelihood times the predictive
     // density of its innovation.
+    // On the track's own camera the pose error it shares cancels in the innovation; from
+    // another camera both cameras' pose errors enter, independent of each other.
+    const bool same_camera = m.camera_id == predicted.camera_id;
+    const Eigen::Matrix3d sigma = 0.5 * (m.pose_covariance + m.pose_covariance.transpose());
+    const Matrix6d P_gain =
+        same_camera ? predicted.P
+                    : Matrix6d(predicted.P + H.transpose() * predicted.pose_covariance * H);
+    const Eigen::Matrix3d R_pose = same_camera ? Eigen::Matrix3d::Zero() : sigma;
     std::vector<Vector6d> means;
     std::vector<Matrix6d> covariances;
+    std::vector<Eigen::Matrix3d> pose_covariances;
     std::vector<double> log_weights, distances;
     for (const Observed& o : observed) {
       Eigen::Vector3d innovation = o.z - H * predicted.x;
       innovation.z() = WrapAngle(innovation.z());
-      const Eigen::Matrix3d S = H * predicted.P * H.transpose() + o.R;
+      const Eigen::Matrix3d S = H * P_gain * H.transpose() + o.R + R_pose;
       const Eigen::LLT<Eigen::Matrix3d> llt(S);
       VANTAGE_DEMAND(llt.info() == Eigen::Success);
-      const double d2 = innovation.dot(llt.solve(innovation));
       const double log_det = 2.0 * llt.matrixL().toDenseMatrix().diagonal().array().log().sum();
       const Eigen::Matrix<double, 6, 3> K =
-          predicted.P * H.transpose() * llt.solve(Eigen::Matrix3d::Identity());
+          P_gain * H.transpose() * llt.solve(Eigen::Matrix3d::Identity());
       const Matrix6d I_KH = Matrix6d::Identity() - K * H;
       Vector6d x = predicted.x + K * innovation;
       means.push_back(x);
       covariances.push_back(I_KH * predicted.P * I_KH.transpose() + K * o.R * K.transpose());
-      log_weights.push_back(o.log_likelihood - 0.5 * (d2 + log_det));
-      distances.push_back(d2);
+      pose_covariances.push_back(
+          KeptPoseCovariance(predicted.pose_covariance, sigma, K, same_camera));
+      // The gate allows for every pose error in play, whichever camera: a robot's fix moves
+      // its frame at once.
+      const Eigen::Matrix3d S_gate =
+          H * predicted.P * H.transpose() + o.R + predicted.pose_covariance + sigma;
+      log_weights.push_back(o.log_likelihood -
+                            0.5 * (innovation.dot(llt.solve(innovation)) + log_det));
+      distances.push_back(innovation.dot(S_gate.llt().solve(innovation)));
     }
     const std::vector<double> w = Normalise(log_weights);
     outcome.best_hypothesis = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
@@ -240,15 +301,19 @@ TrackerUpdateResult UpdateTracker(const TrackerState& state,
       mean += w[i] * d;
     }
     Matrix6d P = Matrix6d::Zero();
+    Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
     for (size_t i = 0; i < means.size(); ++i) {
       const Vector6d e = offsets[i] - mean;
       P += w[i] * (covariances[i] + e * e.transpose());
+      pose_covariance += w[i] * pose_covariances[i];
     }
     TargetTrack updated = predicted;
     updated.x = predicted.x + mean;
     updated.x(kPhi) = WrapAngle(updated.x(kPhi));
     updated.P = 0.5 * (P + P.transpose());
     updated.last_update_time = m.time;
+    updated.camera_id = m.camera_id;
+    updated.pose_covariance = 0.5 * (pose_covariance + pose_covariance.transpose());
     ++updated.updates;
     updated.rejections_in_row = 0;
     *it = updated;
@@ -269,7 +334,7 @@ std::vector<TrackedTarget> TrackedTargets(const TrackerState& state, double time
     t.pose = Pose2{p.x(kX), p.x(kY), p.x(kPhi)};
     t.velocity = Vector2(p.x(kVx), p.x(kVy));
     t.facing_rate = p.x(kOmega);
-    t.covariance = H * p.P * H.transpose();
+    t.covariance = H * p.P * H.transpose() + p.pose_covariance;
     t.since_update = p.time - p.last_update_time;
     t.lost = t.since_update > config.lost_after;
     out.push_back(t);

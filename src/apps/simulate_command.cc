@@ -43,6 +43,7 @@ struct SimulateFlags {
   bool no_roi = false;
   bool full_frames = false;
   bool perfect_localization = false;
+  bool no_localization_cost = false;
   bool preposition = false;
 };
 
@@ -70,6 +71,11 @@ void PrintResult(const SimulationResult& r, const SimulationOptions& o) {
       r.frames_rendered, r.mean_evaluation, 100.0 * r.fraction_above, r.handoffs, r.total_distance,
       r.total_energy, r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, o.out.c_str(),
       files.c_str());
+  if (!std::isnan(r.mean_evaluation_perfect_localization)) {
+    std::printf("  localizing cost %.3f of mean evaluation (%.3f with perfect localization)\n",
+                r.mean_evaluation_perfect_localization - r.mean_evaluation,
+                r.mean_evaluation_perfect_localization);
+  }
 }
 
 void RunBatch(const SimulateFlags& f) {
@@ -106,6 +112,7 @@ void RunBatch(const SimulateFlags& f) {
         o.duration = runs[i].duration;
         o.video = !f.no_video;
         o.plots = !f.no_plots;
+        o.localization_cost = !f.no_localization_cost;
         o.progress = false;
         const SimulationResult r = report::Simulate(scenarios[i], o);
         if (r.interrupted) {  // its own summary.json says so; the table holds finished runs
@@ -181,6 +188,7 @@ void Run(const SimulateFlags& f) {
   o.loop.no_roi = f.no_roi;
   o.loop.full_frames = f.full_frames;
   o.loop.perfect_localization = f.perfect_localization;
+  o.localization_cost = !f.no_localization_cost;
   o.loop.threads = CoresOr(f.threads);
   o.loop.preposition = f.preposition;
   o.stop = [] { return InterruptSignal() != 0; };
@@ -232,6 +240,10 @@ void AddSimulateCommand(CLI::App& app) {
   cmd->add_flag("--perfect-localization", flags->perfect_localization,
                 "Every robot knows its pose exactly, as the paper assumes, even when the scenario "
                 "has a localization section (default: robots localize by odometry and beacons)");
+  cmd->add_flag("--no-localization-cost", flags->no_localization_cost,
+                "Skip the run with perfect localization that a localizing scenario's run makes "
+                "beside it to report what localizing cost (summary.json's "
+                "localization.mean_evaluation_cost), halving the CPU time");
   cmd->add_flag("--preposition", flags->preposition,
                 "balanced: released robots drive to where targets are likely to come (learned "
                 "from where targets have been, doors first) instead of stopping where they are");

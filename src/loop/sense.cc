@@ -83,6 +83,12 @@ void ObserveCamera(const LoopSetup& setup, const Perception& perception, int uni
       if (upright.hypotheses.empty()) continue;
       out.measurements.push_back(
           vision::MeasurementFromObservation(upright, X_WC, state.world.time, robot_id));
+      if (!state.belief.empty()) {
+        vision::TargetMeasurement& m = out.measurements.back();
+        m.pose_covariance =
+            vision::CameraPoseCovariance(state.belief[i].X_WB, state.belief[i].covariance,
+                                         m.hypotheses[0].estimate.X_WG.position());
+      }
       frame.observation.targets.push_back(std::move(upright));
     }
   }

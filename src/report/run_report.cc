@@ -1,6 +1,7 @@
 #include "vantage/report/run_report.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -8,6 +9,8 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
+#include <functional>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -504,7 +507,14 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   j["total_distance"] = summary.total_distance;
   j["total_energy"] = summary.total_energy;
   j["energy_gini"] = summary.energy_gini;
-  if (loop::Localizing(setup)) j["localization"] = LocalizationSummary();
+  if (loop::Localizing(setup)) {
+    j["localization"] = LocalizationSummary();
+    const double perfect = result.mean_evaluation_perfect_localization;
+    if (!std::isnan(perfect)) {
+      j["localization"]["mean_evaluation_perfect_localization"] = perfect;
+      j["localization"]["mean_evaluation_cost"] = perfect - summary.mean_evaluation;
+    }
+  }
   j["facing_error_deg"] = {{"mean", result.facing_error_mean_deg},
                            {"p95", result.facing_error_p95_deg},
                            {"samples", facing_errors.size()}};
@@ -521,7 +531,8 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   return j;
 }
 
-SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrupted) {
+SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrupted,
+                                     double perfect_localization_mean_evaluation) {
   Impl& m = *impl_;
   if (m.video) m.video->Finish();
   const Scenario& scenario = m.setup.scenario;
@@ -576,16 +587,53 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrup
   result.wall_time = wall;
   result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;
   result.interrupted = interrupted;
+  result.mean_evaluation_perfect_localization = perfect_localization_mean_evaluation;
   WriteFileAtomically(m.folder.Path("summary.json"),
                       m.Summary(summary, result, state).dump(2) + "\n");
   m.folder.Publish();
   return result;
 }
 
+namespace {
+
+// The mean evaluation of `setup`'s run with every robot knowing its pose, writing nothing; NaN
+// when `stop` ended it first.
+double PerfectLocalizationMeanEvaluation(loop::LoopSetup setup, std::function<bool()> stop) {
+  setup.config.perfect_localization = true;
+  loop::Perception perception(setup, !setup.config.oracle);
+  loop::LoopState state = loop::StartLoop(setup);
+  const Scenario& scenario = setup.scenario;
+  MetricsTotals totals = MakeTotals(static_cast<int>(scenario.targets.size()),
+                                    static_cast<int>(scenario.robots.size()),
+                                    scenario.parameters.threshold, scenario.parameters.period);
+  while (!loop::Finished(setup, state)) {
+    if (stop && stop()) return std::nan("");
+    loop::StepResult step = loop::Step(setup, perception, state, {});
+    totals = vantage::Accumulate(totals, step.record.sample);
+    state = std::move(step.next);
+  }
+  return Summarize(totals).mean_evaluation;
+}
+
+}  // namespace
+
 SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& options) {
   const loop::LoopSetup setup =
       loop::MakeLoopSetup(scenario, options.loop, options.duration, options.seed);
   RunRecorder recorder(setup, options);
+  // The comparison run goes beside this one; an exception there surfaces at the end. Should
+  // this run end by an exception, the comparison is abandoned rather than waited for.
+  std::atomic<bool> abandon{false};
+  std::future<double> perfect;
+  struct Abandon {
+    std::atomic<bool>& flag;
+    ~Abandon() { flag = true; }
+  } abandon_on_exit{abandon};
+  if (options.localization_cost && loop::Localizing(setup)) {
+    const std::function<bool()> stop = options.stop;
+    perfect = std::async(std::launch::async, PerfectLocalizationMeanEvaluation, setup,
+                         [stop, &abandon] { return abandon || (stop && stop()); });
+  }
   const bool render = !setup.config.oracle || options.video || options.snapshot >= 0.0;
   loop::Perception perception(setup, render);
   loop::LoopState state = loop::StartLoop(setup);
@@ -606,7 +654,9 @@ SimulationResult Simulate(const Scenario& scenario, const SimulationOptions& opt
     progress.Update(state.step, note);
   }
   progress.Finish();
-  return recorder.Finish(state, interrupted);
+  const double perfect_mean_evaluation =
+      perfect.valid() && !interrupted ? perfect.get() : std::nan("");
+  return recorder.Finish(state, interrupted, perfect_mean_evaluation);
 }
 
 }  // namespace vantage::report

@@ -330,6 +330,37 @@ TEST_F(SimulateCliTest, WritesTheVideoAndFiguresOrNoFigures) {
     EXPECT_THAT(entry.path().filename().string(), ::testing::Not(HasSubstr("partial")));
 }
 
+// A scenario whose robots localize themselves reports what that cost: the mean evaluation of
+// the same run with perfect localization, run beside it, equals that of a --perfect-localization
+// run, and the cost is the difference; --no-localization-cost leaves both out.
+TEST_F(SimulateCliTest, ALocalizingRunReportsWhatLocalizingCost) {
+  const fs::path scenario = dir_ / "localizing.yaml";
+  std::ofstream(scenario) << test::Slurp(fs::path(VANTAGE_SOURCE_DIR) /
+                                         "data/scenarios/paper_fig6_hallway.yaml")
+                          << "\nlocalization:\n  period: 1.0\n"
+                          << "  odometry: {heading_sigma_per_metre: 0.05}\n";
+  const std::string run = "simulate '" + scenario.string() + "' --oracle --duration 4 --no-video";
+  const auto own = Run(run + Out("own"));
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  const auto perfect = Run(run + " --perfect-localization" + Out("perfect"));
+  ASSERT_EQ(perfect.exit_code, 0) << perfect.err;
+  const auto skipped = Run(run + " --no-localization-cost" + Out("skipped"));
+  ASSERT_EQ(skipped.exit_code, 0) << skipped.err;
+  const nlohmann::json j = ReadJson(dir_ / "own/summary.json");
+  const nlohmann::json& localization = j.at("localization");
+  const double perfect_e = ReadJson(dir_ / "perfect/summary.json").at("mean_evaluation");
+  EXPECT_NEAR(localization.at("mean_evaluation_perfect_localization").get<double>(), perfect_e,
+              1e-12);
+  EXPECT_NEAR(localization.at("mean_evaluation_cost").get<double>(),
+              perfect_e - j.at("mean_evaluation").get<double>(), 1e-12);
+  EXPECT_GT(localization.at("position_error_m").at("max").get<double>(), 0.0);
+  EXPECT_FALSE(ReadJson(dir_ / "perfect/summary.json").contains("localization"));
+  const nlohmann::json& quiet = ReadJson(dir_ / "skipped/summary.json").at("localization");
+  EXPECT_FALSE(quiet.contains("mean_evaluation_cost"));
+  EXPECT_FALSE(quiet.contains("mean_evaluation_perfect_localization"));
+  EXPECT_EQ(ReadJson(dir_ / "skipped/summary.json").at("mean_evaluation"), j.at("mean_evaluation"));
+}
+
 // SIGINT and SIGTERM end the run at the next step with everything so far written, exit 130 and
 // 143; the summary says it was interrupted, and no partial file is left.
 TEST_F(SimulateCliTest, AnInterruptWritesWhatWasDoneAndExits130) {

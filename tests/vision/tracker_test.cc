@@ -538,6 +538,92 @@ TEST(TrackerTest, FusingTwoCamerasReducesTheVariance) {
   EXPECT_LT((swapped.state.tracks[0].P - f.P).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+// A static target seen by cameras whose robots are unsure of their poses: each trial draws each
+// camera's pose error once (it persists over that camera's frames) and the image noise per frame.
+struct PoseErrorTrials {
+  double nees = 0.0;       // mean NEES of (x, y, phi) over trials and frames from 1 s on
+  double rms_error = 0.0;  // RMS position error (m) over the same
+};
+PoseErrorTrials RunPoseErrorTrials(const std::vector<Eigen::Matrix3d>& camera_pose_covariances,
+                                   bool tell_tracker, std::uint64_t seed) {
+  TrackerConfig config;
+  config.position_floor = 0.0;
+  config.facing_floor = 0.0;
+  const double sigma_p = 0.03, sigma_phi = 0.02;
+  std::uint64_t rng = Mix64(seed);
+  double nees = 0.0, squared = 0.0;
+  int n = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    std::vector<Eigen::Vector3d> bias;
+    for (const Eigen::Matrix3d& C : camera_pose_covariances) {
+      const Eigen::Matrix3d L = C.llt().matrixL();
+      bias.push_back(L * Eigen::Vector3d(NextGaussian(rng), NextGaussian(rng), NextGaussian(rng)));
+    }
+    TrackerState state;
+    for (int k = 0; k < 90; ++k) {
+      const size_t c = static_cast<size_t>(k) % bias.size();  // the cameras take turns
+      const Eigen::Vector3d z =
+          Eigen::Vector3d(2.0, 1.0, 0.5) + bias[c] +
+          Eigen::Vector3d(sigma_p * NextGaussian(rng), sigma_p * NextGaussian(rng),
+                          sigma_phi * NextGaussian(rng));
+      TargetMeasurement m = Measurement(
+          3, k * kDt, {Hypothesis(z.x(), z.y(), z.z(), sigma_p, sigma_phi)}, static_cast<int>(c));
+      if (tell_tracker) m.pose_covariance = camera_pose_covariances[c];
+      Apply(state, m, config);
+      if (k < 30) continue;
+      const TrackedTarget t = TrackedTargets(state, k * kDt, config).at(0);
+      const Eigen::Vector3d e(t.pose.x - 2.0, t.pose.y - 1.0, WrapAngle(t.pose.theta - 0.5));
+      nees += e.dot(t.covariance.ldlt().solve(e));
+      squared += e.head<2>().squaredNorm();
+      ++n;
+    }
+  }
+  return {nees / n, std::sqrt(squared / n)};
+}
+
+// One camera on a robot 8 cm and 2 degrees unsure of its pose: its error does not average away,
+// and the track's covariance says so. Told the pose covariance, the tracker's NEES of (x, y,
+// phi) is near 3 (measured 2.79); not told, it believes the frames' 3 cm noise averages down and
+// its NEES is far above (measured 33).
+TEST(TrackerTest, APersistentCameraPoseErrorStaysInTheCovariance) {
+  const Eigen::Matrix3d C =
+      Eigen::Vector3d(0.08 * 0.08, 0.08 * 0.08, std::pow(2.0 * kDeg, 2)).asDiagonal();
+  const PoseErrorTrials told = RunPoseErrorTrials({C}, true, 11);
+  const PoseErrorTrials blind = RunPoseErrorTrials({C}, false, 11);
+  EXPECT_GT(told.nees, 2.3);
+  EXPECT_LT(told.nees, 3.8);
+  EXPECT_GT(blind.nees, 15.0);
+  // The estimate itself is as good: the shared error does not slow the camera's own frames (the
+  // two differ only where the blind gate rejects a frame).
+  EXPECT_NEAR(told.rms_error, blind.rms_error, 0.01 * blind.rms_error);
+}
+
+// Two cameras take turns on one target, one robot localized to 1 cm, the other only to 30 cm:
+// weighing each by its pose covariance, the track keeps to the good one (RMS error measured
+// 3.9 cm against 9.0 cm when the tracker is not told) and stays consistent (NEES measured 2.5).
+TEST(TrackerTest, TheBetterLocalizedCameraCountsMore) {
+  const Eigen::Matrix3d good = Eigen::Vector3d(1e-4, 1e-4, 1e-6).asDiagonal();
+  const Eigen::Matrix3d poor = Eigen::Vector3d(0.09, 0.09, 1e-3).asDiagonal();
+  const PoseErrorTrials told = RunPoseErrorTrials({good, poor}, true, 12);
+  const PoseErrorTrials blind = RunPoseErrorTrials({good, poor}, false, 12);
+  EXPECT_LT(told.rms_error, 0.06);
+  EXPECT_GT(blind.rms_error, 1.8 * told.rms_error);
+  EXPECT_GT(told.nees, 2.0);
+  EXPECT_LT(told.nees, 4.0);
+}
+
+// A robot 4 m behind a target and 0.05 rad unsure of its heading sees it 0.2 m unsure across
+// the line of sight, its facing as unsure as its own heading, its position error as is.
+TEST(TrackerTest, CameraPoseCovarianceCarriesTheBaseToTheTarget) {
+  const Eigen::Matrix3d P = CameraPoseCovariance(
+      {1.0, 2.0, 0.0}, Eigen::Vector3d(0.01, 0.04, 0.0025).asDiagonal(), {5.0, 2.0});
+  EXPECT_NEAR(P(0, 0), 0.01, 1e-12);
+  EXPECT_NEAR(P(1, 1), 0.04 + 16.0 * 0.0025, 1e-12);
+  EXPECT_NEAR(P(2, 2), 0.0025, 1e-12);
+  EXPECT_NEAR(P(1, 2), 4.0 * 0.0025, 1e-12);
+  EXPECT_NEAR(P(0, 1), 0.0, 1e-12);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors
 
@@ -583,6 +669,11 @@ TEST(TrackerErrorTest, BadMeasurementsAndTimes) {
   infinite.estimate.X_WG.x = INFINITY;
   EXPECT_THAT(InputErrorOf([&] { UpdateTracker({}, {Measurement(4, 0.0, {infinite})}, config); }),
               HasSubstr("measurement of target 4 is not finite"));
+  TargetMeasurement unsure = Measurement(4, 0.0, {Hypothesis(0, 0, 0, 0.1, 0.1)});
+  unsure.pose_covariance(1, 1) = -0.5;
+  EXPECT_THAT(InputErrorOf([&] { UpdateTracker({}, {unsure}, config); }),
+              HasSubstr("camera pose covariance of the measurement of target 4 is not symmetric "
+                        "positive semi-definite"));
 
   TargetTrack track;
   track.target_id = 3;

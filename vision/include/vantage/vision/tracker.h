@@ -12,6 +12,15 @@
 /// ambiguous frame moves the estimate less. Measurements far outside the prediction are gated
 /// out; a track predicts through missed frames and reports its uncertainty.
 ///
+/// A camera on a robot that localizes itself sees every target through its own pose error. That
+/// error persists from frame to frame, so it is kept apart from the image noise (a Schmidt or
+/// "consider" treatment: Bar-Shalom et al., sec. 5.6; Simon, "Optimal State Estimation", 2006,
+/// sec. 7.5): a track carries the pose covariance of the camera whose frame it follows, which
+/// widens its reported covariance and its gate but does not slow the filter on that camera's
+/// next frames, since the error there cancels. A measurement from another camera is weighed
+/// against the track with both cameras' pose covariances, so the better-localized robot counts
+/// more.
+///
 /// Pure functions over a plain state, like the world (sim/world.h): the same state and
 /// measurements always give the same result. Frames: W world; phi is G's x axis in W.
 
@@ -63,8 +72,14 @@ struct TargetTrack {
   /// Covariance of x (SI units squared).
   Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity();
   double last_update_time = 0.0;  ///< time of the last accepted measurement (s)
-  int updates = 0;                ///< accepted measurements since the track (re)started
-  int rejections_in_row = 0;      ///< consecutive rejected measurements
+  /// The camera of the last accepted measurement, whose pose error the track shares.
+  int camera_id = 0;
+  /// Covariance of (x, y, phi) (m^2, m rad, rad^2) that the cameras' pose errors put into the
+  /// state, on top of P: persistent, so no later frame of the same camera averages it away.
+  /// Zero when every camera knows its pose.
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
+  int updates = 0;            ///< accepted measurements since the track (re)started
+  int rejections_in_row = 0;  ///< consecutive rejected measurements
 };
 
 /// All tracks, in increasing target id. Plain value.
@@ -84,7 +99,19 @@ struct TargetMeasurement {
   int camera_id = 0;  ///< the camera (robot) that saw it, for the outcome report
   double time = 0.0;  ///< capture time (s)
   std::vector<PlanarHypothesis> hypotheses;  ///< at least one
+  /// Covariance of (x, y, phi) in W (m^2, m rad, rad^2) that the camera's own pose uncertainty
+  /// adds to every hypothesis (its robot's localization carried to the target, e.g. by
+  /// CameraPoseCovariance). Unlike the hypotheses' covariances it persists over the camera's
+  /// frames. Zero when the camera knows its pose. Symmetric positive semi-definite.
+  Eigen::Matrix3d pose_covariance = Eigen::Matrix3d::Zero();
 };
+
+/// The covariance of (x, y, phi) in W that a robot's uncertain base pose puts into what its
+/// camera sees at p_WG: p_WG = p_WB + R(theta_B) p_BG and phi_W = theta_B + phi_B carried to
+/// first order in the base's (x, y, theta). `X_WB` is where the robot believes it is (m, rad),
+/// `covariance_B` the covariance of that belief (m^2, m rad, rad^2); the pan encoder is exact.
+Eigen::Matrix3d CameraPoseCovariance(const Pose2& X_WB, const Eigen::Matrix3d& covariance_B,
+                                     const Vector2& p_WG);
 
 /// A measurement from an image's observation of a target, seen by a camera at X_WC.
 /// @throws InputError as PlanarPoseInWorld, or when the observation has no hypothesis.
@@ -128,7 +155,7 @@ struct TrackedTarget {
   Pose2 pose;                  ///< position (m) and facing phi (rad) in W
   Vector2 velocity{0.0, 0.0};  ///< m/s in W
   double facing_rate = 0.0;    ///< rad/s
-  /// Covariance of (x, y, phi) (m^2, m rad, rad^2).
+  /// Covariance of (x, y, phi) (m^2, m rad, rad^2), the cameras' pose errors included.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   double since_update = 0.0;  ///< time since the last accepted measurement (s)
   bool lost = false;          ///< not updated for TrackerConfig::lost_after

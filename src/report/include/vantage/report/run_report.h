@@ -6,6 +6,7 @@
 /// finished step), the video, and at the end the figures and summary.json; and `Simulate`, the
 /// one call behind `vantage simulate`. Formats: docs/simulate.md.
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -33,6 +34,11 @@ struct SimulationOptions {
   /// Asked before every step; true ends the run there (an interrupt), with everything so far
   /// written and the summary marked `interrupted`. Empty: the run goes to its end.
   std::function<bool()> stop;
+  /// When the robots localize themselves (the scenario's localization section, without
+  /// loop.perfect_localization): also run the same scenario and seed with every robot knowing
+  /// its pose, on a thread of its own and writing nothing, so that summary.json states what
+  /// localizing cost in mean evaluation. Costs a second run's CPU time; false skips it.
+  bool localization_cost = true;
 };
 
 /// The headline numbers of a run, for batch tables. Plain value.
@@ -65,6 +71,9 @@ struct SimulationResult {
   double wall_time = 0.0;              ///< s
   double realtime_factor = 0.0;        ///< simulated s / wall s
   bool interrupted = false;            ///< SimulationOptions::stop ended the run early
+  /// The mean evaluation of the same run with perfect localization
+  /// (SimulationOptions::localization_cost), in [0, 1]; NaN when it was not run.
+  double mean_evaluation_perfect_localization = std::nan("");
 };
 
 /// The files a run writes into its folder (timeline.csv, events.csv, summary.json, the figures,
@@ -93,9 +102,11 @@ class RunRecorder {
   void Record(const loop::StepRecord& record);
   /// Finishes the video, writes the figures and summary.json (with the final `state`'s frame
   /// counts; `interrupted` when the run was stopped before its end), moves the files into
-  /// options.out and returns the headline numbers.
+  /// options.out and returns the headline numbers. `perfect_localization_mean_evaluation`, when
+  /// not NaN, is the same run's mean evaluation with perfect localization, reported beside it.
   /// @throws InputError when a file cannot be written.
-  SimulationResult Finish(const loop::LoopState& state, bool interrupted = false);
+  SimulationResult Finish(const loop::LoopState& state, bool interrupted = false,
+                          double perfect_localization_mean_evaluation = std::nan(""));
 
  private:
   struct Impl;
