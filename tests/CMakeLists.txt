@@ -52,6 +52,7 @@ vantage_test(placement evaluation_test LIBS vantage::placement)
 vantage_test(placement placement_test LIBS vantage::placement)
 
 vantage_test(localization ml_position_test LIBS vantage::localization)
+vantage_test(localization heading_test LIBS vantage::localization)
 
 vantage_test(schedule scheduler_test LIBS vantage::schedule)
 vantage_test(schedule metrics_test LIBS vantage::schedule)

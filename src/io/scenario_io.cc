@@ -518,7 +518,8 @@ void ReadBeaconRobots(const YAML::Node& ids, LocalizationSpec& l, Context& conte
 void ReadLocalization(const YAML::Node& node, Context& context) {
   Problems& problems = context.problems;
   const std::string path = "localization";
-  if (!CheckKeys(node, path, {"period", "odometry", "ranging", "beacons", "beacon_robots"},
+  if (!CheckKeys(node, path,
+                 {"period", "odometry", "ranging", "beacons", "beacon_robots", "heading"},
                  problems)) {
     return;
   }
@@ -531,6 +532,10 @@ void ReadLocalization(const YAML::Node& node, Context& context) {
   if (node["ranging"].IsDefined()) ReadRanging(node["ranging"], l.ranging, problems);
   if (node["beacons"].IsDefined()) ReadBeacons(node["beacons"], l, context);
   if (node["beacon_robots"].IsDefined()) ReadBeaconRobots(node["beacon_robots"], l, context);
+  if (node["heading"].IsDefined()) {
+    if (const auto heading = ReadChoice(node, path, "heading", {"odometry", "track"}, problems))
+      l.heading_from_track = *heading == "track";
+  }
   const int pinging = static_cast<int>(l.beacons.size() + l.beacon_robots.size());
   const double duration = PingScheduleDuration(pinging, l.ranging);
   if (period_ok && duration > l.period) {

@@ -3,5 +3,4 @@
 vantage_module(loop
   SOURCES act.cc adapters.cc decide.cc estimate.cc localize.cc loop.cc measure.cc sense.cc
   PUBLIC vantage::core vantage::model vantage::schedule vantage::sim vantage::vision
-         vantage::servo
-  PRIVATE vantage::localization)
+         vantage::servo vantage::localization)

@@ -5,6 +5,7 @@
 
 #include "vantage/core/frames.h"
 #include "vantage/core/random.h"
+#include "vantage/localization/heading.h"
 #include "vantage/localization/ml_position.h"
 #include "vantage/loop/stages.h"
 
@@ -24,10 +25,12 @@ Vector2 InBelievedFrame(const Pose2& X_WB_true, const Pose2& X_WB_believed, cons
   return X_WB_believed.position() + R * (p_W - X_WB_true.position());
 }
 
-// The leader's fix for robot i: eq. (6) given its dead reckoning and the ranges it hears.
+// The leader's fix for robot i: eq. (6) given its dead reckoning and the ranges it hears, and
+// with LocalizationSpec::heading_from_track its heading corrected by the track from `last_fix`,
+// which becomes this fix. Without a range the dead reckoning stands and `last_fix` stays.
 sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckoning>& belief,
                        const sim::WorldState& world, const sim::GroundTruth& truth, size_t i,
-                       std::uint64_t& rng) {
+                       localization::PositionFix& last_fix, std::uint64_t& rng) {
   const LocalizationSpec& spec = setup.scenario.localization;
   // The beacons' true places ping; robot beacons are taken to be where they believe they are.
   std::vector<Vector2> heard_from, believed_at;
@@ -59,11 +62,24 @@ sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckon
       localization::MaximumLikelihoodPosition(prior, ranges, ml);
   fixed.X_WB.x = estimate.p_W.x();
   fixed.X_WB.y = estimate.p_W.y();
-  // The fix's position covariance; the heading is still the odometry's, and the correlation of
-  // the two is dropped with the dead reckoning's position.
+  // The fix's position covariance; the correlation with the heading is dropped with the dead
+  // reckoning's position.
   fixed.covariance.topLeftCorner<2, 2>() = estimate.covariance;
   fixed.covariance.block<2, 1>(0, 2).setZero();
   fixed.covariance.block<1, 2>(2, 0).setZero();
+  const localization::PositionFix now{estimate.p_W, estimate.covariance};
+  if (spec.heading_from_track) {
+    // Since the last fix the belief moved by odometry alone, along the believed heading.
+    const Vector2 d_W_odometry = belief[i].X_WB.position() - last_fix.p_W;
+    const double t = spec.odometry.translation_sigma;
+    const localization::HeadingBelief heading =
+        localization::CorrectHeading(fixed.X_WB.theta, fixed.covariance(2, 2),
+                                     localization::HeadingErrorFromFixes(
+                                         last_fix, now, d_W_odometry, t * t * d_W_odometry.norm()));
+    fixed.X_WB.theta = heading.theta;
+    fixed.covariance(2, 2) = heading.variance;
+  }
+  last_fix = now;
   return fixed;
 }
 
@@ -136,6 +152,7 @@ LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
   LocalizeOutput out;
   out.next_fix = state.next_fix;
   out.ranging_rng = state.ranging_rng;
+  out.last_fix = state.last_fix;
   if (!Localizing(setup)) return out;
   const LocalizationSpec& spec = setup.scenario.localization;
   for (size_t i = 0; i < state.belief.size(); ++i) {
@@ -147,7 +164,8 @@ LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
   const std::vector<sim::DeadReckoning> dead_reckoned = out.belief;
   for (size_t i = 0; i < dead_reckoned.size(); ++i) {
     if (state.world.robots[i].charge <= 0.0) continue;  // a dead robot hears nothing
-    out.belief[i] = Fix(setup, dead_reckoned, state.world, after, i, out.ranging_rng);
+    out.belief[i] =
+        Fix(setup, dead_reckoned, state.world, after, i, out.last_fix[i], out.ranging_rng);
   }
   out.fixed = true;
   while (out.next_fix <= after.time + 1e-9) out.next_fix += spec.period;

@@ -91,6 +91,9 @@ LoopState StartLoop(const LoopSetup& setup) {
   state.density =
       MakeTransitDensity(setup.scenario.region, setup.scenario.entrances, setup.config.density);
   state.belief = StartBeliefs(setup, state.world);
+  for (const sim::DeadReckoning& b : state.belief) {
+    state.last_fix.push_back({b.X_WB.position(), b.covariance.topLeftCorner<2, 2>()});
+  }
   state.next_fix = setup.scenario.localization.period;
   state.ranging_rng = Mix64(setup.scenario.parameters.seed ^ 0x72616E67696E67ull);  // "ranging"
   // Before the first decision every camera surveys at the full frame rate, pan still.
@@ -213,6 +216,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
 
   LocalizeOutput localized = Localize(setup, state, record.truth_before, truth);
   next.belief = localized.belief;
+  next.last_fix = localized.last_fix;
   next.next_fix = localized.next_fix;
   next.ranging_rng = localized.ranging_rng;
 

@@ -1021,7 +1021,8 @@ TEST(ParseScenarioTest, LocalizationParsesEveryValue) {
                         "  beacons:\n"
                         "    - {name: door, position: [0.5, 2]}\n"
                         "    - {position: [5.5, 0.5]}\n"
-                        "  beacon_robots: [7]\n",
+                        "  beacon_robots: [7]\n"
+                        "  heading: odometry\n",
                     "loc.yaml");
   const LocalizationSpec& l = s.localization;
   EXPECT_TRUE(l.enabled);
@@ -1041,6 +1042,9 @@ TEST(ParseScenarioTest, LocalizationParsesEveryValue) {
   EXPECT_EQ(l.beacons[0].p_WU, Vector2(0.5, 2.0));
   EXPECT_EQ(l.beacons[1].name, "beacon 2");
   EXPECT_THAT(l.beacon_robots, ::testing::ElementsAre(7));
+  EXPECT_FALSE(l.heading_from_track);
+  EXPECT_TRUE(ParseScenario(std::string(kRoom) + "localization:\n  period: 1\n", "l.yaml")
+                  .localization.heading_from_track);
   // Without the section, robots know their poses.
   EXPECT_FALSE(ParseScenario(kRoom, "room.yaml").localization.enabled);
 }
@@ -1056,7 +1060,8 @@ TEST(ParseScenarioTest, LocalizationProblems) {
                                      "  beacons:\n"                                            // 13
                                      "    - {name: in_box, position: [2.5, 1.5]}\n"            // 14
                                      "    - {position: [9, 9]}\n"                              // 15
-                                     "  beacon_robots: [4, 5, 4]\n");                          // 16
+                                     "  beacon_robots: [4, 5, 4]\n"                            // 16
+                                     "  heading: compass\n");                                  // 17
   EXPECT_THAT(msg,
               HasSubstr("bad.yaml:10: localization.period: must be in [0.001, 3600] s, got 0"));
   EXPECT_THAT(msg, HasSubstr("bad.yaml:11: localization.odometry.translation_sigma: must be >= 0, "
@@ -1073,6 +1078,8 @@ TEST(ParseScenarioTest, LocalizationProblems) {
               HasSubstr("bad.yaml:16: localization.beacon_robots[1]: robot 5 is not in robots"));
   EXPECT_THAT(msg,
               HasSubstr("bad.yaml:16: localization.beacon_robots[2]: robot 4 is listed twice"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:17: localization.heading: expected one of odometry, "
+                             "track, got 'compass'"));
   // A schedule that does not fit: 12 beacons x 3 pings x 33.3 ms = 1.2 s in a 1 s period.
   std::string many = std::string(kRoom) + "localization:\n  beacons:\n";
   for (int b = 0; b < 12; ++b)

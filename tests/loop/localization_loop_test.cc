@@ -123,6 +123,48 @@ TEST(LocalizationLoopTest, BeliefsAreConsistentAndBeaconsBoundTheDrift) {
   EXPECT_LT(fixed.error, 0.5 * alone.error);
 }
 
+// Heading errors of the robots that drive, against each belief's variance, with a noisy
+// heading (0.05 rad per metre driven) and four beacons.
+struct HeadingConsistency {
+  double nees = 0.0;   // mean over the samples
+  double error = 0.0;  // mean |heading error| (rad)
+  int samples = 0;
+};
+
+HeadingConsistency MeasureHeading(bool from_track) {
+  HeadingConsistency c;
+  for (std::uint32_t seed = 1; seed <= 6; ++seed) {
+    LoopSetup setup = LocalizedHallway(4, seed);
+    setup.scenario.localization.odometry.heading_sigma_per_metre = 0.05;
+    setup.scenario.localization.heading_from_track = from_track;
+    const LoopRun run = RunLoop(setup);
+    for (const StepRecord& r : run.records) {
+      for (size_t i = 0; i < r.belief.size(); ++i) {
+        if (r.world.robots[i].distance < 0.5) continue;
+        const double e = WrapAngle(r.belief[i].X_WB.theta - r.truth.robots[i].base.theta);
+        c.nees += e * e / r.belief[i].covariance(2, 2);
+        c.error += std::abs(e);
+        ++c.samples;
+      }
+    }
+  }
+  c.nees /= c.samples;
+  c.error /= c.samples;
+  return c;
+}
+
+// The track between fixes holds the heading that odometry alone lets drift (mean error measured
+// 0.032 rad against 0.062), and its variance stays consistent (NEES measured 1.05, odometry
+// alone 0.96, against 1 for one degree of freedom).
+TEST(LocalizationLoopTest, TheTrackBetweenFixesCorrectsTheHeading) {
+  const HeadingConsistency odometry = MeasureHeading(false);
+  const HeadingConsistency track = MeasureHeading(true);
+  ASSERT_GT(track.samples, 1000);
+  EXPECT_LT(track.error, 0.7 * odometry.error);
+  EXPECT_NEAR(track.nees, 1.0, 0.3);
+  EXPECT_NEAR(odometry.nees, 1.0, 0.3);
+}
+
 // The stages see the robots where they believe they are: the camera pose perception puts its
 // measurements into the world with, and a holonomic command meant in the believed frame turned
 // by the heading error for the true base.

@@ -27,6 +27,7 @@
 #include <opencv2/core.hpp>
 
 #include "vantage/core/camera.h"
+#include "vantage/localization/heading.h"
 #include "vantage/model/scenario.h"
 #include "vantage/model/tag_bundle.h"
 #include "vantage/schedule/metrics.h"
@@ -148,6 +149,9 @@ struct LoopState {
   /// the last fix, with its covariance. Empty when robots know their poses (no localization, or
   /// LoopConfig::perfect_localization).
   std::vector<sim::DeadReckoning> belief;
+  /// Per robot, its last fix (the surveyed start before the first), for the heading from the
+  /// track; empty with `belief`.
+  std::vector<localization::PositionFix> last_fix;
   double next_fix = 0.0;          ///< time of the next localization fix (s)
   std::uint64_t ranging_rng = 0;  ///< the ranges' noise generator (splitmix64)
 };

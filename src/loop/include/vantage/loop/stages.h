@@ -53,10 +53,11 @@ void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::Grou
 
 /// What the localize stage produces.
 struct LocalizeOutput {
-  std::vector<sim::DeadReckoning> belief;  ///< next LoopState::belief
-  double next_fix = 0.0;                   ///< next LoopState::next_fix (s)
-  std::uint64_t ranging_rng = 0;           ///< next LoopState::ranging_rng
-  bool fixed = false;                      ///< the leader computed fixes this step
+  std::vector<sim::DeadReckoning> belief;           ///< next LoopState::belief
+  std::vector<localization::PositionFix> last_fix;  ///< next LoopState::last_fix
+  double next_fix = 0.0;                            ///< next LoopState::next_fix (s)
+  std::uint64_t ranging_rng = 0;                    ///< next LoopState::ranging_rng
+  bool fixed = false;                               ///< the leader computed fixes this step
 };
 
 /// The step's odometry for every robot (from its true motion, `before` to `after`), and at

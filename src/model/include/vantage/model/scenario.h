@@ -140,6 +140,11 @@ struct LocalizationSpec {
   /// Ids of robots that also serve as beacons (the paper's robots do): the others range to
   /// them and take them to be where their own estimate puts them.
   std::vector<int> beacon_robots;
+  /// Where a robot's heading comes from. false: odometry and the pan encoder alone, as the
+  /// paper has it (its fixes correct the position only), so the heading drifts without bound.
+  /// true: also the track between consecutive fixes (localization/heading.h), which bounds the
+  /// drift on robots that drive, at the risk of a bad fix turning the heading (gated).
+  bool heading_from_track = true;
 };
 
 /// A parsed, validated scenario. Plain value.
