@@ -8,6 +8,7 @@
 
 #include "vantage/core/error.h"
 #include "vantage/core/random.h"
+#include "vantage/model/body_frames.h"
 #include "vantage/model/energy.h"
 
 namespace vantage::sim {
@@ -427,6 +428,20 @@ RenderScene MakeRenderScene(const Scenario& scenario, const WorldState& state) {
     target.X_WG = TargetPose(state.targets[i].X_WG);
     target.body = scenario.targets[i].body;
     scene.targets.push_back(target);
+  }
+  // The wall tags stand where the scenario lists them, localized robots or not; they are drawn
+  // as plates with ids after the targets' so their colours differ.
+  if (scenario.localization.enabled) {
+    int id = 0;
+    for (const RenderTarget& t : scene.targets) id = std::max(id, t.id + 1);
+    for (const WallTagSpec& tag : scenario.localization.wall_tags) {
+      const WallTagPlate plate = WallTagPlateOf(tag);
+      RenderTarget wall;
+      wall.id = id++;
+      wall.X_WG = TargetPose(plate.X_WV);
+      wall.body = plate.body;
+      scene.targets.push_back(wall);
+    }
   }
   return scene;
 }

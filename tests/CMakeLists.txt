@@ -53,6 +53,7 @@ vantage_test(placement placement_test LIBS vantage::placement)
 
 vantage_test(localization ml_position_test LIBS vantage::localization)
 vantage_test(localization heading_test LIBS vantage::localization)
+vantage_test(localization landmark_test LIBS vantage::localization)
 
 vantage_test(schedule scheduler_test LIBS vantage::schedule)
 vantage_test(schedule metrics_test LIBS vantage::schedule)

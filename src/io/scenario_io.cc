@@ -486,6 +486,85 @@ void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) 
   }
 }
 
+void ReadWallTags(const YAML::Node& node, LocalizationSpec& l, Context& context) {
+  Problems& problems = context.problems;
+  if (!node.IsSequence()) {
+    problems.Add(node, "localization.wall_tags",
+                 "expected a list of {family, id, size, position: [x, y], height, facing}");
+    return;
+  }
+  if (node.size() > static_cast<size_t>(kMaxEntrances)) {
+    problems.Add(node, "localization.wall_tags",
+                 "has " + std::to_string(node.size()) + " tags, at most " +
+                     std::to_string(kMaxEntrances) + " (docs/limits.md)");
+    return;
+  }
+  std::map<std::pair<std::string, int>, std::string> owners;
+  for (size_t t = 0; t < context.scenario.targets.size(); ++t) {
+    const TargetSpec& target = context.scenario.targets[t];
+    for (const TagSpec& tag : target.body.tags) {
+      owners.emplace(std::pair{target.body.family, tag.id}, "target " + std::to_string(target.id));
+    }
+  }
+  std::vector<std::string> families;
+  for (const TagFamilyInfo& f : kTagFamilies) families.push_back(f.name);
+  for (size_t k = 0; k < node.size(); ++k) {
+    const YAML::Node entry = node[k];
+    const std::string path = Index("localization.wall_tags", k);
+    if (!CheckKeys(entry, path, {"name", "family", "id", "size", "position", "height", "facing"},
+                   problems)) {
+      continue;
+    }
+    WallTagSpec tag;
+    tag.name = "wall tag " + std::to_string(k + 1);
+    if (entry["name"].IsDefined()) {
+      if (!entry["name"].IsScalar()) {
+        problems.Add(entry["name"], Join(path, "name"), "expected a name");
+      } else {
+        tag.name = entry["name"].Scalar();
+      }
+    }
+    bool ok = true;
+    if (entry["family"].IsDefined()) {
+      const auto family = ReadChoice(entry, path, "family", families, problems);
+      ok = family.has_value();
+      if (family) tag.family = *family;
+    }
+    const TagFamilyInfo* family = FindTagFamily(tag.family);
+    long long id = 0;
+    ok = Require(entry, path, "id", problems) &&
+         ReadInteger(entry, path, "id", 0, family ? family->codes - 1 : INT_MAX, id, problems) &&
+         ok;
+    if (ok) {
+      tag.id = static_cast<int>(id);
+      const auto owner = owners.emplace(std::pair{tag.family, tag.id}, path);
+      if (!owner.second) {
+        problems.Add(entry["id"], Join(path, "id"),
+                     tag.family + " id " + std::to_string(id) + " is already used by " +
+                         owner.first->second);
+        ok = false;
+      }
+    }
+    if (entry["size"].IsDefined())
+      ok = ReadNumber(entry, path, "size", tag.size, problems, kLength) && ok;
+    if (entry["height"].IsDefined()) {
+      ok = ReadNumber(entry, path, "height", tag.center_height, problems, kLength) && ok;
+    }
+    ok = Require(entry, path, "facing", problems) &&
+         ReadNumber(entry, path, "facing", tag.facing, problems, kAngle) && ok;
+    if (!Require(entry, path, "position", problems)) continue;
+    const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
+    if (!p) continue;
+    const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
+    if (!why.empty()) {
+      problems.Add(entry["position"], Join(path, "position"), why);
+      continue;
+    }
+    tag.p_W = *p;
+    if (ok) l.wall_tags.push_back(tag);
+  }
+}
+
 void ReadBeaconRobots(const YAML::Node& ids, LocalizationSpec& l, Context& context) {
   Problems& problems = context.problems;
   if (!ids.IsSequence()) {
@@ -518,9 +597,10 @@ void ReadBeaconRobots(const YAML::Node& ids, LocalizationSpec& l, Context& conte
 void ReadLocalization(const YAML::Node& node, Context& context) {
   Problems& problems = context.problems;
   const std::string path = "localization";
-  if (!CheckKeys(node, path,
-                 {"period", "odometry", "ranging", "beacons", "beacon_robots", "heading"},
-                 problems)) {
+  if (!CheckKeys(
+          node, path,
+          {"period", "odometry", "ranging", "beacons", "beacon_robots", "heading", "wall_tags"},
+          problems)) {
     return;
   }
   LocalizationSpec& l = context.scenario.localization;
@@ -532,6 +612,7 @@ void ReadLocalization(const YAML::Node& node, Context& context) {
   if (node["ranging"].IsDefined()) ReadRanging(node["ranging"], l.ranging, problems);
   if (node["beacons"].IsDefined()) ReadBeacons(node["beacons"], l, context);
   if (node["beacon_robots"].IsDefined()) ReadBeaconRobots(node["beacon_robots"], l, context);
+  if (node["wall_tags"].IsDefined()) ReadWallTags(node["wall_tags"], l, context);
   if (node["heading"].IsDefined()) {
     if (const auto heading = ReadChoice(node, path, "heading", {"odometry", "track"}, problems))
       l.heading_from_track = *heading == "track";

@@ -1,5 +1,6 @@
 # vantage::localization: the maximum-likelihood robot position from dead reckoning and beacon
-# ranges (the paper's eq. 6, Appendix A), and the heading from the track between fixes.
+# ranges (the paper's eq. 6, Appendix A), the heading from the track between fixes, and the
+# pose from a sighting of a surveyed landmark.
 vantage_module(localization
-  SOURCES ml_position.cc heading.cc
+  SOURCES heading.cc landmark.cc ml_position.cc
   PUBLIC vantage::core)

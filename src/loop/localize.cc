@@ -6,6 +6,7 @@
 #include "vantage/core/frames.h"
 #include "vantage/core/random.h"
 #include "vantage/localization/heading.h"
+#include "vantage/localization/landmark.h"
 #include "vantage/localization/ml_position.h"
 #include "vantage/loop/stages.h"
 
@@ -83,6 +84,39 @@ sim::DeadReckoning Fix(const LoopSetup& setup, const std::vector<sim::DeadReckon
   return fixed;
 }
 
+// Robot i's belief after the most precise of its wall-tag sightings that passes the gate (each
+// sighting's hypothesis nearest the belief); `fused` says whether one did.
+sim::DeadReckoning FuseSightings(const sim::DeadReckoning& belief,
+                                 const std::vector<WallTagSighting>& sightings, bool& fused) {
+  fused = false;
+  const localization::PoseMeasurement* best = nullptr;
+  double best_size = HUGE_VAL;
+  for (const WallTagSighting& s : sightings) {
+    const localization::PoseMeasurement* nearest = nullptr;
+    double nearest_d2 = HUGE_VAL;
+    for (const localization::PoseMeasurement& h : s.hypotheses) {
+      const localization::PoseBelief b =
+          localization::FusePoseMeasurement(belief.X_WB, belief.covariance, h);
+      if (b.fused && b.mahalanobis2 < nearest_d2) {
+        nearest = &h;
+        nearest_d2 = b.mahalanobis2;
+      }
+    }
+    if (nearest && nearest->covariance.determinant() < best_size) {
+      best = nearest;
+      best_size = nearest->covariance.determinant();
+    }
+  }
+  if (!best) return belief;
+  const localization::PoseBelief b =
+      localization::FusePoseMeasurement(belief.X_WB, belief.covariance, *best);
+  sim::DeadReckoning out = belief;
+  out.X_WB = b.X_WB;
+  out.covariance = b.covariance;
+  fused = true;
+  return out;
+}
+
 }  // namespace
 
 bool Localizing(const LoopSetup& setup) {
@@ -148,16 +182,30 @@ void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::Grou
 }
 
 LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
+                        const std::vector<std::vector<WallTagSighting>>& sightings,
                         const sim::GroundTruth& before, const sim::GroundTruth& after) {
   LocalizeOutput out;
   out.next_fix = state.next_fix;
   out.ranging_rng = state.ranging_rng;
   out.last_fix = state.last_fix;
+  out.next_sighting = state.next_sighting;
   if (!Localizing(setup)) return out;
   const LocalizationSpec& spec = setup.scenario.localization;
   for (size_t i = 0; i < state.belief.size(); ++i) {
-    out.belief.push_back(sim::IntegrateOdometry(state.belief[i], before.robots[i].base,
-                                                after.robots[i].base, spec.odometry));
+    sim::DeadReckoning belief = state.belief[i];
+    // The sightings were made from the belief at the step's start, before this step's motion.
+    if (i < sightings.size() && !sightings[i].empty() &&
+        before.time + 1e-9 >= state.next_sighting[i]) {
+      bool fused = false;
+      belief = FuseSightings(belief, sightings[i], fused);
+      if (fused) {
+        ++out.sightings_fused;
+        out.next_sighting[i] = before.time + spec.period;
+        out.last_fix[i] = {belief.X_WB.position(), belief.covariance.topLeftCorner<2, 2>()};
+      }
+    }
+    out.belief.push_back(
+        sim::IntegrateOdometry(belief, before.robots[i].base, after.robots[i].base, spec.odometry));
   }
   if (after.time + 1e-9 < state.next_fix) return out;
   // Every robot's fix from the dead reckoning of all (robot beacons are where they believe).

@@ -10,6 +10,7 @@
 #include "vantage/core/error.h"
 #include "vantage/core/random.h"
 #include "vantage/loop/stages.h"
+#include "vantage/model/body_frames.h"
 #include "vantage/sim/renderer.h"
 
 namespace vantage::loop {
@@ -70,6 +71,20 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
   setup.bundles = BundlesFromScenario(setup.scenario);
   std::set<std::string> families;
   for (const TagBundle& b : setup.bundles) families.insert(b.family);
+  if (Localizing(setup)) {
+    const std::vector<WallTagSpec>& walls = setup.scenario.localization.wall_tags;
+    for (size_t k = 0; k < walls.size(); ++k) {
+      const WallTagPlate plate = WallTagPlateOf(walls[k]);
+      TargetSpec as_target;
+      as_target.id = static_cast<int>(k);
+      as_target.body = plate.body;
+      TagBundle bundle = BundleFromTarget(as_target);
+      bundle.name = walls[k].name;
+      setup.wall_tag_bundles.push_back(bundle);
+      setup.wall_tag_poses.push_back(plate.X_WV);
+      families.insert(bundle.family);
+    }
+  }
   setup.families.assign(families.begin(), families.end());
   // The height of each target's aim point: its first tag's centre.
   for (const TargetSpec& t : scenario.targets) {
@@ -93,6 +108,7 @@ LoopState StartLoop(const LoopSetup& setup) {
   state.belief = StartBeliefs(setup, state.world);
   for (const sim::DeadReckoning& b : state.belief) {
     state.last_fix.push_back({b.X_WB.position(), b.covariance.topLeftCorner<2, 2>()});
+    state.next_sighting.push_back(0.0);
   }
   state.next_fix = setup.scenario.localization.period;
   state.ranging_rng = Mix64(setup.scenario.parameters.seed ^ 0x72616E67696E67ull);  // "ranging"
@@ -214,9 +230,10 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   next.world = std::move(world);
   record.cost.world = Seconds(Clock::now() - t0);
 
-  LocalizeOutput localized = Localize(setup, state, record.truth_before, truth);
+  LocalizeOutput localized = Localize(setup, state, sensed.sightings, record.truth_before, truth);
   next.belief = localized.belief;
   next.last_fix = localized.last_fix;
+  next.next_sighting = localized.next_sighting;
   next.next_fix = localized.next_fix;
   next.ranging_rng = localized.ranging_rng;
 
@@ -248,6 +265,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.cost.vision = sensed.vision_s;
   record.belief = std::move(localized.belief);
   record.fixed_now = localized.fixed;
+  record.sightings_fused = localized.sightings_fused;
   return result;
 }
 

@@ -61,6 +61,35 @@ const Assignment* JobOf(const LoopSetup& setup, const LoopState& state, size_t i
   return state.decided ? AssignmentOf(state.decision, setup.scenario.robots[i].id) : nullptr;
 }
 
+// What a wall tag's sighting adds to its pose estimate's covariance: the survey of the tag's
+// place and the corner detector's bias, which persist over frames.
+constexpr double kWallTagPositionFloor = 0.01;  // m
+constexpr double kWallTagFacingFloor = 0.0087;  // rad, 0.5 degrees
+
+// The wall tags among `detections`, as base poses of the robot whose camera, at X_WC as it
+// believes, saw them.
+void SeeWallTags(const LoopSetup& setup, const std::vector<vision::TagDetection>& detections,
+                 const std::string& family, const Eigen::Isometry3d& X_WC,
+                 const sim::DeadReckoning& belief, std::vector<WallTagSighting>& sightings) {
+  const vision::FrameObservation walls =
+      vision::ObserveDetections(detections, family, setup.wall_tag_bundles, 0.0, setup.camera);
+  for (const vision::TargetObservation& seen : walls.targets) {
+    const vision::TargetObservation upright = vision::UprightHypotheses(seen, X_WC);
+    WallTagSighting sighting;
+    sighting.wall_tag = seen.target_id;
+    for (const vision::TargetPoseHypothesis& h : upright.hypotheses) {
+      vision::PlanarEstimate X_WV = vision::PlanarPoseInWorld(X_WC, h);
+      X_WV.covariance.diagonal() += Eigen::Vector3d(kWallTagPositionFloor * kWallTagPositionFloor,
+                                                    kWallTagPositionFloor * kWallTagPositionFloor,
+                                                    kWallTagFacingFloor * kWallTagFacingFloor);
+      sighting.hypotheses.push_back(localization::BasePoseFromLandmark(
+          setup.wall_tag_poses[static_cast<size_t>(seen.target_id)], X_WV.X_WG, X_WV.covariance,
+          belief.X_WB));
+    }
+    if (!sighting.hypotheses.empty()) sightings.push_back(std::move(sighting));
+  }
+}
+
 // Vision on one camera's frame, searched in `regions` (whole when nullopt): every family's
 // detector, the targets as measurements for the tracker, and whether a target of the camera's
 // group was missed.
@@ -75,8 +104,14 @@ void ObserveCamera(const LoopSetup& setup, const Perception& perception, int uni
     // A released camera only has to notice targets: a decimated search is enough.
     const vision::TagDetector& detector =
         job ? perception.detector(family, unit) : perception.survey_detector(family, unit);
-    vision::FrameObservation seen =
-        vision::ObserveFrame(detector, image, setup.bundles, 0.0, setup.camera, {}, regions);
+    const std::vector<vision::TagDetection> detections =
+        vision::DetectTags(detector, image, regions);
+    vision::FrameObservation seen = vision::ObserveDetections(detections, detector.config().family,
+                                                              setup.bundles, 0.0, setup.camera);
+    if (!state.belief.empty() && !setup.wall_tag_bundles.empty()) {
+      SeeWallTags(setup, detections, detector.config().family, X_WC, state.belief[i],
+                  out.sightings[i]);
+    }
     for (auto& tag : seen.tags) frame.observation.tags.push_back(std::move(tag));
     for (const vision::TargetObservation& target : seen.targets) {
       vision::TargetObservation upright = vision::UprightHypotheses(target, X_WC);
@@ -224,9 +259,11 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
     }
   }
   std::vector<SenseOutput> parts(n);
+  out.sightings.resize(state.belief.empty() ? 0 : n);
   const auto sense_one = [&](size_t i, int unit) {
     parts[i].since_full = state.since_full;
     parts[i].missed = state.missed;
+    parts[i].sightings.resize(out.sightings.size());
     parts[i].frames.resize(1);
     SenseCamera(setup, perception, unit, state, input, i, scene ? &*scene : nullptr, parts[i]);
   };
@@ -259,6 +296,7 @@ SenseOutput Sense(const LoopSetup& setup, Perception& perception, const LoopStat
     for (auto& m : part.measurements) out.measurements.push_back(std::move(m));
     out.since_full[i] = part.since_full[i];
     out.missed[i] = part.missed[i];
+    if (!out.sightings.empty()) out.sightings[i] = std::move(part.sightings[i]);
     out.frames_rendered += part.frames_rendered;
     out.frames_processed += part.frames_processed;
     out.render_s += part.render_s;

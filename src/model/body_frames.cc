@@ -65,6 +65,27 @@ bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
   return true;
 }
 
+WallTagPlate WallTagPlateOf(const WallTagSpec& tag) {
+  constexpr double kThickness = 0.02;  // m
+  WallTagPlate plate;
+  plate.body.shape = BodyShape::kBox;
+  plate.body.length = kThickness;
+  plate.body.width = 2.5 * tag.size;  // holds the widest family's white border
+  plate.body.height = tag.center_height + 1.25 * tag.size;
+  plate.body.family = tag.family;
+  TagSpec front;
+  front.id = tag.id;
+  front.face = Face::kFront;
+  front.size = tag.size;
+  front.center_height = tag.center_height;
+  plate.body.tags = {front};
+  // The front face (x = thickness / 2 in V) through p_W.
+  const Vector2 n(std::cos(tag.facing), std::sin(tag.facing));
+  const Vector2 origin = tag.p_W - 0.5 * kThickness * n;
+  plate.X_WV = Pose2{origin.x(), origin.y(), tag.facing};
+  return plate;
+}
+
 double FootprintDistance(const TargetBody& body, const Pose2& X_WG, const Vector2& p_W) {
   const Vector2 d = p_W - X_WG.position();
   if (body.shape == BodyShape::kCylinder) return std::max(0.0, d.norm() - 0.5 * body.width);

@@ -171,6 +171,24 @@ void CheckLocalization(const Scenario& s, Problems& out) {
     if (!beacons.insert(id).second)
       out.Add(key, "robot " + std::to_string(id) + " is listed twice");
   }
+  std::set<std::pair<std::string, int>> tags;  // (family, id) of the targets' and wall tags
+  for (const TargetSpec& t : s.targets) {
+    for (const TagSpec& tag : t.body.tags) tags.emplace(t.body.family, tag.id);
+  }
+  for (size_t k = 0; k < l.wall_tags.size(); ++k) {
+    const WallTagSpec& w = l.wall_tags[k];
+    CheckPlace(s.region, Key("localization.wall_tags", k, "position"), w.p_W, out);
+    out.Positive(Key("localization.wall_tags", k, "size"), w.size, "m");
+    out.Positive(Key("localization.wall_tags", k, "height"), w.center_height, "m");
+    if (!std::isfinite(w.facing))
+      out.Add(Key("localization.wall_tags", k, "facing"), "is not finite");
+    if (w.id < 0) {
+      out.Add(Key("localization.wall_tags", k, "id"), std::to_string(w.id) + " is negative");
+    } else if (!tags.emplace(w.family, w.id).second) {
+      out.Add(Key("localization.wall_tags", k, "id"),
+              w.family + " tag " + std::to_string(w.id) + " is already a target's or a wall tag's");
+    }
+  }
   const int pinging = static_cast<int>(l.beacons.size() + l.beacon_robots.size());
   if (std::isfinite(l.period) && l.period > 0.0) {
     out.Check("localization.ranging", [&] { ValidateRanging(l.ranging, pinging, l.period); });

@@ -206,6 +206,7 @@ struct RunRecorder::Impl {
   // the position's NEES against its covariance.
   std::vector<double> position_errors, heading_errors, position_nees;
   int fixes = 0;
+  int sightings_fused = 0;  // wall-tag sightings fused, over every robot
   std::vector<std::vector<Vector2>> robot_paths, believed_paths, target_paths;
   std::vector<Vector2> optimum_path;
   std::vector<std::vector<Vector2>> robot_evaluation, target_evaluation;  // (t, E)
@@ -288,6 +289,7 @@ void RunRecorder::Impl::Accumulate(const loop::StepRecord& r) {
   frames_processed += r.frames_processed;
   facing_errors.insert(facing_errors.end(), r.facing_errors.begin(), r.facing_errors.end());
   fixes += r.fixed_now ? 1 : 0;
+  sightings_fused += r.sightings_fused;
   for (size_t i = 0; i < r.belief.size(); ++i) {
     const Pose2& truth = r.truth.robots[i].base;
     const Vector2 e = r.belief[i].X_WB.position() - truth.position();
@@ -458,6 +460,8 @@ nlohmann::json RunRecorder::Impl::LocalizationSummary() const {
           {"heading_error_rad", {{"mean", mean(heading_errors)}, {"max", most(heading_errors)}}},
           {"position_nees_mean", mean(position_nees)},
           {"fixes", fixes},
+          {"wall_tag_fixes", sightings_fused},
+          {"wall_tags", setup.scenario.localization.wall_tags.size()},
           {"beacons", setup.scenario.localization.beacons.size()},
           {"beacon_robots", setup.scenario.localization.beacon_robots.size()}};
 }

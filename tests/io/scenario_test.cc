@@ -1089,6 +1089,53 @@ TEST(ParseScenarioTest, LocalizationProblems) {
                                           "longer than localization.period, 1 s"));
 }
 
+TEST(ParseScenarioTest, WallTagsParseAndNameTheirProblems) {
+  const std::string target =
+      "targets:\n"
+      "  - {id: 1, tags: {front: 5}, trajectory: {type: constant_velocity, start: [1, 3], "
+      "velocity: [0, 0]}}\n";
+  const Scenario s = ParseScenario(std::string(kRoom) + target +
+                                       "localization:\n"
+                                       "  wall_tags:\n"
+                                       "    - {name: door, id: 7, size: 0.3, position: [5.98, 2], "
+                                       "facing: 3.1416, height: 1.5}\n"
+                                       "    - {family: tag25h9, id: 5, position: [1, 0.02], "
+                                       "facing: 1.5708}\n",
+                                   "walls.yaml");
+  const std::vector<WallTagSpec>& w = s.localization.wall_tags;
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w[0].name, "door");
+  EXPECT_EQ(w[0].family, "tag36h11");
+  EXPECT_EQ(w[0].id, 7);
+  EXPECT_EQ(w[0].size, 0.3);
+  EXPECT_EQ(w[0].p_W, Vector2(5.98, 2.0));
+  EXPECT_EQ(w[0].facing, 3.1416);
+  EXPECT_EQ(w[0].center_height, 1.5);
+  EXPECT_EQ(w[1].name, "wall tag 2");
+  EXPECT_EQ(w[1].family, "tag25h9");  // id 5 of another family than the target's tag 5
+  EXPECT_EQ(w[1].size, 0.2);
+  EXPECT_EQ(w[1].center_height, 1.2);
+
+  const std::string msg =
+      ParseError(std::string(kRoom) + target +                                       // 1-8
+                 "localization:\n"                                                   // 9
+                 "  wall_tags:\n"                                                    // 10
+                 "    - {id: 5, position: [1, 0.1], facing: 0}\n"                    // 11
+                 "    - {id: 8, position: [2.5, 1.5], facing: 0}\n"                  // 12
+                 "    - {id: 9, position: [1, 0.1]}\n"                               // 13
+                 "    - {id: 600, position: [1, 0.1], facing: 0}\n"                  // 14
+                 "    - {id: 10, size: -1, position: [1, 0.1], facing: 0}\n"         // 15
+                 "    - {id: 11, family: tag99, position: [1, 0.1], facing: 0}\n");  // 16
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:11: localization.wall_tags[0].id: tag36h11 id 5 is "
+                             "already used by target 1"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:12: localization.wall_tags[1].position: (2.5, 1.5) lies "
+                             "in region.obstacles[0]"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:13: localization.wall_tags[2].facing: missing"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:14: localization.wall_tags[3].id: must be <= 586, got 600"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:15: localization.wall_tags[4].size: must be"));
+  EXPECT_THAT(msg, HasSubstr("bad.yaml:16: localization.wall_tags[5].family: expected one of"));
+}
+
 TEST(ParseScenarioTest, SpatialChecksWaitForAValidRegion) {
   // An invalid obstacle: robots and targets are not checked against a half-read region, so only
   // the obstacle is reported.

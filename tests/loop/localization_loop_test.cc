@@ -3,7 +3,9 @@
 // bound the drift that dead reckoning alone lets grow with the distance driven, and perception,
 // decisions and commands use the beliefs.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -163,6 +165,77 @@ TEST(LocalizationLoopTest, TheTrackBetweenFixesCorrectsTheHeading) {
   EXPECT_LT(track.error, 0.7 * odometry.error);
   EXPECT_NEAR(track.nees, 1.0, 0.3);
   EXPECT_NEAR(odometry.nees, 1.0, 0.3);
+}
+
+// The hallway from images (the real path), robots on dead reckoning with a noisy heading
+// (0.05 rad per metre) and no range beacon, with or without four 0.3 m tags on the south wall.
+struct SightedRun {
+  double heading_error = 0.0;               // mean |heading error| (rad) of robots that drove 0.5 m
+  double position_error = 0.0;              // the same of the position (m)
+  int fused = 0;                            // sightings fused
+  double worst_after_fusion = 0.0;          // largest position error right after a fusion (m)
+  double worst_heading_after_fusion = 0.0;  // the same of the heading (rad)
+};
+
+SightedRun RunSighted(bool wall_tags) {
+  Scenario s = LoadScenario(VANTAGE_SOURCE_DIR "/data/scenarios/paper_fig6_hallway.yaml");
+  s.localization.enabled = true;
+  s.localization.odometry.heading_sigma_per_metre = 0.05;
+  if (wall_tags) {
+    for (int k = 0; k < 4; ++k) {
+      WallTagSpec tag;
+      tag.id = 30 + k;
+      tag.size = 0.3;
+      tag.p_W = Vector2(-6.0 + 4.0 * k, -1.98);
+      tag.facing = M_PI / 2;
+      s.localization.wall_tags.push_back(tag);
+    }
+  }
+  ValidateScenario(s);
+  const LoopSetup setup = MakeLoopSetup(s, LoopConfig{}, 8.0, 3);
+  Perception perception(setup, true);
+  LoopState state = StartLoop(setup);
+  SightedRun run;
+  int samples = 0;
+  for (int k = 0; k < setup.steps; ++k) {
+    StepResult step = Step(setup, perception, state);
+    const StepRecord& r = step.record;
+    run.fused += r.sightings_fused;
+    for (size_t i = 0; i < r.belief.size(); ++i) {
+      const double e = (r.belief[i].X_WB.position() - r.truth.robots[i].base.position()).norm();
+      if (state.next_sighting[i] != step.next.next_sighting[i]) {
+        run.worst_after_fusion = std::max(run.worst_after_fusion, e);
+        run.worst_heading_after_fusion =
+            std::max(run.worst_heading_after_fusion,
+                     std::abs(WrapAngle(r.belief[i].X_WB.theta - r.truth.robots[i].base.theta)));
+      }
+      if (r.world.robots[i].distance < 0.5) continue;
+      run.heading_error +=
+          std::abs(WrapAngle(r.belief[i].X_WB.theta - r.truth.robots[i].base.theta));
+      run.position_error += e;
+      ++samples;
+    }
+    state = std::move(step.next);
+  }
+  run.heading_error /= samples;
+  run.position_error /= samples;
+  return run;
+}
+
+// Tags on the wall fix the robots' whole pose from their own images: right after a sighting a
+// robot is within 5 cm and 0.02 rad of where it is (measured 2.7 cm and 0.014 rad at worst,
+// from up to 8 cm and 0.056 rad before), so over the run its errors are lower than dead
+// reckoning's (measured 0.031 against 0.048 m, 0.037 against 0.046 rad: the driving robots'
+// cameras watch the targets, and see a tag only in a full-frame pass, at most once a period).
+TEST(LocalizationLoopTest, WallTagsSeenInTheImagesFixThePose) {
+  const SightedRun blind = RunSighted(false);
+  const SightedRun sighted = RunSighted(true);
+  EXPECT_EQ(blind.fused, 0);
+  EXPECT_GT(sighted.fused, 10);
+  EXPECT_LT(sighted.worst_after_fusion, 0.05);
+  EXPECT_LT(sighted.worst_heading_after_fusion, 0.02);
+  EXPECT_LT(sighted.heading_error, 0.9 * blind.heading_error);
+  EXPECT_LT(sighted.position_error, 0.8 * blind.position_error);
 }
 
 // The stages see the robots where they believe they are: the camera pose perception puts its

@@ -107,6 +107,10 @@ struct LoopSetup {
   vision::TrackerConfig tracker;      ///< defaults
   std::vector<TagBundle> bundles;     ///< one per target
   std::vector<std::string> families;  ///< tag families of the bundles, sorted, unique
+  /// The scenario's wall tags (localization.wall_tags) as bundles, target_id the tag's index
+  /// there, and their surveyed poses X_WV (m, rad); empty unless the robots localize.
+  std::vector<TagBundle> wall_tag_bundles;
+  std::vector<Pose2> wall_tag_poses;  ///< X_WV of each wall tag's plate, in W (m, rad)
   std::map<int, double> aim_height;   ///< target id -> height of its aim point (m)
 };
 
@@ -152,6 +156,9 @@ struct LoopState {
   /// Per robot, its last fix (the surveyed start before the first), for the heading from the
   /// track; empty with `belief`.
   std::vector<localization::PositionFix> last_fix;
+  /// Per robot, the earliest time (s) its next wall-tag sighting may be fused: one per
+  /// localization period. Empty with `belief`.
+  std::vector<double> next_sighting;
   double next_fix = 0.0;          ///< time of the next localization fix (s)
   std::uint64_t ranging_rng = 0;  ///< the ranges' noise generator (splitmix64)
 };
@@ -215,7 +222,8 @@ struct StepRecord {
   /// Per robot, its believed base pose at `time` and covariance (LoopState::belief); empty when
   /// robots know their poses.
   std::vector<sim::DeadReckoning> belief;
-  bool fixed_now = false;  ///< the leader computed localization fixes at the end of this step
+  bool fixed_now = false;   ///< the leader computed localization fixes at the end of this step
+  int sightings_fused = 0;  ///< wall-tag sightings fused into the robots' beliefs this step
 };
 
 /// What a caller asks of one step beyond the loop itself.

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "vantage/localization/landmark.h"
 #include "vantage/loop/loop.h"
 
 namespace vantage::loop {
@@ -51,9 +52,18 @@ void ToBelievedFrame(const LoopSetup& setup, const LoopState& state, const sim::
 void ToTrueFrame(const LoopSetup& setup, const LoopState& state, const sim::GroundTruth& truth,
                  std::vector<sim::RobotCommand>& commands);
 
+/// A robot's camera seeing a wall tag: the base poses its hypotheses imply
+/// (localization::BasePoseFromLandmark, from the belief at the step's start). Plain value.
+struct WallTagSighting {
+  int wall_tag = 0;  ///< index into Scenario::localization.wall_tags
+  std::vector<localization::PoseMeasurement> hypotheses;  ///< at least one, likeliest first
+};
+
 /// What the localize stage produces.
 struct LocalizeOutput {
   std::vector<sim::DeadReckoning> belief;           ///< next LoopState::belief
+  std::vector<double> next_sighting;                ///< next LoopState::next_sighting (s)
+  int sightings_fused = 0;                          ///< wall-tag sightings fused this step
   std::vector<localization::PositionFix> last_fix;  ///< next LoopState::last_fix
   double next_fix = 0.0;                            ///< next LoopState::next_fix (s)
   std::uint64_t ranging_rng = 0;                    ///< next LoopState::ranging_rng
@@ -65,9 +75,15 @@ struct LocalizeOutput {
 /// beacons and the live beacon robots (sim::MeasureRanges at the true places; a robot beacon
 /// is taken to be where it believes it is), and eq. (6)'s most likely position given its dead
 /// reckoning (localization::MaximumLikelihoodPosition, prior sigmas the dead reckoning's, at
-/// least 1 mm). The heading stays the odometry's. The ranges are taken at the fix time: the
-/// ping schedule's length only bounds how many beacons fit in a period (validated).
+/// least 1 mm), its heading corrected by the track since its last fix
+/// (LocalizationSpec::heading_from_track). The ranges are taken at the fix time: the ping
+/// schedule's length only bounds how many beacons fit in a period (validated). Before the
+/// odometry, a robot with `sightings` (per robot, of this step's frames) whose
+/// LoopState::next_sighting has come fuses the most precise one into its belief
+/// (localization::FusePoseMeasurement, the hypothesis nearest the belief, gated); that
+/// counts as a fix for the heading's track.
 LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
+                        const std::vector<std::vector<WallTagSighting>>& sightings,
                         const sim::GroundTruth& before, const sim::GroundTruth& after);
 
 // ---- sense -----------------------------------------------------------------------------------
@@ -98,6 +114,9 @@ struct SenseOutput {
   std::vector<bool> missed;                             ///< next LoopState::missed
   /// Per robot, what its proximity sensor reports (LoopConfig::proximity).
   std::vector<std::vector<sim::ProximityDetection>> proximity;
+  /// Per robot, the wall tags its frame showed (LoopSetup::wall_tag_bundles); empty unless
+  /// Localizing.
+  std::vector<std::vector<WallTagSighting>> sightings;
   long frames_rendered = 0;   ///< images rendered
   long frames_processed = 0;  ///< images through vision
   /// Time spent (s), summed over the cameras: with LoopConfig::threads > 1 the threads' time,

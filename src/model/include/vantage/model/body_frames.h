@@ -24,6 +24,16 @@ Eigen::Isometry3d TagPoseInTarget(const TargetBody& body, const TagSpec& tag);
 bool UprightTagPose(const Eigen::Vector3d& p_G, const Eigen::Vector3d& n_G,
                     Eigen::Isometry3d& X_GT);
 
+/// A wall tag as the renderer draws it and vision knows it: a plate 2 cm thick, 2.5 tag sizes
+/// wide (the widest family's white border fits), from the floor to 1.25 tag sizes above the
+/// tag's centre, its front tag the wall tag, standing at
+/// X_WV so that its front face passes through the spec's p_W. Plain value.
+struct WallTagPlate {
+  TargetBody body;  ///< the plate and its one front tag
+  Pose2 X_WV;       ///< the plate's frame V in W (m, rad)
+};
+WallTagPlate WallTagPlateOf(const WallTagSpec& tag);
+
 /// Distance (m) from the point p_W on the floor to the footprint of `body` standing at X_WG (its
 /// box rotated by the facing, or its disc); 0 inside.
 double FootprintDistance(const TargetBody& body, const Pose2& X_WG, const Vector2& p_W);

@@ -124,6 +124,21 @@ struct BeaconSpec {
   Vector2 p_WU{0.0, 0.0};  ///< where it stands, in W (m); inside the region, clear of obstacles
 };
 
+/// An AprilTag fixed at a surveyed place, on a wall or a post: a robot whose camera sees it
+/// measures its own pose from it (a visual beacon). Frame V: the plate the tag is on, in a
+/// target's convention (x out of its face, toward a viewer, z up, origin on the floor).
+struct WallTagSpec {
+  std::string name;                 ///< for messages and outputs
+  std::string family = "tag36h11";  ///< libapriltag family
+  int id = 0;                       ///< tag id in the family; not a target's tag of the same family
+  double size = 0.2;  ///< width across the black border (m). > 0. Larger is seen from farther.
+  /// Where the tag's centre stands, projected on the floor, in W (m): inside the region, clear of
+  /// obstacles (the plate is drawn in front of this point, 2 cm thick).
+  Vector2 p_W{0.0, 0.0};
+  double facing = 0.0;         ///< direction of the tag's outward normal in W (rad)
+  double center_height = 1.2;  ///< height of the tag's centre above the floor (m). > 0.
+};
+
 /// How the robots localize themselves, as the paper's Millibots do (Appendix A): dead reckoning
 /// from odometry, and every `period` a fix, eq. (6)'s most likely position given the
 /// dead-reckoned one and the averaged ranges to the beacons in earshot, computed by the team
@@ -145,6 +160,10 @@ struct LocalizationSpec {
   /// true: also the track between consecutive fixes (localization/heading.h), which bounds the
   /// drift on robots that drive, at the risk of a bad fix turning the heading (gated).
   bool heading_from_track = true;
+  /// Tags at surveyed places that the robots' cameras recognise (visual beacons): a sighting is
+  /// a measurement of the robot's whole pose (x, y, heading), fused into its belief at most
+  /// once per `period` per robot. Only images show them, so not with the oracle.
+  std::vector<WallTagSpec> wall_tags;
 };
 
 /// A parsed, validated scenario. Plain value.
