@@ -605,6 +605,21 @@ void DrawMapPaths(const std::vector<TopDownPath>& paths) {
   }
 }
 
+void DrawLandmarks(const std::vector<TopDownLandmark>& landmarks, double half) {
+  for (const TopDownLandmark& l : landmarks) {
+    const Vector2& p = l.position;
+    if (l.kind == TopDownLandmark::Kind::kRangeBeacon) {
+      FillPolygon({p + Vector2(-half, -0.8 * half), p + Vector2(half, -0.8 * half),
+                   p + Vector2(0.0, 0.9 * half)},
+                  kBlack, kBlack, 1.0);
+      continue;
+    }
+    const Vector2 n = UnitVector(l.facing), along(-n.y(), n.x());
+    DrawPolyline({p - 1.2 * half * along, p + 1.2 * half * along}, kBlack, 3.0);
+    DrawPolyline({p, p + 1.2 * half * n}, kBlack, 1.2);
+  }
+}
+
 void DrawMap(const MapFigure& figure) {
   const TopDownScene& scene = figure.scene;
   Box2 window = BoundingBox(scene.region.boundary);
@@ -621,8 +636,9 @@ void DrawMap(const MapFigure& figure) {
     if (robot.active && robot.fov > 0.0) DrawFovWedge(robot, range);
   }
   DrawRegion(scene.region);
-  DrawMapPaths(scene.paths);
   const double half = 0.012 * extent;
+  DrawLandmarks(scene.landmarks, half);
+  DrawMapPaths(scene.paths);
   for (const TopDownRobot& robot : scene.robots) {
     const Vector2 d(half, half);
     const Vector2 p = robot.position;

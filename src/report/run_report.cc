@@ -344,9 +344,27 @@ std::vector<TopDownPath> RunRecorder::Impl::Paths(bool with_optimum) const {
   return paths;
 }
 
+namespace {
+
+// The scenario's localization landmarks, for the top-down views.
+std::vector<TopDownLandmark> Landmarks(const Scenario& scenario) {
+  std::vector<TopDownLandmark> out;
+  if (!scenario.localization.enabled) return out;
+  for (const BeaconSpec& b : scenario.localization.beacons) {
+    out.push_back({TopDownLandmark::Kind::kRangeBeacon, b.p_WU, 0.0});
+  }
+  for (const WallTagSpec& t : scenario.localization.wall_tags) {
+    out.push_back({TopDownLandmark::Kind::kWallTag, t.p_W, t.facing});
+  }
+  return out;
+}
+
+}  // namespace
+
 void RunRecorder::Impl::VideoFrame(const loop::StepRecord& r, bool video_step, bool snapshot) {
   TopDownScene scene;
   scene.region = setup.scenario.region;
+  scene.landmarks = Landmarks(setup.scenario);
   scene.time = r.time;
   scene.title = std::filesystem::path(setup.scenario.source).filename().string() + ", " +
                 PolicyName(setup.config.policy) + (setup.config.oracle ? ", oracle" : ", vision");
@@ -393,6 +411,7 @@ void RunRecorder::Impl::WriteMap(const std::string& name) const {
   const Scenario& scenario = setup.scenario;
   MapFigure map;
   map.scene.region = scenario.region;
+  map.scene.landmarks = Landmarks(scenario);
   map.scene.title = name + ", " + RunTitle(setup) + ": targets every 3 s";
   // Wide regions get a short page, so the map fills it.
   const Box2 box = BoundingBox(scenario.region.boundary);

@@ -214,6 +214,29 @@ void DrawPaths(cv::Mat& canvas, const TopDownScene& scene, const Mapping& map,
   }
 }
 
+// The localization landmarks: a beacon's triangle, a wall tag's bar with a tick toward the room.
+void DrawLandmarks(cv::Mat& canvas, const std::vector<TopDownLandmark>& landmarks,
+                   const Mapping& map, const MarkSizes& size) {
+  for (const TopDownLandmark& l : landmarks) {
+    const cv::Point2d c = map.Pixel(l.position);
+    if (l.kind == TopDownLandmark::Kind::kRangeBeacon) {
+      const double h = 0.8 * size.half;
+      const std::vector<cv::Point> triangle{Mapping::ToFixed(c + cv::Point2d(-h, 0.8 * h)),
+                                            Mapping::ToFixed(c + cv::Point2d(h, 0.8 * h)),
+                                            Mapping::ToFixed(c + cv::Point2d(0.0, -0.9 * h))};
+      cv::fillPoly(canvas, std::vector<std::vector<cv::Point>>{triangle}, kWall, cv::LINE_AA,
+                   kShift);
+      continue;
+    }
+    // Image y points down: the normal (cos, sin) in W is (cos, -sin) in pixels.
+    const cv::Point2d n(std::cos(l.facing), -std::sin(l.facing)), along(-n.y, n.x);
+    cv::line(canvas, Mapping::ToFixed(c - size.half * along),
+             Mapping::ToFixed(c + size.half * along), kWall, 3, cv::LINE_AA, kShift);
+    cv::line(canvas, Mapping::ToFixed(c), Mapping::ToFixed(c + size.half * n), kWall, 1,
+             cv::LINE_AA, kShift);
+  }
+}
+
 // A dashed line from each active robot to each target it observes.
 void DrawObservationLines(cv::Mat& canvas, const TopDownScene& scene, const Mapping& map) {
   for (const TopDownRobot& robot : scene.robots) {
@@ -307,6 +330,7 @@ cv::Mat DrawTopDown(const TopDownScene& scene, int width_px, int height_px) {
   const std::vector<std::vector<cv::Point>> walls{FixedPolygon(scene.region.boundary, map)};
   cv::polylines(canvas, walls, true, kWall, 2, cv::LINE_AA, kShift);
   const MarkSizes size = MarkSizesAt(map.scale());
+  DrawLandmarks(canvas, scene.landmarks, map, size);
   DrawPaths(canvas, scene, map, size);
   DrawObservationLines(canvas, scene, map);
   DrawTargets(canvas, scene.targets, map, size);

@@ -136,6 +136,25 @@ TEST(DrawTopDownTest, ObstaclesPathsAndObservationLines) {
   EXPECT_GT(floor, 20);
 }
 
+// A range beacon is a dark triangle at its place; a wall tag a dark bar along its plate (across
+// its facing), not along the facing beyond its tick.
+TEST(DrawTopDownTest, LandmarksAreDrawnWhereTheyStand) {
+  TopDownScene scene = BoxScene();
+  const cv::Mat floor = DrawTopDown(scene, kW, kH);
+  scene.landmarks = {{TopDownLandmark::Kind::kRangeBeacon, {2.5, 2.5}, 0.0},
+                     {TopDownLandmark::Kind::kWallTag, {7.5, 2.5}, M_PI / 2}};
+  const cv::Mat image = DrawTopDown(scene, kW, kH);
+  const auto dark = [&](const Vector2& p) {
+    const cv::Vec3b c = At(image, ExpectedPixel(kBox, kW, kH, p));
+    return c[0] < 120 && c[1] < 120 && c[2] < 120;
+  };
+  EXPECT_TRUE(dark({2.5, 2.5})) << "beacon";
+  EXPECT_TRUE(dark({7.5, 2.5})) << "wall tag centre";
+  EXPECT_TRUE(dark({7.7, 2.5})) << "along the plate";
+  EXPECT_FALSE(dark({7.5, 2.1})) << "behind the plate";
+  EXPECT_EQ(At(floor, ExpectedPixel(kBox, kW, kH, {2.5, 2.5})), cv::Vec3b(232, 232, 232));
+}
+
 TEST(DrawTopDownTest, BadInput) {
   TopDownScene scene;
   EXPECT_THAT(test::InputErrorOf([&] { DrawTopDown(scene, kW, kH); }), HasSubstr("boundary"));

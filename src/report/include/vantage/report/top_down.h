@@ -41,14 +41,24 @@ struct TopDownPath {
   std::vector<Vector2> points;  ///< in W (m), oldest first
 };
 
+/// A localization landmark seen from above: an ultrasonic beacon (a small triangle) or a wall
+/// tag (a bar along its plate, a tick toward where it faces).
+struct TopDownLandmark {
+  enum class Kind { kRangeBeacon, kWallTag };
+  Kind kind = Kind::kRangeBeacon;  ///< what it is
+  Vector2 position{0.0, 0.0};      ///< in W (m)
+  double facing = 0.0;             ///< kWallTag: its outward normal in W (rad)
+};
+
 /// A top-down scene at one instant, or over a run (paths, targets sampled in time). Plain value.
 struct TopDownScene {
   Region region;                       ///< boundary (at least 3 vertices) and obstacles in W (m)
   std::vector<TopDownRobot> robots;    ///< drawn in this order
   std::vector<TopDownTarget> targets;  ///< drawn in this order; an id may repeat over time
   std::vector<TopDownPath> paths;      ///< drawn in this order, under robots and targets
-  std::string title;                   ///< e.g. the scenario and the policy; empty for none
-  std::optional<double> time;          ///< simulated time (s), printed by the video
+  std::vector<TopDownLandmark> landmarks;  ///< drawn over the region, under the paths
+  std::string title;                       ///< e.g. the scenario and the policy; empty for none
+  std::optional<double> time;              ///< simulated time (s), printed by the video
 };
 
 }  // namespace vantage
