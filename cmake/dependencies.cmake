@@ -14,6 +14,9 @@ find_package(LibXml2 REQUIRED)  # ViSP camera XML files (vision/calibration.cc)
 # ROS 2 bags (io/rosbag*.cc): sqlite3 storage, MCAP chunk decompression and CRCs.
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
+# The team as separate processes (team/): Eclipse Cyclone DDS and its IDL compiler, idlc.
+find_package(CycloneDDS 0.10 REQUIRED)
+find_program(VANTAGE_IDLC idlc REQUIRED)  # cyclonedds-tools
 find_package(GTest REQUIRED)
 if(VANTAGE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

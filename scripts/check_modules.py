@@ -44,6 +44,7 @@ MODULES = {
     "io": "src/io",
     "report": "src/report",
     "loop": "src/loop",
+    "team": "src/team",
     "apriltag": "vision/apriltag",
     "vision": "vision",
     "sim": "sim",
@@ -64,6 +65,7 @@ ALLOWED = {
     "servo": {"core", "model", "placement"},
     "loop": {"core", "model", "placement", "localization", "schedule", "sim", "vision", "servo"},
     "report": {"core", "model", "placement", "schedule", "io", "loop"},
+    "team": {"core", "model", "placement", "schedule", "sim", "vision", "apriltag"},
 }
 
 # The other groups of files: their directories, and whether they may use every module.

@@ -102,6 +102,13 @@ vantage_test(servo navigation_test LIBS vantage::servo)
 vantage_test(loop adapters_test LIBS vantage::loop vantage::io)
 vantage_test(loop stages_test LIBS vantage::loop vantage::io)
 vantage_test(loop localization_loop_test LIBS vantage::loop vantage::io)
+
+# The team over DDS: the round trips and a peer process killed under a liveliness lease.
+add_executable(team_peer team/team_peer.cc)
+target_link_libraries(team_peer PRIVATE vantage::team vantage_options)
+vantage_test(team dds_test LIBS vantage::team)
+target_compile_definitions(dds_test PRIVATE VANTAGE_TEAM_PEER="$<TARGET_FILE:team_peer>")
+add_dependencies(dds_test team_peer)
 vantage_test(loop golden_test LIBS vantage::report vantage::io TIMEOUT 600)
 if(VANTAGE_SANITIZE OR NOT CMAKE_BUILD_TYPE STREQUAL "Release")
   # Recorded from the Release build; other flags round differently in the last digit.

@@ -1,0 +1,488 @@
+#include "vantage/team/dds.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include <dds/dds.h>
+
+#include "vantage/core/error.h"
+#include "vantage_msgs.h"
+
+namespace vantage::team {
+namespace {
+
+// The domain for this machine alone: loopback, unicast discovery of up to 120 participants
+// (a leader, a world and robots; each process is one participant).
+constexpr const char* kLoopbackConfig =
+    "<CycloneDDS><Domain><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/>"
+    "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+    "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>120"
+    "</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+    "</Domain></CycloneDDS>";
+
+constexpr int kMaxTake = 256;  // samples taken per call to dds_take
+
+std::string DdsError(dds_return_t code) { return dds_strretcode(code); }
+
+// ---- header and poses ---------------------------------------------------------------------
+
+char kFrameId[] = "world";
+
+std_msgs_msg_dds__Header_ Header(double time) {
+  std_msgs_msg_dds__Header_ h;
+  const double sec = std::floor(time);
+  h.stamp.sec = static_cast<int32_t>(sec);
+  h.stamp.nanosec = static_cast<uint32_t>(std::lround((time - sec) * 1e9) % 1000000000L);
+  h.frame_id = kFrameId;
+  return h;
+}
+
+double TimeOf(const std_msgs_msg_dds__Header_& h) {
+  return static_cast<double>(h.stamp.sec) + 1e-9 * static_cast<double>(h.stamp.nanosec);
+}
+
+void PutMatrix(const Eigen::Matrix3d& m, double out[9]) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out[3 * r + c] = m(r, c);
+  }
+}
+
+Eigen::Matrix3d GetMatrix(const double in[9]) {
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m(r, c) = in[3 * r + c];
+  }
+  return m;
+}
+
+vantage_msgs_msg_dds__Pose2WithCovariance_ PoseWire(const Pose2& X, const Eigen::Matrix3d& C) {
+  vantage_msgs_msg_dds__Pose2WithCovariance_ p;
+  p.x = X.x;
+  p.y = X.y;
+  p.theta = X.theta;
+  PutMatrix(C, p.covariance);
+  return p;
+}
+
+// A sequence over `storage`, which must outlive the write.
+template <typename Sequence, typename T>
+Sequence Over(std::vector<T>& storage) {
+  Sequence s;
+  s._maximum = s._length = static_cast<uint32_t>(storage.size());
+  s._buffer = storage.empty() ? nullptr : storage.data();
+  s._release = false;
+  return s;
+}
+
+template <typename T, typename Sequence>
+std::vector<T> Elements(const Sequence& s) {
+  return std::vector<T>(s._buffer, s._buffer + s._length);
+}
+
+// ---- the messages ---------------------------------------------------------------------------
+
+// Each message's wire type, descriptor, topic, and conversions. Write fills `wire` with
+// pointers into `self`'s storage, which lives until the write returns.
+template <typename Message>
+struct Wire;
+
+template <>
+struct Wire<ObservationsMessage> {
+  using C = vantage_msgs_msg_dds__Observations_;
+  static const dds_topic_descriptor_t* Descriptor() {
+    return &vantage_msgs_msg_dds__Observations__desc;
+  }
+  static constexpr const char* kTopic = "rt/vantage/observations";
+
+  std::vector<std::vector<vantage_msgs_msg_dds__TargetHypothesis_>> hypotheses;
+  std::vector<vantage_msgs_msg_dds__TargetMeasurement_> targets;
+
+  C ToWire(const ObservationsMessage& m) {
+    C c;
+    c.header = Header(m.time);
+    c.robot_id = m.robot_id;
+    c.step = m.step;
+    c.base = PoseWire(m.X_WB, m.covariance);
+    c.pan = m.pan;
+    hypotheses.resize(m.targets.size());
+    targets.resize(m.targets.size());
+    for (size_t k = 0; k < m.targets.size(); ++k) {
+      const vision::TargetMeasurement& t = m.targets[k];
+      for (const vision::PlanarHypothesis& h : t.hypotheses) {
+        vantage_msgs_msg_dds__TargetHypothesis_ w;
+        w.pose = PoseWire(h.estimate.X_WG, h.estimate.covariance);
+        w.log_likelihood = h.log_likelihood;
+        hypotheses[k].push_back(w);
+      }
+      targets[k].target_id = t.target_id;
+      targets[k].hypotheses =
+          Over<dds_sequence_vantage_msgs_msg_dds__TargetHypothesis_>(hypotheses[k]);
+      PutMatrix(t.pose_covariance, targets[k].pose_covariance);
+    }
+    c.targets = Over<dds_sequence_vantage_msgs_msg_dds__TargetMeasurement_>(targets);
+    return c;
+  }
+
+  static ObservationsMessage FromWire(const C& c) {
+    ObservationsMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    m.robot_id = c.robot_id;
+    m.X_WB = Pose2{c.base.x, c.base.y, c.base.theta};
+    m.covariance = GetMatrix(c.base.covariance);
+    m.pan = c.pan;
+    for (uint32_t k = 0; k < c.targets._length; ++k) {
+      const vantage_msgs_msg_dds__TargetMeasurement_& w = c.targets._buffer[k];
+      vision::TargetMeasurement t;
+      t.target_id = w.target_id;
+      t.camera_id = m.robot_id;
+      t.time = m.time;
+      t.pose_covariance = GetMatrix(w.pose_covariance);
+      for (uint32_t h = 0; h < w.hypotheses._length; ++h) {
+        const vantage_msgs_msg_dds__TargetHypothesis_& wh = w.hypotheses._buffer[h];
+        vision::PlanarHypothesis p;
+        p.estimate.X_WG = Pose2{wh.pose.x, wh.pose.y, wh.pose.theta};
+        p.estimate.covariance = GetMatrix(wh.pose.covariance);
+        p.log_likelihood = wh.log_likelihood;
+        t.hypotheses.push_back(p);
+      }
+      m.targets.push_back(std::move(t));
+    }
+    return m;
+  }
+};
+
+template <>
+struct Wire<DecisionMessage> {
+  using C = vantage_msgs_msg_dds__Decision_;
+  static const dds_topic_descriptor_t* Descriptor() {
+    return &vantage_msgs_msg_dds__Decision__desc;
+  }
+  static constexpr const char* kTopic = "rt/vantage/decision";
+
+  std::vector<std::vector<int32_t>> target_ids, watching;
+  std::vector<vantage_msgs_msg_dds__Assignment_> assignments;
+  std::vector<int32_t> released, depleted;
+  std::vector<vantage_msgs_msg_dds__Standby_> standby;
+
+  C ToWire(const DecisionMessage& m) {
+    const Decision& d = m.decision;
+    C c;
+    c.header = Header(m.time);
+    c.step = m.step;
+    c.camera_count = d.camera_count;
+    target_ids.resize(d.assignments.size());
+    watching.resize(d.assignments.size());
+    for (size_t k = 0; k < d.assignments.size(); ++k) {
+      const Assignment& a = d.assignments[k];
+      target_ids[k].assign(a.target_ids.begin(), a.target_ids.end());
+      watching[k].assign(a.watching.begin(), a.watching.end());
+      vantage_msgs_msg_dds__Assignment_ w;
+      w.robot_id = a.robot_id;
+      w.target_ids = Over<dds_sequence_int32>(target_ids[k]);
+      w.goal_x = a.goal.x;
+      w.goal_y = a.goal.y;
+      w.goal_theta = a.goal.theta;
+      w.predicted_value = a.predicted_value;
+      w.unique = a.unique;
+      w.distance = a.distance;
+      w.handoff = a.handoff;
+      w.meet = a.meet;
+      w.watching = Over<dds_sequence_int32>(watching[k]);
+      assignments.push_back(w);
+    }
+    c.assignments = Over<dds_sequence_vantage_msgs_msg_dds__Assignment_>(assignments);
+    released.assign(d.released.begin(), d.released.end());
+    depleted.assign(d.depleted.begin(), d.depleted.end());
+    c.released = Over<dds_sequence_int32>(released);
+    c.depleted = Over<dds_sequence_int32>(depleted);
+    for (const Standby& s : d.standby) {
+      standby.push_back({s.robot_id, s.p_W.x(), s.p_W.y(), s.move, s.watching});
+    }
+    c.standby = Over<dds_sequence_vantage_msgs_msg_dds__Standby_>(standby);
+    return c;
+  }
+
+  static DecisionMessage FromWire(const C& c) {
+    DecisionMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    Decision& d = m.decision;
+    d.camera_count = c.camera_count;
+    for (uint32_t k = 0; k < c.assignments._length; ++k) {
+      const vantage_msgs_msg_dds__Assignment_& w = c.assignments._buffer[k];
+      Assignment a;
+      a.robot_id = w.robot_id;
+      a.target_ids = Elements<int>(w.target_ids);
+      a.goal = Pose2{w.goal_x, w.goal_y, w.goal_theta};
+      a.predicted_value = w.predicted_value;
+      a.unique = w.unique;
+      a.distance = w.distance;
+      a.handoff = w.handoff;
+      a.meet = w.meet;
+      a.watching = Elements<int>(w.watching);
+      d.assignments.push_back(std::move(a));
+    }
+    d.released = Elements<int>(c.released);
+    d.depleted = Elements<int>(c.depleted);
+    for (uint32_t k = 0; k < c.standby._length; ++k) {
+      const vantage_msgs_msg_dds__Standby_& w = c.standby._buffer[k];
+      d.standby.push_back({w.robot_id, Vector2(w.x, w.y), w.move, w.watching});
+    }
+    return m;
+  }
+};
+
+template <>
+struct Wire<CommandMessage> {
+  using C = vantage_msgs_msg_dds__VelocityCommand_;
+  static const dds_topic_descriptor_t* Descriptor() {
+    return &vantage_msgs_msg_dds__VelocityCommand__desc;
+  }
+  static constexpr const char* kTopic = "rt/vantage/command";
+
+  C ToWire(const CommandMessage& m) {
+    const sim::RobotCommand& r = m.command;
+    C c;
+    c.header = Header(m.time);
+    c.robot_id = r.robot_id;
+    c.step = m.step;
+    c.velocity_x = r.velocity_W.x();
+    c.velocity_y = r.velocity_W.y();
+    c.forward_speed = r.forward_speed;
+    c.turn_rate = r.turn_rate;
+    c.pan_rate = r.pan_rate;
+    c.camera_on = r.camera_on;
+    return c;
+  }
+
+  static CommandMessage FromWire(const C& c) {
+    CommandMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    m.command.robot_id = c.robot_id;
+    m.command.velocity_W = Vector2(c.velocity_x, c.velocity_y);
+    m.command.forward_speed = c.forward_speed;
+    m.command.turn_rate = c.turn_rate;
+    m.command.pan_rate = c.pan_rate;
+    m.command.camera_on = c.camera_on;
+    return m;
+  }
+};
+
+template <>
+struct Wire<WorldMessage> {
+  using C = vantage_msgs_msg_dds__WorldState_;
+  static const dds_topic_descriptor_t* Descriptor() {
+    return &vantage_msgs_msg_dds__WorldState__desc;
+  }
+  static constexpr const char* kTopic = "rt/vantage/world";
+
+  std::vector<vantage_msgs_msg_dds__RobotTruth_> robots;
+  std::vector<vantage_msgs_msg_dds__TargetTruth_> targets;
+
+  C ToWire(const WorldMessage& m) {
+    C c;
+    c.header = Header(m.time);
+    c.step = m.step;
+    for (const WorldMessage::Robot& r : m.robots) {
+      robots.push_back({r.id, r.X_WB.x, r.X_WB.y, r.X_WB.theta, r.pan, r.charge});
+    }
+    for (const WorldMessage::Target& t : m.targets) {
+      targets.push_back({t.id, t.present, t.X_WG.x, t.X_WG.y, t.X_WG.theta});
+    }
+    c.robots = Over<dds_sequence_vantage_msgs_msg_dds__RobotTruth_>(robots);
+    c.targets = Over<dds_sequence_vantage_msgs_msg_dds__TargetTruth_>(targets);
+    return c;
+  }
+
+  static WorldMessage FromWire(const C& c) {
+    WorldMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    for (uint32_t k = 0; k < c.robots._length; ++k) {
+      const vantage_msgs_msg_dds__RobotTruth_& w = c.robots._buffer[k];
+      m.robots.push_back({w.robot_id, Pose2{w.x, w.y, w.theta}, w.pan, w.charge});
+    }
+    for (uint32_t k = 0; k < c.targets._length; ++k) {
+      const vantage_msgs_msg_dds__TargetTruth_& w = c.targets._buffer[k];
+      m.targets.push_back({w.target_id, w.present, Pose2{w.x, w.y, w.phi}});
+    }
+    return m;
+  }
+};
+
+dds_qos_t* MakeQos(const TopicQos& q) {
+  VANTAGE_THROW_UNLESS(q.depth >= 1, "topic QoS depth is " << q.depth << ", expected >= 1");
+  VANTAGE_THROW_UNLESS(std::isfinite(q.lease) && q.lease > 0.0,
+                       "topic QoS lease is " << q.lease << " s, expected > 0");
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos, q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_MSECS(100));
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
+                      static_cast<dds_duration_t>(std::llround(q.lease * 1e9)));
+  return qos;
+}
+
+template <typename Message>
+dds_entity_t MakeTopic(const Participant& participant) {
+  const dds_entity_t topic = dds_create_topic(participant.handle(), Wire<Message>::Descriptor(),
+                                              Wire<Message>::kTopic, nullptr, nullptr);
+  VANTAGE_THROW_UNLESS(topic > 0, "DDS topic " << Wire<Message>::kTopic
+                                               << " cannot be created: " << DdsError(topic));
+  return topic;
+}
+
+}  // namespace
+
+// ---- participant ----------------------------------------------------------------------------
+
+Participant::Participant(std::uint32_t domain) : domain_(domain) {
+  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+    const dds_entity_t d = dds_create_domain(domain, kLoopbackConfig);
+    // Another participant of this process may have made the domain already.
+    VANTAGE_THROW_UNLESS(d > 0 || d == DDS_RETCODE_PRECONDITION_NOT_MET,
+                         "DDS domain " << domain << " cannot be created: " << DdsError(d));
+  }
+  participant_ = dds_create_participant(domain, nullptr, nullptr);
+  VANTAGE_THROW_UNLESS(participant_ > 0, "DDS participant on domain "
+                                             << domain
+                                             << " cannot be created: " << DdsError(participant_));
+}
+
+Participant::~Participant() {
+  if (participant_ > 0) dds_delete(participant_);
+}
+
+std::int32_t Participant::handle() const { return participant_; }
+std::uint32_t Participant::domain() const { return domain_; }
+
+// ---- writer ---------------------------------------------------------------------------------
+
+template <typename Message>
+Writer<Message>::Writer(const Participant& participant, const TopicQos& qos) {
+  topic_ = MakeTopic<Message>(participant);
+  dds_qos_t* q = MakeQos(qos);
+  writer_ = dds_create_writer(participant.handle(), topic_, q, nullptr);
+  dds_delete_qos(q);
+  VANTAGE_THROW_UNLESS(writer_ > 0, "DDS writer of "
+                                        << Wire<Message>::kTopic
+                                        << " cannot be created: " << DdsError(writer_));
+}
+
+template <typename Message>
+Writer<Message>::~Writer() {
+  if (writer_ > 0) dds_delete(writer_);
+  if (topic_ > 0) dds_delete(topic_);
+}
+
+template <typename Message>
+void Writer<Message>::Write(const Message& message) {
+  Wire<Message> wire;
+  const typename Wire<Message>::C sample = wire.ToWire(message);
+  const dds_return_t rc = dds_write(writer_, &sample);
+  VANTAGE_THROW_UNLESS(rc == DDS_RETCODE_OK,
+                       "DDS write on " << Wire<Message>::kTopic << " failed: " << DdsError(rc));
+}
+
+template <typename Message>
+int Writer<Message>::MatchedReaders() const {
+  dds_publication_matched_status_t status;
+  if (dds_get_publication_matched_status(writer_, &status) != DDS_RETCODE_OK) return 0;
+  return static_cast<int>(status.current_count);
+}
+
+// ---- reader ---------------------------------------------------------------------------------
+
+template <typename Message>
+Reader<Message>::Reader(const Participant& participant, const TopicQos& qos) {
+  topic_ = MakeTopic<Message>(participant);
+  dds_qos_t* q = MakeQos(qos);
+  reader_ = dds_create_reader(participant.handle(), topic_, q, nullptr);
+  dds_delete_qos(q);
+  VANTAGE_THROW_UNLESS(reader_ > 0, "DDS reader of "
+                                        << Wire<Message>::kTopic
+                                        << " cannot be created: " << DdsError(reader_));
+  waitset_ = dds_create_waitset(participant.handle());
+  condition_ = dds_create_readcondition(reader_, DDS_ANY_STATE);
+  VANTAGE_THROW_UNLESS(waitset_ > 0 && condition_ > 0 &&
+                           dds_waitset_attach(waitset_, condition_, reader_) == DDS_RETCODE_OK,
+                       "DDS wait set of " << Wire<Message>::kTopic << " cannot be created");
+}
+
+template <typename Message>
+Reader<Message>::~Reader() {
+  for (dds_entity_t e : {condition_, waitset_, reader_, topic_}) {
+    if (e > 0) dds_delete(e);
+  }
+}
+
+template <typename Message>
+std::vector<Message> Reader<Message>::Take() {
+  std::vector<Message> out;
+  for (;;) {
+    void* samples[kMaxTake] = {nullptr};
+    dds_sample_info_t infos[kMaxTake];
+    const dds_return_t n = dds_take(reader_, samples, infos, kMaxTake, kMaxTake);
+    VANTAGE_THROW_UNLESS(n >= 0,
+                         "DDS take on " << Wire<Message>::kTopic << " failed: " << DdsError(n));
+    for (dds_return_t k = 0; k < n; ++k) {
+      if (infos[k].valid_data) {
+        out.push_back(
+            Wire<Message>::FromWire(*static_cast<const typename Wire<Message>::C*>(samples[k])));
+      }
+    }
+    if (n > 0) dds_return_loan(reader_, samples, n);
+    if (n < kMaxTake) return out;
+  }
+}
+
+template <typename Message>
+bool Reader<Message>::Wait(std::chrono::milliseconds timeout) {
+  const dds_return_t n = dds_waitset_wait(waitset_, nullptr, 0,
+                                          static_cast<dds_duration_t>(timeout.count()) * 1000000);
+  return n > 0;
+}
+
+template <typename Message>
+int Reader<Message>::AliveWriters() const {
+  dds_liveliness_changed_status_t status;
+  if (dds_get_liveliness_changed_status(reader_, &status) != DDS_RETCODE_OK) return 0;
+  return static_cast<int>(status.alive_count);
+}
+
+template <typename Message>
+int Reader<Message>::NotAliveWriters() const {
+  dds_liveliness_changed_status_t status;
+  if (dds_get_liveliness_changed_status(reader_, &status) != DDS_RETCODE_OK) return 0;
+  return static_cast<int>(status.not_alive_count);
+}
+
+template <typename Message>
+int Reader<Message>::MatchedWriters() const {
+  dds_subscription_matched_status_t status;
+  if (dds_get_subscription_matched_status(reader_, &status) != DDS_RETCODE_OK) return 0;
+  return static_cast<int>(status.current_count);
+}
+
+template <typename Message>
+std::string TopicName() {
+  return Wire<Message>::kTopic;
+}
+
+template class Writer<ObservationsMessage>;
+template class Writer<DecisionMessage>;
+template class Writer<CommandMessage>;
+template class Writer<WorldMessage>;
+template class Reader<ObservationsMessage>;
+template class Reader<DecisionMessage>;
+template class Reader<CommandMessage>;
+template class Reader<WorldMessage>;
+template std::string TopicName<ObservationsMessage>();
+template std::string TopicName<DecisionMessage>();
+template std::string TopicName<CommandMessage>();
+template std::string TopicName<WorldMessage>();
+
+}  // namespace vantage::team

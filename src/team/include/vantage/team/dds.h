@@ -1,0 +1,164 @@
+#pragma once
+
+/// @file
+/// The team's messages over Eclipse Cyclone DDS (docs/team.md): a participant per process, and
+/// typed writers and readers of the messages robots, leader and world exchange. The wire types
+/// are IDL compiled by idlc (src/team/idl/vantage_msgs.idl), named as ROS 2 names its own
+/// (`vantage_msgs::msg::dds_::Observations_` on topic `rt/vantage/observations`); this header
+/// shows only plain C++ values, converted at the boundary. Units: SI and radians, poses planar
+/// in the world frame W.
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "vantage/core/geometry.h"
+#include "vantage/schedule/scheduler.h"
+#include "vantage/sim/world.h"
+#include "vantage/vision/tracker.h"
+
+namespace vantage::team {
+
+/// The DDS domain a team uses unless told otherwise (ROS 2's default, 0).
+inline constexpr std::uint32_t kDefaultDomain = 0;
+
+/// What a robot's camera saw in one frame (or that it saw nothing), and where the robot
+/// believes it is. Plain value.
+struct ObservationsMessage {
+  double time = 0.0;  ///< simulated time of the frame (s)
+  long step = 0;      ///< the loop step it belongs to
+  int robot_id = 0;   ///< the robot whose camera it is
+  Pose2 X_WB;         ///< the robot's believed base pose (m, rad)
+  /// Covariance of X_WB's (x, y, theta) (m^2, m rad, rad^2); zero when the robot knows its pose.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  double pan = 0.0;  ///< the pan encoder (rad)
+  /// The targets seen, as the tracker takes them (camera_id is robot_id, time is `time`).
+  std::vector<vision::TargetMeasurement> targets;
+};
+
+/// A scheduling decision for a step. Plain value.
+struct DecisionMessage {
+  double time = 0.0;  ///< simulated time of the decision (s)
+  long step = 0;      ///< the loop step it was made in
+  /// assignments, released, depleted, camera_count and standby (the other fields of a Decision
+  /// stay on the leader).
+  Decision decision;
+};
+
+/// A robot's command for one step. Plain value.
+struct CommandMessage {
+  double time = 0.0;  ///< simulated time it is for (s)
+  long step = 0;      ///< the loop step
+  sim::RobotCommand command;
+};
+
+/// The world's true state after a step, what the renderers need (simulation only). Plain value.
+struct WorldMessage {
+  double time = 0.0;  ///< simulated time (s)
+  long step = 0;      ///< steps taken
+  struct Robot {
+    int id = 0;
+    Pose2 X_WB;           ///< base pose (m, rad)
+    double pan = 0.0;     ///< rad
+    double charge = 0.0;  ///< J
+  };
+  struct Target {
+    int id = 0;
+    bool present = true;
+    Pose2 X_WG;  ///< position (m) and facing (rad)
+  };
+  std::vector<Robot> robots;
+  std::vector<Target> targets;
+};
+
+/// How a topic's samples travel. Plain copyable value.
+struct TopicQos {
+  /// Reliable delivery (retransmitted until acknowledged), or best effort: what is lost stays
+  /// lost, and nothing waits for a slow reader.
+  bool reliable = true;
+  /// Samples kept per writer for a late or slow reader (keep-last history). >= 1. More bridges
+  /// longer stalls at more memory.
+  int depth = 16;
+  /// Liveliness lease (s): a reader counts a writer not alive when the writer's process has
+  /// shown no sign of life (Cyclone asserts it automatically while the process runs) for this
+  /// long. Shorter detects a dead robot sooner, and a stalled one by mistake more often. > 0.
+  double lease = 1.0;
+};
+
+/// A process's handle on the team's DDS domain. Without CYCLONEDDS_URI in the environment it
+/// configures the domain for this machine alone: the loopback interface, no multicast,
+/// unicast discovery of up to 120 processes (docs/team.md gives the configuration for several
+/// machines); with it, Cyclone's own configuration applies. Not copyable.
+class Participant {
+ public:
+  /// @throws InputError naming the domain and Cyclone's error when the domain or the
+  /// participant cannot be created.
+  explicit Participant(std::uint32_t domain = kDefaultDomain);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  std::int32_t handle() const;  ///< the dds_entity_t, for the writers and readers
+  std::uint32_t domain() const;
+
+ private:
+  std::int32_t participant_ = 0;
+  std::uint32_t domain_ = 0;
+};
+
+/// Writes messages of one type on its topic. Not copyable.
+template <typename Message>
+class Writer {
+ public:
+  /// @throws InputError when the topic or the writer cannot be created.
+  Writer(const Participant& participant, const TopicQos& qos = {});
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Sends one message. @throws InputError with Cyclone's error when it cannot be written.
+  void Write(const Message& message);
+  /// How many readers of the topic this writer has found.
+  int MatchedReaders() const;
+
+ private:
+  std::int32_t topic_ = 0;
+  std::int32_t writer_ = 0;
+};
+
+/// Reads messages of one type from its topic. Not copyable.
+template <typename Message>
+class Reader {
+ public:
+  /// @throws InputError when the topic or the reader cannot be created.
+  Reader(const Participant& participant, const TopicQos& qos = {});
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  /// Every message received and not yet taken, oldest first.
+  std::vector<Message> Take();
+  /// Waits until a message is there to take or `timeout` has passed; whether one is.
+  bool Wait(std::chrono::milliseconds timeout);
+  /// The writers of the topic alive now (liveliness), and those found and since lost.
+  int AliveWriters() const;
+  int NotAliveWriters() const;
+  /// How many writers of the topic this reader has found, alive or not.
+  int MatchedWriters() const;
+
+ private:
+  std::int32_t topic_ = 0;
+  std::int32_t reader_ = 0;
+  std::int32_t waitset_ = 0;
+  std::int32_t condition_ = 0;
+};
+
+/// The topic a message type travels on ("rt/vantage/observations" and so on).
+template <typename Message>
+std::string TopicName();
+
+}  // namespace vantage::team
