@@ -126,16 +126,37 @@ std::string WhyNotFree(const Context& context, const Vector2& p) {
   return "";
 }
 
-void ReadEntrances(const YAML::Node& node, Context& context) {
-  Problems& problems = context.problems;
+// Whether `node` is a list of at most kMaxEntrances entries; otherwise says which it is not:
+// `expected` describes an entry, `entries` names them in the plural.
+bool CheckList(const YAML::Node& node, const std::string& path, const std::string& expected,
+               const std::string& entries, Problems& problems) {
   if (!node.IsSequence()) {
-    problems.Add(node, "region.entrances", "expected a list of [[x, y], [x, y]] segments");
-    return;
+    problems.Add(node, path, "expected a list of " + expected);
+    return false;
   }
   if (node.size() > static_cast<size_t>(kMaxEntrances)) {
-    problems.Add(node, "region.entrances",
-                 "has " + std::to_string(node.size()) + " entrances, at most " +
+    problems.Add(node, path,
+                 "has " + std::to_string(node.size()) + " " + entries + ", at most " +
                      std::to_string(kMaxEntrances) + " (docs/limits.md)");
+    return false;
+  }
+  return true;
+}
+
+// An entry's optional `name`, or `fallback` when it has none.
+std::string ReadName(const YAML::Node& entry, const std::string& path, const std::string& fallback,
+                     Problems& problems) {
+  if (!entry["name"].IsDefined()) return fallback;
+  if (!entry["name"].IsScalar()) {
+    problems.Add(entry["name"], Join(path, "name"), "expected a name");
+    return fallback;
+  }
+  return entry["name"].Scalar();
+}
+
+void ReadEntrances(const YAML::Node& node, Context& context) {
+  Problems& problems = context.problems;
+  if (!CheckList(node, "region.entrances", "[[x, y], [x, y]] segments", "entrances", problems)) {
     return;
   }
   const Polygon& boundary = context.scenario.region.boundary;
@@ -450,14 +471,7 @@ void ReadRanging(const YAML::Node& node, RangingConfig& r, Problems& problems) {
 
 void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) {
   Problems& problems = context.problems;
-  if (!node.IsSequence()) {
-    problems.Add(node, "localization.beacons", "expected a list of {name, position: [x, y]}");
-    return;
-  }
-  if (node.size() > static_cast<size_t>(kMaxEntrances)) {
-    problems.Add(node, "localization.beacons",
-                 "has " + std::to_string(node.size()) + " beacons, at most " +
-                     std::to_string(kMaxEntrances) + " (docs/limits.md)");
+  if (!CheckList(node, "localization.beacons", "{name, position: [x, y]}", "beacons", problems)) {
     return;
   }
   for (size_t b = 0; b < node.size(); ++b) {
@@ -465,14 +479,7 @@ void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) 
     const std::string path = Index("localization.beacons", b);
     if (!CheckKeys(entry, path, {"name", "position"}, problems)) continue;
     BeaconSpec beacon;
-    beacon.name = "beacon " + std::to_string(b + 1);
-    if (entry["name"].IsDefined()) {
-      if (!entry["name"].IsScalar()) {
-        problems.Add(entry["name"], Join(path, "name"), "expected a name");
-      } else {
-        beacon.name = entry["name"].Scalar();
-      }
-    }
+    beacon.name = ReadName(entry, path, "beacon " + std::to_string(b + 1), problems);
     if (!Require(entry, path, "position", problems)) continue;
     const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
     if (!p) continue;
@@ -488,15 +495,8 @@ void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) 
 
 void ReadWallTags(const YAML::Node& node, LocalizationSpec& l, Context& context) {
   Problems& problems = context.problems;
-  if (!node.IsSequence()) {
-    problems.Add(node, "localization.wall_tags",
-                 "expected a list of {family, id, size, position: [x, y], height, facing}");
-    return;
-  }
-  if (node.size() > static_cast<size_t>(kMaxEntrances)) {
-    problems.Add(node, "localization.wall_tags",
-                 "has " + std::to_string(node.size()) + " tags, at most " +
-                     std::to_string(kMaxEntrances) + " (docs/limits.md)");
+  if (!CheckList(node, "localization.wall_tags",
+                 "{family, id, size, position: [x, y], height, facing}", "tags", problems)) {
     return;
   }
   std::map<std::pair<std::string, int>, std::string> owners;
@@ -516,14 +516,7 @@ void ReadWallTags(const YAML::Node& node, LocalizationSpec& l, Context& context)
       continue;
     }
     WallTagSpec tag;
-    tag.name = "wall tag " + std::to_string(k + 1);
-    if (entry["name"].IsDefined()) {
-      if (!entry["name"].IsScalar()) {
-        problems.Add(entry["name"], Join(path, "name"), "expected a name");
-      } else {
-        tag.name = entry["name"].Scalar();
-      }
-    }
+    tag.name = ReadName(entry, path, "wall tag " + std::to_string(k + 1), problems);
     bool ok = true;
     if (entry["family"].IsDefined()) {
       const auto family = ReadChoice(entry, path, "family", families, problems);
