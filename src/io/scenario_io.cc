@@ -469,6 +469,22 @@ void ReadRanging(const YAML::Node& node, RangingConfig& r, Problems& problems) {
   ReadNumber(node, path, "slot_margin", r.slot_margin, problems, NonNegative);
 }
 
+// An entry's required `position`, a point where nothing stands (inside the region, clear of
+// obstacles, once the region is known); nothing when it is missing or not free.
+std::optional<Vector2> ReadFreePlace(const YAML::Node& entry, const std::string& path,
+                                     Context& context) {
+  Problems& problems = context.problems;
+  if (!Require(entry, path, "position", problems)) return std::nullopt;
+  const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
+  if (!p) return std::nullopt;
+  const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
+  if (!why.empty()) {
+    problems.Add(entry["position"], Join(path, "position"), why);
+    return std::nullopt;
+  }
+  return p;
+}
+
 void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) {
   Problems& problems = context.problems;
   if (!CheckList(node, "localization.beacons", "{name, position: [x, y]}", "beacons", problems)) {
@@ -480,14 +496,8 @@ void ReadBeacons(const YAML::Node& node, LocalizationSpec& l, Context& context) 
     if (!CheckKeys(entry, path, {"name", "position"}, problems)) continue;
     BeaconSpec beacon;
     beacon.name = ReadName(entry, path, "beacon " + std::to_string(b + 1), problems);
-    if (!Require(entry, path, "position", problems)) continue;
-    const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
+    const auto p = ReadFreePlace(entry, path, context);
     if (!p) continue;
-    const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
-    if (!why.empty()) {
-      problems.Add(entry["position"], Join(path, "position"), why);
-      continue;
-    }
     beacon.p_WU = *p;
     l.beacons.push_back(beacon);
   }
@@ -545,14 +555,8 @@ void ReadWallTags(const YAML::Node& node, LocalizationSpec& l, Context& context)
     }
     ok = Require(entry, path, "facing", problems) &&
          ReadNumber(entry, path, "facing", tag.facing, problems, kAngle) && ok;
-    if (!Require(entry, path, "position", problems)) continue;
-    const auto p = ReadPoint(entry["position"], Join(path, "position"), problems);
+    const auto p = ReadFreePlace(entry, path, context);
     if (!p) continue;
-    const std::string why = context.region_ok ? WhyNotFree(context, *p) : "";
-    if (!why.empty()) {
-      problems.Add(entry["position"], Join(path, "position"), why);
-      continue;
-    }
     tag.p_W = *p;
     if (ok) l.wall_tags.push_back(tag);
   }
