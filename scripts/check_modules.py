@@ -65,7 +65,8 @@ ALLOWED = {
     "servo": {"core", "model", "placement"},
     "loop": {"core", "model", "placement", "localization", "schedule", "sim", "vision", "servo"},
     "report": {"core", "model", "placement", "schedule", "io", "loop"},
-    "team": {"core", "model", "placement", "schedule", "sim", "vision", "apriltag"},
+    "team": {"core", "model", "placement", "localization", "schedule", "io", "sim", "vision",
+             "servo", "loop", "report", "apriltag"},
 }
 
 # The other groups of files: their directories, and whether they may use every module.

@@ -126,5 +126,6 @@ vantage_test(apps footage_cli_test LIBS vantage::sim vantage::io opencv_imgcodec
 vantage_test(apps eval_facing_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
 vantage_test(apps eval_facing_compare_test LIBS vantage_cli)
 vantage_test(apps simulate_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 600)
+vantage_test(apps team_cli_test LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
 add_subdirectory(architecture)
 vantage_test(io schedule_io_test LIBS vantage::io)

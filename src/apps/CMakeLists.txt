@@ -10,11 +10,12 @@ add_library(vantage_cli STATIC
   render_command.cc
   schedule_command.cc
   simulate_command.cc
+  team_command.cc
 )
 target_include_directories(vantage_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vantage_cli
   PUBLIC vantage::core vantage::model vantage::placement vantage::schedule vantage::io
-         vantage::report vantage::loop vantage::sim vantage::vision vantage::servo CLI11::CLI11
+         vantage::report vantage::loop vantage::sim vantage::vision vantage::servo vantage::team CLI11::CLI11
          opencv_core vantage_options
   PRIVATE yaml-cpp opencv_imgcodecs opencv_imgproc opencv_videoio opencv_highgui
           nlohmann_json::nlohmann_json Threads::Threads)

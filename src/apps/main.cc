@@ -19,6 +19,7 @@
 #include "render_command.h"
 #include "schedule_command.h"
 #include "simulate_command.h"
+#include "team_command.h"
 #include "vantage/core/error.h"
 
 int main(int argc, char** argv) {
@@ -44,6 +45,7 @@ int main(int argc, char** argv) {
   vantage::cli::AddFootageCommand(app);
   vantage::cli::AddEvalFacingCommand(app);
   vantage::cli::AddSimulateCommand(app);
+  vantage::cli::AddTeamCommands(app);
 
   std::vector<std::string> value_flags;
   for (const char* const* f = vantage::cli::kPlacementValueFlags; *f; ++f)

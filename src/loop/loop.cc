@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "vantage/core/error.h"
@@ -179,6 +180,11 @@ const vision::TagDetector& Perception::survey_detector(const std::string& family
 
 StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
                 const StepRequest& request) {
+  return Step(setup, perception, state, request, StepDelegates{});
+}
+
+StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                const StepRequest& request, const StepDelegates& delegates) {
   StepResult result;
   LoopState& next = result.next;
   StepRecord& record = result.record;
@@ -192,7 +198,8 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   sense_in.due = CamerasDue(setup, state);
   sense_in.keep_images = request.keep_images;
   sense_in.truth = &record.truth_before;
-  SenseOutput sensed = Sense(setup, perception, state, sense_in);
+  SenseOutput sensed = delegates.sense ? delegates.sense(state, sense_in)
+                                       : Sense(setup, perception, state, sense_in);
   ToBelievedFrame(setup, state, record.truth_before, sensed.proximity);
   for (size_t i = 0; i < sense_in.due.size(); ++i) next.frames[i] += sense_in.due[i] ? 1 : 0;
   next.since_full = sensed.since_full;
@@ -218,15 +225,28 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
   record.cost.scheduler = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();
-  ActOutput acted = Act(setup, Localizing(setup) ? AsBelieved(setup, next) : next,
-                        estimated.estimates, sensed, sense_in.X_WC);
-  ToTrueFrame(setup, state, record.truth_before, acted.robot_commands);
+  const LoopState believed = Localizing(setup) ? AsBelieved(setup, next) : next;
+  ActOutput acted;
+  if (delegates.act) {
+    acted = delegates.act(state, believed, estimated.estimates, sense_in.X_WC);
+  } else {
+    acted = Act(setup, believed, estimated.estimates, sensed, sense_in.X_WC);
+    ToTrueFrame(setup, state, record.truth_before, acted.robot_commands);
+  }
   next.servo = std::move(acted.servo);
   next.command = acted.command;
   record.cost.servo = Seconds(Clock::now() - t0);
 
   t0 = Clock::now();
-  auto [world, truth] = sim::StepWorld(state.world, setup.scenario, acted.robot_commands, setup.dt);
+  sim::WorldState world;
+  sim::GroundTruth truth;
+  if (delegates.world) {
+    world = delegates.world(state.world, acted.robot_commands);
+    truth = sim::MakeGroundTruth(setup.scenario, world);
+  } else {
+    std::tie(world, truth) =
+        sim::StepWorld(state.world, setup.scenario, acted.robot_commands, setup.dt);
+  }
   next.world = std::move(world);
   record.cost.world = Seconds(Clock::now() - t0);
 

@@ -10,8 +10,8 @@ add_custom_command(
   COMMENT "idlc: vantage_msgs.idl"
   VERBATIM)
 vantage_module(team
-  SOURCES dds.cc ${generated}/vantage_msgs.c
-  PUBLIC vantage::core vantage::schedule vantage::sim vantage::vision
+  SOURCES dds.cc nodes.cc ${generated}/vantage_msgs.c
+  PUBLIC vantage::core vantage::schedule vantage::sim vantage::vision vantage::servo vantage::loop vantage::report
   PRIVATE CycloneDDS::ddsc)
 target_include_directories(vantage_team PRIVATE ${generated})
 # The generated C is idlc's, not ours: our warning flags are for C++.

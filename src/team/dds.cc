@@ -82,95 +82,25 @@ std::vector<T> Elements(const Sequence& s) {
 
 // ---- the messages ---------------------------------------------------------------------------
 
-// Each message's wire type, descriptor, topic, and conversions. Write fills `wire` with
-// pointers into `self`'s storage, which lives until the write returns.
+// Each message's wire type, descriptor, topic, and conversions. ToWire fills the wire type with
+// pointers into this object's storage, which lives until the write returns.
 template <typename Message>
 struct Wire;
 
-template <>
-struct Wire<ObservationsMessage> {
-  using C = vantage_msgs_msg_dds__Observations_;
-  static const dds_topic_descriptor_t* Descriptor() {
-    return &vantage_msgs_msg_dds__Observations__desc;
-  }
-  static constexpr const char* kTopic = "rt/vantage/observations";
+Pose2 PoseOf(const vantage_msgs_msg_dds__Pose2WithCovariance_& p) {
+  return Pose2{p.x, p.y, p.theta};
+}
 
-  std::vector<std::vector<vantage_msgs_msg_dds__TargetHypothesis_>> hypotheses;
-  std::vector<vantage_msgs_msg_dds__TargetMeasurement_> targets;
-
-  C ToWire(const ObservationsMessage& m) {
-    C c;
-    c.header = Header(m.time);
-    c.robot_id = m.robot_id;
-    c.step = m.step;
-    c.base = PoseWire(m.X_WB, m.covariance);
-    c.pan = m.pan;
-    hypotheses.resize(m.targets.size());
-    targets.resize(m.targets.size());
-    for (size_t k = 0; k < m.targets.size(); ++k) {
-      const vision::TargetMeasurement& t = m.targets[k];
-      for (const vision::PlanarHypothesis& h : t.hypotheses) {
-        vantage_msgs_msg_dds__TargetHypothesis_ w;
-        w.pose = PoseWire(h.estimate.X_WG, h.estimate.covariance);
-        w.log_likelihood = h.log_likelihood;
-        hypotheses[k].push_back(w);
-      }
-      targets[k].target_id = t.target_id;
-      targets[k].hypotheses =
-          Over<dds_sequence_vantage_msgs_msg_dds__TargetHypothesis_>(hypotheses[k]);
-      PutMatrix(t.pose_covariance, targets[k].pose_covariance);
-    }
-    c.targets = Over<dds_sequence_vantage_msgs_msg_dds__TargetMeasurement_>(targets);
-    return c;
-  }
-
-  static ObservationsMessage FromWire(const C& c) {
-    ObservationsMessage m;
-    m.time = TimeOf(c.header);
-    m.step = static_cast<long>(c.step);
-    m.robot_id = c.robot_id;
-    m.X_WB = Pose2{c.base.x, c.base.y, c.base.theta};
-    m.covariance = GetMatrix(c.base.covariance);
-    m.pan = c.pan;
-    for (uint32_t k = 0; k < c.targets._length; ++k) {
-      const vantage_msgs_msg_dds__TargetMeasurement_& w = c.targets._buffer[k];
-      vision::TargetMeasurement t;
-      t.target_id = w.target_id;
-      t.camera_id = m.robot_id;
-      t.time = m.time;
-      t.pose_covariance = GetMatrix(w.pose_covariance);
-      for (uint32_t h = 0; h < w.hypotheses._length; ++h) {
-        const vantage_msgs_msg_dds__TargetHypothesis_& wh = w.hypotheses._buffer[h];
-        vision::PlanarHypothesis p;
-        p.estimate.X_WG = Pose2{wh.pose.x, wh.pose.y, wh.pose.theta};
-        p.estimate.covariance = GetMatrix(wh.pose.covariance);
-        p.log_likelihood = wh.log_likelihood;
-        t.hypotheses.push_back(p);
-      }
-      m.targets.push_back(std::move(t));
-    }
-    return m;
-  }
-};
-
-template <>
-struct Wire<DecisionMessage> {
-  using C = vantage_msgs_msg_dds__Decision_;
-  static const dds_topic_descriptor_t* Descriptor() {
-    return &vantage_msgs_msg_dds__Decision__desc;
-  }
-  static constexpr const char* kTopic = "rt/vantage/decision";
-
+// The decision body shared by the plan and the act messages.
+struct DecisionWire {
   std::vector<std::vector<int32_t>> target_ids, watching;
   std::vector<vantage_msgs_msg_dds__Assignment_> assignments;
   std::vector<int32_t> released, depleted;
   std::vector<vantage_msgs_msg_dds__Standby_> standby;
 
-  C ToWire(const DecisionMessage& m) {
-    const Decision& d = m.decision;
-    C c;
-    c.header = Header(m.time);
-    c.step = m.step;
+  vantage_msgs_msg_dds__Decision_ ToWire(bool decided, const Decision& d) {
+    vantage_msgs_msg_dds__Decision_ c;
+    c.decided = decided;
     c.camera_count = d.camera_count;
     target_ids.resize(d.assignments.size());
     watching.resize(d.assignments.size());
@@ -204,11 +134,8 @@ struct Wire<DecisionMessage> {
     return c;
   }
 
-  static DecisionMessage FromWire(const C& c) {
-    DecisionMessage m;
-    m.time = TimeOf(c.header);
-    m.step = static_cast<long>(c.step);
-    Decision& d = m.decision;
+  static Decision FromWire(const vantage_msgs_msg_dds__Decision_& c) {
+    Decision d;
     d.camera_count = c.camera_count;
     for (uint32_t k = 0; k < c.assignments._length; ++k) {
       const vantage_msgs_msg_dds__Assignment_& w = c.assignments._buffer[k];
@@ -230,6 +157,196 @@ struct Wire<DecisionMessage> {
       const vantage_msgs_msg_dds__Standby_& w = c.standby._buffer[k];
       d.standby.push_back({w.robot_id, Vector2(w.x, w.y), w.move, w.watching});
     }
+    return d;
+  }
+};
+
+template <>
+struct Wire<ObservationsMessage> {
+  using C = vantage_msgs_msg_dds__Observations_;
+  static const dds_topic_descriptor_t* Descriptor() {
+    return &vantage_msgs_msg_dds__Observations__desc;
+  }
+  static constexpr const char* kTopic = "rt/vantage/observations";
+
+  std::vector<std::vector<vantage_msgs_msg_dds__TargetHypothesis_>> hypotheses;
+  std::vector<vantage_msgs_msg_dds__TargetMeasurement_> targets;
+  std::vector<std::vector<vantage_msgs_msg_dds__Pose2WithCovariance_>> sighted;
+  std::vector<vantage_msgs_msg_dds__WallTagSighting_> sightings;
+
+  C ToWire(const ObservationsMessage& m) {
+    C c;
+    c.header = Header(m.time);
+    c.time = m.time;
+    c.step = m.step;
+    c.robot_id = m.robot_id;
+    c.base = PoseWire(m.X_WB, m.covariance);
+    c.pan = m.pan;
+    c.captured = m.captured;
+    c.since_full = m.since_full;
+    c.missed = m.missed;
+    hypotheses.resize(m.targets.size());
+    targets.resize(m.targets.size());
+    for (size_t k = 0; k < m.targets.size(); ++k) {
+      const vision::TargetMeasurement& t = m.targets[k];
+      for (const vision::PlanarHypothesis& h : t.hypotheses) {
+        vantage_msgs_msg_dds__TargetHypothesis_ w;
+        w.pose = PoseWire(h.estimate.X_WG, h.estimate.covariance);
+        w.log_likelihood = h.log_likelihood;
+        hypotheses[k].push_back(w);
+      }
+      targets[k].target_id = t.target_id;
+      targets[k].hypotheses =
+          Over<dds_sequence_vantage_msgs_msg_dds__TargetHypothesis_>(hypotheses[k]);
+      PutMatrix(t.pose_covariance, targets[k].pose_covariance);
+    }
+    c.targets = Over<dds_sequence_vantage_msgs_msg_dds__TargetMeasurement_>(targets);
+    sighted.resize(m.sightings.size());
+    sightings.resize(m.sightings.size());
+    for (size_t k = 0; k < m.sightings.size(); ++k) {
+      for (const localization::PoseMeasurement& h : m.sightings[k].hypotheses) {
+        sighted[k].push_back(PoseWire(h.X_WB, h.covariance));
+      }
+      sightings[k].wall_tag = m.sightings[k].wall_tag;
+      sightings[k].hypotheses =
+          Over<dds_sequence_vantage_msgs_msg_dds__Pose2WithCovariance_>(sighted[k]);
+    }
+    c.sightings = Over<dds_sequence_vantage_msgs_msg_dds__WallTagSighting_>(sightings);
+    c.frames_rendered = m.frames_rendered;
+    c.frames_processed = m.frames_processed;
+    c.render_s = m.render_s;
+    c.vision_s = m.vision_s;
+    return c;
+  }
+
+  static ObservationsMessage FromWire(const C& c) {
+    ObservationsMessage m;
+    m.time = c.time;
+    m.step = static_cast<long>(c.step);
+    m.robot_id = c.robot_id;
+    m.X_WB = PoseOf(c.base);
+    m.covariance = GetMatrix(c.base.covariance);
+    m.pan = c.pan;
+    m.captured = c.captured;
+    m.since_full = c.since_full;
+    m.missed = c.missed;
+    for (uint32_t k = 0; k < c.targets._length; ++k) {
+      const vantage_msgs_msg_dds__TargetMeasurement_& w = c.targets._buffer[k];
+      vision::TargetMeasurement t;
+      t.target_id = w.target_id;
+      t.camera_id = m.robot_id;
+      t.time = m.time;
+      t.pose_covariance = GetMatrix(w.pose_covariance);
+      for (uint32_t h = 0; h < w.hypotheses._length; ++h) {
+        const vantage_msgs_msg_dds__TargetHypothesis_& wh = w.hypotheses._buffer[h];
+        vision::PlanarHypothesis p;
+        p.estimate.X_WG = PoseOf(wh.pose);
+        p.estimate.covariance = GetMatrix(wh.pose.covariance);
+        p.log_likelihood = wh.log_likelihood;
+        t.hypotheses.push_back(p);
+      }
+      m.targets.push_back(std::move(t));
+    }
+    for (uint32_t k = 0; k < c.sightings._length; ++k) {
+      const vantage_msgs_msg_dds__WallTagSighting_& w = c.sightings._buffer[k];
+      loop::WallTagSighting s;
+      s.wall_tag = w.wall_tag;
+      for (uint32_t h = 0; h < w.hypotheses._length; ++h) {
+        s.hypotheses.push_back(
+            {PoseOf(w.hypotheses._buffer[h]), GetMatrix(w.hypotheses._buffer[h].covariance)});
+      }
+      m.sightings.push_back(std::move(s));
+    }
+    m.frames_rendered = c.frames_rendered;
+    m.frames_processed = c.frames_processed;
+    m.render_s = c.render_s;
+    m.vision_s = c.vision_s;
+    return m;
+  }
+};
+
+template <>
+struct Wire<PlanMessage> {
+  using C = vantage_msgs_msg_dds__Plan_;
+  static const dds_topic_descriptor_t* Descriptor() { return &vantage_msgs_msg_dds__Plan__desc; }
+  static constexpr const char* kTopic = "rt/vantage/plan";
+
+  DecisionWire decision;
+  std::vector<vantage_msgs_msg_dds__Belief_> beliefs;
+  std::vector<vantage_msgs_msg_dds__PredictedTarget_> predicted;
+
+  C ToWire(const PlanMessage& m) {
+    C c;
+    c.header = Header(m.time);
+    c.step = m.step;
+    c.decision = decision.ToWire(m.decided, m.decision);
+    for (size_t i = 0; i < m.belief.size(); ++i) {
+      beliefs.push_back(
+          {static_cast<int32_t>(i), PoseWire(m.belief[i].X_WB, m.belief[i].covariance)});
+    }
+    c.beliefs = Over<dds_sequence_vantage_msgs_msg_dds__Belief_>(beliefs);
+    for (const auto& [id, X] : m.predicted) predicted.push_back({id, X.x, X.y, X.theta});
+    c.predicted = Over<dds_sequence_vantage_msgs_msg_dds__PredictedTarget_>(predicted);
+    return c;
+  }
+
+  static PlanMessage FromWire(const C& c) {
+    PlanMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    m.decided = c.decision.decided;
+    m.decision = DecisionWire::FromWire(c.decision);
+    for (uint32_t k = 0; k < c.beliefs._length; ++k) {
+      sim::DeadReckoning b;
+      b.X_WB = PoseOf(c.beliefs._buffer[k].base);
+      b.covariance = GetMatrix(c.beliefs._buffer[k].base.covariance);
+      m.belief.push_back(b);
+    }
+    for (uint32_t k = 0; k < c.predicted._length; ++k) {
+      const vantage_msgs_msg_dds__PredictedTarget_& w = c.predicted._buffer[k];
+      m.predicted[w.target_id] = Pose2{w.x, w.y, w.phi};
+    }
+    return m;
+  }
+};
+
+template <>
+struct Wire<ActMessage> {
+  using C = vantage_msgs_msg_dds__Act_;
+  static const dds_topic_descriptor_t* Descriptor() { return &vantage_msgs_msg_dds__Act__desc; }
+  static constexpr const char* kTopic = "rt/vantage/act";
+
+  DecisionWire decision;
+  std::vector<vantage_msgs_msg_dds__TargetEstimate_> estimates;
+
+  C ToWire(const ActMessage& m) {
+    C c;
+    c.header = Header(m.time);
+    c.step = m.step;
+    c.decision = decision.ToWire(m.decided, m.decision);
+    for (const TargetEstimate& e : m.estimates) {
+      estimates.push_back(
+          {e.id, e.pose.x, e.pose.y, e.pose.theta, e.velocity.x(), e.velocity.y(), e.searched});
+    }
+    c.estimates = Over<dds_sequence_vantage_msgs_msg_dds__TargetEstimate_>(estimates);
+    return c;
+  }
+
+  static ActMessage FromWire(const C& c) {
+    ActMessage m;
+    m.time = TimeOf(c.header);
+    m.step = static_cast<long>(c.step);
+    m.decided = c.decision.decided;
+    m.decision = DecisionWire::FromWire(c.decision);
+    for (uint32_t k = 0; k < c.estimates._length; ++k) {
+      const vantage_msgs_msg_dds__TargetEstimate_& w = c.estimates._buffer[k];
+      TargetEstimate e;
+      e.id = w.target_id;
+      e.pose = Pose2{w.x, w.y, w.phi};
+      e.velocity = Vector2(w.velocity_x, w.velocity_y);
+      e.searched = w.searched;
+      m.estimates.push_back(e);
+    }
     return m;
   }
 };
@@ -244,6 +361,7 @@ struct Wire<CommandMessage> {
 
   C ToWire(const CommandMessage& m) {
     const sim::RobotCommand& r = m.command;
+    const servo::ServoCommand& s = m.servo;
     C c;
     c.header = Header(m.time);
     c.robot_id = r.robot_id;
@@ -254,6 +372,13 @@ struct Wire<CommandMessage> {
     c.turn_rate = r.turn_rate;
     c.pan_rate = r.pan_rate;
     c.camera_on = r.camera_on;
+    c.servo_velocity_x = s.velocity_W.x();
+    c.servo_velocity_y = s.velocity_W.y();
+    c.servo_forward_speed = s.forward_speed;
+    c.servo_turn_rate = s.turn_rate;
+    c.servo_pan_rate = s.pan_rate;
+    c.servo_camera_on = s.camera_on;
+    c.frame_rate = s.frame_rate;
     return c;
   }
 
@@ -267,6 +392,12 @@ struct Wire<CommandMessage> {
     m.command.turn_rate = c.turn_rate;
     m.command.pan_rate = c.pan_rate;
     m.command.camera_on = c.camera_on;
+    m.servo.velocity_W = Vector2(c.servo_velocity_x, c.servo_velocity_y);
+    m.servo.forward_speed = c.servo_forward_speed;
+    m.servo.turn_rate = c.servo_turn_rate;
+    m.servo.pan_rate = c.servo_pan_rate;
+    m.servo.camera_on = c.servo_camera_on;
+    m.servo.frame_rate = c.frame_rate;
     return m;
   }
 };
@@ -284,13 +415,17 @@ struct Wire<WorldMessage> {
 
   C ToWire(const WorldMessage& m) {
     C c;
-    c.header = Header(m.time);
+    c.header = Header(m.world.time);
+    c.time = m.world.time;
     c.step = m.step;
-    for (const WorldMessage::Robot& r : m.robots) {
-      robots.push_back({r.id, r.X_WB.x, r.X_WB.y, r.X_WB.theta, r.pan, r.charge});
+    for (const sim::RobotWorldState& r : m.world.robots) {
+      robots.push_back({r.id, r.base.x, r.base.y, r.base.theta, r.pan, r.velocity_W.x(),
+                        r.velocity_W.y(), r.forward_speed, r.turn_rate, r.pan_rate, r.charge,
+                        r.distance, r.pan_travel, r.energy, r.camera_on});
     }
-    for (const WorldMessage::Target& t : m.targets) {
-      targets.push_back({t.id, t.present, t.X_WG.x, t.X_WG.y, t.X_WG.theta});
+    for (const sim::TargetState& t : m.world.targets) {
+      targets.push_back({t.id, t.X_WG.x, t.X_WG.y, t.X_WG.theta, t.velocity.x(), t.velocity.y(),
+                         t.leg, t.heading, t.rng_state, t.present, t.left});
     }
     c.robots = Over<dds_sequence_vantage_msgs_msg_dds__RobotTruth_>(robots);
     c.targets = Over<dds_sequence_vantage_msgs_msg_dds__TargetTruth_>(targets);
@@ -299,15 +434,37 @@ struct Wire<WorldMessage> {
 
   static WorldMessage FromWire(const C& c) {
     WorldMessage m;
-    m.time = TimeOf(c.header);
+    m.world.time = c.time;
     m.step = static_cast<long>(c.step);
     for (uint32_t k = 0; k < c.robots._length; ++k) {
       const vantage_msgs_msg_dds__RobotTruth_& w = c.robots._buffer[k];
-      m.robots.push_back({w.robot_id, Pose2{w.x, w.y, w.theta}, w.pan, w.charge});
+      sim::RobotWorldState r;
+      r.id = w.robot_id;
+      r.base = Pose2{w.x, w.y, w.theta};
+      r.pan = w.pan;
+      r.velocity_W = Vector2(w.velocity_x, w.velocity_y);
+      r.forward_speed = w.forward_speed;
+      r.turn_rate = w.turn_rate;
+      r.pan_rate = w.pan_rate;
+      r.charge = w.charge;
+      r.distance = w.distance;
+      r.pan_travel = w.pan_travel;
+      r.energy = w.energy;
+      r.camera_on = w.camera_on;
+      m.world.robots.push_back(r);
     }
     for (uint32_t k = 0; k < c.targets._length; ++k) {
       const vantage_msgs_msg_dds__TargetTruth_& w = c.targets._buffer[k];
-      m.targets.push_back({w.target_id, w.present, Pose2{w.x, w.y, w.phi}});
+      sim::TargetState t;
+      t.id = w.target_id;
+      t.X_WG = Pose2{w.x, w.y, w.phi};
+      t.velocity = Vector2(w.velocity_x, w.velocity_y);
+      t.leg = w.leg;
+      t.heading = w.heading;
+      t.rng_state = w.rng_state;
+      t.present = w.present;
+      t.left = w.left;
+      m.world.targets.push_back(t);
     }
     return m;
   }
@@ -321,6 +478,7 @@ dds_qos_t* MakeQos(const TopicQos& q) {
   dds_qset_reliability(qos, q.reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_MSECS(100));
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.depth);
+  dds_qset_durability(qos, q.durable ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC,
                       static_cast<dds_duration_t>(std::llround(q.lease * 1e9)));
   return qos;
@@ -473,15 +631,18 @@ std::string TopicName() {
 }
 
 template class Writer<ObservationsMessage>;
-template class Writer<DecisionMessage>;
+template class Writer<PlanMessage>;
+template class Writer<ActMessage>;
 template class Writer<CommandMessage>;
 template class Writer<WorldMessage>;
 template class Reader<ObservationsMessage>;
-template class Reader<DecisionMessage>;
+template class Reader<PlanMessage>;
+template class Reader<ActMessage>;
 template class Reader<CommandMessage>;
 template class Reader<WorldMessage>;
 template std::string TopicName<ObservationsMessage>();
-template std::string TopicName<DecisionMessage>();
+template std::string TopicName<PlanMessage>();
+template std::string TopicName<ActMessage>();
 template std::string TopicName<CommandMessage>();
 template std::string TopicName<WorldMessage>();
 

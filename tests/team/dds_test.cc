@@ -53,6 +53,12 @@ TEST(DdsTest, ObservationsArriveAsWritten) {
   m.X_WB = {1.25, -2.5, 0.75};
   m.covariance << 1e-4, 2e-5, 0, 2e-5, 3e-4, 1e-6, 0, 1e-6, 4e-5;
   m.pan = -0.3;
+  m.captured = true;
+  m.since_full = 4;
+  m.missed = true;
+  m.sightings = {{2, {{{1.0, 2.0, 0.5}, Eigen::Matrix3d::Identity() * 1e-4}}}};
+  m.frames_rendered = 1;
+  m.render_s = 0.002;
   for (int k = 0; k < 2; ++k) {
     vision::TargetMeasurement t;
     t.target_id = 7 + k;
@@ -69,7 +75,7 @@ TEST(DdsTest, ObservationsArriveAsWritten) {
   const std::vector<ObservationsMessage> got = RoundTrip(m);
   ASSERT_EQ(got.size(), 1u);
   const ObservationsMessage& g = got[0];
-  EXPECT_NEAR(g.time, m.time, 1e-9);
+  EXPECT_EQ(g.time, m.time);
   EXPECT_EQ(g.step, 370);
   EXPECT_EQ(g.robot_id, 4);
   EXPECT_EQ(g.X_WB.x, 1.25);
@@ -77,11 +83,20 @@ TEST(DdsTest, ObservationsArriveAsWritten) {
   EXPECT_EQ(g.X_WB.theta, 0.75);
   EXPECT_EQ(g.covariance, m.covariance);
   EXPECT_EQ(g.pan, -0.3);
+  EXPECT_TRUE(g.captured);
+  EXPECT_EQ(g.since_full, 4);
+  EXPECT_TRUE(g.missed);
+  ASSERT_EQ(g.sightings.size(), 1u);
+  EXPECT_EQ(g.sightings[0].wall_tag, 2);
+  ASSERT_EQ(g.sightings[0].hypotheses.size(), 1u);
+  EXPECT_EQ(g.sightings[0].hypotheses[0].X_WB.theta, 0.5);
+  EXPECT_EQ(g.frames_rendered, 1);
+  EXPECT_EQ(g.render_s, 0.002);
   ASSERT_EQ(g.targets.size(), 2u);
   for (size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(g.targets[k].target_id, m.targets[k].target_id);
     EXPECT_EQ(g.targets[k].camera_id, 4);
-    EXPECT_NEAR(g.targets[k].time, m.time, 1e-9);
+    EXPECT_EQ(g.targets[k].time, m.time);
     EXPECT_EQ(g.targets[k].pose_covariance, m.targets[k].pose_covariance);
     ASSERT_EQ(g.targets[k].hypotheses.size(), 2u);
     for (size_t h = 0; h < 2; ++h) {
@@ -96,11 +111,10 @@ TEST(DdsTest, ObservationsArriveAsWritten) {
   }
 }
 
-TEST(DdsTest, DecisionsCommandsAndWorldStatesArriveAsWritten) {
-  DecisionMessage d;
-  d.time = 5.0;
-  d.step = 150;
-  d.decision.camera_count = 2;
+// A decision of every kind of field, as the plan and the act messages carry it.
+Decision SampleDecision() {
+  Decision d;
+  d.camera_count = 2;
   Assignment a;
   a.robot_id = 3;
   a.target_ids = {1, 2};
@@ -111,14 +125,14 @@ TEST(DdsTest, DecisionsCommandsAndWorldStatesArriveAsWritten) {
   a.handoff = true;
   a.meet = true;
   a.watching = {5};
-  d.decision.assignments = {a, Assignment{}};
-  d.decision.released = {1, 6};
-  d.decision.depleted = {9};
-  d.decision.standby = {{6, {2.0, -1.0}, true, false}};
-  const std::vector<DecisionMessage> decisions = RoundTrip(d);
-  ASSERT_EQ(decisions.size(), 1u);
-  const Decision& g = decisions[0].decision;
-  EXPECT_EQ(decisions[0].step, 150);
+  d.assignments = {a, Assignment{}};
+  d.released = {1, 6};
+  d.depleted = {9};
+  d.standby = {{6, {2.0, -1.0}, true, false}};
+  return d;
+}
+
+void ExpectSampleDecision(const Decision& g) {
   EXPECT_EQ(g.camera_count, 2);
   ASSERT_EQ(g.assignments.size(), 2u);
   EXPECT_EQ(g.assignments[0].robot_id, 3);
@@ -138,10 +152,47 @@ TEST(DdsTest, DecisionsCommandsAndWorldStatesArriveAsWritten) {
   EXPECT_EQ(g.standby[0].p_W, Vector2(2.0, -1.0));
   EXPECT_TRUE(g.standby[0].move);
   EXPECT_FALSE(g.standby[0].watching);
+}
+
+TEST(DdsTest, PlansActsCommandsAndWorldStatesArriveAsWritten) {
+  PlanMessage plan;
+  plan.step = 150;
+  plan.decided = true;
+  plan.decision = SampleDecision();
+  sim::DeadReckoning b;
+  b.X_WB = {1.0, -2.0, 0.3};
+  b.covariance = Eigen::Vector3d(1e-4, 2e-4, 3e-6).asDiagonal();
+  plan.belief = {b, b};
+  plan.predicted = {{1, {4.0, 0.5, 0.1}}, {2, {-1.0, 0.0, 3.0}}};
+  const std::vector<PlanMessage> plans = RoundTrip(plan);
+  ASSERT_EQ(plans.size(), 1u);
+  EXPECT_EQ(plans[0].step, 150);
+  EXPECT_TRUE(plans[0].decided);
+  ExpectSampleDecision(plans[0].decision);
+  ASSERT_EQ(plans[0].belief.size(), 2u);
+  EXPECT_EQ(plans[0].belief[1].X_WB.theta, 0.3);
+  EXPECT_EQ(plans[0].belief[1].covariance, b.covariance);
+  ASSERT_EQ(plans[0].predicted.size(), 2u);
+  EXPECT_EQ(plans[0].predicted.at(2).theta, 3.0);
+
+  ActMessage act;
+  act.step = 150;
+  act.decision = SampleDecision();
+  act.estimates = {{1, {4.0, 0.5, 0.1}, {0.6, 0.0}, false}, {2, {-1.0, 0.0, 3.0}, {0, 0}, true}};
+  const std::vector<ActMessage> acts = RoundTrip(act);
+  ASSERT_EQ(acts.size(), 1u);
+  EXPECT_FALSE(acts[0].decided);
+  ExpectSampleDecision(acts[0].decision);
+  ASSERT_EQ(acts[0].estimates.size(), 2u);
+  EXPECT_EQ(acts[0].estimates[0].velocity, Vector2(0.6, 0.0));
+  EXPECT_TRUE(acts[0].estimates[1].searched);
 
   CommandMessage c;
   c.step = 151;
   c.command = {8, {0.25, -0.5}, 0.3, -0.2, 0.1, true};
+  c.servo.velocity_W = {0.26, -0.49};
+  c.servo.frame_rate = 5.0;
+  c.servo.camera_on = true;
   const std::vector<CommandMessage> commands = RoundTrip(c);
   ASSERT_EQ(commands.size(), 1u);
   EXPECT_EQ(commands[0].command.robot_id, 8);
@@ -150,20 +201,42 @@ TEST(DdsTest, DecisionsCommandsAndWorldStatesArriveAsWritten) {
   EXPECT_EQ(commands[0].command.turn_rate, -0.2);
   EXPECT_EQ(commands[0].command.pan_rate, 0.1);
   EXPECT_TRUE(commands[0].command.camera_on);
+  EXPECT_EQ(commands[0].servo.velocity_W, Vector2(0.26, -0.49));
+  EXPECT_EQ(commands[0].servo.frame_rate, 5.0);
+  EXPECT_TRUE(commands[0].servo.camera_on);
 
   WorldMessage w;
-  w.time = 0.5;
   w.step = 15;
-  w.robots = {{1, {1.0, 2.0, 3.0}, 0.4, 950.0}, {2, {-1.0, 0.0, 0.0}, 0.0, 0.0}};
-  w.targets = {{1, true, {4.0, 0.0, 0.1}}, {2, false, {0.0, 0.0, 0.0}}};
+  w.world.time = 0.1 + 0.2;  // not a round number of nanoseconds: the time goes exactly
+  sim::RobotWorldState r;
+  r.id = 1;
+  r.base = {1.0, 2.0, 3.0};
+  r.velocity_W = {0.1, 0.2};
+  r.charge = 950.0;
+  r.energy = 12.5;
+  r.camera_on = true;
+  w.world.robots = {r};
+  sim::TargetState t;
+  t.id = 2;
+  t.X_WG = {4.0, 0.0, 0.1};
+  t.rng_state = 0xfedcba9876543210ull;
+  t.leg = 3;
+  t.present = false;
+  t.left = true;
+  w.world.targets = {t};
   const std::vector<WorldMessage> worlds = RoundTrip(w);
   ASSERT_EQ(worlds.size(), 1u);
-  ASSERT_EQ(worlds[0].robots.size(), 2u);
-  EXPECT_EQ(worlds[0].robots[0].X_WB.theta, 3.0);
-  EXPECT_EQ(worlds[0].robots[0].charge, 950.0);
-  ASSERT_EQ(worlds[0].targets.size(), 2u);
-  EXPECT_FALSE(worlds[0].targets[1].present);
-  EXPECT_EQ(worlds[0].targets[0].X_WG.theta, 0.1);
+  EXPECT_EQ(worlds[0].world.time, 0.1 + 0.2);
+  ASSERT_EQ(worlds[0].world.robots.size(), 1u);
+  EXPECT_EQ(worlds[0].world.robots[0].base.theta, 3.0);
+  EXPECT_EQ(worlds[0].world.robots[0].velocity_W, Vector2(0.1, 0.2));
+  EXPECT_EQ(worlds[0].world.robots[0].energy, 12.5);
+  EXPECT_TRUE(worlds[0].world.robots[0].camera_on);
+  ASSERT_EQ(worlds[0].world.targets.size(), 1u);
+  EXPECT_EQ(worlds[0].world.targets[0].rng_state, 0xfedcba9876543210ull);
+  EXPECT_EQ(worlds[0].world.targets[0].leg, 3);
+  EXPECT_FALSE(worlds[0].world.targets[0].present);
+  EXPECT_TRUE(worlds[0].world.targets[0].left);
   EXPECT_EQ(TopicName<WorldMessage>(), "rt/vantage/world");
 }
 

@@ -5,6 +5,7 @@
 /// output, so each can be tested and replaced alone. `Step` calls them in this order.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -253,5 +254,31 @@ MeasureOutput Measure(const LoopSetup& setup, const LoopState& state, const sim:
                       const Decision& decision, const std::vector<TargetEstimate>& estimates,
                       const std::vector<sim::RobotCommand>& commands,
                       const std::map<int, int>& handed_over);
+
+// ---- a step whose stages run elsewhere ---------------------------------------------------------
+
+/// Stages a caller has carried out elsewhere, e.g. by the team's processes over DDS (each robot
+/// senses with its own camera and runs its own servo, a world process steps the simulation):
+/// each is given what the stage reads and returns what it produces, exactly as the stage would.
+/// An empty one runs here.
+struct StepDelegates {
+  /// Sense(setup, perception, state, input).
+  std::function<SenseOutput(const LoopState& state, const SenseInput& input)> sense;
+  /// Act(setup, believed, estimates, sensed, X_WC) followed by ToTrueFrame on its robot
+  /// commands: `state` is the state at the step's start, `believed` the state Act runs on.
+  std::function<ActOutput(const LoopState& state, const LoopState& believed,
+                          const std::vector<TargetEstimate>& estimates,
+                          const std::vector<Eigen::Isometry3d>& X_WC)>
+      act;
+  /// sim::StepWorld(world, scenario, commands, dt): the world after the commands.
+  std::function<sim::WorldState(const sim::WorldState& world,
+                                const std::vector<sim::RobotCommand>& commands)>
+      world;
+};
+
+/// Step with some stages delegated. With every delegate empty it is Step.
+/// @throws InputError as the stages and the delegates.
+StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
+                const StepRequest& request, const StepDelegates& delegates);
 
 }  // namespace vantage::loop

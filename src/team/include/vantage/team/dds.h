@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "vantage/core/geometry.h"
+#include "vantage/loop/stages.h"
 #include "vantage/schedule/scheduler.h"
 #include "vantage/sim/world.h"
 #include "vantage/vision/tracker.h"
@@ -26,53 +28,63 @@ namespace vantage::team {
 /// The DDS domain a team uses unless told otherwise (ROS 2's default, 0).
 inline constexpr std::uint32_t kDefaultDomain = 0;
 
-/// What a robot's camera saw in one frame (or that it saw nothing), and where the robot
-/// believes it is. Plain value.
+/// What a robot's camera saw in one step (sent every step, `captured` false when its camera was
+/// not due), and where the robot believes it is. Plain value.
 struct ObservationsMessage {
-  double time = 0.0;  ///< simulated time of the frame (s)
+  double time = 0.0;  ///< the step's start (s), simulated
   long step = 0;      ///< the loop step it belongs to
   int robot_id = 0;   ///< the robot whose camera it is
   Pose2 X_WB;         ///< the robot's believed base pose (m, rad)
   /// Covariance of X_WB's (x, y, theta) (m^2, m rad, rad^2); zero when the robot knows its pose.
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  double pan = 0.0;  ///< the pan encoder (rad)
+  double pan = 0.0;       ///< the pan encoder (rad)
+  bool captured = false;  ///< its camera was due and took a frame
+  int since_full = 0;     ///< search-region frames since a whole one (LoopState::since_full)
+  bool missed = false;    ///< a target of its group was not found (LoopState::missed)
   /// The targets seen, as the tracker takes them (camera_id is robot_id, time is `time`).
   std::vector<vision::TargetMeasurement> targets;
+  std::vector<loop::WallTagSighting> sightings;  ///< wall tags seen
+  int frames_rendered = 0;                       ///< this step
+  int frames_processed = 0;                      ///< this step
+  double render_s = 0.0, vision_s = 0.0;         ///< wall time spent (s)
 };
 
-/// A scheduling decision for a step. Plain value.
-struct DecisionMessage {
-  double time = 0.0;  ///< simulated time of the decision (s)
-  long step = 0;      ///< the loop step it was made in
-  /// assignments, released, depleted, camera_count and standby (the other fields of a Decision
-  /// stay on the leader).
+/// The leader to the robots before they sense: the decision in force, where each robot
+/// believes it is, the tracked targets predicted to the step. Plain value.
+struct PlanMessage {
+  double time = 0.0;  ///< the step's start (s)
+  long step = 0;
+  bool decided = false;  ///< a decision was made yet
+  /// assignments, released, depleted, camera_count and standby (what the robots act on).
   Decision decision;
+  /// Per robot in scenario order: X_WB and covariance (the odometry's generator state stays
+  /// with the leader); empty when the robots know their poses.
+  std::vector<sim::DeadReckoning> belief;
+  std::map<int, Pose2> predicted;  ///< target id -> predicted pose (m, rad)
+};
+
+/// The leader to the robots before they act: this step's decision and estimates. Plain value.
+struct ActMessage {
+  double time = 0.0;  ///< the step's start (s)
+  long step = 0;
+  bool decided = false;
+  Decision decision;                      ///< as in PlanMessage
+  std::vector<TargetEstimate> estimates;  ///< the targets the step decided on
 };
 
 /// A robot's command for one step. Plain value.
 struct CommandMessage {
-  double time = 0.0;  ///< simulated time it is for (s)
-  long step = 0;      ///< the loop step
-  sim::RobotCommand command;
+  double time = 0.0;          ///< the step's start (s)
+  long step = 0;              ///< the loop step
+  servo::ServoCommand servo;  ///< what its servo commanded, in the frame it believes
+  sim::RobotCommand command;  ///< what its base executes (in the true frame)
 };
 
-/// The world's true state after a step, what the renderers need (simulation only). Plain value.
+/// The world's true state, what the renderers and the metrics need (simulation only). Plain
+/// value.
 struct WorldMessage {
-  double time = 0.0;  ///< simulated time (s)
-  long step = 0;      ///< steps taken
-  struct Robot {
-    int id = 0;
-    Pose2 X_WB;           ///< base pose (m, rad)
-    double pan = 0.0;     ///< rad
-    double charge = 0.0;  ///< J
-  };
-  struct Target {
-    int id = 0;
-    bool present = true;
-    Pose2 X_WG;  ///< position (m) and facing (rad)
-  };
-  std::vector<Robot> robots;
-  std::vector<Target> targets;
+  long step = 0;          ///< steps taken
+  sim::WorldState world;  ///< time, every robot and target
 };
 
 /// How a topic's samples travel. Plain copyable value.
@@ -83,6 +95,10 @@ struct TopicQos {
   /// Samples kept per writer for a late or slow reader (keep-last history). >= 1. More bridges
   /// longer stalls at more memory.
   int depth = 16;
+  /// Transient-local durability: a writer keeps its last `depth` samples for readers that join
+  /// later, so a message written before a peer was found still reaches it. false: volatile,
+  /// what was written before a reader matched is not delivered to it.
+  bool durable = true;
   /// Liveliness lease (s): a reader counts a writer not alive when the writer's process has
   /// shown no sign of life (Cyclone asserts it automatically while the process runs) for this
   /// long. Shorter detects a dead robot sooner, and a stalled one by mistake more often. > 0.

@@ -1,0 +1,294 @@
+#include "team_command.h"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_util.h"
+#include "vantage/core/error.h"
+#include "vantage/io/scenario_io.h"
+#include "vantage/team/nodes.h"
+
+extern char** environ;
+
+namespace vantage::cli {
+namespace {
+
+// What every node of a run is told alike, and the command line that tells it.
+struct RunFlags {
+  std::string scenario;
+  std::string policy = "paper";
+  bool oracle = false;
+  double duration = -1.0;
+  long long seed = -1;
+  long long domain = -1;  // -1: 0 for a node, one from the process id for a team
+  double timeout = 60.0;
+
+  team::NodeOptions Options() const {
+    team::NodeOptions o;
+    o.domain = static_cast<std::uint32_t>(domain < 0 ? 0 : domain);
+    o.loop.policy = ParsePolicy(policy);
+    o.loop.oracle = oracle;
+    o.duration = duration;
+    o.seed = seed;
+    o.timeout = std::chrono::milliseconds(std::llround(timeout * 1000.0));
+    return o;
+  }
+
+  std::vector<std::string> Arguments() const {
+    std::vector<std::string> a = {scenario,
+                                  "--policy",
+                                  policy,
+                                  "--domain",
+                                  std::to_string(domain),
+                                  "--timeout",
+                                  FormatNumber(timeout, 6)};
+    if (oracle) a.push_back("--oracle");
+    if (duration >= 0.0) a.insert(a.end(), {"--duration", FormatNumber(duration, 17)});
+    if (seed >= 0) a.insert(a.end(), {"--seed", std::to_string(seed)});
+    return a;
+  }
+};
+
+void AddRunOptions(CLI::App* cmd, RunFlags* f) {
+  cmd->add_option("--policy", f->policy, "Scheduling policy: paper or balanced [default paper]")
+      ->check(CLI::IsMember({"paper", "balanced"}));
+  cmd->add_flag("--oracle", f->oracle,
+                "Use ground-truth target estimates instead of vision (for comparison)");
+  cmd->add_option("--duration", f->duration, "Simulated time (s) [default: the scenario's]")
+      ->check(DecimalNumber() & Within(0.0, HUGE_VAL, /*above=*/true));
+  cmd->add_option("--seed", f->seed, "Seed [default: the scenario's]")
+      ->check(DecimalNumber(true) & Within(0.0, UINT32_MAX));
+  cmd->add_option("--domain", f->domain,
+                  "DDS domain of the team, 0-230 [default: 0 for a node; for a team one of "
+                  "1-200 from its process id, so that teams on one machine stay apart]")
+      ->check(DecimalNumber(true) & Within(-1, 230));
+  cmd->add_option("--timeout", f->timeout,
+                  "Seconds a node waits for its peers, and then for any message it needs, "
+                  "before it gives up [default 60]")
+      ->check(DecimalNumber() & Within(0.0, 86400.0, /*above=*/true));
+}
+
+struct NodeFlags {
+  RunFlags run;
+  std::string role;
+  int id = -1;
+  std::string out = "out/team";
+  bool no_plots = false;
+};
+
+void RunNode(const NodeFlags& f) {
+  const Scenario scenario = LoadScenario(f.run.scenario);
+  const team::NodeOptions options = f.run.Options();
+  if (f.role == "world") {
+    team::RunWorldNode(scenario, options);
+  } else if (f.role == "robot") {
+    bool known = false;
+    for (const RobotSpec& r : scenario.robots) known = known || r.id == f.id;
+    VANTAGE_THROW_UNLESS(known,
+                         "--id " << f.id << ": no robot " << f.id << " in " << f.run.scenario);
+    team::RunRobotNode(scenario, f.id, options);
+  } else {
+    InstallInterruptHandlers();
+    report::SimulationOptions report;
+    report.out = f.out;
+    report.plots = !f.no_plots;
+    report.progress = false;
+    report.stop = [] { return InterruptSignal() != 0; };
+    const report::SimulationResult r = team::RunLeaderNode(scenario, report, options);
+    if (r.interrupted && r.duration <= 0.0) {
+      throw Interrupted(InterruptSignal(),
+                        "team leader stopped before its team was there; nothing written");
+    }
+    std::printf(
+        "team %s (%s%s, seed %u): %.1f s simulated in %.1f s (%.2fx real time), %ld frames "
+        "rendered\n  mean evaluation %.3f, time above threshold %.0f %%, handoffs %d, energy %.0f "
+        "J\n  wrote %s/: timeline.csv, events.csv, summary.json%s\n",
+        std::filesystem::path(r.scenario).filename().c_str(), r.policy.c_str(),
+        r.oracle ? ", oracle" : "", r.seed, r.duration, r.wall_time, r.realtime_factor,
+        r.frames_rendered, r.mean_evaluation, 100.0 * r.fraction_above, r.handoffs, r.total_energy,
+        f.out.c_str(), report.plots ? ", topdown.png, evaluation.png" : "");
+    if (r.interrupted) {
+      throw Interrupted(InterruptSignal(),
+                        "team leader interrupted at t = " + FormatNumber(r.duration, 4) +
+                            " s; everything up to there is written");
+    }
+  }
+}
+
+// ---- vantage team: the processes on this machine ------------------------------------------------
+
+struct TeamFlags {
+  RunFlags run;
+  std::string out = "out/team";
+  bool no_plots = false;
+};
+
+struct Child {
+  std::string name;  // "world", "leader", "robot 3"
+  pid_t pid = 0;
+  bool running = true;
+  int status = 0;
+};
+
+pid_t Spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::vector<std::string> copy = args;
+  for (std::string& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ);
+  VANTAGE_THROW_UNLESS(
+      rc == 0, "team: cannot start '" << args[1] << " " << args[2] << "': " << std::strerror(rc));
+  return pid;
+}
+
+std::string Describe(const Child& c) {
+  if (WIFSIGNALED(c.status))
+    return c.name + " was killed by signal " + std::to_string(WTERMSIG(c.status));
+  return c.name + " exited with " + std::to_string(WEXITSTATUS(c.status));
+}
+
+// Ends every child still running: SIGTERM, then SIGKILL after a grace period.
+void StopAll(std::vector<Child>& children) {
+  for (Child& c : children) {
+    if (c.running) kill(c.pid, SIGTERM);
+  }
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  for (Child& c : children) {
+    while (c.running) {
+      if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+        c.running = false;
+      } else if (std::chrono::steady_clock::now() > end) {
+        kill(c.pid, SIGKILL);
+        waitpid(c.pid, &c.status, 0);
+        c.running = false;
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+  }
+}
+
+void RunTeam(TeamFlags f) {
+  InstallInterruptHandlers();
+  const Scenario scenario = LoadScenario(f.run.scenario);  // bad input fails before any process
+  if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
+  std::vector<Child> children;
+  const std::vector<std::string> common = f.run.Arguments();
+  const auto start = [&](const std::string& name, std::vector<std::string> role) {
+    std::vector<std::string> args = {"vantage", "node"};
+    args.insert(args.end(), role.begin(), role.end());
+    args.insert(args.end(), common.begin(), common.end());
+    children.push_back({name, Spawn(args)});
+  };
+  try {
+    start("world", {"world"});
+    for (const RobotSpec& r : scenario.robots) {
+      start("robot " + std::to_string(r.id), {"robot", "--id", std::to_string(r.id)});
+    }
+    std::vector<std::string> leader = {"leader", "--out", f.out};
+    if (f.no_plots) leader.push_back("--no-plots");
+    start("leader", leader);
+  } catch (...) {
+    StopAll(children);
+    throw;
+  }
+  // Supervise: the first process to fail ends the team; the leader's success ends it too.
+  Child* leader = &children.back();
+  std::string failure;
+  while (failure.empty() && leader->running) {
+    if (InterruptSignal() != 0) {
+      kill(leader->pid, SIGINT);  // the leader writes what it has
+      waitpid(leader->pid, &leader->status, 0);
+      leader->running = false;
+      break;
+    }
+    for (Child& c : children) {
+      if (!c.running || waitpid(c.pid, &c.status, WNOHANG) != c.pid) continue;
+      c.running = false;
+      if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) failure = Describe(c);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  // After the leader the others end by themselves; give them a moment before stopping them.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  for (Child& c : children) {
+    while (c.running && std::chrono::steady_clock::now() < end) {
+      if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
+        c.running = false;
+        if (failure.empty() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) &&
+            &c != leader) {
+          failure = Describe(c);
+        }
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    }
+  }
+  StopAll(children);
+  if (InterruptSignal() != 0) {
+    throw Interrupted(InterruptSignal(),
+                      "team interrupted; the leader wrote what it had to " + f.out);
+  }
+  VANTAGE_THROW_UNLESS(failure.empty(), "team: " << failure << "; stopped the others");
+  VANTAGE_THROW_UNLESS(WIFEXITED(leader->status) && WEXITSTATUS(leader->status) == 0,
+                       "team: " << Describe(*leader));
+}
+
+}  // namespace
+
+void AddTeamCommands(CLI::App& app) {
+  auto node = std::make_shared<NodeFlags>();
+  CLI::App* n = app.add_subcommand(
+      "node",
+      "One process of a team over DDS (docs/team.md): the world (steps the simulation), a "
+      "robot (renders its camera, runs vision and its servos) or the leader (fuses, schedules, "
+      "writes timeline.csv, events.csv and summary.json). `vantage team` starts them all.");
+  n->add_option("role", node->role, "world, leader or robot")
+      ->required()
+      ->check(CLI::IsMember({"world", "leader", "robot"}));
+  n->add_option("scenario", node->run.scenario, "Scenario YAML (docs/scenario.md)")->required();
+  n->add_option("--id", node->id, "The robot's id (a robot node)");
+  n->add_option("--out", node->out, "Output folder of the leader [default out/team]");
+  n->add_flag("--no-plots", node->no_plots, "Leader: skip the PNG figures");
+  AddRunOptions(n, &node->run);
+  n->callback([node] {
+    VANTAGE_THROW_UNLESS(node->role == "robot" || node->id == -1,
+                         "--id is for a robot node, not a " << node->role);
+    VANTAGE_THROW_UNLESS(node->role != "robot" || node->id != -1, "a robot node needs --id ROBOT");
+    RunNode(*node);
+  });
+
+  auto team = std::make_shared<TeamFlags>();
+  CLI::App* t = app.add_subcommand(
+      "team",
+      "Run a scenario as a team of processes over DDS on this machine: one world, one leader "
+      "and one process per robot, supervised; in lockstep, the same run as `vantage simulate` "
+      "(docs/team.md). Without a scenario: the paper's hallway.");
+  t->add_option("scenario", team->run.scenario,
+                "Scenario YAML [default data/scenarios/paper_fig6_hallway.yaml]");
+  t->add_option("--out", team->out, "Output folder [default out/team]");
+  t->add_flag("--no-plots", team->no_plots, "Skip the PNG figures");
+  AddRunOptions(t, &team->run);
+  t->callback([team] {
+    TeamFlags f = *team;
+    if (f.run.scenario.empty()) f.run.scenario = DataDir() + "/scenarios/paper_fig6_hallway.yaml";
+    RunTeam(f);
+  });
+}
+
+}  // namespace vantage::cli

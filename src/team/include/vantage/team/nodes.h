@@ -1,0 +1,50 @@
+#pragma once
+
+/// @file
+/// The team's processes (docs/team.md): a world that steps the simulation, one robot per camera
+/// that renders its own view, runs vision on it and drives its own servos, and a leader that
+/// fuses the observations, schedules and writes the run's files. In lockstep each step goes
+/// world -> leader (plan) -> robots (observations) -> leader (act) -> robots (commands) ->
+/// world, every process running the loop's own stages (vantage/loop/stages.h) on what the
+/// messages carry, so a team run makes the same decisions as `vantage simulate`.
+
+#include <chrono>
+#include <cstdint>
+
+#include "vantage/loop/loop.h"
+#include "vantage/report/run_report.h"
+#include "vantage/team/dds.h"
+
+namespace vantage::team {
+
+/// What every node of one team run is given alike. Plain copyable value.
+struct NodeOptions {
+  std::uint32_t domain = kDefaultDomain;  ///< the team's DDS domain
+  loop::LoopConfig loop;                  ///< policy, oracle, search regions (as simulate's)
+  double duration = -1.0;                 ///< simulated time (s); < 0 keeps the scenario's
+  long long seed = -1;                    ///< < 0 keeps the scenario's
+  /// How long a node waits for its peers to appear, and then for any one message it needs, before
+  /// giving up with an error naming what it waited for. Longer rides out a slow start (each
+  /// robot loads OSMesa and its detectors); shorter reports a dead peer sooner.
+  std::chrono::milliseconds timeout{60000};
+};
+
+/// The world: publishes the world's state, then each step waits for every robot's command and
+/// steps the simulation (sim::StepWorld). Returns after the setup's last step.
+/// @throws InputError for a scenario the loop cannot run, or when a peer does not answer in time.
+void RunWorldNode(const Scenario& scenario, const NodeOptions& options);
+
+/// Robot `robot_id`: each step renders and senses with its own camera on the world and plan it
+/// receives, publishes its observations, then runs its servo on the leader's decision and
+/// estimates and publishes its command.
+/// @throws InputError as RunWorldNode, or for a robot id not in the scenario.
+void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& options);
+
+/// The leader: runs the loop with sensing, acting and the world delegated to the other processes
+/// and records it as `vantage simulate` does (`report` options: output folder, plots; no video:
+/// the images stay with the robots). A second leader on the domain is refused.
+/// @throws InputError as RunWorldNode, or when another leader is on the domain.
+report::SimulationResult RunLeaderNode(const Scenario& scenario, report::SimulationOptions report,
+                                       const NodeOptions& options);
+
+}  // namespace vantage::team

@@ -1,0 +1,103 @@
+// `vantage team` and `vantage node` as a user runs them: the hallway as a team of processes over
+// DDS on loopback in lockstep makes the same run as `vantage simulate`, every process exits and
+// none is left behind; bad input is one line and exit 2.
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/cli_runner.h"
+
+namespace vantage {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+const std::string kHallway =
+    std::string("'") + VANTAGE_SOURCE_DIR + "/data/scenarios/paper_fig6_hallway.yaml'";
+
+// A DDS domain of this test process alone, so that tests running side by side stay apart.
+std::string Domain(int offset) { return std::to_string(201 + (getpid() + offset) % 29); }
+
+// Processes whose command line holds `needle` (a team's domain flag), other than this one.
+int ProcessesWith(const std::string& needle) {
+  int found = 0;
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) return -1;
+  while (dirent* e = readdir(proc)) {
+    const std::string pid = e->d_name;
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream file("/proc/" + pid + "/cmdline");
+    std::string cmdline((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    for (char& c : cmdline) c = c == '\0' ? ' ' : c;
+    if (cmdline.find(" node ") != std::string::npos && cmdline.find(needle) != std::string::npos)
+      ++found;
+  }
+  closedir(proc);
+  return found;
+}
+
+class TeamCliTest : public test::CliTest {};
+
+// The hallway from images for 6 s (the second camera is called in at 5.0 s): ten processes
+// (world, leader, eight robots each rendering and detecting its own camera) give the events and
+// the timeline of `vantage simulate`, byte for byte, and the same mean evaluation.
+TEST_F(TeamCliTest, TheHallwayAsATeamIsTheSimulateRun) {
+  const std::string domain = Domain(0);
+  const auto team = RunWithin(600, "team " + kHallway + " --duration 6 --no-plots --domain " +
+                                       domain + " --out '" + (dir_ / "team").string() + "'");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  EXPECT_THAT(team.out, HasSubstr("wrote"));
+  const auto simulate = Run("simulate " + kHallway + " --duration 6 --no-plots --no-video --out '" +
+                            (dir_ / "simulate").string() + "'");
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  const std::string events = test::Slurp(dir_ / "team/events.csv");
+  EXPECT_THAT(events, HasSubstr("camera_count"));
+  EXPECT_EQ(events, test::Slurp(dir_ / "simulate/events.csv"));
+  EXPECT_EQ(test::Slurp(dir_ / "team/timeline.csv"), test::Slurp(dir_ / "simulate/timeline.csv"));
+  const auto json = [&](const char* run) {
+    return nlohmann::json::parse(test::Slurp(dir_ / run / "summary.json"));
+  };
+  EXPECT_EQ(json("team").at("mean_evaluation"), json("simulate").at("mean_evaluation"));
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
+TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
+  const auto role = Run("node flier " + kHallway);
+  EXPECT_EQ(role.exit_code, 2);
+  EXPECT_THAT(role.err, HasSubstr("flier"));
+  const auto id = Run("node robot --id 99 " + kHallway);
+  EXPECT_EQ(id.exit_code, 2);
+  EXPECT_THAT(id.err, HasSubstr("--id 99: no robot 99 in"));
+  const auto no_id = Run("node robot " + kHallway);
+  EXPECT_EQ(no_id.exit_code, 2);
+  EXPECT_THAT(no_id.err, HasSubstr("a robot node needs --id ROBOT"));
+  const auto missing = Run("team '" + (dir_ / "none.yaml").string() + "'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
+  // A second leader on the domain of a first, which waits for its team.
+  const std::string domain = Domain(1);
+  const std::string leader = "'" + std::string(VANTAGE_BINARY) + "' node leader " + kHallway +
+                             " --domain " + domain + " --timeout 20 --out ";
+  std::ofstream(dir_ / "second_leader.sh")
+      << leader << "'" << (dir_ / "first").string() << "' > /dev/null 2>&1 &\n"
+      << "first=$!\nsleep 1\n"
+      << leader << "'" << (dir_ / "second").string() << "' > '" << (dir_ / "out").string()
+      << "' 2> '" << (dir_ / "err").string() << "'\n"
+      << "rc=$?\nkill $first\nwait $first\nexit $rc\n";
+  const int status = std::system(("bash '" + (dir_ / "second_leader.sh").string() + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  const std::string err = test::Slurp(dir_ / "err");
+  EXPECT_THAT(err, HasSubstr("a leader is already running on DDS domain " + domain));
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+}  // namespace
+}  // namespace vantage
