@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <sstream>
+#include <utility>
 
 #include <dds/dds.h>
 
@@ -497,21 +500,51 @@ dds_entity_t MakeTopic(const Participant& participant) {
 
 // ---- participant ----------------------------------------------------------------------------
 
-Participant::Participant(std::uint32_t domain) : domain_(domain) {
-  if (std::getenv("CYCLONEDDS_URI") == nullptr) {
+namespace {
+
+// The domains this process configured itself, and how many participants use each: the last one
+// out deletes the domain, so nothing of Cyclone outlives the participants.
+std::mutex domains_lock;
+std::map<std::uint32_t, std::pair<dds_entity_t, int>> own_domains;
+
+void AcquireDomain(std::uint32_t domain) {
+  std::lock_guard<std::mutex> guard(domains_lock);
+  auto it = own_domains.find(domain);
+  if (it != own_domains.end()) {
+    ++it->second.second;
+  } else if (std::getenv("CYCLONEDDS_URI") == nullptr) {
     const dds_entity_t d = dds_create_domain(domain, kLoopbackConfig);
-    // Another participant of this process may have made the domain already.
-    VANTAGE_THROW_UNLESS(d > 0 || d == DDS_RETCODE_PRECONDITION_NOT_MET,
-                         "DDS domain " << domain << " cannot be created: " << DdsError(d));
+    VANTAGE_THROW_UNLESS(d > 0, "DDS domain " << domain << " cannot be created: " << DdsError(d));
+    own_domains[domain] = {d, 1};
   }
+}
+
+void ReleaseDomain(std::uint32_t domain) {
+  std::lock_guard<std::mutex> guard(domains_lock);
+  auto it = own_domains.find(domain);
+  if (it != own_domains.end() && --it->second.second == 0) {
+    dds_delete(it->second.first);
+    own_domains.erase(it);
+  }
+}
+
+}  // namespace
+
+Participant::Participant(std::uint32_t domain) : domain_(domain) {
+  AcquireDomain(domain);
   participant_ = dds_create_participant(domain, nullptr, nullptr);
-  VANTAGE_THROW_UNLESS(participant_ > 0, "DDS participant on domain "
-                                             << domain
-                                             << " cannot be created: " << DdsError(participant_));
+  if (participant_ <= 0) {
+    const dds_entity_t failed = participant_;
+    participant_ = 0;
+    ReleaseDomain(domain);
+    VANTAGE_THROW("DDS participant on domain " << domain
+                                               << " cannot be created: " << DdsError(failed));
+  }
 }
 
 Participant::~Participant() {
   if (participant_ > 0) dds_delete(participant_);
+  ReleaseDomain(domain_);
 }
 
 std::int32_t Participant::handle() const { return participant_; }
