@@ -72,6 +72,9 @@ int main(int argc, char** argv) {
   } catch (const vantage::cli::Interrupted& e) {
     std::fprintf(stderr, "vantage: %s\n", e.what());
     return 128 + e.signal();
+  } catch (const vantage::cli::TeamFailure& e) {
+    std::fprintf(stderr, "vantage: %s\n", e.what());
+    return 1;
   } catch (const vantage::InvariantError& e) {
     std::fprintf(stderr, "vantage: %s\n", e.what());
     return 1;

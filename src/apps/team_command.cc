@@ -10,9 +10,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -86,13 +88,15 @@ struct NodeFlags {
   RunFlags run;
   std::string role;
   int id = -1;
+  double kill_at = -1.0;
   std::string out = "out/team";
   bool no_plots = false;
 };
 
 void RunNode(const NodeFlags& f) {
   const Scenario scenario = LoadScenario(f.run.scenario);
-  const team::NodeOptions options = f.run.Options();
+  team::NodeOptions options = f.run.Options();
+  options.kill_at = f.kill_at;
   if (f.role == "world") {
     team::RunWorldNode(scenario, options);
   } else if (f.role == "robot") {
@@ -135,7 +139,30 @@ struct TeamFlags {
   RunFlags run;
   std::string out = "out/team";
   bool no_plots = false;
+  std::vector<std::string> kills;  // ROBOT@TIME
 };
+
+// --kill ROBOT@TIME: the robot id and the simulated time (s).
+std::pair<int, double> ParseKill(const std::string& text, const Scenario& scenario) {
+  const size_t at = text.find('@');
+  int id = 0;
+  double time = -1.0;
+  bool ok = at != std::string::npos;
+  try {
+    size_t used = 0;
+    if (ok) id = std::stoi(text.substr(0, at), &used);
+    ok = ok && used == at;
+    if (ok) time = std::stod(text.substr(at + 1), &used);
+    ok = ok && used == text.size() - at - 1 && std::isfinite(time) && time >= 0.0;
+  } catch (const std::exception&) {
+    ok = false;
+  }
+  VANTAGE_THROW_UNLESS(ok, "--kill " << text << ": expected ROBOT@TIME, e.g. 3@6.5");
+  bool known = false;
+  for (const RobotSpec& r : scenario.robots) known = known || r.id == id;
+  VANTAGE_THROW_UNLESS(known, "--kill " << text << ": no robot " << id << " in the scenario");
+  return {id, time};
+}
 
 struct Child {
   std::string name;  // "world", "leader", "robot 3"
@@ -186,6 +213,8 @@ void StopAll(std::vector<Child>& children) {
 void RunTeam(TeamFlags f) {
   InstallInterruptHandlers();
   const Scenario scenario = LoadScenario(f.run.scenario);  // bad input fails before any process
+  std::map<int, double> kill_at;
+  for (const std::string& k : f.kills) kill_at.insert(ParseKill(k, scenario));
   if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
   std::vector<Child> children;
   const std::vector<std::string> common = f.run.Arguments();
@@ -198,7 +227,10 @@ void RunTeam(TeamFlags f) {
   try {
     start("world", {"world"});
     for (const RobotSpec& r : scenario.robots) {
-      start("robot " + std::to_string(r.id), {"robot", "--id", std::to_string(r.id)});
+      std::vector<std::string> role = {"robot", "--id", std::to_string(r.id)};
+      if (kill_at.count(r.id))
+        role.insert(role.end(), {"--kill-at", FormatNumber(kill_at[r.id], 17)});
+      start("robot " + std::to_string(r.id), role);
     }
     std::vector<std::string> leader = {"leader", "--out", f.out};
     if (f.no_plots) leader.push_back("--no-plots");
@@ -220,7 +252,12 @@ void RunTeam(TeamFlags f) {
     for (Child& c : children) {
       if (!c.running || waitpid(c.pid, &c.status, WNOHANG) != c.pid) continue;
       c.running = false;
-      if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) failure = Describe(c);
+      if (WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) continue;
+      if (c.name.rfind("robot", 0) == 0) {  // the leader goes on without it
+        std::fprintf(stderr, "team: %s; the leader goes on without it\n", Describe(c).c_str());
+      } else {
+        failure = Describe(c);
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
@@ -231,7 +268,7 @@ void RunTeam(TeamFlags f) {
       if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
         c.running = false;
         if (failure.empty() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) &&
-            &c != leader) {
+            &c != leader && c.name.rfind("robot", 0) != 0) {
           failure = Describe(c);
         }
       } else {
@@ -244,9 +281,10 @@ void RunTeam(TeamFlags f) {
     throw Interrupted(InterruptSignal(),
                       "team interrupted; the leader wrote what it had to " + f.out);
   }
-  VANTAGE_THROW_UNLESS(failure.empty(), "team: " << failure << "; stopped the others");
-  VANTAGE_THROW_UNLESS(WIFEXITED(leader->status) && WEXITSTATUS(leader->status) == 0,
-                       "team: " << Describe(*leader));
+  if (!failure.empty()) throw TeamFailure("team: " + failure + "; stopped the others");
+  if (!(WIFEXITED(leader->status) && WEXITSTATUS(leader->status) == 0)) {
+    throw TeamFailure("team: " + Describe(*leader));
+  }
 }
 
 }  // namespace
@@ -265,6 +303,10 @@ void AddTeamCommands(CLI::App& app) {
   n->add_option("--id", node->id, "The robot's id (a robot node)");
   n->add_option("--out", node->out, "Output folder of the leader [default out/team]");
   n->add_flag("--no-plots", node->no_plots, "Leader: skip the PNG figures");
+  n->add_option("--kill-at", node->kill_at,
+                "Robot: kill this process (SIGKILL) at this simulated time (s), a robot that "
+                "fails, for tests and demonstrations")
+      ->check(DecimalNumber() & Within(0.0, HUGE_VAL));
   AddRunOptions(n, &node->run);
   n->callback([node] {
     VANTAGE_THROW_UNLESS(node->role == "robot" || node->id == -1,
@@ -283,6 +325,9 @@ void AddTeamCommands(CLI::App& app) {
                 "Scenario YAML [default data/scenarios/paper_fig6_hallway.yaml]");
   t->add_option("--out", team->out, "Output folder [default out/team]");
   t->add_flag("--no-plots", team->no_plots, "Skip the PNG figures");
+  t->add_option("--kill", team->kills,
+                "ROBOT@TIME: kill robot ROBOT's process at simulated time TIME (s), a robot "
+                "that fails; the leader loses it and reassigns its targets (repeatable)");
   AddRunOptions(t, &team->run);
   t->callback([team] {
     TeamFlags f = *team;

@@ -75,15 +75,30 @@ namespace {
 
 // Whether a robot the decision in force relies on has run out of charge: its targets are then
 // reassigned at once rather than at the next period.
+bool Lost(const LoopState& state, size_t i) { return i < state.lost.size() && state.lost[i]; }
+
+// Whether robot i can serve: it has charge and the team has not lost it.
+bool Usable(const LoopState& state, size_t i) {
+  return state.world.robots[i].charge > 0.0 && !Lost(state, i);
+}
+
 bool ObserverDepleted(const LoopSetup& setup, const LoopState& state) {
   if (!state.decided) return false;
   for (size_t i = 0; i < state.world.robots.size(); ++i) {
-    if (state.world.robots[i].charge <= 0.0 &&
-        AssignmentOf(state.decision, setup.scenario.robots[i].id) != nullptr) {
+    if (!Usable(state, i) && AssignmentOf(state.decision, setup.scenario.robots[i].id) != nullptr) {
       return true;
     }
   }
   return false;
+}
+
+// The scheduler's robots: a lost robot counts as one with an empty battery.
+std::vector<RobotState> UsableRobots(const LoopSetup& setup, const LoopState& state) {
+  std::vector<RobotState> robots = SchedulerRobots(setup.scenario, state.world);
+  for (size_t i = 0; i < robots.size(); ++i) {
+    if (Lost(state, i)) robots[i].charge = 0.0;
+  }
+  return robots;
 }
 
 }  // namespace
@@ -112,14 +127,14 @@ DecideOutput Decide(const LoopSetup& setup, const LoopState& state,
   if (!placeable.empty()) {
     const bool balanced = setup.config.policy == Policy::kBalanced;
     const ScheduleResult result =
-        Schedule(SchedulerRobots(setup.scenario, state.world), placeable, setup.scenario.region,
-                 setup.scheduler, state.memory, balanced ? &out.density : nullptr);
+        Schedule(UsableRobots(setup, state), placeable, setup.scenario.region, setup.scheduler,
+                 state.memory, balanced ? &out.density : nullptr);
     decision = result.decision;
     out.memory = result.memory;
   } else {
     for (size_t i = 0; i < setup.scenario.robots.size(); ++i) {
       const int id = setup.scenario.robots[i].id;
-      (state.world.robots[i].charge > 0.0 ? decision.released : decision.depleted).push_back(id);
+      (Usable(state, i) ? decision.released : decision.depleted).push_back(id);
     }
   }
   out.events =

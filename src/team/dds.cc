@@ -588,10 +588,26 @@ int Writer<Message>::MatchedReaders() const {
 // ---- reader ---------------------------------------------------------------------------------
 
 template <typename Message>
-Reader<Message>::Reader(const Participant& participant, const TopicQos& qos) {
+struct Reader<Message>::Lost {
+  std::mutex lock;
+  std::vector<std::uint64_t> handles;
+  static void OnChange(dds_entity_t, const dds_liveliness_changed_status_t status, void* self) {
+    if (status.not_alive_count_change <= 0 && status.alive_count_change >= 0) return;
+    Lost& lost = *static_cast<Lost*>(self);
+    std::lock_guard<std::mutex> guard(lost.lock);
+    lost.handles.push_back(status.last_publication_handle);
+  }
+};
+
+template <typename Message>
+Reader<Message>::Reader(const Participant& participant, const TopicQos& qos)
+    : lost_(std::make_unique<Lost>()) {
   topic_ = MakeTopic<Message>(participant);
   dds_qos_t* q = MakeQos(qos);
-  reader_ = dds_create_reader(participant.handle(), topic_, q, nullptr);
+  dds_listener_t* listener = dds_create_listener(lost_.get());
+  dds_lset_liveliness_changed(listener, &Lost::OnChange);
+  reader_ = dds_create_reader(participant.handle(), topic_, q, listener);
+  dds_delete_listener(listener);
   dds_delete_qos(q);
   VANTAGE_THROW_UNLESS(reader_ > 0, "DDS reader of "
                                         << Wire<Message>::kTopic
@@ -613,6 +629,21 @@ Reader<Message>::~Reader() {
 template <typename Message>
 std::vector<Message> Reader<Message>::Take() {
   std::vector<Message> out;
+  for (auto& [message, writer] : TakeWithWriters()) out.push_back(std::move(message));
+  return out;
+}
+
+template <typename Message>
+std::vector<std::uint64_t> Reader<Message>::TakeLostWriters() {
+  std::lock_guard<std::mutex> guard(lost_->lock);
+  std::vector<std::uint64_t> out;
+  out.swap(lost_->handles);
+  return out;
+}
+
+template <typename Message>
+std::vector<std::pair<Message, std::uint64_t>> Reader<Message>::TakeWithWriters() {
+  std::vector<std::pair<Message, std::uint64_t>> out;
   for (;;) {
     void* samples[kMaxTake] = {nullptr};
     dds_sample_info_t infos[kMaxTake];
@@ -621,8 +652,9 @@ std::vector<Message> Reader<Message>::Take() {
                          "DDS take on " << Wire<Message>::kTopic << " failed: " << DdsError(n));
     for (dds_return_t k = 0; k < n; ++k) {
       if (infos[k].valid_data) {
-        out.push_back(
-            Wire<Message>::FromWire(*static_cast<const typename Wire<Message>::C*>(samples[k])));
+        out.emplace_back(
+            Wire<Message>::FromWire(*static_cast<const typename Wire<Message>::C*>(samples[k])),
+            infos[k].publication_handle);
       }
     }
     if (n > 0) dds_return_loan(reader_, samples, n);

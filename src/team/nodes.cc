@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <functional>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <utility>
@@ -37,46 +39,74 @@ bool WaitUntil(Ready ready, std::chrono::milliseconds timeout, const std::string
   return true;
 }
 
-// A reader and the messages taken from it for later steps.
+// A reader, the messages taken from it for later steps, and which robot each writer is.
 template <typename Message>
 class Inbox {
  public:
   Inbox(const Participant& participant, const TopicQos& qos) : reader_(participant, qos) {}
   Reader<Message>& reader() { return reader_; }
 
-  // The `count` messages of `step` (earlier ones are dropped, later ones kept), in the order
-  // `key` sorts them; throws naming `what` when they do not all come within the timeout.
+  // The messages of `step` from every key in `expected` (`key` gives a message's; one per key,
+  // the first; earlier steps are dropped, later ones kept), by key. `check` runs while waiting
+  // and may shrink `expected` (a robot found lost) or throw (the leader gone). Throws naming
+  // `what` when they do not all come within the timeout.
   template <typename Key>
-  std::vector<Message> Gather(long step, int count, std::chrono::milliseconds timeout,
-                              const std::string& what, Key key) {
-    std::vector<Message> got;
+  std::map<int, Message> Gather(long step, std::set<int>& expected,
+                                std::chrono::milliseconds timeout, const std::string& what, Key key,
+                                const std::function<void(std::set<int>&)>& check = nullptr) {
+    std::map<int, Message> got;
     const auto end = Clock::now() + timeout;
     for (;;) {
       std::vector<Message> keep;
       for (Message& m : pending_) {
         if (m.step == step) {
-          got.push_back(std::move(m));
+          got.emplace(key(m), std::move(m));
         } else if (m.step > step) {
           keep.push_back(std::move(m));
         }
       }
       pending_ = std::move(keep);
-      if (static_cast<int>(got.size()) >= count) break;
+      if (check) check(expected);
+      bool all = true;
+      for (int k : expected) all = all && got.count(k) > 0;
+      if (all) break;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
       VANTAGE_THROW_UNLESS(left.count() > 0, "team: step " << step << ": " << got.size() << " of "
-                                                           << count << " " << what << " within "
-                                                           << timeout.count() / 1000.0 << " s");
-      reader_.Wait(std::min(left, std::chrono::milliseconds(100)));
-      for (Message& m : reader_.Take()) pending_.push_back(std::move(m));
+                                                           << expected.size() << " " << what
+                                                           << " within " << timeout.count() / 1000.0
+                                                           << " s");
+      reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
+      for (auto& [m, writer] : reader_.TakeWithWriters()) {
+        writers_[writer] = key(m);
+        pending_.push_back(std::move(m));
+      }
     }
-    std::sort(got.begin(), got.end(),
-              [&](const Message& a, const Message& b) { return key(a) < key(b); });
     return got;
+  }
+
+  // One message of `step` (a single writer's topic).
+  Message One(long step, std::chrono::milliseconds timeout, const std::string& what,
+              const std::function<void(std::set<int>&)>& check = nullptr) {
+    std::set<int> one = {0};
+    return Gather(
+               step, one, timeout, what, [](const Message&) { return 0; }, check)
+        .at(0);
+  }
+
+  // The keys of the writers that lost liveliness since the last call.
+  std::vector<int> Lost() {
+    std::vector<int> out;
+    for (std::uint64_t w : reader_.TakeLostWriters()) {
+      const auto it = writers_.find(w);
+      if (it != writers_.end()) out.push_back(it->second);
+    }
+    return out;
   }
 
  private:
   Reader<Message> reader_;
   std::vector<Message> pending_;
+  std::map<std::uint64_t, int> writers_;  // writer handle -> key
 };
 
 loop::LoopSetup SetupOf(const Scenario& scenario, const NodeOptions& options) {
@@ -120,16 +150,25 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
   Participant participant(options.domain);
   Writer<WorldMessage> world_out(participant);
   Inbox<CommandMessage> commands(participant, {});
+  Inbox<PlanMessage> leader(participant, {});  // only to see the leader go
   WaitUntil([&] { return world_out.MatchedReaders() >= n + 1; }, options.timeout,
             "leader and robots reading the world");
+  const auto by_robot = [&](const CommandMessage& m) {
+    return static_cast<int>(loop::RobotIndex(setup, m.command.robot_id));
+  };
+  // The leader speaks for a robot it has lost; without the leader nothing can go on.
+  const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
+    VANTAGE_THROW_UNLESS(leader.Lost().empty(), "team: the world lost the leader; stopping");
+  };
   sim::WorldState world = loop::StartLoop(setup).world;
   for (long k = 0; k < setup.steps; ++k) {
     world_out.Write({k, world});
-    const std::vector<CommandMessage> got = commands.Gather(
-        k, n, options.timeout, "robot commands",
-        [&](const CommandMessage& m) { return loop::RobotIndex(setup, m.command.robot_id); });
+    std::set<int> all;
+    for (int i = 0; i < n; ++i) all.insert(i);
+    const std::map<int, CommandMessage> got =
+        commands.Gather(k, all, options.timeout, "robot commands", by_robot, leader_alive);
     std::vector<sim::RobotCommand> step_commands;
-    for (const CommandMessage& m : got) step_commands.push_back(m.command);
+    for (const auto& [i, m] : got) step_commands.push_back(m.command);
     world = sim::StepWorld(world, setup.scenario, step_commands, setup.dt).first;
   }
   world_out.Write({setup.steps, world});
@@ -139,6 +178,45 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
 }
 
 // ---- robot ------------------------------------------------------------------------------------
+
+namespace {
+
+// The robot's own part of the loop's state, brought to step k by the world and the leader.
+void Receive(const WorldMessage& world, const PlanMessage& plan, long k, loop::LoopState& replica) {
+  replica.world = world.world;
+  replica.step = static_cast<int>(k);
+  replica.decision = plan.decision;
+  replica.decided = plan.decided;
+  replica.predicted = plan.predicted;
+  for (size_t j = 0; j < replica.belief.size() && j < plan.belief.size(); ++j) {
+    replica.belief[j].X_WB = plan.belief[j].X_WB;
+    replica.belief[j].covariance = plan.belief[j].covariance;
+  }
+}
+
+// What robot i's camera saw, as the leader merges it.
+ObservationsMessage Observed(const loop::LoopState& replica, const sim::GroundTruth& truth,
+                             const loop::SenseOutput& sensed, size_t i, int robot_id, long k) {
+  ObservationsMessage seen;
+  seen.time = replica.world.time;
+  seen.step = k;
+  seen.robot_id = robot_id;
+  seen.X_WB = replica.belief.empty() ? truth.robots[i].base : replica.belief[i].X_WB;
+  if (!replica.belief.empty()) seen.covariance = replica.belief[i].covariance;
+  seen.pan = truth.robots[i].pan;
+  seen.captured = sensed.frames[i].captured;
+  seen.since_full = sensed.since_full[i];
+  seen.missed = sensed.missed[i];
+  seen.targets = sensed.measurements;
+  if (!sensed.sightings.empty()) seen.sightings = sensed.sightings[i];
+  seen.frames_rendered = static_cast<int>(sensed.frames_rendered);
+  seen.frames_processed = static_cast<int>(sensed.frames_processed);
+  seen.render_s = sensed.render_s;
+  seen.vision_s = sensed.vision_s;
+  return seen;
+}
+
+}  // namespace
 
 void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& options) {
   NodeOptions own = options;
@@ -155,18 +233,24 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
   Writer<CommandMessage> commands(participant);
   WaitUntil([&] { return observations.MatchedReaders() >= 1 && commands.MatchedReaders() >= 2; },
             options.timeout, "leader and world reading robot " + std::to_string(robot_id));
-  const auto one = [](const auto&) { return 0; };
-  for (long k = 0; k < setup.steps; ++k) {
-    replica.world = worlds.Gather(k, 1, options.timeout, "world state", one).front().world;
-    const PlanMessage plan = plans.Gather(k, 1, options.timeout, "plan", one).front();
-    replica.step = static_cast<int>(k);
-    replica.decision = plan.decision;
-    replica.decided = plan.decided;
-    replica.predicted = plan.predicted;
-    for (size_t j = 0; j < replica.belief.size() && j < plan.belief.size(); ++j) {
-      replica.belief[j].X_WB = plan.belief[j].X_WB;
-      replica.belief[j].covariance = plan.belief[j].covariance;
-    }
+  // Without a leader the robot brakes and stops.
+  const auto brake = [&](long k) {
+    CommandMessage stop;
+    stop.step = k;
+    stop.command.robot_id = robot_id;
+    commands.Write(stop);
+  };
+  long k = 0;
+  const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
+    if (plans.Lost().empty() && acts.Lost().empty()) return;
+    brake(k);
+    VANTAGE_THROW("team: robot " << robot_id << " lost the leader at step " << k
+                                 << "; braked and stopped");
+  };
+  for (; k < setup.steps; ++k) {
+    const WorldMessage world = worlds.One(k, options.timeout, "world state", leader_alive);
+    if (options.kill_at >= 0.0 && world.world.time >= options.kill_at - 1e-9) raise(SIGKILL);
+    Receive(world, plans.One(k, options.timeout, "plan", leader_alive), k, replica);
     // Sense with this robot's camera alone.
     const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, replica.world);
     loop::SenseInput in;
@@ -175,28 +259,12 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     for (size_t j = 0; j < in.due.size(); ++j) in.due[j] = in.due[j] && j == i;
     in.truth = &truth;
     loop::SenseOutput sensed = loop::Sense(setup, perception, replica, in);
-    ObservationsMessage seen;
-    seen.time = replica.world.time;
-    seen.step = k;
-    seen.robot_id = robot_id;
-    seen.X_WB = replica.belief.empty() ? truth.robots[i].base : replica.belief[i].X_WB;
-    if (!replica.belief.empty()) seen.covariance = replica.belief[i].covariance;
-    seen.pan = truth.robots[i].pan;
-    seen.captured = sensed.frames[i].captured;
-    seen.since_full = sensed.since_full[i];
-    seen.missed = sensed.missed[i];
-    seen.targets = sensed.measurements;
-    if (!sensed.sightings.empty()) seen.sightings = sensed.sightings[i];
-    seen.frames_rendered = static_cast<int>(sensed.frames_rendered);
-    seen.frames_processed = static_cast<int>(sensed.frames_processed);
-    seen.render_s = sensed.render_s;
-    seen.vision_s = sensed.vision_s;
-    observations.Write(seen);
+    observations.Write(Observed(replica, truth, sensed, i, robot_id, k));
     replica.since_full[i] = sensed.since_full[i];
     replica.missed[i] = sensed.missed[i];
     loop::ToBelievedFrame(setup, replica, truth, sensed.proximity);
     // Act on the leader's decision and estimates, as the loop's act stage.
-    const ActMessage act = acts.Gather(k, 1, options.timeout, "decision", one).front();
+    const ActMessage act = acts.One(k, options.timeout, "decision", leader_alive);
     loop::LoopState next = replica;
     next.decision = act.decision;
     next.decided = act.decided;
@@ -216,6 +284,126 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
 
 // ---- leader -----------------------------------------------------------------------------------
 
+namespace {
+
+// The leader's side of the team: its readers and writers, which robots it has lost, and the
+// events of losing them.
+struct LeaderLink {
+  LeaderLink(const loop::LoopSetup& setup, const Participant& participant, const NodeOptions& o)
+      : setup(setup),
+        options(o),
+        plans(participant),
+        acts(participant),
+        commands_out(participant),
+        observations(participant, {}),
+        commands(participant, {}),
+        worlds(participant, {}),
+        lost(setup.scenario.robots.size(), false) {}
+
+  const loop::LoopSetup& setup;
+  NodeOptions options;
+  Writer<PlanMessage> plans;
+  Writer<ActMessage> acts;
+  Writer<CommandMessage> commands_out;  // a lost robot's brake, for the world
+  Inbox<ObservationsMessage> observations;
+  Inbox<CommandMessage> commands;
+  Inbox<WorldMessage> worlds;
+  std::vector<bool> lost;               // per robot index
+  std::vector<loop::LoopEvent> events;  // robot_lost, for the step's record
+  double time = 0.0;                    // the step's start (s)
+
+  std::set<int> Alive() const {
+    std::set<int> out;
+    for (size_t i = 0; i < lost.size(); ++i) {
+      if (!lost[i]) out.insert(static_cast<int>(i));
+    }
+    return out;
+  }
+
+  // Drops from `expected` every robot whose process lost liveliness on either topic.
+  void CheckLost(std::set<int>& expected) {
+    std::vector<int> gone = observations.Lost();
+    for (int i : commands.Lost()) gone.push_back(i);
+    for (int i : gone) {
+      if (lost[static_cast<size_t>(i)]) continue;
+      lost[static_cast<size_t>(i)] = true;
+      expected.erase(i);
+      const int id = setup.scenario.robots[static_cast<size_t>(i)].id;
+      events.push_back({time, "robot_lost", id, {}, "its process stopped answering"});
+    }
+  }
+
+  std::function<void(std::set<int>&)> Checker() {
+    return [this](std::set<int>& expected) { CheckLost(expected); };
+  }
+
+  loop::SenseOutput Sense(const loop::LoopState& s) {
+    time = s.world.time;
+    PlanMessage plan;
+    plan.time = s.world.time;
+    plan.step = s.step;
+    plan.decided = s.decided;
+    plan.decision = s.decision;
+    plan.belief = s.belief;
+    plan.predicted = s.predicted;
+    plans.Write(plan);
+    std::set<int> expected = Alive();
+    std::map<int, ObservationsMessage> got = observations.Gather(
+        s.step, expected, options.timeout, "robot observations",
+        [&](const ObservationsMessage& m) {
+          return static_cast<int>(loop::RobotIndex(setup, m.robot_id));
+        },
+        Checker());
+    std::vector<ObservationsMessage> ordered(lost.size());
+    for (size_t i = 0; i < ordered.size(); ++i) {
+      if (lost[i] || got.count(static_cast<int>(i)) == 0) {  // a lost camera sees nothing
+        ordered[i].since_full = s.since_full[i];
+        ordered[i].missed = s.missed[i];
+      } else {
+        ordered[i] = std::move(got.at(static_cast<int>(i)));
+      }
+    }
+    return MergeObservations(setup, s, ordered);
+  }
+
+  loop::ActOutput Act(const loop::LoopState& s, const loop::LoopState& believed,
+                      const std::vector<TargetEstimate>& estimates) {
+    ActMessage act;
+    act.time = s.world.time;
+    act.step = s.step;
+    act.decided = believed.decided;
+    act.decision = believed.decision;
+    act.estimates = estimates;
+    acts.Write(act);
+    std::set<int> expected = Alive();
+    const std::map<int, CommandMessage> got = commands.Gather(
+        s.step, expected, options.timeout, "robot commands",
+        [&](const CommandMessage& m) {
+          return static_cast<int>(loop::RobotIndex(setup, m.command.robot_id));
+        },
+        Checker());
+    loop::ActOutput out;
+    out.servo = s.servo;  // each robot keeps its own controller state
+    out.command = s.command;
+    for (size_t i = 0; i < lost.size(); ++i) {
+      const auto it = got.find(static_cast<int>(i));
+      CommandMessage m;
+      if (lost[i] || it == got.end()) {  // a lost robot brakes, its camera off
+        m.step = s.step;
+        m.command.robot_id = setup.scenario.robots[i].id;
+        commands_out.Write(m);
+      } else {
+        m = it->second;
+      }
+      out.command[i] = m.servo;
+      out.robot_commands.push_back(m.command);
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
 report::SimulationResult RunLeaderNode(const Scenario& scenario, report::SimulationOptions report,
                                        const NodeOptions& options) {
   const loop::LoopSetup setup = SetupOf(scenario, options);
@@ -228,15 +416,12 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
     VANTAGE_THROW_UNLESS(other.MatchedWriters() == 0,
                          "team: a leader is already running on DDS domain " << options.domain);
   }
-  Writer<PlanMessage> plans(participant);
-  Writer<ActMessage> acts(participant);
-  Inbox<ObservationsMessage> observations(participant, {});
-  Inbox<CommandMessage> commands(participant, {});
-  Inbox<WorldMessage> worlds(participant, {});
+  LeaderLink link(setup, participant, options);
   const bool started = WaitUntil(
       [&] {
-        return plans.MatchedReaders() >= n && acts.MatchedReaders() >= n &&
-               observations.reader().MatchedWriters() >= n && worlds.reader().MatchedWriters() >= 1;
+        return link.plans.MatchedReaders() >= n && link.acts.MatchedReaders() >= n &&
+               link.observations.reader().MatchedWriters() >= n &&
+               link.worlds.reader().MatchedWriters() >= 1;
       },
       options.timeout, "world and robots", report.stop);
   if (!started) {  // stopped before the team was there: nothing to write
@@ -250,50 +435,19 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
   report::RunRecorder recorder(setup, report);
   loop::Perception perception(setup, false);  // senses nothing itself
   loop::LoopState state = loop::StartLoop(setup);
-  const auto one = [](const auto&) { return 0; };
-  state.world = worlds.Gather(0, 1, options.timeout, "world state", one).front().world;
-  const auto by_robot = [&](const auto& m) { return m.robot_id; };
+  state.world = link.worlds.One(0, options.timeout, "world state").world;
+  long step = 0;
   loop::StepDelegates delegates;
   delegates.sense = [&](const loop::LoopState& s, const loop::SenseInput&) {
-    PlanMessage plan;
-    plan.time = s.world.time;
-    plan.step = s.step;
-    plan.decided = s.decided;
-    plan.decision = s.decision;
-    plan.belief = s.belief;
-    plan.predicted = s.predicted;
-    plans.Write(plan);
-    std::vector<ObservationsMessage> got =
-        observations.Gather(s.step, n, options.timeout, "robot observations", by_robot);
-    std::vector<ObservationsMessage> ordered(got.size());
-    for (ObservationsMessage& m : got) ordered[loop::RobotIndex(setup, m.robot_id)] = std::move(m);
-    return MergeObservations(setup, s, ordered);
+    return link.Sense(s);
   };
   delegates.act = [&](const loop::LoopState& s, const loop::LoopState& believed,
                       const std::vector<TargetEstimate>& estimates,
                       const std::vector<Eigen::Isometry3d>&) {
-    ActMessage act;
-    act.time = s.world.time;
-    act.step = s.step;
-    act.decided = believed.decided;
-    act.decision = believed.decision;
-    act.estimates = estimates;
-    acts.Write(act);
-    const std::vector<CommandMessage> got = commands.Gather(
-        s.step, n, options.timeout, "robot commands",
-        [&](const CommandMessage& m) { return loop::RobotIndex(setup, m.command.robot_id); });
-    loop::ActOutput out;
-    out.servo = s.servo;  // each robot keeps its own controller state
-    out.command = s.command;
-    for (size_t i = 0; i < got.size(); ++i) {
-      out.command[i] = got[i].servo;
-      out.robot_commands.push_back(got[i].command);
-    }
-    return out;
+    return link.Act(s, believed, estimates);
   };
-  long step = 0;
   delegates.world = [&](const sim::WorldState&, const std::vector<sim::RobotCommand>&) {
-    return worlds.Gather(step + 1, 1, options.timeout, "world state", one).front().world;
+    return link.worlds.One(step + 1, options.timeout, "world state").world;
   };
   bool interrupted = false;
   while (!loop::Finished(setup, state)) {
@@ -303,6 +457,12 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
     }
     step = state.step;
     loop::StepResult result = loop::Step(setup, perception, state, {}, delegates);
+    // A robot lost this step is left out from the next decision on, at once.
+    for (loop::LoopEvent& e : link.events) result.record.events.push_back(std::move(e));
+    link.events.clear();
+    if (std::find(link.lost.begin(), link.lost.end(), true) != link.lost.end()) {
+      result.next.lost = link.lost;
+    }
     recorder.Record(result.record);
     state = std::move(result.next);
   }

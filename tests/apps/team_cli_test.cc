@@ -1,6 +1,7 @@
 // `vantage team` and `vantage node` as a user runs them: the hallway as a team of processes over
-// DDS on loopback in lockstep makes the same run as `vantage simulate`, every process exits and
-// none is left behind; bad input is one line and exit 2.
+// DDS on loopback in lockstep makes the same run as `vantage simulate`, a killed robot's targets
+// go to another robot, every process exits and none is left behind; bad input is one line and
+// exit 2.
 
 #include <dirent.h>
 #include <unistd.h>
@@ -69,6 +70,58 @@ TEST_F(TeamCliTest, TheHallwayAsATeamIsTheSimulateRun) {
   EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
 }
 
+// Robot 4 watches object 1 from 5.0 s; its process is killed (SIGKILL) at 7.0 s. The leader
+// loses it at 7.0 s (when its lease runs out, while the team waits for it), and the next step
+// gives object 1 to another robot, well within two scheduling periods (0.5 s); the team goes
+// on to its end, and no process is left behind.
+TEST_F(TeamCliTest, AKilledRobotsTargetsAreReassignedWithinTwoPeriods) {
+  const std::string domain = Domain(2);
+  const auto team =
+      RunWithin(600, "team " + kHallway + " --duration 8 --kill 4@7 --no-plots --domain " + domain +
+                         " --out '" + (dir_ / "team").string() + "'");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  EXPECT_THAT(team.err, HasSubstr("robot 4 was killed by signal 9"));
+  const test::Csv events = test::ReadCsv(dir_ / "team/events.csv");
+  double lost = -1.0, reassigned = -1.0;
+  bool watched_before = false;
+  for (const auto& e : events.rows) {
+    const double t = std::stod(e.at("time_s"));
+    if (e.at("event") == "assign" && e.at("robot") == "4" && e.at("targets") == "1" && t < 7.0)
+      watched_before = true;
+    if (e.at("event") == "robot_lost" && e.at("robot") == "4" && lost < 0.0) lost = t;
+    if (e.at("event") == "assign" && e.at("robot") != "4" && e.at("targets").find('1') == 0 &&
+        t >= 7.0 && reassigned < 0.0)
+      reassigned = t;
+  }
+  EXPECT_TRUE(watched_before) << "robot 4 did not watch object 1 before the kill";
+  EXPECT_NEAR(lost, 7.0, 1.0 / 30.0 + 1e-9);
+  ASSERT_GE(reassigned, 7.0) << "object 1 was never reassigned";
+  EXPECT_LE(reassigned - 7.0, 2 * 0.25);
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
+// The leader killed mid-run: every robot sees it go within its lease, brakes and stops, the
+// world stops, and `vantage team` names the leader and exits 1 with nothing left behind.
+TEST_F(TeamCliTest, ADeadLeaderStopsTheRobots) {
+  const std::string domain = Domain(3);
+  std::ofstream(dir_ / "kill_leader.sh")
+      << "'" << VANTAGE_BINARY << "' team " << kHallway << " --no-plots --domain " << domain
+      << " --out '" << (dir_ / "team").string() << "' > '" << (dir_ / "out").string() << "' 2> '"
+      << (dir_ / "err").string() << "' &\nteam=$!\n"
+      << "until [ -n \"$(ls "
+      << "'" << (dir_ / "team").string() << "'/.partial-*/timeline.csv 2>/dev/null)\" ] && "
+      << "[ $(cat '" << (dir_ / "team").string()
+      << "'/.partial-*/timeline.csv | wc -l) -gt 20 ]; do sleep 0.05; done\n"
+      << "pkill -KILL -f 'node leader .*--domain " << domain << " '\nwait $team\n";
+  const int status = std::system(("bash '" + (dir_ / "kill_leader.sh").string() + "'").c_str());
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string err = test::Slurp(dir_ / "err");
+  EXPECT_THAT(err, HasSubstr("lost the leader at step"));
+  EXPECT_THAT(err, HasSubstr("braked and stopped"));
+  EXPECT_THAT(err, HasSubstr("team: leader was killed by signal 9; stopped the others"));
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
 TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
   const auto role = Run("node flier " + kHallway);
   EXPECT_EQ(role.exit_code, 2);
@@ -79,6 +132,12 @@ TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
   const auto no_id = Run("node robot " + kHallway);
   EXPECT_EQ(no_id.exit_code, 2);
   EXPECT_THAT(no_id.err, HasSubstr("a robot node needs --id ROBOT"));
+  const auto kill = Run("team " + kHallway + " --kill 4-7");
+  EXPECT_EQ(kill.exit_code, 2);
+  EXPECT_THAT(kill.err, HasSubstr("--kill 4-7: expected ROBOT@TIME"));
+  const auto stranger = Run("team " + kHallway + " --kill 12@1");
+  EXPECT_EQ(stranger.exit_code, 2);
+  EXPECT_THAT(stranger.err, HasSubstr("--kill 12@1: no robot 12 in the scenario"));
   const auto missing = Run("team '" + (dir_ / "none.yaml").string() + "'");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));

@@ -159,6 +159,9 @@ struct LoopState {
   /// Per robot, the earliest time (s) its next wall-tag sighting may be fused: one per
   /// localization period. Empty with `belief`.
   std::vector<double> next_sighting;
+  /// Per robot, whether the team has lost it (its process died or hung, team/nodes.h): the
+  /// scheduler leaves it out as it does a robot with an empty battery. Empty: none lost.
+  std::vector<bool> lost;
   double next_fix = 0.0;          ///< time of the next localization fix (s)
   std::uint64_t ranging_rng = 0;  ///< the ranges' noise generator (splitmix64)
 };

@@ -178,7 +178,8 @@ struct DecideOutput {
   TransitDensity density;          ///< next LoopState::density: the estimates of this step added
 };
 
-/// Every period dT, and at once when a robot of the decision in force has run out of charge:
+/// Every period dT, and at once when a robot of the decision in force has run out of charge or
+/// the team has lost it (LoopState::lost, left out as an empty battery is):
 /// the scheduler on the estimates it can place (inside the region, clear of obstacles), or every
 /// robot with charge released when there are none.
 DecideOutput Decide(const LoopSetup& setup, const LoopState& state,

@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -158,6 +159,12 @@ class Reader {
 
   /// Every message received and not yet taken, oldest first.
   std::vector<Message> Take();
+  /// The same, each with the DDS instance handle of the writer that sent it (one per writer,
+  /// for as long as it lives: a process's identity on the topic).
+  std::vector<std::pair<Message, std::uint64_t>> TakeWithWriters();
+  /// The writers (their handles) seen to lose liveliness since the last call: their process
+  /// died, or hung for longer than the lease, or closed its writer.
+  std::vector<std::uint64_t> TakeLostWriters();
   /// Waits until a message is there to take or `timeout` has passed; whether one is.
   bool Wait(std::chrono::milliseconds timeout);
   /// The writers of the topic alive now (liveliness), and those found and since lost.
@@ -171,6 +178,8 @@ class Reader {
   std::int32_t reader_ = 0;
   std::int32_t waitset_ = 0;
   std::int32_t condition_ = 0;
+  struct Lost;                  // the handles the liveliness listener reported
+  std::unique_ptr<Lost> lost_;  // outlives the reader entity, which is deleted first
 };
 
 /// The topic a message type travels on ("rt/vantage/observations" and so on).

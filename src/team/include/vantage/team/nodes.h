@@ -27,6 +27,9 @@ struct NodeOptions {
   /// giving up with an error naming what it waited for. Longer rides out a slow start (each
   /// robot loads OSMesa and its detectors); shorter reports a dead peer sooner.
   std::chrono::milliseconds timeout{60000};
+  /// A robot node kills its own process (SIGKILL, no goodbye) at the first step at or after this
+  /// simulated time (s), for tests and demonstrations of a robot that fails; < 0 never.
+  double kill_at = -1.0;
 };
 
 /// The world: publishes the world's state, then each step waits for every robot's command and
@@ -36,13 +39,18 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options);
 
 /// Robot `robot_id`: each step renders and senses with its own camera on the world and plan it
 /// receives, publishes its observations, then runs its servo on the leader's decision and
-/// estimates and publishes its command.
+/// estimates and publishes its command. When the leader loses liveliness it brakes (a zero
+/// command) and stops with an error.
 /// @throws InputError as RunWorldNode, or for a robot id not in the scenario.
 void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& options);
 
 /// The leader: runs the loop with sensing, acting and the world delegated to the other processes
 /// and records it as `vantage simulate` does (`report` options: output folder, plots; no video:
-/// the images stay with the robots). A second leader on the domain is refused.
+/// the images stay with the robots). A robot whose process loses liveliness (dies, or hangs
+/// longer than the lease, TopicQos::lease) while the leader waits for it is lost: the event
+/// `robot_lost`, its camera sees nothing and its base brakes from then on, and the scheduler
+/// leaves it out at once (LoopState::lost), reassigning its targets. A second leader on the
+/// domain is refused.
 /// @throws InputError as RunWorldNode, or when another leader is on the domain.
 report::SimulationResult RunLeaderNode(const Scenario& scenario, report::SimulationOptions report,
                                        const NodeOptions& options);
