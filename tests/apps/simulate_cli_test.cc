@@ -355,7 +355,8 @@ TEST_F(SimulateCliTest, ALocalizingRunReportsWhatLocalizingCost) {
               perfect_e - j.at("mean_evaluation").get<double>(), 1e-12);
   EXPECT_GT(localization.at("position_error_m").at("max").get<double>(), 0.0);
   EXPECT_FALSE(ReadJson(dir_ / "perfect/summary.json").contains("localization"));
-  const nlohmann::json& quiet = ReadJson(dir_ / "skipped/summary.json").at("localization");
+  const nlohmann::json skipped_summary = ReadJson(dir_ / "skipped/summary.json");
+  const nlohmann::json& quiet = skipped_summary.at("localization");
   EXPECT_FALSE(quiet.contains("mean_evaluation_cost"));
   EXPECT_FALSE(quiet.contains("mean_evaluation_perfect_localization"));
   EXPECT_EQ(ReadJson(dir_ / "skipped/summary.json").at("mean_evaluation"), j.at("mean_evaluation"));
