@@ -24,8 +24,10 @@ namespace fs = std::filesystem;
 const std::string kHallway =
     std::string("'") + VANTAGE_SOURCE_DIR + "/data/scenarios/paper_fig6_hallway.yaml'";
 
-// A DDS domain of this test process alone, so that tests running side by side stay apart.
-std::string Domain(int offset) { return std::to_string(201 + (getpid() + offset) % 29); }
+// A DDS domain of this test process, so that tests running side by side stay apart (each test
+// runs in a process of its own under ctest; two that drew the same domain would fail loudly,
+// the second leader refused, never mix).
+std::string Domain(int offset) { return std::to_string(1 + (getpid() * 7 + 31 * offset) % 230); }
 
 // Processes whose command line holds `needle` (a team's domain flag), other than this one.
 int ProcessesWith(const std::string& needle) {
