@@ -158,7 +158,9 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
   };
   // The leader speaks for a robot it has lost; without the leader nothing can go on.
   const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
-    VANTAGE_THROW_UNLESS(leader.Lost().empty(), "team: the world lost the leader; stopping");
+    // Its plans are never taken here, so any writer lost on the topic is the leader.
+    VANTAGE_THROW_UNLESS(leader.reader().TakeLostWriters().empty(),
+                         "team: the world lost the leader; stopping");
   };
   sim::WorldState world = loop::StartLoop(setup).world;
   for (long k = 0; k < setup.steps; ++k) {
