@@ -73,6 +73,7 @@ vantage_test(io rosbag_compression_test LIBS vantage::io SQLite::SQLite3 PkgConf
              PkgConfig::LZ4 ZLIB::ZLIB)
 
 vantage_test(report plot_test LIBS vantage::report)
+vantage_test(report traffic_test LIBS vantage::report)
 vantage_test(report simulation_video_test LIBS vantage::report opencv_imgproc opencv_imgcodecs
              opencv_videoio)
 

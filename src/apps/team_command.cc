@@ -140,7 +140,11 @@ struct TeamFlags {
   std::string out = "out/team";
   bool no_plots = false;
   std::vector<std::string> kills;  // ROBOT@TIME
+  double restart = -1.0;           // start a robot that fails again after this (s); < 0 never
 };
+
+// How often `--restart` starts one robot again before the team goes on without it.
+constexpr int kMaxRestarts = 3;
 
 // --kill ROBOT@TIME: the robot id and the simulated time (s).
 std::pair<int, double> ParseKill(const std::string& text, const Scenario& scenario) {
@@ -167,8 +171,12 @@ std::pair<int, double> ParseKill(const std::string& text, const Scenario& scenar
 struct Child {
   std::string name;  // "world", "leader", "robot 3"
   pid_t pid = 0;
+  std::vector<std::string> restart_args;  // a robot's command line when it is started again
   bool running = true;
   int status = 0;
+  int restarts = 0;
+  std::chrono::steady_clock::time_point restart_at;  // when a robot that failed starts again
+  bool restart_due = false;
 };
 
 pid_t Spawn(const std::vector<std::string>& args) {
@@ -218,19 +226,27 @@ void RunTeam(TeamFlags f) {
   if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
   std::vector<Child> children;
   const std::vector<std::string> common = f.run.Arguments();
-  const auto start = [&](const std::string& name, std::vector<std::string> role) {
+  const auto command_line = [&](std::vector<std::string> role) {
     std::vector<std::string> args = {"vantage", "node"};
     args.insert(args.end(), role.begin(), role.end());
     args.insert(args.end(), common.begin(), common.end());
-    children.push_back({name, Spawn(args)});
+    return args;
+  };
+  const auto start = [&](const std::string& name, std::vector<std::string> role) {
+    Child c;
+    c.name = name;
+    c.pid = Spawn(command_line(role));
+    children.push_back(std::move(c));
   };
   try {
     start("world", {"world"});
     for (const RobotSpec& r : scenario.robots) {
-      std::vector<std::string> role = {"robot", "--id", std::to_string(r.id)};
+      const std::vector<std::string> role = {"robot", "--id", std::to_string(r.id)};
+      std::vector<std::string> first = role;
       if (kill_at.count(r.id))
-        role.insert(role.end(), {"--kill-at", FormatNumber(kill_at[r.id], 17)});
-      start("robot " + std::to_string(r.id), role);
+        first.insert(first.end(), {"--kill-at", FormatNumber(kill_at[r.id], 17)});
+      start("robot " + std::to_string(r.id), first);
+      if (f.restart >= 0.0) children.back().restart_args = command_line(role);
     }
     std::vector<std::string> leader = {"leader", "--out", f.out};
     if (f.no_plots) leader.push_back("--no-plots");
@@ -250,10 +266,22 @@ void RunTeam(TeamFlags f) {
       break;
     }
     for (Child& c : children) {
+      if (c.restart_due && std::chrono::steady_clock::now() >= c.restart_at) {
+        c.restart_due = false;
+        c.pid = Spawn(c.restart_args);
+        c.running = true;
+        ++c.restarts;
+      }
       if (!c.running || waitpid(c.pid, &c.status, WNOHANG) != c.pid) continue;
       c.running = false;
       if (WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) continue;
-      if (c.name.rfind("robot", 0) == 0) {  // the leader goes on without it
+      if (!c.restart_args.empty() && c.restarts < kMaxRestarts) {  // it rejoins
+        std::fprintf(stderr, "team: %s; starting it again in %s s\n", Describe(c).c_str(),
+                     FormatNumber(f.restart, 3).c_str());
+        c.restart_due = true;
+        c.restart_at = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(std::llround(f.restart * 1000.0));
+      } else if (c.name.rfind("robot", 0) == 0) {  // the leader goes on without it
         std::fprintf(stderr, "team: %s; the leader goes on without it\n", Describe(c).c_str());
       } else {
         failure = Describe(c);
@@ -328,6 +356,11 @@ void AddTeamCommands(CLI::App& app) {
   t->add_option("--kill", team->kills,
                 "ROBOT@TIME: kill robot ROBOT's process at simulated time TIME (s), a robot "
                 "that fails; the leader loses it and reassigns its targets (repeatable)");
+  t->add_option("--restart", team->restart,
+                "SECONDS: start a robot process that fails again this long (wall clock) after, "
+                "up to 3 times, as a supervisor on a robot would; it joins at the world's "
+                "present step and the leader counts it again")
+      ->check(DecimalNumber() & Within(0.0, 3600.0));
   AddRunOptions(t, &team->run);
   t->callback([team] {
     TeamFlags f = *team;

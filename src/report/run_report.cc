@@ -554,8 +554,42 @@ nlohmann::json RunRecorder::Impl::Summary(const MetricsSummary& summary,
   return j;
 }
 
+namespace {
+
+// summary.json's `team`: the processes that reported their traffic and, per topic, the samples
+// written and taken, the rates over the run's wall time and the delivery times' quantiles.
+nlohmann::json TrafficSummary(const std::vector<NodeTraffic>& traffic, double wall_s) {
+  nlohmann::json j;
+  nlohmann::json nodes = nlohmann::json::array();
+  std::vector<TopicTraffic> all;
+  for (const NodeTraffic& n : traffic) {
+    nodes.push_back(n.node);
+    all.insert(all.end(), n.topics.begin(), n.topics.end());
+  }
+  j["nodes_reporting"] = nodes;
+  const auto ms = [](double s) {
+    return std::isnan(s) ? nlohmann::json() : nlohmann::json(1e3 * s);
+  };
+  nlohmann::json topics = nlohmann::json::object();
+  for (const TopicTraffic& t : MergeTopics(all)) {
+    topics[t.topic] = {{"written", t.written},
+                       {"received", t.received},
+                       {"written_per_s", wall_s > 0.0 ? t.written / wall_s : 0.0},
+                       {"received_per_s", wall_s > 0.0 ? t.received / wall_s : 0.0},
+                       {"latency_ms",
+                        {{"p50", ms(t.latency.Quantile(0.5))},
+                         {"p99", ms(t.latency.Quantile(0.99))},
+                         {"max", ms(t.latency.count() > 0 ? t.latency.max() : std::nan(""))}}}};
+  }
+  j["topics"] = topics;
+  return j;
+}
+
+}  // namespace
+
 SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrupted,
-                                     double perfect_localization_mean_evaluation) {
+                                     double perfect_localization_mean_evaluation,
+                                     const std::vector<NodeTraffic>& traffic) {
   Impl& m = *impl_;
   if (m.video) m.video->Finish();
   const Scenario& scenario = m.setup.scenario;
@@ -611,8 +645,9 @@ SimulationResult RunRecorder::Finish(const loop::LoopState& state, bool interrup
   result.realtime_factor = wall > 0 ? summary.duration / wall : 0.0;
   result.interrupted = interrupted;
   result.mean_evaluation_perfect_localization = perfect_localization_mean_evaluation;
-  WriteFileAtomically(m.folder.Path("summary.json"),
-                      m.Summary(summary, result, state).dump(2) + "\n");
+  nlohmann::json j = m.Summary(summary, result, state);
+  if (!traffic.empty()) j["team"] = TrafficSummary(traffic, wall);
+  WriteFileAtomically(m.folder.Path("summary.json"), j.dump(2) + "\n");
   m.folder.Publish();
   return result;
 }

@@ -277,6 +277,7 @@ struct Wire<PlanMessage> {
   DecisionWire decision;
   std::vector<vantage_msgs_msg_dds__Belief_> beliefs;
   std::vector<vantage_msgs_msg_dds__PredictedTarget_> predicted;
+  std::vector<int32_t> lost;
 
   C ToWire(const PlanMessage& m) {
     C c;
@@ -290,6 +291,8 @@ struct Wire<PlanMessage> {
     c.beliefs = Over<dds_sequence_vantage_msgs_msg_dds__Belief_>(beliefs);
     for (const auto& [id, X] : m.predicted) predicted.push_back({id, X.x, X.y, X.theta});
     c.predicted = Over<dds_sequence_vantage_msgs_msg_dds__PredictedTarget_>(predicted);
+    lost.assign(m.lost.begin(), m.lost.end());
+    c.lost = Over<dds_sequence_int32>(lost);
     return c;
   }
 
@@ -309,6 +312,7 @@ struct Wire<PlanMessage> {
       const vantage_msgs_msg_dds__PredictedTarget_& w = c.predicted._buffer[k];
       m.predicted[w.target_id] = Pose2{w.x, w.y, w.phi};
     }
+    m.lost = Elements<int>(c.lost);
     return m;
   }
 };
@@ -321,6 +325,7 @@ struct Wire<ActMessage> {
 
   DecisionWire decision;
   std::vector<vantage_msgs_msg_dds__TargetEstimate_> estimates;
+  std::vector<int32_t> lost;
 
   C ToWire(const ActMessage& m) {
     C c;
@@ -332,6 +337,8 @@ struct Wire<ActMessage> {
           {e.id, e.pose.x, e.pose.y, e.pose.theta, e.velocity.x(), e.velocity.y(), e.searched});
     }
     c.estimates = Over<dds_sequence_vantage_msgs_msg_dds__TargetEstimate_>(estimates);
+    lost.assign(m.lost.begin(), m.lost.end());
+    c.lost = Over<dds_sequence_int32>(lost);
     return c;
   }
 
@@ -350,6 +357,7 @@ struct Wire<ActMessage> {
       e.searched = w.searched;
       m.estimates.push_back(e);
     }
+    m.lost = Elements<int>(c.lost);
     return m;
   }
 };
@@ -473,6 +481,61 @@ struct Wire<WorldMessage> {
   }
 };
 
+template <>
+struct Wire<TrafficMessage> {
+  using C = vantage_msgs_msg_dds__Traffic_;
+  static const dds_topic_descriptor_t* Descriptor() { return &vantage_msgs_msg_dds__Traffic__desc; }
+  static constexpr const char* kTopic = "rt/vantage/traffic";
+
+  std::string node;
+  std::vector<std::string> names;
+  std::vector<std::vector<vantage_msgs_msg_dds__LatencyBin_>> bins;
+  std::vector<vantage_msgs_msg_dds__TopicTraffic_> topics;
+
+  C ToWire(const TrafficMessage& m) {
+    C c;
+    c.header = Header(0.0);
+    node = m.node;
+    c.node = node.data();
+    c.wall_s = m.wall_s;
+    names.resize(m.topics.size());
+    bins.resize(m.topics.size());
+    for (size_t k = 0; k < m.topics.size(); ++k) {
+      const report::TopicTraffic& t = m.topics[k];
+      names[k] = t.topic;
+      for (const auto& [bin, count] : t.latency.bins()) bins[k].push_back({bin, count});
+      vantage_msgs_msg_dds__TopicTraffic_ w;
+      w.topic = names[k].data();
+      w.written = t.written;
+      w.received = t.received;
+      w.latency_max = t.latency.max();
+      w.latency = Over<dds_sequence_vantage_msgs_msg_dds__LatencyBin_>(bins[k]);
+      topics.push_back(w);
+    }
+    c.topics = Over<dds_sequence_vantage_msgs_msg_dds__TopicTraffic_>(topics);
+    return c;
+  }
+
+  static TrafficMessage FromWire(const C& c) {
+    TrafficMessage m;
+    m.node = c.node ? c.node : "";
+    m.wall_s = c.wall_s;
+    for (uint32_t k = 0; k < c.topics._length; ++k) {
+      const vantage_msgs_msg_dds__TopicTraffic_& w = c.topics._buffer[k];
+      report::TopicTraffic t;
+      t.topic = w.topic ? w.topic : "";
+      t.written = static_cast<long>(w.written);
+      t.received = static_cast<long>(w.received);
+      for (uint32_t b = 0; b < w.latency._length; ++b) {
+        t.latency.AddBin(w.latency._buffer[b].bin, static_cast<long>(w.latency._buffer[b].count),
+                         w.latency_max);
+      }
+      m.topics.push_back(std::move(t));
+    }
+    return m;
+  }
+};
+
 dds_qos_t* MakeQos(const TopicQos& q) {
   VANTAGE_THROW_UNLESS(q.depth >= 1, "topic QoS depth is " << q.depth << ", expected >= 1");
   VANTAGE_THROW_UNLESS(std::isfinite(q.lease) && q.lease > 0.0,
@@ -576,6 +639,21 @@ void Writer<Message>::Write(const Message& message) {
   const dds_return_t rc = dds_write(writer_, &sample);
   VANTAGE_THROW_UNLESS(rc == DDS_RETCODE_OK,
                        "DDS write on " << Wire<Message>::kTopic << " failed: " << DdsError(rc));
+  ++written_;
+}
+
+template <typename Message>
+bool Writer<Message>::WaitForAcknowledgements(std::chrono::milliseconds timeout) {
+  return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count()) * 1000000) ==
+         DDS_RETCODE_OK;
+}
+
+template <typename Message>
+report::TopicTraffic Writer<Message>::Traffic() const {
+  report::TopicTraffic t;
+  t.topic = Wire<Message>::kTopic;
+  t.written = written_;
+  return t;
 }
 
 template <typename Message>
@@ -601,7 +679,7 @@ struct Reader<Message>::Lost {
 
 template <typename Message>
 Reader<Message>::Reader(const Participant& participant, const TopicQos& qos)
-    : lost_(std::make_unique<Lost>()) {
+    : created_(dds_time()), lost_(std::make_unique<Lost>()) {
   topic_ = MakeTopic<Message>(participant);
   dds_qos_t* q = MakeQos(qos);
   dds_listener_t* listener = dds_create_listener(lost_.get());
@@ -650,8 +728,14 @@ std::vector<std::pair<Message, std::uint64_t>> Reader<Message>::TakeWithWriters(
     const dds_return_t n = dds_take(reader_, samples, infos, kMaxTake, kMaxTake);
     VANTAGE_THROW_UNLESS(n >= 0,
                          "DDS take on " << Wire<Message>::kTopic << " failed: " << DdsError(n));
+    const dds_time_t now = dds_time();
     for (dds_return_t k = 0; k < n; ++k) {
       if (infos[k].valid_data) {
+        ++received_;
+        // History a durable writer kept for a late reader is as old as the run, not a delivery.
+        if (infos[k].source_timestamp >= created_) {
+          latency_.Add(1e-9 * static_cast<double>(now - infos[k].source_timestamp));
+        }
         out.emplace_back(
             Wire<Message>::FromWire(*static_cast<const typename Wire<Message>::C*>(samples[k])),
             infos[k].publication_handle);
@@ -691,6 +775,15 @@ int Reader<Message>::MatchedWriters() const {
 }
 
 template <typename Message>
+report::TopicTraffic Reader<Message>::Traffic() const {
+  report::TopicTraffic t;
+  t.topic = Wire<Message>::kTopic;
+  t.received = received_;
+  t.latency = latency_;
+  return t;
+}
+
+template <typename Message>
 std::string TopicName() {
   return Wire<Message>::kTopic;
 }
@@ -700,15 +793,18 @@ template class Writer<PlanMessage>;
 template class Writer<ActMessage>;
 template class Writer<CommandMessage>;
 template class Writer<WorldMessage>;
+template class Writer<TrafficMessage>;
 template class Reader<ObservationsMessage>;
 template class Reader<PlanMessage>;
 template class Reader<ActMessage>;
 template class Reader<CommandMessage>;
 template class Reader<WorldMessage>;
+template class Reader<TrafficMessage>;
 template std::string TopicName<ObservationsMessage>();
 template std::string TopicName<PlanMessage>();
 template std::string TopicName<ActMessage>();
 template std::string TopicName<CommandMessage>();
 template std::string TopicName<WorldMessage>();
+template std::string TopicName<TrafficMessage>();
 
 }  // namespace vantage::team

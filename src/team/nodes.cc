@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <functional>
 #include <map>
@@ -19,6 +20,14 @@ namespace vantage::team {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// How long the leader waits in a step for a robot process that is rejoining: one slower than
+// this joins at a later step, and the team does not stall on it.
+constexpr std::chrono::milliseconds kJoinWait{2000};
+
+// How long, at the end of a run, a process waits to hand its traffic to the leader, and the
+// leader for every process's: past it the summary lists who reported.
+constexpr std::chrono::milliseconds kTrafficWait{3000};
 
 int RobotCount(const loop::LoopSetup& setup) {
   return static_cast<int>(setup.scenario.robots.size());
@@ -47,13 +56,16 @@ class Inbox {
   Reader<Message>& reader() { return reader_; }
 
   // The messages of `step` from every key in `expected` (`key` gives a message's; one per key,
-  // the first; earlier steps are dropped, later ones kept), by key. `check` runs while waiting
-  // and may shrink `expected` (a robot found lost) or throw (the leader gone). Throws naming
-  // `what` when they do not all come within the timeout.
+  // the first; earlier steps are dropped, later ones kept), by key, and from any other key that
+  // sent one for the step by then. `check` runs while waiting and may shrink `expected` (a robot
+  // found lost) or throw (the leader gone); `enough`, when given, must also hold of what came
+  // (a robot rejoining is waited for). Throws naming `what` when they do not all come within the
+  // timeout.
   template <typename Key>
-  std::map<int, Message> Gather(long step, std::set<int>& expected,
-                                std::chrono::milliseconds timeout, const std::string& what, Key key,
-                                const std::function<void(std::set<int>&)>& check = nullptr) {
+  std::map<int, Message> Gather(
+      long step, std::set<int>& expected, std::chrono::milliseconds timeout,
+      const std::string& what, Key key, const std::function<void(std::set<int>&)>& check = nullptr,
+      const std::function<bool(const std::map<int, Message>&)>& enough = nullptr) {
     std::map<int, Message> got;
     const auto end = Clock::now() + timeout;
     for (;;) {
@@ -67,7 +79,7 @@ class Inbox {
       }
       pending_ = std::move(keep);
       if (check) check(expected);
-      bool all = true;
+      bool all = !enough || enough(got);
       for (int k : expected) all = all && got.count(k) > 0;
       if (all) break;
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
@@ -76,12 +88,30 @@ class Inbox {
                                                            << " within " << timeout.count() / 1000.0
                                                            << " s");
       reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
-      for (auto& [m, writer] : reader_.TakeWithWriters()) {
-        writers_[writer] = key(m);
-        pending_.push_back(std::move(m));
-      }
+      Pull(key);
     }
     return got;
+  }
+
+  // The newest step of the messages there (waiting for the first and, unless it is the run's
+  // first step, a moment for the rest of the history a durable writer sends a reader that joins
+  // late): where a process that starts in the middle of a run begins.
+  long NewestStep(std::chrono::milliseconds timeout, const std::string& what) {
+    const auto any = [](const Message&) { return 0; };
+    WaitUntil(
+        [&] {
+          reader_.Wait(std::chrono::milliseconds(20));
+          Pull(any);
+          return !pending_.empty();
+        },
+        timeout, what);
+    long newest = 0;
+    for (const Message& m : pending_) newest = std::max(newest, static_cast<long>(m.step));
+    if (newest == 0) return 0;  // the run's start: there is nothing older to wait for
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    Pull(any);
+    for (const Message& m : pending_) newest = std::max(newest, static_cast<long>(m.step));
+    return newest;
   }
 
   // One message of `step` (a single writer's topic).
@@ -91,6 +121,15 @@ class Inbox {
     return Gather(
                step, one, timeout, what, [](const Message&) { return 0; }, check)
         .at(0);
+  }
+
+  // Takes what came, noting which key each writer speaks for.
+  template <typename Key>
+  void Pull(Key key) {
+    for (auto& [m, writer] : reader_.TakeWithWriters()) {
+      writers_[writer] = key(m);
+      pending_.push_back(std::move(m));
+    }
   }
 
   // The keys of the writers that lost liveliness since the last call.
@@ -108,6 +147,29 @@ class Inbox {
   std::vector<Message> pending_;
   std::map<std::uint64_t, int> writers_;  // writer handle -> key
 };
+
+// One process's traffic: its readers' and writers' counts summed per topic.
+TrafficMessage Tally(const std::string& node, Clock::time_point since,
+                     const std::vector<report::TopicTraffic>& topics) {
+  TrafficMessage t;
+  t.node = node;
+  t.wall_s = std::chrono::duration<double>(Clock::now() - since).count();
+  t.topics = report::MergeTopics(topics);
+  return t;
+}
+
+// Sends a process's traffic to the leader as it ends, and lets it arrive before the process
+// exits; a leader already gone gets nothing.
+void SendTraffic(const Participant& participant, const TrafficMessage& traffic) {
+  Writer<TrafficMessage> out(participant);
+  const auto end = Clock::now() + kTrafficWait;
+  while (out.MatchedReaders() == 0 && Clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (out.MatchedReaders() == 0) return;
+  out.Write(traffic);
+  out.WaitForAcknowledgements(kTrafficWait);
+}
 
 loop::LoopSetup SetupOf(const Scenario& scenario, const NodeOptions& options) {
   return loop::MakeLoopSetup(scenario, options.loop, options.duration, options.seed);
@@ -163,6 +225,7 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
                          "team: the world lost the leader; stopping");
   };
   sim::WorldState world = loop::StartLoop(setup).world;
+  const auto start = Clock::now();
   for (long k = 0; k < setup.steps; ++k) {
     world_out.Write({k, world});
     std::set<int> all;
@@ -174,6 +237,8 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
     world = sim::StepWorld(world, setup.scenario, step_commands, setup.dt).first;
   }
   world_out.Write({setup.steps, world});
+  SendTraffic(participant,
+              Tally("world", start, {world_out.Traffic(), commands.reader().Traffic()}));
   // Stay until the leader has the last state (a reader gone means it is done).
   WaitUntil([&] { return world_out.MatchedReaders() == 0; }, options.timeout,
             "end of the leader and robots");
@@ -242,7 +307,10 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     stop.command.robot_id = robot_id;
     commands.Write(stop);
   };
-  long k = 0;
+  // A robot started in the middle of a run (restarted after a failure) joins at the world's
+  // present step; the leader counts it again once its observations come.
+  long k = worlds.NewestStep(options.timeout, "world state");
+  const auto start = Clock::now();
   const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
     if (plans.Lost().empty() && acts.Lost().empty()) return;
     brake(k);
@@ -278,10 +346,17 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     command.step = k;
     command.servo = acted.command[i];
     command.command = acted.robot_commands[i];
-    commands.Write(command);
+    // While the leader counts this robot lost it brakes it for the world itself.
+    if (std::find(act.lost.begin(), act.lost.end(), robot_id) == act.lost.end()) {
+      commands.Write(command);
+    }
     replica.servo[i] = acted.servo[i];
     replica.command[i] = acted.command[i];
   }
+  SendTraffic(participant,
+              Tally("robot " + std::to_string(robot_id), start,
+                    {worlds.reader().Traffic(), plans.reader().Traffic(), acts.reader().Traffic(),
+                     observations.Traffic(), commands.Traffic()}));
 }
 
 // ---- leader -----------------------------------------------------------------------------------
@@ -300,6 +375,7 @@ struct LeaderLink {
         observations(participant, {}),
         commands(participant, {}),
         worlds(participant, {}),
+        traffic(participant),
         lost(setup.scenario.robots.size(), false) {}
 
   const loop::LoopSetup& setup;
@@ -310,9 +386,28 @@ struct LeaderLink {
   Inbox<ObservationsMessage> observations;
   Inbox<CommandMessage> commands;
   Inbox<WorldMessage> worlds;
+  Reader<TrafficMessage> traffic;       // every process's, at the end
   std::vector<bool> lost;               // per robot index
   std::vector<loop::LoopEvent> events;  // robot_lost, for the step's record
   double time = 0.0;                    // the step's start (s)
+
+  std::vector<int> LostIds() const {
+    std::vector<int> out;
+    for (size_t i = 0; i < lost.size(); ++i) {
+      if (lost[i]) out.push_back(setup.scenario.robots[i].id);
+    }
+    return out;
+  }
+
+  // Whether every robot process rejoining (an observations writer alive beyond the robots
+  // counted alive) has sent this step's observations, or `deadline` has passed: one that is
+  // slower than that joins at a later step.
+  bool Rejoined(const std::map<int, ObservationsMessage>& got, Clock::time_point deadline) {
+    int rejoining = 0;
+    for (const auto& [i, m] : got) rejoining += lost[static_cast<size_t>(i)] ? 1 : 0;
+    const int alive = static_cast<int>(Alive().size());
+    return rejoining >= observations.reader().AliveWriters() - alive || Clock::now() > deadline;
+  }
 
   std::set<int> Alive() const {
     std::set<int> out;
@@ -335,6 +430,22 @@ struct LeaderLink {
     }
   }
 
+  // The traffic of every process still in the team, the leader's own (since `start`) first;
+  // those that do not report within kTrafficWait are left out.
+  std::vector<TrafficMessage> Traffic(Clock::time_point start) {
+    std::vector<TrafficMessage> out = {Tally(
+        "leader", start,
+        {plans.Traffic(), acts.Traffic(), commands_out.Traffic(), observations.reader().Traffic(),
+         commands.reader().Traffic(), worlds.reader().Traffic()})};
+    const size_t expected = 2 + Alive().size();  // with the world
+    const auto end = Clock::now() + kTrafficWait;
+    while (out.size() < expected && Clock::now() < end) {
+      traffic.Wait(std::chrono::milliseconds(20));
+      for (TrafficMessage& t : traffic.Take()) out.push_back(std::move(t));
+    }
+    return out;
+  }
+
   std::function<void(std::set<int>&)> Checker() {
     return [this](std::set<int>& expected) { CheckLost(expected); };
   }
@@ -348,14 +459,22 @@ struct LeaderLink {
     plan.decision = s.decision;
     plan.belief = s.belief;
     plan.predicted = s.predicted;
+    plan.lost = LostIds();
     plans.Write(plan);
     std::set<int> expected = Alive();
+    const auto deadline = Clock::now() + kJoinWait;
     std::map<int, ObservationsMessage> got = observations.Gather(
         s.step, expected, options.timeout, "robot observations",
         [&](const ObservationsMessage& m) {
           return static_cast<int>(loop::RobotIndex(setup, m.robot_id));
         },
-        Checker());
+        Checker(),
+        [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
+    for (const auto& [i, m] : got) {
+      if (!lost[static_cast<size_t>(i)]) continue;
+      lost[static_cast<size_t>(i)] = false;
+      events.push_back({time, "robot_rejoined", m.robot_id, {}, "its process answers again"});
+    }
     std::vector<ObservationsMessage> ordered(lost.size());
     for (size_t i = 0; i < ordered.size(); ++i) {
       if (lost[i] || got.count(static_cast<int>(i)) == 0) {  // a lost camera sees nothing
@@ -376,6 +495,7 @@ struct LeaderLink {
     act.decided = believed.decided;
     act.decision = believed.decision;
     act.estimates = estimates;
+    act.lost = LostIds();
     acts.Write(act);
     std::set<int> expected = Alive();
     const std::map<int, CommandMessage> got = commands.Gather(
@@ -452,6 +572,7 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
     return link.worlds.One(step + 1, options.timeout, "world state").world;
   };
   bool interrupted = false;
+  const auto start = Clock::now();
   while (!loop::Finished(setup, state)) {
     if (report.stop && report.stop()) {
       interrupted = true;
@@ -462,13 +583,16 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
     // A robot lost this step is left out from the next decision on, at once.
     for (loop::LoopEvent& e : link.events) result.record.events.push_back(std::move(e));
     link.events.clear();
+    result.next.lost.clear();
     if (std::find(link.lost.begin(), link.lost.end(), true) != link.lost.end()) {
       result.next.lost = link.lost;
     }
     recorder.Record(result.record);
     state = std::move(result.next);
   }
-  return recorder.Finish(state, interrupted);
+  const std::vector<TrafficMessage> traffic =
+      interrupted ? std::vector<TrafficMessage>{} : link.Traffic(start);
+  return recorder.Finish(state, interrupted, std::nan(""), traffic);
 }
 
 }  // namespace vantage::team

@@ -70,6 +70,28 @@ TEST_F(TeamCliTest, TheHallwayAsATeamIsTheSimulateRun) {
   };
   EXPECT_EQ(json("team").at("mean_evaluation"), json("simulate").at("mean_evaluation"));
   EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+  // Every process reported its traffic: 180 steps at 30 Hz, one world state per step and the
+  // first (the last to the leader alone), one plan and one decision per step to each of eight
+  // robots, each robot's
+  // observations to the leader and its command to the leader and the world.
+  const nlohmann::json traffic = json("team").at("team");
+  EXPECT_EQ(traffic.at("nodes_reporting").size(), 10u);
+  const nlohmann::json& topics = traffic.at("topics");
+  const auto counts = [&](const char* topic) {
+    return std::make_pair(topics.at(topic).at("written").get<long>(),
+                          topics.at(topic).at("received").get<long>());
+  };
+  EXPECT_EQ(counts("rt/vantage/world"), std::make_pair(181L, 181L + 8 * 180L));
+  EXPECT_EQ(counts("rt/vantage/plan"), std::make_pair(180L, 8 * 180L));
+  EXPECT_EQ(counts("rt/vantage/act"), std::make_pair(180L, 8 * 180L));
+  EXPECT_EQ(counts("rt/vantage/observations"), std::make_pair(8 * 180L, 8 * 180L));
+  EXPECT_EQ(counts("rt/vantage/command"), std::make_pair(8 * 180L, 2 * 8 * 180L));
+  for (const auto& [name, t] : topics.items()) {
+    const nlohmann::json& ms = t.at("latency_ms");
+    EXPECT_GT(ms.at("p50").get<double>(), 0.0) << name;
+    EXPECT_LE(ms.at("p50").get<double>(), ms.at("p99").get<double>()) << name;
+    EXPECT_LE(ms.at("p99").get<double>(), ms.at("max").get<double>()) << name;
+  }
 }
 
 // Robot 4 watches object 1 from 5.0 s; its process is killed (SIGKILL) at 7.0 s. The leader
@@ -99,6 +121,40 @@ TEST_F(TeamCliTest, AKilledRobotsTargetsAreReassignedWithinTwoPeriods) {
   EXPECT_NEAR(lost, 7.0, 1.0 / 30.0 + 1e-9);
   ASSERT_GE(reassigned, 7.0) << "object 1 was never reassigned";
   EXPECT_LE(reassigned - 7.0, 2 * 0.25);
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
+// Robot 4's process is killed at 3.0 s and started again 0.5 s (wall clock) later by the
+// supervisor: the leader loses it at 3.0 s (when the old process's lease runs out), and counts
+// it again once the new process, joining at the world's present step, sends its observations;
+// the run goes on to its end.
+TEST_F(TeamCliTest, ARestartedRobotRejoins) {
+  const std::string domain = Domain(4);
+  const auto team = RunWithin(
+      600, "team " + kHallway + " --oracle --duration 15 --kill 4@3 --restart 0.5 --no-plots " +
+               "--domain " + domain + " --out '" + (dir_ / "team").string() + "'");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  EXPECT_THAT(team.err, HasSubstr("robot 4 was killed by signal 9; starting it again in 0.5 s"));
+  double lost = -1.0, rejoined = -1.0;
+  for (const auto& e : test::ReadCsv(dir_ / "team/events.csv").rows) {
+    if (e.at("robot") != "4") continue;
+    if (e.at("event") == "robot_lost") lost = std::stod(e.at("time_s"));
+    if (e.at("event") == "robot_rejoined") rejoined = std::stod(e.at("time_s"));
+  }
+  EXPECT_NEAR(lost, 3.0, 1.0 / 30.0 + 1e-9);
+  EXPECT_GE(rejoined, lost);  // the same step when it is back before its lease runs out
+  EXPECT_LT(rejoined, 15.0);
+  // Once back it moves again (braked while lost): its pan or its base changes after the rejoin.
+  const test::Csv timeline = test::ReadCsv(dir_ / "team/timeline.csv");
+  std::string at_rejoin;
+  for (const auto& row : timeline.rows) {
+    if (std::stod(row.at("time_s")) >= rejoined && at_rejoin.empty())
+      at_rejoin = row.at("r4_pan") + " " + row.at("r4_x") + " " + row.at("r4_y");
+  }
+  const auto& last = timeline.rows.back();
+  EXPECT_NE(last.at("r4_pan") + " " + last.at("r4_x") + " " + last.at("r4_y"), at_rejoin);
+  const nlohmann::json summary = nlohmann::json::parse(test::Slurp(dir_ / "team/summary.json"));
+  EXPECT_EQ(summary.at("team").at("nodes_reporting").size(), 10u);
   EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
 }
 
@@ -140,6 +196,9 @@ TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
   const auto stranger = Run("team " + kHallway + " --kill 12@1");
   EXPECT_EQ(stranger.exit_code, 2);
   EXPECT_THAT(stranger.err, HasSubstr("--kill 12@1: no robot 12 in the scenario"));
+  const auto restart = Run("team " + kHallway + " --restart -1");
+  EXPECT_EQ(restart.exit_code, 2);
+  EXPECT_THAT(restart.err, HasSubstr("--restart"));
   const auto missing = Run("team '" + (dir_ / "none.yaml").string() + "'");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("none.yaml"));

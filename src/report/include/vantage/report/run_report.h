@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "vantage/loop/loop.h"
+#include "vantage/report/traffic.h"
 #include "vantage/schedule/metrics.h"
 
 namespace vantage::report {
@@ -104,9 +105,11 @@ class RunRecorder {
   /// counts; `interrupted` when the run was stopped before its end), moves the files into
   /// options.out and returns the headline numbers. `perfect_localization_mean_evaluation`, when
   /// not NaN, is the same run's mean evaluation with perfect localization, reported beside it.
+  /// `traffic`, when given (a team over DDS), is summed per topic into summary.json's `team`.
   /// @throws InputError when a file cannot be written.
   SimulationResult Finish(const loop::LoopState& state, bool interrupted = false,
-                          double perfect_localization_mean_evaluation = std::nan(""));
+                          double perfect_localization_mean_evaluation = std::nan(""),
+                          const std::vector<NodeTraffic>& traffic = {});
 
  private:
   struct Impl;

@@ -20,6 +20,7 @@
 
 #include "vantage/core/geometry.h"
 #include "vantage/loop/stages.h"
+#include "vantage/report/traffic.h"
 #include "vantage/schedule/scheduler.h"
 #include "vantage/sim/world.h"
 #include "vantage/vision/tracker.h"
@@ -62,6 +63,9 @@ struct PlanMessage {
   /// with the leader); empty when the robots know their poses.
   std::vector<sim::DeadReckoning> belief;
   std::map<int, Pose2> predicted;  ///< target id -> predicted pose (m, rad)
+  /// The robots (ids, ascending) the leader counts lost: their camera sees nothing for the
+  /// team, and the leader brakes their base, so they send no command.
+  std::vector<int> lost;
 };
 
 /// The leader to the robots before they act: this step's decision and estimates. Plain value.
@@ -71,6 +75,9 @@ struct ActMessage {
   bool decided = false;
   Decision decision;                      ///< as in PlanMessage
   std::vector<TargetEstimate> estimates;  ///< the targets the step decided on
+  /// As in PlanMessage, once the step's observations are in: a robot lost while the leader
+  /// waited for it is here, one that rejoined is not.
+  std::vector<int> lost;
 };
 
 /// A robot's command for one step. Plain value.
@@ -87,6 +94,10 @@ struct WorldMessage {
   long step = 0;          ///< steps taken
   sim::WorldState world;  ///< time, every robot and target
 };
+
+/// A process's traffic (samples written and taken per topic, delivery times), sent to the leader
+/// once at the end of a run for summary.json.
+using TrafficMessage = report::NodeTraffic;
 
 /// How a topic's samples travel. Plain copyable value.
 struct TopicQos {
@@ -141,10 +152,16 @@ class Writer {
   void Write(const Message& message);
   /// How many readers of the topic this writer has found.
   int MatchedReaders() const;
+  /// Waits until every reader found has acknowledged what was written (a process about to exit
+  /// lets its last messages arrive first); whether they did within `timeout`.
+  bool WaitForAcknowledgements(std::chrono::milliseconds timeout);
+  /// The samples written so far on the topic.
+  report::TopicTraffic Traffic() const;
 
  private:
   std::int32_t topic_ = 0;
   std::int32_t writer_ = 0;
+  long written_ = 0;
 };
 
 /// Reads messages of one type from its topic. Not copyable.
@@ -172,8 +189,15 @@ class Reader {
   int NotAliveWriters() const;
   /// How many writers of the topic this reader has found, alive or not.
   int MatchedWriters() const;
+  /// The samples taken so far, and how long each took from its writer's write to the take (on
+  /// the wall clock: on several machines, as far apart as their clocks are); samples written
+  /// before this reader was created (durable history) are counted but not timed.
+  report::TopicTraffic Traffic() const;
 
  private:
+  std::int64_t created_ = 0;  // dds_time_t (ns) at construction
+  long received_ = 0;
+  report::LatencyHistogram latency_;
   std::int32_t topic_ = 0;
   std::int32_t reader_ = 0;
   std::int32_t waitset_ = 0;
