@@ -91,12 +91,16 @@ struct NodeFlags {
   double kill_at = -1.0;
   std::string out = "out/team";
   bool no_plots = false;
+  bool standby = false;
+  int standbys = 0;
 };
 
 void RunNode(const NodeFlags& f) {
   const Scenario scenario = LoadScenario(f.run.scenario);
   team::NodeOptions options = f.run.Options();
   options.kill_at = f.kill_at;
+  options.standby = f.standby;
+  options.standbys = f.standbys;
   if (f.role == "world") {
     team::RunWorldNode(scenario, options);
   } else if (f.role == "robot") {
@@ -141,31 +145,35 @@ struct TeamFlags {
   bool no_plots = false;
   std::vector<std::string> kills;  // ROBOT@TIME
   double restart = -1.0;           // start a robot that fails again after this (s); < 0 never
+  bool standby = false;            // start a standby leader too
 };
 
 // How often `--restart` starts one robot again before the team goes on without it.
 constexpr int kMaxRestarts = 3;
 
-// --kill ROBOT@TIME: the robot id and the simulated time (s).
-std::pair<int, double> ParseKill(const std::string& text, const Scenario& scenario) {
+// --kill ROBOT@TIME or leader@TIME: the process's name ("robot 3", "leader") and the simulated
+// time (s).
+std::pair<std::string, double> ParseKill(const std::string& text, const Scenario& scenario) {
   const size_t at = text.find('@');
   int id = 0;
   double time = -1.0;
   bool ok = at != std::string::npos;
+  const bool leader = ok && text.substr(0, at) == "leader";
   try {
     size_t used = 0;
-    if (ok) id = std::stoi(text.substr(0, at), &used);
-    ok = ok && used == at;
+    if (ok && !leader) id = std::stoi(text.substr(0, at), &used);
+    ok = ok && (leader || used == at);
     if (ok) time = std::stod(text.substr(at + 1), &used);
     ok = ok && used == text.size() - at - 1 && std::isfinite(time) && time >= 0.0;
   } catch (const std::exception&) {
     ok = false;
   }
-  VANTAGE_THROW_UNLESS(ok, "--kill " << text << ": expected ROBOT@TIME, e.g. 3@6.5");
+  VANTAGE_THROW_UNLESS(ok, "--kill " << text << ": expected ROBOT@TIME or leader@TIME, e.g. 3@6.5");
+  if (leader) return {"leader", time};
   bool known = false;
   for (const RobotSpec& r : scenario.robots) known = known || r.id == id;
   VANTAGE_THROW_UNLESS(known, "--kill " << text << ": no robot " << id << " in the scenario");
-  return {id, time};
+  return {"robot " + std::to_string(id), time};
 }
 
 struct Child {
@@ -218,12 +226,13 @@ void StopAll(std::vector<Child>& children) {
   }
 }
 
-void RunTeam(TeamFlags f) {
-  InstallInterruptHandlers();
-  const Scenario scenario = LoadScenario(f.run.scenario);  // bad input fails before any process
-  std::map<int, double> kill_at;
+bool Succeeded(const Child& c) { return WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0; }
+bool IsRobot(const Child& c) { return c.name.rfind("robot", 0) == 0; }
+
+// Starts the team's processes: the world, the robots, the leader and its standby.
+std::vector<Child> StartTeam(const TeamFlags& f, const Scenario& scenario) {
+  std::map<std::string, double> kill_at;
   for (const std::string& k : f.kills) kill_at.insert(ParseKill(k, scenario));
-  if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
   std::vector<Child> children;
   const std::vector<std::string> common = f.run.Arguments();
   const auto command_line = [&](std::vector<std::string> role) {
@@ -232,37 +241,66 @@ void RunTeam(TeamFlags f) {
     args.insert(args.end(), common.begin(), common.end());
     return args;
   };
-  const auto start = [&](const std::string& name, std::vector<std::string> role) {
+  const auto start = [&](const std::string& name, const std::vector<std::string>& role) {
+    std::vector<std::string> first = role;
+    if (kill_at.count(name))
+      first.insert(first.end(), {"--kill-at", FormatNumber(kill_at[name], 17)});
     Child c;
     c.name = name;
-    c.pid = Spawn(command_line(role));
+    c.pid = Spawn(command_line(first));
+    if (f.restart >= 0.0 && IsRobot(c)) c.restart_args = command_line(role);
     children.push_back(std::move(c));
   };
   try {
     start("world", {"world"});
     for (const RobotSpec& r : scenario.robots) {
-      const std::vector<std::string> role = {"robot", "--id", std::to_string(r.id)};
-      std::vector<std::string> first = role;
-      if (kill_at.count(r.id))
-        first.insert(first.end(), {"--kill-at", FormatNumber(kill_at[r.id], 17)});
-      start("robot " + std::to_string(r.id), first);
-      if (f.restart >= 0.0) children.back().restart_args = command_line(role);
+      start("robot " + std::to_string(r.id), {"robot", "--id", std::to_string(r.id)});
     }
     std::vector<std::string> leader = {"leader", "--out", f.out};
     if (f.no_plots) leader.push_back("--no-plots");
-    start("leader", leader);
+    std::vector<std::string> primary = leader;
+    if (f.standby) primary.insert(primary.end(), {"--standbys", "1"});
+    start("leader", primary);
+    if (f.standby) {
+      leader[2] = (std::filesystem::path(f.out) / "standby").string();
+      leader.push_back("--standby");
+      start("standby leader", leader);
+    }
   } catch (...) {
     StopAll(children);
     throw;
   }
-  // Supervise: the first process to fail ends the team; the leader's success ends it too.
-  Child* leader = &children.back();
+  return children;
+}
+
+// Supervises the team until its leaders end: a robot that fails is started again (--restart)
+// or left to the leader, a leader that fails is left to the standby while it runs; the first
+// other failure is returned, and ends the team.
+std::string Supervise(std::vector<Child>& children, const TeamFlags& f) {
+  const auto leading = [&] {
+    for (const Child& c : children) {
+      if (c.running && c.name.find("leader") != std::string::npos) return true;
+    }
+    return false;
+  };
+  const auto others_lead = [&](const Child& gone) {
+    for (const Child& c : children) {
+      if (&c != &gone && c.running && c.name.find("leader") != std::string::npos) return true;
+    }
+    return false;
+  };
   std::string failure;
-  while (failure.empty() && leader->running) {
+  while (leading() && failure.empty()) {
     if (InterruptSignal() != 0) {
-      kill(leader->pid, SIGINT);  // the leader writes what it has
-      waitpid(leader->pid, &leader->status, 0);
-      leader->running = false;
+      for (Child& c : children) {  // the leaders write what they have
+        if (c.running && c.name.find("leader") != std::string::npos) kill(c.pid, SIGINT);
+      }
+      for (Child& c : children) {
+        if (c.running && c.name.find("leader") != std::string::npos) {
+          waitpid(c.pid, &c.status, 0);
+          c.running = false;
+        }
+      }
       break;
     }
     for (Child& c : children) {
@@ -274,44 +312,59 @@ void RunTeam(TeamFlags f) {
       }
       if (!c.running || waitpid(c.pid, &c.status, WNOHANG) != c.pid) continue;
       c.running = false;
-      if (WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) continue;
+      if (Succeeded(c)) continue;
       if (!c.restart_args.empty() && c.restarts < kMaxRestarts) {  // it rejoins
         std::fprintf(stderr, "team: %s; starting it again in %s s\n", Describe(c).c_str(),
                      FormatNumber(f.restart, 3).c_str());
         c.restart_due = true;
         c.restart_at = std::chrono::steady_clock::now() +
                        std::chrono::milliseconds(std::llround(f.restart * 1000.0));
-      } else if (c.name.rfind("robot", 0) == 0) {  // the leader goes on without it
+      } else if (IsRobot(c)) {  // the leader goes on without it
         std::fprintf(stderr, "team: %s; the leader goes on without it\n", Describe(c).c_str());
-      } else {
+      } else if (c.name == "leader" && others_lead(c)) {
+        std::fprintf(stderr, "team: %s; the standby leader goes on (its files: %s)\n",
+                     Describe(c).c_str(),
+                     (std::filesystem::path(f.out) / "standby").string().c_str());
+      } else if (failure.empty()) {
         failure = Describe(c);
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  // After the leader the others end by themselves; give them a moment before stopping them.
+  // After the leaders, or a failure, the others end by themselves (robots brake without a
+  // leader); give them a moment before stopping them.
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   for (Child& c : children) {
     while (c.running && std::chrono::steady_clock::now() < end) {
       if (waitpid(c.pid, &c.status, WNOHANG) == c.pid) {
         c.running = false;
-        if (failure.empty() && !(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0) &&
-            &c != leader && c.name.rfind("robot", 0) != 0) {
-          failure = Describe(c);
-        }
+        if (failure.empty() && !Succeeded(c) && c.name == "world") failure = Describe(c);
       } else {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
     }
   }
+  return failure;
+}
+
+void RunTeam(TeamFlags f) {
+  InstallInterruptHandlers();
+  const Scenario scenario = LoadScenario(f.run.scenario);  // bad input fails before any process
+  for (const std::string& k : f.kills) ParseKill(k, scenario);
+  if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
+  std::vector<Child> children = StartTeam(f, scenario);
+  const std::string failure = Supervise(children, f);
   StopAll(children);
   if (InterruptSignal() != 0) {
     throw Interrupted(InterruptSignal(),
                       "team interrupted; the leader wrote what it had to " + f.out);
   }
   if (!failure.empty()) throw TeamFailure("team: " + failure + "; stopped the others");
-  if (!(WIFEXITED(leader->status) && WEXITSTATUS(leader->status) == 0)) {
-    throw TeamFailure("team: " + Describe(*leader));
+  for (const Child& c : children) {
+    if (c.name.find("leader") != std::string::npos && Succeeded(c)) return;
+  }
+  for (const Child& c : children) {
+    if (c.name == "leader") throw TeamFailure("team: " + Describe(c));
   }
 }
 
@@ -332,13 +385,23 @@ void AddTeamCommands(CLI::App& app) {
   n->add_option("--out", node->out, "Output folder of the leader [default out/team]");
   n->add_flag("--no-plots", node->no_plots, "Leader: skip the PNG figures");
   n->add_option("--kill-at", node->kill_at,
-                "Robot: kill this process (SIGKILL) at this simulated time (s), a robot that "
-                "fails, for tests and demonstrations")
+                "Robot or leader: kill this process (SIGKILL) at this simulated time (s), a "
+                "process that fails, for tests and demonstrations")
       ->check(DecimalNumber() & Within(0.0, HUGE_VAL));
+  n->add_flag("--standby", node->standby,
+              "Leader: follow the team's leader as its standby (compute every step as it does, "
+              "write nothing) and take over if its process dies");
+  n->add_option("--standbys", node->standbys,
+                "Leader: standby leaders to wait for before the first step [default 0]")
+      ->check(CLI::Range(0, 8));
   AddRunOptions(n, &node->run);
   n->callback([node] {
     VANTAGE_THROW_UNLESS(node->role == "robot" || node->id == -1,
                          "--id is for a robot node, not a " << node->role);
+    VANTAGE_THROW_UNLESS(node->role != "world" || node->kill_at < 0.0,
+                         "--kill-at is for a robot or a leader node, not the world");
+    VANTAGE_THROW_UNLESS(node->role == "leader" || (!node->standby && node->standbys == 0),
+                         "--standby and --standbys are for a leader node, not a " << node->role);
     VANTAGE_THROW_UNLESS(node->role != "robot" || node->id != -1, "a robot node needs --id ROBOT");
     RunNode(*node);
   });
@@ -355,7 +418,11 @@ void AddTeamCommands(CLI::App& app) {
   t->add_flag("--no-plots", team->no_plots, "Skip the PNG figures");
   t->add_option("--kill", team->kills,
                 "ROBOT@TIME: kill robot ROBOT's process at simulated time TIME (s), a robot "
-                "that fails; the leader loses it and reassigns its targets (repeatable)");
+                "that fails; the leader loses it and reassigns its targets (repeatable); "
+                "leader@TIME kills the leader");
+  t->add_flag("--standby", team->standby,
+              "Also start a standby leader, which follows the leader and takes over if its "
+              "process dies; it writes its files into OUT/standby");
   t->add_option("--restart", team->restart,
                 "SECONDS: start a robot process that fails again this long (wall clock) after, "
                 "up to 3 times, as a supervisor on a robot would; it joins at the world's "

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <thread>
@@ -68,27 +69,37 @@ class Inbox {
       const std::function<bool(const std::map<int, Message>&)>& enough = nullptr) {
     std::map<int, Message> got;
     const auto end = Clock::now() + timeout;
-    for (;;) {
-      std::vector<Message> keep;
-      for (Message& m : pending_) {
-        if (m.step == step) {
-          got.emplace(key(m), std::move(m));
-        } else if (m.step > step) {
-          keep.push_back(std::move(m));
-        }
-      }
-      pending_ = std::move(keep);
-      if (check) check(expected);
+    const auto complete = [&] {
       bool all = !enough || enough(got);
       for (int k : expected) all = all && got.count(k) > 0;
-      if (all) break;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
-      VANTAGE_THROW_UNLESS(left.count() > 0, "team: step " << step << ": " << got.size() << " of "
-                                                           << expected.size() << " " << what
-                                                           << " within " << timeout.count() / 1000.0
-                                                           << " s");
-      reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
-      Pull(key);
+      return all;
+    };
+    try {
+      for (;;) {
+        std::vector<Message> keep;
+        for (Message& m : pending_) {
+          if (m.step == step) {
+            got.emplace(key(m), std::move(m));
+          } else if (m.step > step) {
+            keep.push_back(std::move(m));
+          }
+        }
+        pending_ = std::move(keep);
+        if (complete()) break;  // what is there counts before any news of a peer gone
+        if (check) check(expected);
+        if (complete()) break;
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
+        VANTAGE_THROW_UNLESS(left.count() > 0, "team: step " << step << ": " << got.size() << " of "
+                                                             << expected.size() << " " << what
+                                                             << " within "
+                                                             << timeout.count() / 1000.0 << " s");
+        reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
+        Pull(key);
+      }
+    } catch (...) {
+      // Whoever catches (a standby leader taking over) gathers the same step again.
+      for (auto& [k, m] : got) pending_.push_back(std::move(m));
+      throw;
     }
     return got;
   }
@@ -128,6 +139,7 @@ class Inbox {
   void Pull(Key key) {
     for (auto& [m, writer] : reader_.TakeWithWriters()) {
       writers_[writer] = key(m);
+      newest_[key(m)] = writer;
       pending_.push_back(std::move(m));
     }
   }
@@ -136,16 +148,25 @@ class Inbox {
   std::vector<int> Lost() {
     std::vector<int> out;
     for (std::uint64_t w : reader_.TakeLostWriters()) {
+      dead_.insert(w);
       const auto it = writers_.find(w);
       if (it != writers_.end()) out.push_back(it->second);
     }
     return out;
   }
 
+  // Whether the newest writer that spoke for `key` has lost liveliness (as Lost() reported).
+  bool Dead(int key) const {
+    const auto it = newest_.find(key);
+    return it != newest_.end() && dead_.count(it->second) > 0;
+  }
+
  private:
   Reader<Message> reader_;
   std::vector<Message> pending_;
   std::map<std::uint64_t, int> writers_;  // writer handle -> key
+  std::map<int, std::uint64_t> newest_;   // key -> the writer that last spoke for it
+  std::set<std::uint64_t> dead_;          // writers Lost() reported
 };
 
 // One process's traffic: its readers' and writers' counts summed per topic.
@@ -219,9 +240,12 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
     return static_cast<int>(loop::RobotIndex(setup, m.command.robot_id));
   };
   // The leader speaks for a robot it has lost; without the leader nothing can go on.
+  bool leader_lost = false;
   const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
-    // Its plans are never taken here, so any writer lost on the topic is the leader.
-    VANTAGE_THROW_UNLESS(leader.reader().TakeLostWriters().empty(),
+    // Its plans are never taken here, so any writer lost on the topic is a leader's; a
+    // standby's plan writer alive takes over.
+    leader_lost = leader_lost || !leader.reader().TakeLostWriters().empty();
+    VANTAGE_THROW_UNLESS(!leader_lost || leader.reader().AliveWriters() > 0,
                          "team: the world lost the leader; stopping");
   };
   sim::WorldState world = loop::StartLoop(setup).world;
@@ -311,8 +335,10 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
   // present step; the leader counts it again once its observations come.
   long k = worlds.NewestStep(options.timeout, "world state");
   const auto start = Clock::now();
+  bool leader_lost = false;
   const std::function<void(std::set<int>&)> leader_alive = [&](std::set<int>&) {
-    if (plans.Lost().empty() && acts.Lost().empty()) return;
+    leader_lost = leader_lost || !plans.reader().TakeLostWriters().empty();
+    if (!leader_lost || plans.reader().AliveWriters() > 0) return;  // a standby leads on
     brake(k);
     VANTAGE_THROW("team: robot " << robot_id << " lost the leader at step " << k
                                  << "; braked and stopped");
@@ -363,8 +389,13 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
 
 namespace {
 
+// Thrown out of a standby leader's wait when the leader it follows is gone.
+struct LeaderGone {};
+
 // The leader's side of the team: its readers and writers, which robots it has lost, and the
-// events of losing them.
+// events of losing them. A standby leader follows the leader: it reads what the leader and the
+// robots send, computes every step as the leader does and writes nothing, until the leader's
+// plan writer loses liveliness; then it takes over at the stage where it was.
 struct LeaderLink {
   LeaderLink(const loop::LoopSetup& setup, const Participant& participant, const NodeOptions& o)
       : setup(setup),
@@ -376,7 +407,16 @@ struct LeaderLink {
         commands(participant, {}),
         worlds(participant, {}),
         traffic(participant),
-        lost(setup.scenario.robots.size(), false) {}
+        lost(setup.scenario.robots.size(), false),
+        following(o.standby) {}
+
+  // A standby, ready to follow: reads the leader's plans and decisions from here. The leader
+  // waits for these readers before its first step, so nothing it sends is missed.
+  void Follow(const Participant& participant) {
+    leader_plans = std::make_unique<Inbox<PlanMessage>>(participant, TopicQos{});
+    leader_acts = std::make_unique<Inbox<ActMessage>>(participant, TopicQos{});
+    follow_start = Clock::now();
+  }
 
   const loop::LoopSetup& setup;
   NodeOptions options;
@@ -386,10 +426,63 @@ struct LeaderLink {
   Inbox<ObservationsMessage> observations;
   Inbox<CommandMessage> commands;
   Inbox<WorldMessage> worlds;
-  Reader<TrafficMessage> traffic;       // every process's, at the end
-  std::vector<bool> lost;               // per robot index
-  std::vector<loop::LoopEvent> events;  // robot_lost, for the step's record
-  double time = 0.0;                    // the step's start (s)
+  Reader<TrafficMessage> traffic;                    // every process's, at the end
+  std::vector<bool> lost;                            // per robot index
+  std::vector<loop::LoopEvent> events;               // robot_lost, for the step's record
+  double time = 0.0;                                 // the step's start (s)
+  bool following = false;                            // a standby that has not taken over
+  std::unique_ptr<Inbox<PlanMessage>> leader_plans;  // the followed leader's (standby only)
+  std::unique_ptr<Inbox<ActMessage>> leader_acts;
+  Clock::time_point follow_start;  // when the standby began to follow
+
+  int Index(int robot_id) const { return static_cast<int>(loop::RobotIndex(setup, robot_id)); }
+
+  void MarkLost(size_t i, bool now) {
+    if (lost[i] == now) return;
+    lost[i] = now;
+    const int id = setup.scenario.robots[i].id;
+    if (now) {
+      events.push_back({time, "robot_lost", id, {}, "its process stopped answering"});
+    } else {
+      events.push_back({time, "robot_rejoined", id, {}, "its process answers again"});
+    }
+  }
+
+  // Following: the robots the leader counts lost, as its plan or decision lists them.
+  void FollowLost(const std::vector<int>& ids) {
+    for (size_t i = 0; i < lost.size(); ++i) {
+      MarkLost(i, std::find(ids.begin(), ids.end(), setup.scenario.robots[i].id) != ids.end());
+    }
+  }
+
+  // Following: throws LeaderGone once the leader's plan writer has lost liveliness (this
+  // process's own plan writer never does while it runs), or, a moment after the standby began
+  // to follow, when its own is the only plan writer there (the leader died before the first
+  // step). Robots' liveliness is the leader's to judge meanwhile; what this process saw of it
+  // is kept for a takeover.
+  std::function<void(std::set<int>&)> LeaderAlive() {
+    return [this](std::set<int>&) {
+      observations.Lost();
+      commands.Lost();
+      if (!leader_plans->reader().TakeLostWriters().empty()) throw LeaderGone{};
+      if (Clock::now() - follow_start > kJoinWait && leader_plans->reader().MatchedWriters() <= 1)
+        throw LeaderGone{};
+    };
+  }
+
+  // The standby becomes the leader: it counts lost the robots whose processes it saw go and
+  // leads from the stage where it was.
+  void TakeOver() {
+    following = false;
+    events.push_back(
+        {time, "leader_takeover", 0, {}, "the leader stopped answering; this standby leads"});
+    std::set<int> none;
+    CheckLost(none);
+    for (size_t i = 0; i < lost.size(); ++i) {
+      const int k = static_cast<int>(i);
+      if (observations.Dead(k) || commands.Dead(k)) MarkLost(i, true);
+    }
+  }
 
   std::vector<int> LostIds() const {
     std::vector<int> out;
@@ -422,11 +515,8 @@ struct LeaderLink {
     std::vector<int> gone = observations.Lost();
     for (int i : commands.Lost()) gone.push_back(i);
     for (int i : gone) {
-      if (lost[static_cast<size_t>(i)]) continue;
-      lost[static_cast<size_t>(i)] = true;
+      MarkLost(static_cast<size_t>(i), true);
       expected.erase(i);
-      const int id = setup.scenario.robots[static_cast<size_t>(i)].id;
-      events.push_back({time, "robot_lost", id, {}, "its process stopped answering"});
     }
   }
 
@@ -450,31 +540,15 @@ struct LeaderLink {
     return [this](std::set<int>& expected) { CheckLost(expected); };
   }
 
-  loop::SenseOutput Sense(const loop::LoopState& s) {
-    time = s.world.time;
-    PlanMessage plan;
-    plan.time = s.world.time;
-    plan.step = s.step;
-    plan.decided = s.decided;
-    plan.decision = s.decision;
-    plan.belief = s.belief;
-    plan.predicted = s.predicted;
-    plan.lost = LostIds();
-    plans.Write(plan);
-    std::set<int> expected = Alive();
-    const auto deadline = Clock::now() + kJoinWait;
-    std::map<int, ObservationsMessage> got = observations.Gather(
-        s.step, expected, options.timeout, "robot observations",
-        [&](const ObservationsMessage& m) {
-          return static_cast<int>(loop::RobotIndex(setup, m.robot_id));
-        },
-        Checker(),
-        [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
-    for (const auto& [i, m] : got) {
-      if (!lost[static_cast<size_t>(i)]) continue;
-      lost[static_cast<size_t>(i)] = false;
-      events.push_back({time, "robot_rejoined", m.robot_id, {}, "its process answers again"});
-    }
+  const std::function<int(const ObservationsMessage&)> by_observer = [this](const auto& m) {
+    return Index(m.robot_id);
+  };
+  const std::function<int(const CommandMessage&)> by_commanded = [this](const auto& m) {
+    return Index(m.command.robot_id);
+  };
+
+  // The step's observations of the robots not lost, in robot order, merged.
+  loop::SenseOutput Merge(const loop::LoopState& s, std::map<int, ObservationsMessage>& got) {
     std::vector<ObservationsMessage> ordered(lost.size());
     for (size_t i = 0; i < ordered.size(); ++i) {
       if (lost[i] || got.count(static_cast<int>(i)) == 0) {  // a lost camera sees nothing
@@ -487,8 +561,61 @@ struct LeaderLink {
     return MergeObservations(setup, s, ordered);
   }
 
+  loop::SenseOutput Sense(const loop::LoopState& s) {
+    time = s.world.time;
+    if (following) {
+      try {
+        // The leader's decision comes once it has every observation it takes.
+        FollowLost(
+            leader_acts->One(s.step, options.timeout, "leader's decision", LeaderAlive()).lost);
+        std::set<int> expected = Alive();
+        std::map<int, ObservationsMessage> got = observations.Gather(
+            s.step, expected, options.timeout, "robot observations", by_observer);
+        return Merge(s, got);
+      } catch (const LeaderGone&) {
+        TakeOver();
+      }
+    }
+    PlanMessage plan;
+    plan.time = s.world.time;
+    plan.step = s.step;
+    plan.decided = s.decided;
+    plan.decision = s.decision;
+    plan.belief = s.belief;
+    plan.predicted = s.predicted;
+    plan.lost = LostIds();
+    plans.Write(plan);
+    std::set<int> expected = Alive();
+    const auto deadline = Clock::now() + kJoinWait;
+    std::map<int, ObservationsMessage> got = observations.Gather(
+        s.step, expected, options.timeout, "robot observations", by_observer, Checker(),
+        [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
+    for (const auto& [i, m] : got) MarkLost(static_cast<size_t>(i), false);
+    return Merge(s, got);
+  }
+
   loop::ActOutput Act(const loop::LoopState& s, const loop::LoopState& believed,
                       const std::vector<TargetEstimate>& estimates) {
+    if (following) {
+      try {
+        // Every robot's command: its own, or the leader's brake for one it counts lost.
+        std::set<int> everyone;
+        for (size_t i = 0; i < lost.size(); ++i) everyone.insert(static_cast<int>(i));
+        const std::map<int, CommandMessage> got = commands.Gather(
+            s.step, everyone, options.timeout, "robot commands", by_commanded, LeaderAlive());
+        loop::ActOutput out;
+        out.servo = s.servo;
+        out.command = s.command;
+        for (size_t i = 0; i < lost.size(); ++i) {
+          const CommandMessage& m = got.at(static_cast<int>(i));
+          out.command[i] = m.servo;
+          out.robot_commands.push_back(m.command);
+        }
+        return out;
+      } catch (const LeaderGone&) {
+        TakeOver();
+      }
+    }
     ActMessage act;
     act.time = s.world.time;
     act.step = s.step;
@@ -499,11 +626,7 @@ struct LeaderLink {
     acts.Write(act);
     std::set<int> expected = Alive();
     const std::map<int, CommandMessage> got = commands.Gather(
-        s.step, expected, options.timeout, "robot commands",
-        [&](const CommandMessage& m) {
-          return static_cast<int>(loop::RobotIndex(setup, m.command.robot_id));
-        },
-        Checker());
+        s.step, expected, options.timeout, "robot commands", by_commanded, Checker());
     loop::ActOutput out;
     out.servo = s.servo;  // each robot keeps its own controller state
     out.command = s.command;
@@ -522,7 +645,54 @@ struct LeaderLink {
     }
     return out;
   }
+
+  // The world after step `step`; following, also the leader's next plan, for the robots it
+  // found lost while it gathered this step's commands.
+  sim::WorldState World(long step) {
+    sim::WorldState next = worlds.One(step + 1, options.timeout, "world state").world;
+    if (following && step + 1 < setup.steps) {
+      try {
+        FollowLost(
+            leader_plans->One(step + 1, options.timeout, "leader's plan", LeaderAlive()).lost);
+      } catch (const LeaderGone&) {
+        TakeOver();
+      }
+    }
+    return next;
+  }
 };
+
+// A run stopped before its team was there: nothing to write.
+report::SimulationResult Stopped(const Scenario& scenario) {
+  report::SimulationResult none;
+  none.scenario = scenario.source;
+  none.interrupted = true;
+  return none;
+}
+
+// A leader refuses to start beside another (two would split the team); a standby waits for the
+// leader it will follow, and refuses to start beside another standby. False when `stop` says
+// to stop first.
+bool StartAsLeaderOrStandby(const Participant& participant, const NodeOptions& options,
+                            const std::function<bool()>& stop) {
+  Reader<PlanMessage> leaders(participant);
+  if (!options.standby) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    VANTAGE_THROW_UNLESS(leaders.MatchedWriters() == 0,
+                         "team: a leader is already running on DDS domain " << options.domain);
+    return true;
+  }
+  if (!WaitUntil([&] { return leaders.MatchedWriters() >= 1; }, options.timeout, "leader to follow",
+                 stop)) {
+    return false;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  VANTAGE_THROW_UNLESS(leaders.MatchedWriters() == 1,
+                       "team: a standby leader is already running "
+                       "on DDS domain "
+                           << options.domain);
+  return true;
+}
 
 }  // namespace
 
@@ -531,33 +701,25 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
   const loop::LoopSetup setup = SetupOf(scenario, options);
   const int n = RobotCount(setup);
   Participant participant(options.domain);
-  {
-    // A second leader would split the team: refuse to be one.
-    Reader<PlanMessage> other(participant);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    VANTAGE_THROW_UNLESS(other.MatchedWriters() == 0,
-                         "team: a leader is already running on DDS domain " << options.domain);
-  }
+  if (!StartAsLeaderOrStandby(participant, options, report.stop)) return Stopped(scenario);
   LeaderLink link(setup, participant, options);
+  // The leader waits for its standbys too: they follow from the first step (LeaderLink::Follow).
+  const int followers = options.standby ? 0 : options.standbys;
   const bool started = WaitUntil(
       [&] {
-        return link.plans.MatchedReaders() >= n && link.acts.MatchedReaders() >= n &&
+        return link.plans.MatchedReaders() >= n && link.acts.MatchedReaders() >= n + followers &&
                link.observations.reader().MatchedWriters() >= n &&
                link.worlds.reader().MatchedWriters() >= 1;
       },
       options.timeout, "world and robots", report.stop);
-  if (!started) {  // stopped before the team was there: nothing to write
-    report::SimulationResult none;
-    none.scenario = scenario.source;
-    none.interrupted = true;
-    return none;
-  }
+  if (!started) return Stopped(scenario);
   report.video = false;  // the images stay with the robots
   report.snapshot = -1.0;
   report::RunRecorder recorder(setup, report);
   loop::Perception perception(setup, false);  // senses nothing itself
   loop::LoopState state = loop::StartLoop(setup);
   state.world = link.worlds.One(0, options.timeout, "world state").world;
+  if (options.standby) link.Follow(participant);
   long step = 0;
   loop::StepDelegates delegates;
   delegates.sense = [&](const loop::LoopState& s, const loop::SenseInput&) {
@@ -569,7 +731,7 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
     return link.Act(s, believed, estimates);
   };
   delegates.world = [&](const sim::WorldState&, const std::vector<sim::RobotCommand>&) {
-    return link.worlds.One(step + 1, options.timeout, "world state").world;
+    return link.World(step);
   };
   bool interrupted = false;
   const auto start = Clock::now();
@@ -579,6 +741,7 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
       break;
     }
     step = state.step;
+    if (options.kill_at >= 0.0 && state.world.time >= options.kill_at - 1e-9) raise(SIGKILL);
     loop::StepResult result = loop::Step(setup, perception, state, {}, delegates);
     // A robot lost this step is left out from the next decision on, at once.
     for (loop::LoopEvent& e : link.events) result.record.events.push_back(std::move(e));

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -158,6 +159,38 @@ TEST_F(TeamCliTest, ARestartedRobotRejoins) {
   EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
 }
 
+// With a standby leader, the leader's process killed at 4.0 s: the standby, which computed
+// every step as the leader did, takes over where it was, and its run is `vantage simulate`'s
+// byte for byte but for the takeover event.
+TEST_F(TeamCliTest, AStandbyLeaderTakesOverSeamlessly) {
+  const std::string domain = Domain(5);
+  const auto team = RunWithin(
+      600, "team " + kHallway + " --oracle --duration 8 --standby --kill leader@4 --no-plots " +
+               "--domain " + domain + " --out '" + (dir_ / "team").string() + "'");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  EXPECT_THAT(team.err, HasSubstr("leader was killed by signal 9; the standby leader goes on"));
+  const auto simulate =
+      Run("simulate " + kHallway + " --oracle --duration 8 --no-plots --no-video --out '" +
+          (dir_ / "simulate").string() + "'");
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  std::istringstream events(test::Slurp(dir_ / "team/standby/events.csv"));
+  std::string line, others;
+  double takeover = -1.0;
+  while (std::getline(events, line)) {
+    if (line.find(",leader_takeover,") != std::string::npos) {
+      takeover = std::stod(line);
+    } else {
+      others += line + "\n";
+    }
+  }
+  EXPECT_GE(takeover, 4.0 - 1.0 / 30.0 - 1e-9);  // where the standby was when the leader went
+  EXPECT_LE(takeover, 4.0 + 1e-9);
+  EXPECT_EQ(others, test::Slurp(dir_ / "simulate/events.csv"));
+  EXPECT_EQ(test::Slurp(dir_ / "team/standby/timeline.csv"),
+            test::Slurp(dir_ / "simulate/timeline.csv"));
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
 // The leader killed mid-run: every robot sees it go within its lease, brakes and stops, the
 // world stops, and `vantage team` names the leader and exits 1 with nothing left behind.
 TEST_F(TeamCliTest, ADeadLeaderStopsTheRobots) {
@@ -196,6 +229,15 @@ TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
   const auto stranger = Run("team " + kHallway + " --kill 12@1");
   EXPECT_EQ(stranger.exit_code, 2);
   EXPECT_THAT(stranger.err, HasSubstr("--kill 12@1: no robot 12 in the scenario"));
+  const auto world_kill = Run("node world " + kHallway + " --kill-at 3");
+  EXPECT_EQ(world_kill.exit_code, 2);
+  EXPECT_THAT(world_kill.err, HasSubstr("--kill-at is for a robot or a leader node"));
+  const auto robot_standby = Run("node robot --id 1 --standby " + kHallway);
+  EXPECT_EQ(robot_standby.exit_code, 2);
+  EXPECT_THAT(robot_standby.err, HasSubstr("--standby and --standbys are for a leader node"));
+  const auto leader_kill = Run("team " + kHallway + " --kill leader@soon");
+  EXPECT_EQ(leader_kill.exit_code, 2);
+  EXPECT_THAT(leader_kill.err, HasSubstr("--kill leader@soon: expected ROBOT@TIME or leader@TIME"));
   const auto restart = Run("team " + kHallway + " --restart -1");
   EXPECT_EQ(restart.exit_code, 2);
   EXPECT_THAT(restart.err, HasSubstr("--restart"));

@@ -30,6 +30,13 @@ struct NodeOptions {
   /// A robot node kills its own process (SIGKILL, no goodbye) at the first step at or after this
   /// simulated time (s), for tests and demonstrations of a robot that fails; < 0 never.
   double kill_at = -1.0;
+  /// A leader node: follow the team's leader as its standby (compute every step as it does,
+  /// write nothing) and take over when the leader's process loses liveliness. false: be the
+  /// leader.
+  bool standby = false;
+  /// The leader: how many standby leaders it waits for before the first step (they follow from
+  /// there); 0 starts without any.
+  int standbys = 0;
 };
 
 /// The world: publishes the world's state, then each step waits for every robot's command and
