@@ -38,9 +38,11 @@ struct RunFlags {
   long long seed = -1;
   long long domain = -1;  // -1: 0 for a node, one from the process id for a team
   double timeout = 60.0;
+  std::string clock = "lockstep";
 
   team::NodeOptions Options() const {
     team::NodeOptions o;
+    o.clock = clock == "wall" ? team::TeamClock::kWall : team::TeamClock::kLockstep;
     o.domain = static_cast<std::uint32_t>(domain < 0 ? 0 : domain);
     o.loop.policy = ParsePolicy(policy);
     o.loop.oracle = oracle;
@@ -57,7 +59,9 @@ struct RunFlags {
                                   "--domain",
                                   std::to_string(domain),
                                   "--timeout",
-                                  FormatNumber(timeout, 6)};
+                                  FormatNumber(timeout, 6),
+                                  "--clock",
+                                  clock};
     if (oracle) a.push_back("--oracle");
     if (duration >= 0.0) a.insert(a.end(), {"--duration", FormatNumber(duration, 17)});
     if (seed >= 0) a.insert(a.end(), {"--seed", std::to_string(seed)});
@@ -78,6 +82,11 @@ void AddRunOptions(CLI::App* cmd, RunFlags* f) {
                   "DDS domain of the team, 0-230 [default: 0 for a node; for a team one of "
                   "1-200 from its process id, so that teams on one machine stay apart]")
       ->check(DecimalNumber(true) & Within(-1, 230));
+  cmd->add_option("--clock", f->clock,
+                  "lockstep: every step waits for every message (the same run as `vantage "
+                  "simulate`); wall: free-running, the world steps on the wall clock and late or "
+                  "missing messages are counted [default lockstep]")
+      ->check(CLI::IsMember({"lockstep", "wall"}));
   cmd->add_option("--timeout", f->timeout,
                   "Seconds a node waits for its peers, and then for any message it needs, "
                   "before it gives up [default 60]")
@@ -351,6 +360,10 @@ void RunTeam(TeamFlags f) {
   InstallInterruptHandlers();
   const Scenario scenario = LoadScenario(f.run.scenario);  // bad input fails before any process
   for (const std::string& k : f.kills) ParseKill(k, scenario);
+  VANTAGE_THROW_UNLESS(!f.standby || f.run.clock == "lockstep",
+                       "--standby: a standby leader follows a lockstep team only (--clock "
+                       "lockstep), not --clock "
+                           << f.run.clock);
   if (f.run.domain < 0) f.run.domain = 1 + getpid() % 200;
   std::vector<Child> children = StartTeam(f, scenario);
   const std::string failure = Supervise(children, f);

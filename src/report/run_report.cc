@@ -574,6 +574,8 @@ nlohmann::json TrafficSummary(const std::vector<NodeTraffic>& traffic, double wa
   for (const TopicTraffic& t : MergeTopics(all)) {
     topics[t.topic] = {{"written", t.written},
                        {"received", t.received},
+                       {"late", t.late},
+                       {"missing", t.missing},
                        {"written_per_s", wall_s > 0.0 ? t.written / wall_s : 0.0},
                        {"received_per_s", wall_s > 0.0 ? t.received / wall_s : 0.0},
                        {"latency_ms",

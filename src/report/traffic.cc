@@ -55,6 +55,8 @@ std::vector<TopicTraffic> MergeTopics(const std::vector<TopicTraffic>& traffic) 
     sum.topic = t.topic;
     sum.written += t.written;
     sum.received += t.received;
+    sum.late += t.late;
+    sum.missing += t.missing;
     sum.latency.Merge(t.latency);
   }
   std::vector<TopicTraffic> out;

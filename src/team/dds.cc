@@ -508,6 +508,8 @@ struct Wire<TrafficMessage> {
       w.topic = names[k].data();
       w.written = t.written;
       w.received = t.received;
+      w.late = t.late;
+      w.missing = t.missing;
       w.latency_max = t.latency.max();
       w.latency = Over<dds_sequence_vantage_msgs_msg_dds__LatencyBin_>(bins[k]);
       topics.push_back(w);
@@ -526,6 +528,8 @@ struct Wire<TrafficMessage> {
       t.topic = w.topic ? w.topic : "";
       t.written = static_cast<long>(w.written);
       t.received = static_cast<long>(w.received);
+      t.late = static_cast<long>(w.late);
+      t.missing = static_cast<long>(w.missing);
       for (uint32_t b = 0; b < w.latency._length; ++b) {
         t.latency.AddBin(w.latency._buffer[b].bin, static_cast<long>(w.latency._buffer[b].count),
                          w.latency_max);

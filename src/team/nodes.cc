@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -57,51 +58,108 @@ class Inbox {
   Reader<Message>& reader() { return reader_; }
 
   // The messages of `step` from every key in `expected` (`key` gives a message's; one per key,
-  // the first; earlier steps are dropped, later ones kept), by key, and from any other key that
-  // sent one for the step by then. `check` runs while waiting and may shrink `expected` (a robot
-  // found lost) or throw (the leader gone); `enough`, when given, must also hold of what came
-  // (a robot rejoining is waited for). Throws naming `what` when they do not all come within the
-  // timeout.
+  // the first; earlier steps are dropped, counted late, later ones kept), by key, and from any
+  // other key that sent one for the step by then. `check` runs while waiting and may shrink
+  // `expected` (a robot found lost) or throw (the leader gone); `enough`, when given, must also
+  // hold of what came (a robot rejoining is waited for). Throws naming `what` when they do not
+  // all come within the timeout.
   template <typename Key>
   std::map<int, Message> Gather(
       long step, std::set<int>& expected, std::chrono::milliseconds timeout,
       const std::string& what, Key key, const std::function<void(std::set<int>&)>& check = nullptr,
       const std::function<bool(const std::map<int, Message>&)>& enough = nullptr) {
     std::map<int, Message> got;
-    const auto end = Clock::now() + timeout;
-    const auto complete = [&] {
-      bool all = !enough || enough(got);
-      for (int k : expected) all = all && got.count(k) > 0;
-      return all;
-    };
-    try {
-      for (;;) {
-        std::vector<Message> keep;
-        for (Message& m : pending_) {
-          if (m.step == step) {
-            got.emplace(key(m), std::move(m));
-          } else if (m.step > step) {
-            keep.push_back(std::move(m));
-          }
-        }
-        pending_ = std::move(keep);
-        if (complete()) break;  // what is there counts before any news of a peer gone
-        if (check) check(expected);
-        if (complete()) break;
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
-        VANTAGE_THROW_UNLESS(left.count() > 0, "team: step " << step << ": " << got.size() << " of "
-                                                             << expected.size() << " " << what
-                                                             << " within "
-                                                             << timeout.count() / 1000.0 << " s");
-        reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
-        Pull(key);
-      }
-    } catch (...) {
-      // Whoever catches (a standby leader taking over) gathers the same step again.
-      for (auto& [k, m] : got) pending_.push_back(std::move(m));
-      throw;
-    }
+    const bool complete = Collect(step, expected, Clock::now() + timeout, key, check, enough, got);
+    VANTAGE_THROW_UNLESS(complete, "team: step " << step << ": " << got.size() << " of "
+                                                 << expected.size() << " " << what << " within "
+                                                 << timeout.count() / 1000.0 << " s");
     return got;
+  }
+
+  // Free-running: as Gather, but what has not come by `deadline` is counted missing and the
+  // step goes on without it.
+  template <typename Key>
+  std::map<int, Message> GatherBy(
+      long step, std::set<int>& expected, Clock::time_point deadline, Key key,
+      const std::function<void(std::set<int>&)>& check = nullptr,
+      const std::function<bool(const std::map<int, Message>&)>& enough = nullptr) {
+    std::map<int, Message> got;
+    Collect(step, expected, deadline, key, check, enough, got);
+    for (int k : expected) missing_ += got.count(k) > 0 ? 0 : 1;
+    return got;
+  }
+
+  // Free-running: the message of `step` of a single writer's topic if it comes by `deadline`.
+  std::optional<Message> By(long step, Clock::time_point deadline,
+                            const std::function<void(std::set<int>&)>& check = nullptr) {
+    std::set<int> one = {0};
+    std::map<int, Message> got = GatherBy(
+        step, one, deadline, [](const Message&) { return 0; }, check);
+    if (got.empty()) return std::nullopt;
+    return std::move(got.begin()->second);
+  }
+
+  // Free-running: the newest message there of a step after `after`, waiting up to `timeout` for
+  // one (`check` as in Gather); the steps it skips over are counted missing, older messages
+  // dropped.
+  Message Next(long after, std::chrono::milliseconds timeout, const std::string& what,
+               const std::function<void(std::set<int>&)>& check = nullptr) {
+    const auto any = [](const Message&) { return 0; };
+    std::set<int> none;
+    WaitUntil(
+        [&] {
+          if (check) check(none);
+          for (const Message& m : pending_) {
+            if (m.step > after) return true;
+          }
+          reader_.Wait(std::chrono::milliseconds(2));
+          Pull(any);
+          return false;
+        },
+        timeout, what);
+    std::vector<Message> keep;
+    for (Message& m : pending_) {
+      if (keep.empty() || m.step > keep.back().step) {
+        keep.assign(1, std::move(m));
+      }
+    }
+    pending_.clear();
+    if (after >= 0) missing_ += std::max(0L, static_cast<long>(keep.back().step) - after - 1);
+    return std::move(keep.back());
+  }
+
+  // Free-running: the newest message there of a step at or before `step`, without waiting;
+  // older ones are dropped (superseded), later ones kept.
+  std::optional<Message> Latest(long step) {
+    Pull([](const Message&) { return 0; });
+    std::optional<Message> newest;
+    std::vector<Message> keep;
+    for (Message& m : pending_) {
+      if (m.step > step) {
+        keep.push_back(std::move(m));
+      } else if (!newest || m.step >= newest->step) {
+        newest = std::move(m);
+      }
+    }
+    pending_ = std::move(keep);
+    return newest;
+  }
+
+  // Every message there, oldest first, without waiting (`key` as in Gather).
+  template <typename Key>
+  std::vector<Message> TakeAll(Key key) {
+    Pull(key);
+    std::vector<Message> out;
+    out.swap(pending_);
+    return out;
+  }
+
+  // The reader's traffic with the late and missing samples counted here.
+  report::TopicTraffic Traffic() const {
+    report::TopicTraffic t = reader_.Traffic();
+    t.late = late_;
+    t.missing = missing_;
+    return t;
   }
 
   // The newest step of the messages there (waiting for the first and, unless it is the run's
@@ -132,6 +190,46 @@ class Inbox {
     return Gather(
                step, one, timeout, what, [](const Message&) { return 0; }, check)
         .at(0);
+  }
+
+  // Collects the messages of `step` (see Gather) until they are all there or `end`; whether
+  // they are. On an exception the messages collected go back for whoever gathers again.
+  template <typename Key>
+  bool Collect(long step, std::set<int>& expected, Clock::time_point end, Key key,
+               const std::function<void(std::set<int>&)>& check,
+               const std::function<bool(const std::map<int, Message>&)>& enough,
+               std::map<int, Message>& got) {
+    const auto complete = [&] {
+      bool all = !enough || enough(got);
+      for (int k : expected) all = all && got.count(k) > 0;
+      return all;
+    };
+    try {
+      for (;;) {
+        std::vector<Message> keep;
+        for (Message& m : pending_) {
+          if (m.step == step) {
+            got.emplace(key(m), std::move(m));
+          } else if (m.step > step) {
+            keep.push_back(std::move(m));
+          } else {
+            ++late_;
+          }
+        }
+        pending_ = std::move(keep);
+        if (complete()) return true;  // what is there counts before any news of a peer gone
+        if (check) check(expected);
+        if (complete()) return true;
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - Clock::now());
+        if (left.count() <= 0) return false;
+        reader_.Wait(std::min(left, std::chrono::milliseconds(20)));
+        Pull(key);
+      }
+    } catch (...) {
+      // Whoever catches (a standby leader taking over) gathers the same step again.
+      for (auto& [k, m] : got) pending_.push_back(std::move(m));
+      throw;
+    }
   }
 
   // Takes what came, noting which key each writer speaks for.
@@ -167,6 +265,7 @@ class Inbox {
   std::map<std::uint64_t, int> writers_;  // writer handle -> key
   std::map<int, std::uint64_t> newest_;   // key -> the writer that last spoke for it
   std::set<std::uint64_t> dead_;          // writers Lost() reported
+  long late_ = 0, missing_ = 0;           // see report::TopicTraffic
 };
 
 // One process's traffic: its readers' and writers' counts summed per topic.
@@ -195,6 +294,17 @@ void SendTraffic(const Participant& participant, const TrafficMessage& traffic) 
 loop::LoopSetup SetupOf(const Scenario& scenario, const NodeOptions& options) {
   return loop::MakeLoopSetup(scenario, options.loop, options.duration, options.seed);
 }
+
+bool FreeRunning(const NodeOptions& options) { return options.clock == TeamClock::kWall; }
+
+// Free-running: one step of simulated time on the wall clock.
+std::chrono::steady_clock::duration Period(const loop::LoopSetup& setup) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(setup.dt));
+}
+
+// Free-running: a robot whose command has not come for this many steps is braked by the world
+// (a robot on a network would stop when its link goes quiet); until then its last one holds.
+constexpr long kHoldSteps = 15;
 
 // ---- the leader's delegates -------------------------------------------------------------------
 
@@ -250,19 +360,42 @@ void RunWorldNode(const Scenario& scenario, const NodeOptions& options) {
   };
   sim::WorldState world = loop::StartLoop(setup).world;
   const auto start = Clock::now();
+  std::vector<CommandMessage> held(static_cast<size_t>(n));  // free-running: the last used
+  for (size_t i = 0; i < held.size(); ++i) {
+    held[i].step = -1;
+    held[i].command.robot_id = setup.scenario.robots[i].id;
+  }
   for (long k = 0; k < setup.steps; ++k) {
     world_out.Write({k, world});
     std::set<int> all;
     for (int i = 0; i < n; ++i) all.insert(i);
-    const std::map<int, CommandMessage> got =
-        commands.Gather(k, all, options.timeout, "robot commands", by_robot, leader_alive);
     std::vector<sim::RobotCommand> step_commands;
-    for (const auto& [i, m] : got) step_commands.push_back(m.command);
+    if (!FreeRunning(options)) {
+      const std::map<int, CommandMessage> got =
+          commands.Gather(k, all, options.timeout, "robot commands", by_robot, leader_alive);
+      for (const auto& [i, m] : got) step_commands.push_back(m.command);
+    } else {
+      // The step's commands that come within its period; a robot without one keeps its last
+      // for a while, then is braked.
+      const auto deadline = start + (k + 1) * Period(setup);
+      const std::map<int, CommandMessage> got =
+          commands.GatherBy(k, all, deadline, by_robot, leader_alive);
+      std::this_thread::sleep_until(deadline);
+      for (int i = 0; i < n; ++i) {
+        CommandMessage& h = held[static_cast<size_t>(i)];
+        if (got.count(i)) h = got.at(i);
+        if (k - h.step > kHoldSteps) {
+          sim::RobotCommand stop;
+          stop.robot_id = h.command.robot_id;
+          h.command = stop;
+        }
+        step_commands.push_back(h.command);
+      }
+    }
     world = sim::StepWorld(world, setup.scenario, step_commands, setup.dt).first;
   }
   world_out.Write({setup.steps, world});
-  SendTraffic(participant,
-              Tally("world", start, {world_out.Traffic(), commands.reader().Traffic()}));
+  SendTraffic(participant, Tally("world", start, {world_out.Traffic(), commands.Traffic()}));
   // Stay until the leader has the last state (a reader gone means it is done).
   WaitUntil([&] { return world_out.MatchedReaders() == 0; }, options.timeout,
             "end of the leader and robots");
@@ -343,10 +476,28 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     VANTAGE_THROW("team: robot " << robot_id << " lost the leader at step " << k
                                  << "; braked and stopped");
   };
-  for (; k < setup.steps; ++k) {
-    const WorldMessage world = worlds.One(k, options.timeout, "world state", leader_alive);
+  // Free-running: the newest world state, the step's plan if it comes within a quarter period
+  // (else the newest), the step's decision within half a period (else the last one).
+  const bool free = FreeRunning(options);
+  PlanMessage plan;
+  ActMessage act;
+  act.step = plan.step = -1;
+  for (;; ++k) {
+    if (!free && k >= setup.steps) break;
+    const WorldMessage world =
+        free ? worlds.Next(k - 1, options.timeout, "world state", leader_alive)
+             : worlds.One(k, options.timeout, "world state", leader_alive);
+    k = world.step;
+    if (k >= setup.steps) break;  // free-running: the world's last state
     if (options.kill_at >= 0.0 && world.world.time >= options.kill_at - 1e-9) raise(SIGKILL);
-    Receive(world, plans.One(k, options.timeout, "plan", leader_alive), k, replica);
+    if (!free) {
+      plan = plans.One(k, options.timeout, "plan", leader_alive);
+    } else if (auto p = plans.By(k, Clock::now() + Period(setup) / 4, leader_alive)) {
+      plan = std::move(*p);
+    } else if (auto latest = plans.Latest(k)) {
+      plan = std::move(*latest);
+    }
+    Receive(world, plan, k, replica);
     // Sense with this robot's camera alone.
     const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, replica.world);
     loop::SenseInput in;
@@ -360,7 +511,13 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     replica.missed[i] = sensed.missed[i];
     loop::ToBelievedFrame(setup, replica, truth, sensed.proximity);
     // Act on the leader's decision and estimates, as the loop's act stage.
-    const ActMessage act = acts.One(k, options.timeout, "decision", leader_alive);
+    if (!free) {
+      act = acts.One(k, options.timeout, "decision", leader_alive);
+    } else if (auto a = acts.By(k, Clock::now() + Period(setup) / 2, leader_alive)) {
+      act = std::move(*a);
+    } else if (auto latest = acts.Latest(k)) {
+      act = std::move(*latest);
+    }
     loop::LoopState next = replica;
     next.decision = act.decision;
     next.decided = act.decided;
@@ -379,15 +536,22 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     replica.servo[i] = acted.servo[i];
     replica.command[i] = acted.command[i];
   }
-  SendTraffic(participant,
-              Tally("robot " + std::to_string(robot_id), start,
-                    {worlds.reader().Traffic(), plans.reader().Traffic(), acts.reader().Traffic(),
-                     observations.Traffic(), commands.Traffic()}));
+  SendTraffic(participant, Tally("robot " + std::to_string(robot_id), start,
+                                 {worlds.Traffic(), plans.Traffic(), acts.Traffic(),
+                                  observations.Traffic(), commands.Traffic()}));
 }
 
 // ---- leader -----------------------------------------------------------------------------------
 
 namespace {
+
+// The leader's reader of world states. Free-running, the world does not wait for it: a deeper
+// history lets it fall behind by up to 256 steps (8.5 s at 30 Hz) and still take every state.
+TopicQos WorldQos(const NodeOptions& options) {
+  TopicQos q;
+  if (FreeRunning(options)) q.depth = 256;
+  return q;
+}
 
 // Thrown out of a standby leader's wait when the leader it follows is gone.
 struct LeaderGone {};
@@ -405,7 +569,7 @@ struct LeaderLink {
         commands_out(participant),
         observations(participant, {}),
         commands(participant, {}),
-        worlds(participant, {}),
+        worlds(participant, WorldQos(o)),
         traffic(participant),
         lost(setup.scenario.robots.size(), false),
         following(o.standby) {}
@@ -433,7 +597,8 @@ struct LeaderLink {
   bool following = false;                            // a standby that has not taken over
   std::unique_ptr<Inbox<PlanMessage>> leader_plans;  // the followed leader's (standby only)
   std::unique_ptr<Inbox<ActMessage>> leader_acts;
-  Clock::time_point follow_start;  // when the standby began to follow
+  Clock::time_point follow_start;                 // when the standby began to follow
+  std::map<int, CommandMessage> newest_commands;  // free-running: by robot index
 
   int Index(int robot_id) const { return static_cast<int>(loop::RobotIndex(setup, robot_id)); }
 
@@ -523,10 +688,10 @@ struct LeaderLink {
   // The traffic of every process still in the team, the leader's own (since `start`) first;
   // those that do not report within kTrafficWait are left out.
   std::vector<TrafficMessage> Traffic(Clock::time_point start) {
-    std::vector<TrafficMessage> out = {Tally(
-        "leader", start,
-        {plans.Traffic(), acts.Traffic(), commands_out.Traffic(), observations.reader().Traffic(),
-         commands.reader().Traffic(), worlds.reader().Traffic()})};
+    std::vector<TrafficMessage> out = {
+        Tally("leader", start,
+              {plans.Traffic(), acts.Traffic(), commands_out.Traffic(), observations.Traffic(),
+               commands.Traffic(), worlds.Traffic()})};
     const size_t expected = 2 + Alive().size();  // with the world
     const auto end = Clock::now() + kTrafficWait;
     while (out.size() < expected && Clock::now() < end) {
@@ -586,10 +751,18 @@ struct LeaderLink {
     plan.lost = LostIds();
     plans.Write(plan);
     std::set<int> expected = Alive();
-    const auto deadline = Clock::now() + kJoinWait;
-    std::map<int, ObservationsMessage> got = observations.Gather(
-        s.step, expected, options.timeout, "robot observations", by_observer, Checker(),
-        [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
+    std::map<int, ObservationsMessage> got;
+    if (!FreeRunning(options)) {
+      const auto deadline = Clock::now() + kJoinWait;
+      got = observations.Gather(
+          s.step, expected, options.timeout, "robot observations", by_observer, Checker(),
+          [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
+    } else {  // what comes within a period; the rest is missing, or late
+      const auto deadline = Clock::now() + Period(setup);
+      got = observations.GatherBy(
+          s.step, expected, deadline, by_observer, Checker(),
+          [&](const std::map<int, ObservationsMessage>& g) { return Rejoined(g, deadline); });
+    }
     for (const auto& [i, m] : got) MarkLost(static_cast<size_t>(i), false);
     return Merge(s, got);
   }
@@ -624,6 +797,7 @@ struct LeaderLink {
     act.estimates = estimates;
     act.lost = LostIds();
     acts.Write(act);
+    if (FreeRunning(options)) return NewestCommands(s);
     std::set<int> expected = Alive();
     const std::map<int, CommandMessage> got = commands.Gather(
         s.step, expected, options.timeout, "robot commands", by_commanded, Checker());
@@ -639,6 +813,34 @@ struct LeaderLink {
         commands_out.Write(m);
       } else {
         m = it->second;
+      }
+      out.command[i] = m.servo;
+      out.robot_commands.push_back(m.command);
+    }
+    return out;
+  }
+
+  // Free-running: the robots send their commands to the world, which does not wait for them;
+  // the leader records each robot's newest and brakes those it counts lost.
+  loop::ActOutput NewestCommands(const loop::LoopState& s) {
+    std::set<int> none;
+    CheckLost(none);
+    for (CommandMessage& m : commands.TakeAll(by_commanded)) {
+      const int i = by_commanded(m);
+      const auto it = newest_commands.find(i);
+      if (it == newest_commands.end() || it->second.step <= m.step) newest_commands[i] = m;
+    }
+    loop::ActOutput out;
+    out.servo = s.servo;
+    out.command = s.command;
+    for (size_t i = 0; i < lost.size(); ++i) {
+      CommandMessage m;
+      m.step = s.step;
+      m.command.robot_id = setup.scenario.robots[i].id;
+      if (lost[i]) {
+        commands_out.Write(m);
+      } else if (newest_commands.count(static_cast<int>(i))) {
+        m = newest_commands.at(static_cast<int>(i));
       }
       out.command[i] = m.servo;
       out.robot_commands.push_back(m.command);
@@ -700,6 +902,8 @@ report::SimulationResult RunLeaderNode(const Scenario& scenario, report::Simulat
                                        const NodeOptions& options) {
   const loop::LoopSetup setup = SetupOf(scenario, options);
   const int n = RobotCount(setup);
+  VANTAGE_THROW_UNLESS(!FreeRunning(options) || (!options.standby && options.standbys == 0),
+                       "team: a standby leader follows a lockstep team only (--clock lockstep)");
   Participant participant(options.domain);
   if (!StartAsLeaderOrStandby(participant, options, report.stop)) return Stopped(scenario);
   LeaderLink link(setup, participant, options);

@@ -191,6 +191,40 @@ TEST_F(TeamCliTest, AStandbyLeaderTakesOverSeamlessly) {
   EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
 }
 
+// Free-running on the wall clock: the world steps every 1/30 s of wall time whatever the
+// others do, and every process goes on at its deadlines with what came. The run keeps real time,
+// stays near the lockstep run, and counts what came late or not at all on every topic.
+TEST_F(TeamCliTest, AFreeRunningTeamKeepsRealTimeAndCountsLateMessages) {
+  const std::string domain = Domain(6);
+  const auto team = RunWithin(600, "team " + kHallway +
+                                       " --oracle --duration 6 --clock wall --no-plots --domain " +
+                                       domain + " --out '" + (dir_ / "team").string() + "'");
+  ASSERT_EQ(team.exit_code, 0) << team.err;
+  const auto simulate =
+      Run("simulate " + kHallway + " --oracle --duration 6 --no-plots --no-video --out '" +
+          (dir_ / "simulate").string() + "'");
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  const auto json = [&](const char* run) {
+    return nlohmann::json::parse(test::Slurp(dir_ / run / "summary.json"));
+  };
+  const nlohmann::json free = json("team");
+  EXPECT_GE(free.at("wall_time_s").get<double>(), 6.0 * 0.98);  // the world's clock is the wall's
+  EXPECT_NEAR(free.at("mean_evaluation").get<double>(),
+              json("simulate").at("mean_evaluation").get<double>(), 0.15);
+  const nlohmann::json& topics = free.at("team").at("topics");
+  EXPECT_EQ(topics.at("rt/vantage/world").at("written").get<long>(), 181);
+  for (const auto& [name, t] : topics.items()) {
+    EXPECT_GE(t.at("late").get<long>(), 0) << name;
+    EXPECT_LE(t.at("late").get<long>(), t.at("received").get<long>()) << name;
+    EXPECT_GE(t.at("missing").get<long>(), 0) << name;
+  }
+  // The leader takes each of the 180 steps' observations from eight robots, or counts it missing.
+  const nlohmann::json& observations = topics.at("rt/vantage/observations");
+  EXPECT_GE(observations.at("received").get<long>() + observations.at("missing").get<long>(),
+            8 * 180L);
+  EXPECT_EQ(ProcessesWith("--domain " + domain + " "), 0) << "a node was left behind";
+}
+
 // The leader killed mid-run: every robot sees it go within its lease, brakes and stops, the
 // world stops, and `vantage team` names the leader and exits 1 with nothing left behind.
 TEST_F(TeamCliTest, ADeadLeaderStopsTheRobots) {
@@ -238,6 +272,12 @@ TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
   const auto leader_kill = Run("team " + kHallway + " --kill leader@soon");
   EXPECT_EQ(leader_kill.exit_code, 2);
   EXPECT_THAT(leader_kill.err, HasSubstr("--kill leader@soon: expected ROBOT@TIME or leader@TIME"));
+  const auto free_standby = Run("team " + kHallway + " --clock wall --standby");
+  EXPECT_EQ(free_standby.exit_code, 2);
+  EXPECT_THAT(free_standby.err, HasSubstr("--standby: a standby leader follows a lockstep team"));
+  const auto clock = Run("team " + kHallway + " --clock sundial");
+  EXPECT_EQ(clock.exit_code, 2);
+  EXPECT_THAT(clock.err, HasSubstr("--clock"));
   const auto restart = Run("team " + kHallway + " --restart -1");
   EXPECT_EQ(restart.exit_code, 2);
   EXPECT_THAT(restart.err, HasSubstr("--restart"));

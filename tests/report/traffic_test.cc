@@ -72,10 +72,10 @@ TEST(LatencyHistogram, EmptyHasNoQuantileAndTinyOrNegativeTimesCountInTheFirstBi
 }
 
 TEST(MergeTopics, SumsEachTopicOverTheProcesses) {
-  TopicTraffic plan_leader{"rt/vantage/plan", 10, 0, {}};
-  TopicTraffic plan_robot{"rt/vantage/plan", 0, 10, {}};
+  TopicTraffic plan_leader{"rt/vantage/plan", 10, 0, 0, 0, {}};
+  TopicTraffic plan_robot{"rt/vantage/plan", 0, 10, 0, 0, {}};
   plan_robot.latency.Add(1e-3);
-  TopicTraffic world{"rt/vantage/world", 11, 0, {}};
+  TopicTraffic world{"rt/vantage/world", 11, 0, 0, 0, {}};
   const std::vector<TopicTraffic> merged = MergeTopics({world, plan_leader, plan_robot});
   ASSERT_EQ(merged.size(), 2u);
   EXPECT_EQ(merged[0].topic, "rt/vantage/plan");
@@ -83,6 +83,9 @@ TEST(MergeTopics, SumsEachTopicOverTheProcesses) {
   EXPECT_EQ(merged[0].received, 10);
   EXPECT_EQ(merged[0].latency.count(), 1);
   EXPECT_EQ(merged[1].written, 11);
+  TopicTraffic late_robot{"rt/vantage/plan", 0, 9, 2, 1, {}};
+  EXPECT_EQ(MergeTopics({plan_robot, late_robot})[0].late, 2);
+  EXPECT_EQ(MergeTopics({plan_robot, late_robot})[0].missing, 1);
 }
 
 }  // namespace

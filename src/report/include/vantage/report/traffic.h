@@ -42,9 +42,15 @@ class LatencyHistogram {
 
 /// One topic as one process saw it. Plain value.
 struct TopicTraffic {
-  std::string topic;         ///< e.g. "rt/vantage/observations"
-  long written = 0;          ///< samples this process wrote
-  long received = 0;         ///< samples it took
+  std::string topic;  ///< e.g. "rt/vantage/observations"
+  long written = 0;   ///< samples this process wrote
+  long received = 0;  ///< samples it took
+  /// Free-running (wall clock): samples that came after the step they were for had moved on,
+  /// and were dropped.
+  long late = 0;
+  /// Free-running: times a sample a step needed (a robot's observations or command, a world
+  /// state) had not come by the step's deadline; the step went on without it.
+  long missing = 0;
   LatencyHistogram latency;  ///< of those taken: from the writer's write to the take (s)
 };
 

@@ -17,12 +17,25 @@
 
 namespace vantage::team {
 
+/// How a team's processes keep time.
+enum class TeamClock {
+  /// Each step waits for every message it needs (the world for every command, the leader for
+  /// every observation): deterministic, the same run as `vantage simulate`, at the pace of the
+  /// slowest process.
+  kLockstep,
+  /// Free-running: the world steps on the wall clock (one step per period, dt of wall time) with
+  /// each robot's newest command, and every process goes on at each step's deadline with what
+  /// has come, counting what came late or not at all; as robots on a network run.
+  kWall,
+};
+
 /// What every node of one team run is given alike. Plain copyable value.
 struct NodeOptions {
-  std::uint32_t domain = kDefaultDomain;  ///< the team's DDS domain
-  loop::LoopConfig loop;                  ///< policy, oracle, search regions (as simulate's)
-  double duration = -1.0;                 ///< simulated time (s); < 0 keeps the scenario's
-  long long seed = -1;                    ///< < 0 keeps the scenario's
+  std::uint32_t domain = kDefaultDomain;   ///< the team's DDS domain
+  TeamClock clock = TeamClock::kLockstep;  ///< every node of a team must use the same
+  loop::LoopConfig loop;                   ///< policy, oracle, search regions (as simulate's)
+  double duration = -1.0;                  ///< simulated time (s); < 0 keeps the scenario's
+  long long seed = -1;                     ///< < 0 keeps the scenario's
   /// How long a node waits for its peers to appear, and then for any one message it needs, before
   /// giving up with an error naming what it waited for. Longer rides out a slow start (each
   /// robot loads OSMesa and its detectors); shorter reports a dead peer sooner.
