@@ -2,14 +2,18 @@
 """Step time of the team as processes over DDS against the single process.
 
     scripts/team_bench.py --vantage BIN [--robots 8 32 64] [--duration S] [--repeat K]
+                          [--images] [--clock lockstep|wall]
 
 For each robot count N it writes a scenario (a square room, N holonomic robots on a grid along
 its walls, four walkers crossing it; seeded, no randomness in the file) and runs it K times,
 interleaved, as `vantage team --oracle` and `vantage simulate --oracle --threads 1`, checks that
 both make the same events, and prints a Markdown table of the wall time per simulated step (the
 leader's loop, from summary.json's wall_time_s, and the whole command) and their ratio. With
---images the runs render and detect (every robot process its own camera). Exit 0, or 1 when a
-run fails or the two disagree.
+--images the runs render and detect (every robot process its own camera). A second table gives,
+per topic, the message rates (per second of the leader's wall time), the delivery time's p50, p99
+and maximum, and the late and missing counts, from the team's summary.json (the last
+repetition). With --clock wall the team runs free on the wall clock and its events are not
+compared. Exit 0, or 1 when a run fails or the two disagree.
 """
 
 import argparse
@@ -78,9 +82,10 @@ def main():
     parser.add_argument("--duration", type=float, default=5.0)
     parser.add_argument("--repeat", type=int, default=2)
     parser.add_argument("--images", action="store_true")
+    parser.add_argument("--clock", choices=["lockstep", "wall"], default="lockstep")
     args = parser.parse_args()
     mode = [] if args.images else ["--oracle"]
-    rows = []
+    rows, topics = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.robots:
             path = os.path.join(tmp, f"room_{n}.yaml")
@@ -90,10 +95,11 @@ def main():
             team, simulate = [], []
             for r in range(args.repeat):
                 t_out, s_out = os.path.join(tmp, f"t{n}_{r}"), os.path.join(tmp, f"s{n}_{r}")
-                t = run([args.vantage, "team", *common, "--out", t_out, "--timeout", "300"], t_out)
+                t = run([args.vantage, "team", *common, "--out", t_out, "--timeout", "300",
+                         "--clock", args.clock], t_out)
                 s = run([args.vantage, "simulate", *common, "--no-video", "--threads", "1",
                          "--no-localization-cost", "--out", s_out], s_out)
-                if t[2] != s[2]:
+                if args.clock == "lockstep" and t[2] != s[2]:
                     sys.exit(f"team_bench: {n} robots: the team's events differ from simulate's")
                 team.append(t)
                 simulate.append(s)
@@ -101,12 +107,22 @@ def main():
             med = lambda xs: sorted(xs)[len(xs) // 2]
             tl, tw = med([t[1] for t in team]), med([t[0] for t in team])
             sl, sw = med([s[1] for s in simulate]), med([s[0] for s in simulate])
+            for name, t in sorted(team[-1][3]["team"]["topics"].items()):
+                topics.append((n, name, t))
             rows.append((n, 1e3 * tl / steps, 1e3 * sl / steps, tl / sl, tw, sw, tw / sw))
     print(f"| robots | team ms/step (loop) | simulate ms/step | ratio | team s (command) | "
           f"simulate s | ratio |")
     print("|---|---|---|---|---|---|---|")
     for n, tl, sl, r1, tw, sw, r2 in rows:
         print(f"| {n} | {tl:.2f} | {sl:.2f} | {r1:.2f}x | {tw:.1f} | {sw:.1f} | {r2:.2f}x |")
+    print()
+    print("| robots | topic | written /s | received /s | p50 ms | p99 ms | max ms | late | missing |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n, name, t in topics:
+        ms = t["latency_ms"]
+        print(f"| {n} | `{name}` | {t['written_per_s']:.0f} | {t['received_per_s']:.0f} | "
+              f"{ms['p50']:.2f} | {ms['p99']:.2f} | {ms['max']:.1f} | {t['late']} | "
+              f"{t['missing']} |")
     return 0
 
 
