@@ -495,6 +495,18 @@ double InterceptCostBound(const RobotState& robot, const TargetGroup& group,
          config.handoff_margin / config.period - 1e-9;
 }
 
+bool WatchesOnTheWay(const RobotState& robot, const Assignment& job,
+                     const std::vector<TargetEstimate>& targets, const Region& region,
+                     const SchedulerConfig& config) {
+  if (job.target_ids.empty()) return false;
+  std::vector<Pose2> group;
+  for (const TargetEstimate& t : targets) {
+    if (std::count(job.target_ids.begin(), job.target_ids.end(), t.id)) group.push_back(t.pose);
+  }
+  return EvaluateInRegion(robot.pose.position(), group, config.evaluation, region) <
+         config.handover_floor;
+}
+
 void MakeBeforeBreak(const std::vector<RobotState>& robots,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      const SchedulerConfig& config, const SchedulerMemory& memory,
@@ -509,6 +521,14 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
   };
   auto value_from = [&](const RobotState& r, const Pose2& target) {
     return EvaluateInRegion(r.pose.position(), {target}, config.evaluation, region);
+  };
+  // What the new camera sees of the target now: nothing while it looks elsewhere (a pan that
+  // must still turn round is no view yet), else its E from where it stands.
+  auto value_now = [&](const RobotState& r, const Pose2& target) {
+    const Vector2 to_target = target.position() - r.pose.position();
+    const double off = std::abs(WrapAngle(std::atan2(to_target.y(), to_target.x()) - r.pose.theta));
+    if (config.evaluation.fov > 0.0 && off > 0.5 * config.evaluation.fov) return 0.0;
+    return value_from(r, target);
   };
   const std::vector<Assignment> assigned = decision.assignments;
   for (const Assignment& a : assigned) {
@@ -535,7 +555,7 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
         if (t.id == id) pose = &t.pose;
       }
       const double e_from = value_from(*from, *pose);
-      if (e_from < config.handover_floor || value_from(*to, *pose) >= e_from) continue;
+      if (e_from < config.handover_floor || value_now(*to, *pose) >= e_from) continue;
       // The old camera keeps the target: alone where it stands when it has nothing else, or
       // together with its new group when one position still sees both.
       auto job = std::find_if(decision.assignments.begin(), decision.assignments.end(),
@@ -559,9 +579,12 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
           if (mine || t.id == id) both.push_back(t.pose);
         }
         const Placement p = OptimalPlacement(both, config.evaluation, region, config.placement);
-        if (p.value < config.handover_floor) continue;  // its new group comes first: break
-        job->goal = {p.p_WC.x(), p.p_WC.y(), p.aim};
-        job->distance = (from->pose.position() - p.p_WC).norm();
+        if (p.value >= config.handover_floor) {
+          job->goal = {p.p_WC.x(), p.p_WC.y(), p.aim};
+          job->distance = (from->pose.position() - p.p_WC).norm();
+        } else if (!WatchesOnTheWay(*from, *job, targets, region, config)) {
+          continue;  // its new group comes first: break
+        }
         job->watching.push_back(id);
         std::sort(job->watching.begin(), job->watching.end());
       }

@@ -299,6 +299,23 @@ TEST_F(SimulateCliTest, Fig4KeepsTwoCamerasWithARealFieldOfView) {
   EXPECT_EQ(s["handoffs"], 0);
 }
 
+// Make before break on the way: in stop_and_go (balanced, oracle) a camera handed its walker
+// to another and headed for a group it could not see yet; it turned away at once and the walker
+// went 2.5 s unwatched (a broken handoff). Now it keeps the walker in its aim until its new
+// group is in view and the new camera looks at the walker: no handoff leaves a target below
+// E 0.1 for longer than a period while its old camera could see it.
+TEST_F(SimulateCliTest, AHandoffIsMadeBeforeItIsBrokenAlsoOnTheWayToANewGroup) {
+  const auto r = Run("simulate " + Scenario("suite/stop_and_go") +
+                     " --policy balanced --oracle --no-video --no-plots" + Out("stop"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto s = ReadJson(dir_ / "stop/summary.json");
+  EXPECT_GE(s["handoffs"].get<int>(), 1);
+  EXPECT_EQ(s["broken_handoffs"], 0);
+  for (const auto& t : s["targets"]) {
+    EXPECT_LE(t["longest_handoff_gap_s"].get<double>(), 0.5) << "target " << t["id"];
+  }
+}
+
 TEST_F(SimulateCliTest, WritesTheVideoAndFiguresOrNoFigures) {
   const auto r = Run("simulate --duration 1" + Out("video"));
   ASSERT_EQ(r.exit_code, 0) << r.err;

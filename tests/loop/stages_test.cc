@@ -17,6 +17,7 @@
 #include "vantage/io/scenario_io.h"
 #include "vantage/loop/loop.h"
 #include "vantage/model/body_frames.h"
+#include "vantage/placement/evaluation.h"
 #include "vantage/sim/render_scene.h"
 #include "vantage/sim/renderer.h"
 
@@ -216,6 +217,52 @@ TEST(StagesTest, GroupMeasurementKeepsAWatchedTargetOnlyWhereTheGroupStaysInView
   EXPECT_EQ(watched->target_id, 1);
   EXPECT_FALSE(watched->X_CG.has_value());
   EXPECT_NEAR((watched->center - c1).norm(), 0.0, 1e-12);
+}
+
+// A camera that handed a target over and now heads for a group it cannot see yet keeps the old
+// target in its aim on the way: robot 1 (at (-6, 3), looking along -y) watches target 2 to its
+// right, 1.8 m away, and its new group, target 1, is 10 m off to its left. Its pan turns right
+// toward the watched target; with the group within view it turns left, toward the group.
+TEST(StagesTest, AHandingOverCameraWatchesItsOldTargetUntilItsNewGroupIsInView) {
+  const LoopSetup setup = Hallway(true);
+  LoopState state = StartLoop(setup);
+  state.decided = true;
+  Assignment job;
+  job.robot_id = 1;
+  job.target_ids = {1};
+  job.watching = {2};
+  job.goal = {2.0, 2.0, -M_PI / 2};
+  state.decision.assignments = {job};
+  const size_t n = setup.scenario.robots.size();
+  const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, state.world);
+  const std::vector<Eigen::Isometry3d> X_WC = BelievedCameras(setup, state, truth);
+  ASSERT_NEAR(X_WC[0].translation().x(), -6.0, 1e-9);
+  TargetEstimate group, watched;
+  group.id = 1;
+  group.pose = {4.0, 0.0, M_PI};
+  watched.id = 2;
+  watched.pose = {-7.0, 1.5, M_PI / 2};
+  SenseOutput sensed;
+  sensed.frames.resize(n);
+  sensed.proximity.resize(n);
+  sensed.frames[0].captured = true;
+  Eigen::Isometry3d X_WG = Eigen::Isometry3d::Identity();
+  X_WG.translation() = Eigen::Vector3d(-7.0, 1.5, 0.0);
+  sensed.frames[0].seen = {{2, X_WC[0].inverse() * X_WG}};
+  const double e_group = EvaluateInRegion(Vector2(-6.0, 3.0), {group.pose},
+                                          setup.scheduler.evaluation, setup.scenario.region);
+  ASSERT_LT(e_group, setup.scheduler.handover_floor);
+  const ActOutput on_the_way = Act(setup, state, {group, watched}, sensed, X_WC);
+  EXPECT_LT(on_the_way.command[0].pan_rate, 0.0) << "toward the watched target, to the right";
+  // The group 2.3 m away to the front left, in view from where the robot stands: it comes first.
+  group.pose = {-4.5, 1.2, M_PI / 2};
+  ASSERT_GE(EvaluateInRegion(Vector2(-6.0, 3.0), {group.pose}, setup.scheduler.evaluation,
+                             setup.scenario.region),
+            setup.scheduler.handover_floor);
+  X_WG.translation() = Eigen::Vector3d(-4.5, 1.2, 0.0);
+  sensed.frames[0].seen = {{1, X_WC[0].inverse() * X_WG}};
+  const ActOutput in_view = Act(setup, state, {group, watched}, sensed, X_WC);
+  EXPECT_GT(in_view.command[0].pan_rate, 0.0) << "toward the group, to the left";
 }
 
 // Perception puts what it sees into the world with the camera pose it is given, while the

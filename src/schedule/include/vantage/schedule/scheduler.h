@@ -30,8 +30,10 @@
 ///     pays it twice);
 ///   - aimed, when meeting sees more, where the targets will be at the intercept (or later);
 ///   - made before broken: a target handed to a new camera stays in its old camera's watch list
-///     until the new camera's E for it reaches the old one's, the old camera loses it, or
-///     `handover_time` passes;
+///     until the new camera's E for it reaches the old one's (nothing while the new camera looks
+///     elsewhere), the old camera loses it, or `handover_time` passes; an old camera with a new
+///     group keeps it where one position sees both, or, while it sees next to nothing of its new
+///     group from where it stands, on its way there (the loop aims it at the watched target);
 ///   - with a TransitDensity from the caller: only some of the robots left without targets keep
 ///     their cameras on, `sentinel_spacing` apart, those covering the most density first; with
 ///     `preposition` they also wait where targets are likely to come (StandbyPoints).
