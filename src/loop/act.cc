@@ -5,7 +5,6 @@
 #include "vantage/core/error.h"
 #include "vantage/loop/stages.h"
 #include "vantage/model/body_frames.h"
-#include "vantage/placement/evaluation.h"
 
 namespace vantage::loop {
 namespace {
@@ -70,20 +69,6 @@ const Standby* StandbyOf(const Decision& decision, int robot_id) {
 // and of the targets it keeps watching during a handover, and the aim point at the centroid of
 // its group's estimates (of the watched targets' when none of the group is estimated, the
 // goal's position when none is). A robot that only watches holds its goal.
-// Whether a robot at `p_W` that keeps watching targets it handed over sees next to nothing of
-// its new group from there (E below handover_floor, as the scheduler judged it when it kept the
-// watch): on the way to the group its camera aims at the watched targets instead.
-bool WatchingOnTheWay(const LoopSetup& setup, const Assignment& job,
-                      const std::vector<TargetEstimate>& estimates, const Vector2& p_W) {
-  if (job.watching.empty() || job.target_ids.empty()) return false;
-  std::vector<Pose2> group;
-  for (int id : job.target_ids) {
-    if (const Pose2* e = EstimateOf(estimates, id)) group.push_back(*e);
-  }
-  return group.empty() || EvaluateInRegion(p_W, group, setup.scheduler.evaluation,
-                                           setup.scenario.region) < setup.scheduler.handover_floor;
-}
-
 servo::ServoGoal TrackingGoal(const LoopSetup& setup, const Assignment& job,
                               const std::vector<TargetEstimate>& estimates, bool on_the_way) {
   servo::ServoGoal goal;
@@ -254,7 +239,11 @@ ActOutput Act(const LoopSetup& setup, const LoopState& state,
       if (wait != nullptr && wait->move) in.standby = wait->p_W;
     } else {
       in.mode = servo::ServoMode::kTrack;
-      const bool on_the_way = WatchingOnTheWay(setup, *job, estimates, r.base.position());
+      // On its way to a new group it cannot see yet, a camera that hands targets over aims at
+      // them (make before break, as the scheduler kept the watch).
+      const bool on_the_way = !job->watching.empty() && !job->target_ids.empty() &&
+                              OutOfViewOfGroup(r.base.position(), job->target_ids, estimates,
+                                               setup.scenario.region, setup.scheduler);
       in.goal = TrackingGoal(setup, *job, estimates, on_the_way);
       in.measurement = GroupMeasurement(setup, on_the_way ? std::vector<int>{} : job->target_ids,
                                         job->watching, frames[i], estimates, X_WC[i]);

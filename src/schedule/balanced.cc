@@ -33,6 +33,17 @@ double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0,
   return best;
 }
 
+bool OutOfViewOfGroup(const Vector2& p_W, const std::vector<int>& group,
+                      const std::vector<TargetEstimate>& targets, const Region& region,
+                      const SchedulerConfig& config) {
+  std::vector<Pose2> poses;
+  for (const TargetEstimate& t : targets) {
+    if (std::count(group.begin(), group.end(), t.id)) poses.push_back(t.pose);
+  }
+  return poses.empty() ||
+         EvaluateInRegion(p_W, poses, config.evaluation, region) < config.handover_floor;
+}
+
 namespace balanced {
 
 std::vector<Pose2> PosesOf(const std::vector<int>& members,
@@ -495,18 +506,6 @@ double InterceptCostBound(const RobotState& robot, const TargetGroup& group,
          config.handoff_margin / config.period - 1e-9;
 }
 
-bool WatchesOnTheWay(const RobotState& robot, const Assignment& job,
-                     const std::vector<TargetEstimate>& targets, const Region& region,
-                     const SchedulerConfig& config) {
-  if (job.target_ids.empty()) return false;
-  std::vector<Pose2> group;
-  for (const TargetEstimate& t : targets) {
-    if (std::count(job.target_ids.begin(), job.target_ids.end(), t.id)) group.push_back(t.pose);
-  }
-  return EvaluateInRegion(robot.pose.position(), group, config.evaluation, region) <
-         config.handover_floor;
-}
-
 void MakeBeforeBreak(const std::vector<RobotState>& robots,
                      const std::vector<TargetEstimate>& targets, const Region& region,
                      const SchedulerConfig& config, const SchedulerMemory& memory,
@@ -582,7 +581,9 @@ void MakeBeforeBreak(const std::vector<RobotState>& robots,
         if (p.value >= config.handover_floor) {
           job->goal = {p.p_WC.x(), p.p_WC.y(), p.aim};
           job->distance = (from->pose.position() - p.p_WC).norm();
-        } else if (!WatchesOnTheWay(*from, *job, targets, region, config)) {
+        } else if (job->target_ids.empty() ||
+                   !OutOfViewOfGroup(from->pose.position(), job->target_ids, targets, region,
+                                     config)) {
           continue;  // its new group comes first: break
         }
         job->watching.push_back(id);

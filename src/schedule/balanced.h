@@ -136,8 +136,6 @@ double InterceptCostBound(const RobotState& robot, const TargetGroup& group,
 
 // Make before break: targets handed to a new camera stay on their old camera's watch list while
 // it still sees them better. Updates `decision` and the handovers of `next`.
-// Whether `robot`, given `job`, sees next to nothing of its group from where it stands (E below
-// handover_floor): it must drive to it first, and meanwhile its camera can keep watching a
 // target it hands over, as the loop aims it (loop/act.cc).
 bool WatchesOnTheWay(const RobotState& robot, const Assignment& job,
                      const std::vector<TargetEstimate>& targets, const Region& region,

@@ -145,6 +145,17 @@ class Inbox {
     return newest;
   }
 
+  // Free-running: `current` becomes the message of `step` if it comes by `deadline` (By), else
+  // the newest there of an earlier step (Latest); with neither it stays as it was.
+  void Fresh(long step, Clock::time_point deadline,
+             const std::function<void(std::set<int>&)>& check, Message& current) {
+    if (std::optional<Message> m = By(step, deadline, check)) {
+      current = std::move(*m);
+    } else if (std::optional<Message> latest = Latest(step)) {
+      current = std::move(*latest);
+    }
+  }
+
   // Every message there, oldest first, without waiting (`key` as in Gather).
   template <typename Key>
   std::vector<Message> TakeAll(Key key) {
@@ -492,10 +503,8 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     if (options.kill_at >= 0.0 && world.world.time >= options.kill_at - 1e-9) raise(SIGKILL);
     if (!free) {
       plan = plans.One(k, options.timeout, "plan", leader_alive);
-    } else if (auto p = plans.By(k, Clock::now() + Period(setup) / 4, leader_alive)) {
-      plan = std::move(*p);
-    } else if (auto latest = plans.Latest(k)) {
-      plan = std::move(*latest);
+    } else {
+      plans.Fresh(k, Clock::now() + Period(setup) / 4, leader_alive, plan);
     }
     Receive(world, plan, k, replica);
     // Sense with this robot's camera alone.
@@ -513,10 +522,8 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     // Act on the leader's decision and estimates, as the loop's act stage.
     if (!free) {
       act = acts.One(k, options.timeout, "decision", leader_alive);
-    } else if (auto a = acts.By(k, Clock::now() + Period(setup) / 2, leader_alive)) {
-      act = std::move(*a);
-    } else if (auto latest = acts.Latest(k)) {
-      act = std::move(*latest);
+    } else {
+      acts.Fresh(k, Clock::now() + Period(setup) / 2, leader_alive, act);
     }
     loop::LoopState next = replica;
     next.decision = act.decision;

@@ -261,6 +261,15 @@ ScheduleResult Schedule(const std::vector<RobotState>& robots,
 /// that starts at p_0 and moves at `velocity` (m/s), all in W; +infinity when it cannot.
 double InterceptTime(const Vector2& p_R, double speed, const Vector2& p_0, const Vector2& velocity);
 
+/// balanced: whether a camera at `p_W` (m, in W) sees next to nothing of the targets `group`
+/// (ids) from there: E (EvaluateInRegion, the camera aimed at best) below
+/// config.handover_floor, or none of them among `targets`. A camera handing a target over keeps
+/// it in view on its way to such a group (make before break: the scheduler keeps the watch, the
+/// loop aims the camera at it).
+bool OutOfViewOfGroup(const Vector2& p_W, const std::vector<int>& group,
+                      const std::vector<TargetEstimate>& targets, const Region& region,
+                      const SchedulerConfig& config);
+
 /// Minimum-cost assignment of rows to columns (Kuhn-Munkres, in the shortest augmenting path
 /// form of Jonker and Volgenant, 1987), for a rows x cols cost matrix (row-major) with
 /// rows <= cols. Returns the column of each row. O(rows^2 cols).
