@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -248,42 +250,28 @@ TEST_F(TeamCliTest, ADeadLeaderStopsTheRobots) {
 }
 
 TEST_F(TeamCliTest, BadInputIsOneLineAndExitTwo) {
-  const auto role = Run("node flier " + kHallway);
-  EXPECT_EQ(role.exit_code, 2);
-  EXPECT_THAT(role.err, HasSubstr("flier"));
-  const auto id = Run("node robot --id 99 " + kHallway);
-  EXPECT_EQ(id.exit_code, 2);
-  EXPECT_THAT(id.err, HasSubstr("--id 99: no robot 99 in"));
-  const auto no_id = Run("node robot " + kHallway);
-  EXPECT_EQ(no_id.exit_code, 2);
-  EXPECT_THAT(no_id.err, HasSubstr("a robot node needs --id ROBOT"));
-  const auto kill = Run("team " + kHallway + " --kill 4-7");
-  EXPECT_EQ(kill.exit_code, 2);
-  EXPECT_THAT(kill.err, HasSubstr("--kill 4-7: expected ROBOT@TIME"));
-  const auto stranger = Run("team " + kHallway + " --kill 12@1");
-  EXPECT_EQ(stranger.exit_code, 2);
-  EXPECT_THAT(stranger.err, HasSubstr("--kill 12@1: no robot 12 in the scenario"));
-  const auto world_kill = Run("node world " + kHallway + " --kill-at 3");
-  EXPECT_EQ(world_kill.exit_code, 2);
-  EXPECT_THAT(world_kill.err, HasSubstr("--kill-at is for a robot or a leader node"));
-  const auto robot_standby = Run("node robot --id 1 --standby " + kHallway);
-  EXPECT_EQ(robot_standby.exit_code, 2);
-  EXPECT_THAT(robot_standby.err, HasSubstr("--standby and --standbys are for a leader node"));
-  const auto leader_kill = Run("team " + kHallway + " --kill leader@soon");
-  EXPECT_EQ(leader_kill.exit_code, 2);
-  EXPECT_THAT(leader_kill.err, HasSubstr("--kill leader@soon: expected ROBOT@TIME or leader@TIME"));
-  const auto free_standby = Run("team " + kHallway + " --clock wall --standby");
-  EXPECT_EQ(free_standby.exit_code, 2);
-  EXPECT_THAT(free_standby.err, HasSubstr("--standby: a standby leader follows a lockstep team"));
-  const auto clock = Run("team " + kHallway + " --clock sundial");
-  EXPECT_EQ(clock.exit_code, 2);
-  EXPECT_THAT(clock.err, HasSubstr("--clock"));
-  const auto restart = Run("team " + kHallway + " --restart -1");
-  EXPECT_EQ(restart.exit_code, 2);
-  EXPECT_THAT(restart.err, HasSubstr("--restart"));
-  const auto missing = Run("team '" + (dir_ / "none.yaml").string() + "'");
-  EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.err, HasSubstr("none.yaml"));
+  // Each command line, and what its one line of error must name.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"node flier " + kHallway, "flier"},
+      {"node robot --id 99 " + kHallway, "--id 99: no robot 99 in"},
+      {"node robot " + kHallway, "a robot node needs --id ROBOT"},
+      {"team " + kHallway + " --kill 4-7", "--kill 4-7: expected ROBOT@TIME"},
+      {"team " + kHallway + " --kill 12@1", "--kill 12@1: no robot 12 in the scenario"},
+      {"node world " + kHallway + " --kill-at 3", "--kill-at is for a robot or a leader node"},
+      {"node robot --id 1 --standby " + kHallway, "--standby and --standbys are for a leader node"},
+      {"team " + kHallway + " --kill leader@soon",
+       "--kill leader@soon: expected ROBOT@TIME or leader@TIME"},
+      {"team " + kHallway + " --clock wall --standby",
+       "--standby: a standby leader follows a lockstep team"},
+      {"team " + kHallway + " --clock sundial", "--clock"},
+      {"team " + kHallway + " --restart -1", "--restart"},
+      {"team '" + (dir_ / "none.yaml").string() + "'", "none.yaml"},
+  };
+  for (const auto& [command, message] : cases) {
+    const auto r = Run(command);
+    EXPECT_EQ(r.exit_code, 2) << command;
+    EXPECT_THAT(r.err, HasSubstr(message)) << command;
+  }
   // A second leader on the domain of a first, which waits for its team.
   const std::string domain = Domain(1);
   const std::string leader = "'" + std::string(VANTAGE_BINARY) + "' node leader " + kHallway +
