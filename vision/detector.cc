@@ -117,21 +117,29 @@ const DetectorConfig& TagDetector::config() const {
 
 std::vector<TagDetection> TagDetector::Detect(const cv::Mat& grey) const {
   VANTAGE_THROW_UNLESS(impl_ != nullptr, "TagDetector was moved from");
+  return Detect(grey, impl_->config.decimate);
+}
+
+std::vector<TagDetection> TagDetector::Detect(const cv::Mat& grey, double decimate) const {
+  VANTAGE_THROW_UNLESS(impl_ != nullptr, "TagDetector was moved from");
+  VANTAGE_THROW_UNLESS(std::isfinite(decimate) && decimate >= 1.0,
+                       "detector decimate is " << decimate);
   VANTAGE_THROW_UNLESS(!grey.empty() && grey.type() == CV_8UC1, "image to detect tags in has type "
                                                                     << cv::typeToString(grey.type())
                                                                     << " and size " << grey.cols
                                                                     << "x" << grey.rows);
   // libapriltag 3.3 crashes on images under 3 px high after decimation (and under 3 px wide at
   // decimate 1.5); the smallest family is 8 cells wide, so anything under 8 px cannot hold a tag.
-  const double min_side_px = kMinTagCells * impl_->config.decimate;
+  const double min_side_px = kMinTagCells * decimate;
   if (grey.cols < min_side_px || grey.rows < min_side_px) return {};
 
   // With decimate 1 libapriltag blurs (or sharpens) the image it was given in place; it never
   // writes to it otherwise, so only then does it get a private copy.
-  const bool writes_input = impl_->config.blur_sigma != 0.0 && impl_->config.decimate <= 1.0;
+  const bool writes_input = impl_->config.blur_sigma != 0.0 && decimate <= 1.0;
   cv::Mat pixels = writes_input ? grey.clone() : grey;
   image_u8_t image{pixels.cols, pixels.rows, static_cast<int32_t>(pixels.step[0]), pixels.data};
 
+  impl_->detector->quad_decimate = static_cast<float>(decimate);
   zarray_t* found = apriltag_detector_detect(impl_->detector, &image);
   std::vector<TagDetection> detections;
   detections.reserve(zarray_size(found));

@@ -14,9 +14,14 @@ namespace {
 // families vantage renders (tag36h11: 10 cells against 8); regions use it as a safe bound.
 constexpr double kPrintedOverBorder = 10.0 / 8.0;
 
-std::vector<TagDetection> DetectInRegions(const TagDetector& detector, const cv::Mat& grey,
-                                          const SearchRegions& regions) {
-  std::map<int, TagDetection> best;
+// Adds `d` to `best`, one detection per id: the one with the larger margin.
+void KeepBest(const TagDetection& d, std::map<int, TagDetection>& best) {
+  auto [it, inserted] = best.emplace(d.id, d);
+  if (!inserted && d.decision_margin > it->second.decision_margin) it->second = d;
+}
+
+void DetectInRegions(const TagDetector& detector, const cv::Mat& grey, const SearchRegions& regions,
+                     std::map<int, TagDetection>& best) {
   const cv::Rect image(0, 0, grey.cols, grey.rows);
   for (const cv::Rect& region : regions) {
     const cv::Rect r = region & image;
@@ -25,12 +30,14 @@ std::vector<TagDetection> DetectInRegions(const TagDetector& detector, const cv:
       const Eigen::Vector2d offset(r.x, r.y);
       for (Eigen::Vector2d& c : d.corners_px) c += offset;
       d.center_px += offset;
-      auto [it, inserted] = best.emplace(d.id, d);
-      if (!inserted && d.decision_margin > it->second.decision_margin) it->second = d;
+      KeepBest(d, best);
     }
   }
+}
+
+std::vector<TagDetection> Values(const std::map<int, TagDetection>& best) {
   std::vector<TagDetection> out;
-  for (auto& [id, d] : best) out.push_back(d);
+  for (const auto& [id, d] : best) out.push_back(d);
   return out;
 }
 
@@ -38,7 +45,18 @@ std::vector<TagDetection> DetectInRegions(const TagDetector& detector, const cv:
 
 std::vector<TagDetection> DetectTags(const TagDetector& detector, const cv::Mat& grey,
                                      const std::optional<SearchRegions>& regions) {
-  return regions ? DetectInRegions(detector, grey, *regions) : detector.Detect(grey);
+  if (!regions) return detector.Detect(grey);
+  std::map<int, TagDetection> best;
+  DetectInRegions(detector, grey, *regions, best);
+  return Values(best);
+}
+
+std::vector<TagDetection> DetectTagsDecimated(const TagDetector& detector, const cv::Mat& grey,
+                                              double decimate, const SearchRegions& regions) {
+  std::map<int, TagDetection> best;
+  for (const TagDetection& d : detector.Detect(grey, decimate)) KeepBest(d, best);
+  DetectInRegions(detector, grey, regions, best);
+  return Values(best);
 }
 
 FrameObservation ObserveDetections(const std::vector<TagDetection>& detections,

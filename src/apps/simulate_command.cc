@@ -235,8 +235,9 @@ void AddSimulateCommand(CLI::App& app) {
                 "Detect tags in whole frames only (default: tracking cameras search around the "
                 "tracker's predictions, with a full frame every 10 frames)");
   cmd->add_flag("--full-frames", flags->full_frames,
-                "Render every frame whole, the reference path (default: a tracking camera's "
-                "frame is rendered only inside its search regions, the same pixels there)");
+                "The reference path: every frame rendered whole, whole-frame passes at full "
+                "resolution, every released frame searched (default: the fast path, which "
+                "skips what could show nothing new; docs/simulate.md)");
   cmd->add_flag("--perfect-localization", flags->perfect_localization,
                 "Every robot knows its pose exactly, as the paper assumes, even when the scenario "
                 "has a localization section (default: robots localize by odometry and beacons)");

@@ -42,6 +42,11 @@ LoopSetup MakeLoopSetup(const Scenario& scenario, const LoopConfig& config, doub
                        "full_frame_every is " << config.full_frame_every << ", expected >= 1");
   VANTAGE_THROW_UNLESS(std::isfinite(config.roi_margin_px) && config.roi_margin_px >= 0.0,
                        "roi_margin_px is " << config.roi_margin_px << " px, expected >= 0");
+  VANTAGE_THROW_UNLESS(std::isfinite(config.decimate) && config.decimate >= 1.0,
+                       "decimate is " << config.decimate << ", expected >= 1");
+  VANTAGE_THROW_UNLESS(
+      std::isfinite(config.quiet_survey_period) && config.quiet_survey_period >= 0.0,
+      "quiet_survey_period is " << config.quiet_survey_period << " s, expected >= 0");
   VANTAGE_THROW_UNLESS(config.threads >= 1 && config.threads <= 64,
                        "threads is " << config.threads << ", expected 1 .. 64");
   VANTAGE_THROW_UNLESS(std::isfinite(config.robot_radius) && config.robot_radius > 0.0,
@@ -124,7 +129,7 @@ LoopState StartLoop(const LoopSetup& setup) {
 struct Perception::Impl {
   struct Unit {
     std::unique_ptr<sim::Renderer> renderer;
-    std::map<std::string, vision::TagDetector> detectors, survey_detectors;
+    std::map<std::string, vision::TagDetector> detectors;
   };
   std::vector<Unit> units;
   const Unit& At(int unit) const {
@@ -144,8 +149,6 @@ Perception::Perception(const LoopSetup& setup, bool render) : impl_(std::make_un
       c.family = family;
       c.max_hamming = vision::FittingMaxHamming(family, c.max_hamming);
       unit.detectors.emplace(family, vision::TagDetector(c));
-      c.decimate = 2.0;
-      unit.survey_detectors.emplace(family, vision::TagDetector(c));
     }
     if (render) unit.renderer = std::make_unique<sim::Renderer>(setup.camera.intrinsics);
   }
@@ -171,13 +174,6 @@ const vision::TagDetector& Perception::detector(const std::string& family, int u
   return it->second;
 }
 
-const vision::TagDetector& Perception::survey_detector(const std::string& family, int unit) const {
-  const Impl::Unit& u = impl_->At(unit);
-  const auto it = u.survey_detectors.find(family);
-  VANTAGE_THROW_UNLESS(it != u.survey_detectors.end(), "no detector for tag family " << family);
-  return it->second;
-}
-
 StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState& state,
                 const StepRequest& request) {
   return Step(setup, perception, state, request, StepDelegates{});
@@ -195,7 +191,7 @@ StepResult Step(const LoopSetup& setup, Perception& perception, const LoopState&
 
   SenseInput sense_in;
   sense_in.X_WC = BelievedCameras(setup, state, record.truth_before);
-  sense_in.due = CamerasDue(setup, state);
+  sense_in.due = CamerasDue(setup, state, sense_in.X_WC);
   sense_in.keep_images = request.keep_images;
   sense_in.truth = &record.truth_before;
   SenseOutput sensed = delegates.sense ? delegates.sense(state, sense_in)

@@ -35,14 +35,9 @@ cv::Mat DegradeFrame(const Scenario& scenario, cv::Mat image, size_t robot, int 
                           static_cast<unsigned>(step));
 }
 
-// A tracking camera's regions: the predicted tag boxes of every target, when it is not time for
-// a full-frame pass; nullopt searches the whole frame.
-std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup, const LoopState& state,
-                                                     size_t i, const Eigen::Isometry3d& X_WC) {
-  if (setup.config.no_roi || state.missed[i] ||
-      state.since_full[i] + 1 >= setup.config.full_frame_every) {
-    return std::nullopt;
-  }
+// The predicted tag boxes of every target the camera at X_WC (as vision believes it) may see.
+vision::SearchRegions PredictedRegions(const LoopSetup& setup, const LoopState& state,
+                                       const Eigen::Isometry3d& X_WC) {
   vision::SearchRegions rois;
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   for (const TagBundle& b : setup.bundles) {
@@ -52,8 +47,41 @@ std::optional<vision::SearchRegions> TrackingRegions(const LoopSetup& setup, con
                                                setup.config.roi_margin_px);
     if (!r.empty()) rois.push_back(r);
   }
-  if (rois.empty()) return std::nullopt;
   return rois;
+}
+
+// How vision searches one camera's frame.
+struct FrameSearch {
+  bool whole = true;  ///< the whole frame, else only `regions`
+  /// The whole frame's decimation (LoopConfig::decimate, or 1 for the reference's passes)
+  double decimate = 1.0;
+  /// Searched at full resolution: alone when not `whole`, besides a decimated whole frame
+  vision::SearchRegions regions;
+};
+
+// How far (m) from its predicted position a tracked target may show for a released camera to
+// look: its body's half-width (about 0.25 m) and a prediction up to 0.75 m off, e.g. a target
+// that turned at 1.5 m/s half a second after its last measurement.
+constexpr double kPredictionReach = 1.0;
+
+// How far (m) in front of a wall tag's plate its sight line is tested.
+constexpr double kPlateFront = 0.2;
+
+// Whether something within `reach` (m) of p_WG can be in the view of the camera at X_WC: a
+// point of the disc within the horizontal field of view `fov` (rad) and in line of sight (of
+// its centre or the disc's two edges across the line of sight).
+bool NearView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG,
+              double reach) {
+  const Vector2 p_WC = X_WC.translation().head<2>();
+  const Vector2 d = p_WG - p_WC;
+  const double distance = d.norm();
+  if (distance <= reach) return true;
+  const Eigen::Vector3d z = X_WC.linear().col(2);
+  const double off_axis = std::abs(WrapAngle(std::atan2(d.y(), d.x()) - std::atan2(z.y(), z.x())));
+  if (off_axis > 0.5 * fov + std::asin(reach / distance)) return false;
+  const Vector2 across = reach * Vector2(-d.y(), d.x()) / distance;
+  return HasLineOfSight(region, p_WC, p_WG) || HasLineOfSight(region, p_WC, p_WG + across) ||
+         HasLineOfSight(region, p_WC, p_WG - across);
 }
 
 // The job of robot i in the current decision, or nullptr when it is released.
@@ -90,22 +118,73 @@ void SeeWallTags(const LoopSetup& setup, const std::vector<vision::TagDetection>
   }
 }
 
-// Vision on one camera's frame, searched in `regions` (whole when nullopt): every family's
-// detector, the targets as measurements for the tracker, and whether a target of the camera's
-// group was missed.
+// Whether every target of the bundles is predicted: then nothing unknown can show in a frame,
+// only a known target where the tracker did not expect it.
+bool AllPredicted(const LoopSetup& setup, const LoopState& state) {
+  return std::all_of(setup.bundles.begin(), setup.bundles.end(),
+                     [&](const TagBundle& b) { return state.predicted.count(b.target_id) > 0; });
+}
+
+// The tags `search` finds in `image`.
+std::vector<vision::TagDetection> Search(const vision::TagDetector& detector, const cv::Mat& image,
+                                         const FrameSearch& search) {
+  if (!search.whole) return vision::DetectTags(detector, image, search.regions);
+  if (search.decimate <= 1.0) return detector.Detect(image);
+  return vision::DetectTagsDecimated(detector, image, search.decimate, search.regions);
+}
+
+// How camera i searches its frame. A released camera only has to notice targets: a decimated
+// whole frame is enough. A tracking camera searches the regions around the predictions, and the
+// whole frame at full resolution (the reference, full_frames) every full_frame_every frames,
+// after a miss, and with nothing predicted in view. The fast path does the same while a target
+// is not predicted (a whole pass is how a far one is found), but once every target is: it
+// searches the whole frame after a miss decimated with the regions at full resolution (the
+// missed target is near, or where the regions look), and at full resolution once per quiet
+// survey period rather than every full_frame_every frames.
+FrameSearch SearchOf(const LoopSetup& setup, const LoopState& state, size_t i,
+                     const Eigen::Isometry3d& X_WC) {
+  const LoopConfig& config = setup.config;
+  FrameSearch search;
+  search.decimate = config.decimate;
+  if (!JobOf(setup, state, i)) return search;
+  search.regions = PredictedRegions(setup, state, X_WC);
+  const int since_full = state.since_full[i] + 1;
+  const bool periodic = since_full >= config.full_frame_every;
+  search.decimate = 1.0;
+  if (config.no_roi || search.regions.empty()) {
+    search.regions.clear();
+    return search;
+  }
+  if (config.full_frames || !AllPredicted(setup, state)) {
+    search.whole = state.missed[i] || periodic;
+    if (search.whole) search.regions.clear();
+    return search;
+  }
+  const int quiet = std::max(
+      config.full_frame_every,
+      static_cast<int>(std::lround(config.quiet_survey_period * setup.scenario.frame_rate)));
+  if (since_full >= quiet) {
+    search.regions.clear();
+  } else if (state.missed[i]) {
+    search.decimate = config.decimate;
+  } else {
+    search.whole = false;
+  }
+  return search;
+}
+
+// Vision on one camera's frame as `search` says: every family's detector, the targets as
+// measurements for the tracker, and whether a target of the camera's group was missed.
 void ObserveCamera(const LoopSetup& setup, const Perception& perception, int unit,
                    const LoopState& state, size_t i, const Eigen::Isometry3d& X_WC,
-                   const cv::Mat& image, const std::optional<vision::SearchRegions>& regions,
-                   CameraFrame& frame, SenseOutput& out) {
+                   const cv::Mat& image, const FrameSearch& search, CameraFrame& frame,
+                   SenseOutput& out) {
   const int robot_id = setup.scenario.robots[i].id;
   const Assignment* job = JobOf(setup, state, i);
-  out.since_full[i] = regions ? state.since_full[i] + 1 : 0;
+  out.since_full[i] = search.whole ? 0 : state.since_full[i] + 1;
   for (const std::string& family : setup.families) {
-    // A released camera only has to notice targets: a decimated search is enough.
-    const vision::TagDetector& detector =
-        job ? perception.detector(family, unit) : perception.survey_detector(family, unit);
-    const std::vector<vision::TagDetection> detections =
-        vision::DetectTags(detector, image, regions);
+    const vision::TagDetector& detector = perception.detector(family, unit);
+    const std::vector<vision::TagDetection> detections = Search(detector, image, search);
     vision::FrameObservation seen = vision::ObserveDetections(detections, detector.config().family,
                                                               setup.bundles, 0.0, setup.camera);
     if (!state.belief.empty() && !setup.wall_tag_bundles.empty()) {
@@ -165,19 +244,18 @@ void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const
     if (!input.keep_images) return;
   }
   const auto r0 = Clock::now();
-  // A tracking camera searches its regions; computed from the estimated camera pose, as vision
-  // knows it.
-  const std::optional<vision::SearchRegions> regions =
-      JobOf(setup, state, i) ? TrackingRegions(setup, state, i, input.X_WC[i]) : std::nullopt;
+  // Searched where the estimated camera pose, as vision knows it, predicts the targets.
+  const FrameSearch search = SearchOf(setup, state, i, input.X_WC[i]);
   const double exposure = setup.scenario.degradations.exposure_time;
   sim::Renderer& renderer = perception.renderer(unit);
   cv::Mat rendered;
   if (exposure > 0.0) {
     rendered = sim::RenderExposure(renderer, setup.scenario, state.world, i, exposure);
-  } else if (regions && !oracle && !input.keep_images && !setup.config.full_frames) {
+  } else if (!search.whole && !oracle && !input.keep_images && !setup.config.full_frames) {
     // Only what vision reads, unless the whole image is wanted (a recorder's video or
     // snapshot, or the full-frames reference): the regions' pixels are the same either way.
-    rendered = renderer.RenderRegions(*scene, X_WC_true, RenderedRegions(setup.scenario, *regions));
+    rendered =
+        renderer.RenderRegions(*scene, X_WC_true, RenderedRegions(setup.scenario, search.regions));
   } else {
     rendered = renderer.Render(*scene, X_WC_true);
   }
@@ -186,7 +264,7 @@ void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const
   const auto r1 = Clock::now();
   part.render_s += Seconds(r1 - r0);
   if (!oracle) {
-    ObserveCamera(setup, perception, unit, state, i, input.X_WC[i], image, regions, frame, part);
+    ObserveCamera(setup, perception, unit, state, i, input.X_WC[i], image, search, frame, part);
     ++part.frames_processed;
     part.vision_s += Seconds(Clock::now() - r1);
   }
@@ -194,6 +272,26 @@ void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const
 }
 
 }  // namespace
+
+bool CouldSeeSomething(const LoopSetup& setup, const LoopState& state,
+                       const Eigen::Isometry3d& X_WC) {
+  for (const TagBundle& b : setup.bundles) {
+    const auto e = state.predicted.find(b.target_id);
+    if (e == state.predicted.end()) return true;  // not tracked: it may be anywhere
+    if (NearView(setup.scenario.region, X_WC, setup.fov, e->second.position(), kPredictionReach)) {
+      return true;
+    }
+  }
+  if (!state.belief.empty()) {
+    for (const Pose2& X_WV : setup.wall_tag_poses) {
+      // A point in front of the plate, which stands against a wall that would block the sight.
+      const Vector2 p_W =
+          X_WV.position() + kPlateFront * Vector2(std::cos(X_WV.theta), std::sin(X_WV.theta));
+      if (NearView(setup.scenario.region, X_WC, setup.fov, p_W, kPlateFront)) return true;
+    }
+  }
+  return false;
+}
 
 std::vector<cv::Rect> RenderedRegions(const Scenario& scenario,
                                       const std::vector<cv::Rect>& regions) {
@@ -216,14 +314,27 @@ bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, con
   return HasLineOfSight(region, p_WC, p_WG);
 }
 
-std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state) {
+std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state,
+                             const std::vector<Eigen::Isometry3d>& X_WC) {
+  VANTAGE_THROW_UNLESS(
+      X_WC.size() == state.command.size(),
+      "sense: " << X_WC.size() << " camera poses for " << state.command.size() << " robots");
+  const double rate = setup.scenario.parameters.rate;
+  const bool skip_quiet = !setup.config.full_frames && !setup.config.oracle &&
+                          setup.config.quiet_survey_period > 0.0 && state.decided;
   std::vector<bool> due(state.command.size(), false);
   for (size_t i = 0; i < state.command.size(); ++i) {
     const servo::ServoCommand& c = state.command[i];
     if (!c.camera_on || c.frame_rate <= 0.0 || state.world.robots[i].charge <= 0.0) continue;
-    const int every =
-        std::max(1, static_cast<int>(std::lround(setup.scenario.parameters.rate / c.frame_rate)));
-    due[i] = (state.step + static_cast<int>(i)) % every == 0;
+    const int every = std::max(1, static_cast<int>(std::lround(rate / c.frame_rate)));
+    const int phase = state.step + static_cast<int>(i);
+    due[i] = phase % every == 0;
+    if (!due[i] || !skip_quiet || JobOf(setup, state, i)) continue;
+    // A released camera: its quiet frames skipped, but one in every quiet period.
+    const int quiet_every =
+        every *
+        std::max(1, static_cast<int>(std::lround(setup.config.quiet_survey_period * rate / every)));
+    due[i] = phase % quiet_every == 0 || CouldSeeSomething(setup, state, X_WC[i]);
   }
   return due;
 }

@@ -511,7 +511,7 @@ void RunRobotNode(const Scenario& scenario, int robot_id, const NodeOptions& opt
     const sim::GroundTruth truth = sim::MakeGroundTruth(setup.scenario, replica.world);
     loop::SenseInput in;
     in.X_WC = loop::BelievedCameras(setup, replica, truth);
-    in.due = loop::CamerasDue(setup, replica);
+    in.due = loop::CamerasDue(setup, replica, in.X_WC);
     for (size_t j = 0; j < in.due.size(); ++j) in.due[j] = in.due[j] && j == i;
     in.truth = &truth;
     loop::SenseOutput sensed = loop::Sense(setup, perception, replica, in);

@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -110,7 +111,8 @@ TEST_P(GoldenTest, TimelineAndEventsAreUnchanged) {
                     .string();
   options.loop.policy = run.policy;
   options.loop.oracle = run.oracle;
-  options.duration = 6.0;  // through the hallway's switch from one camera to two at 5 s
+  options.loop.full_frames = true;  // the reference path, which the files record
+  options.duration = 6.0;           // through the hallway's switch from one camera to two at 5 s
   options.video = false;
   options.plots = false;
   options.progress = false;
@@ -147,6 +149,7 @@ INSTANTIATE_TEST_SUITE_P(
 struct RunOutput {
   std::string timeline, events;
   long frames_rendered = 0;
+  double mean_evaluation = 0.0;
 };
 
 RunOutput RunWith(const Scenario& scenario, const loop::LoopConfig& loop, double duration,
@@ -160,7 +163,9 @@ RunOutput RunWith(const Scenario& scenario, const loop::LoopConfig& loop, double
   options.plots = false;
   options.progress = false;
   RunOutput files;
-  files.frames_rendered = Simulate(scenario, options).frames_rendered;
+  const SimulationResult result = Simulate(scenario, options);
+  files.frames_rendered = result.frames_rendered;
+  files.mean_evaluation = result.mean_evaluation;
   files.timeline = ReadAll(fs::path(options.out) / "timeline.csv");
   files.events = ReadAll(fs::path(options.out) / "events.csv");
   fs::remove_all(options.out);
@@ -176,27 +181,97 @@ void ExpectSameRun(const RunOutput& reference, const RunOutput& run) {
       << "events.csv differs, first at " << FirstDifference(reference.events, run.events);
 }
 
-// Rendering a tracking camera's frame only inside its search regions is an optimisation, not a
-// change: the regions' pixels are the whole frame's (defocus included: the regions are grown by
-// the blur's reach), and vision reads nothing else, so the run is the full-frames reference's,
-// byte for byte in any build. Scenarios with defocus, noise and low contrast, and two targets.
-class RegionRenderingTest : public ::testing::TestWithParam<const char*> {};
+// An event of events.csv that a decision makes: its time (s) and what it says but the detail
+// (the goal's last digits may differ), e.g. "assign,3,1 2".
+struct DecisionEvent {
+  double time = 0.0;
+  std::string what;
+};
 
-TEST_P(RegionRenderingTest, GivesTheFullFramesRun) {
-  const Scenario scenario =
-      LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") + GetParam() + ".yaml");
-  loop::LoopConfig full;
-  full.full_frames = true;
-  const RunOutput regions = RunWith(scenario, loop::LoopConfig{}, 3.0, "regions");
-  EXPECT_GT(regions.frames_rendered, 0);
-  ExpectSameRun(RunWith(scenario, full, 3.0, "full_frames"), regions);
+// The assignments, releases and camera-count changes of an events.csv text.
+std::vector<DecisionEvent> DecisionEvents(const std::string& events) {
+  std::vector<DecisionEvent> out;
+  const std::vector<std::string> lines = Split(events, '\n');
+  for (size_t k = 1; k < lines.size(); ++k) {
+    const std::vector<std::string> f = Split(lines[k], ',');
+    if (f.size() < 5) continue;
+    if (f[1] == "assign" || f[1] == "release") {
+      out.push_back({std::stod(f[0]), f[1] + "," + f[2] + "," + f[3]});
+    } else if (f[1] == "camera_count") {
+      out.push_back({std::stod(f[0]), f[1] + "," + f[4]});
+    }
+  }
+  return out;
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenarios, RegionRenderingTest,
-                         ::testing::Values("obstacles_four_targets", "suite/degraded_low_light",
-                                           "paper_fig4"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string name = info.param;
+// The events of `a` with no like event in `b` within `window` (s), each of b's used once.
+std::vector<std::string> Unmatched(const std::vector<DecisionEvent>& a,
+                                   const std::vector<DecisionEvent>& b, double window) {
+  std::vector<bool> used(b.size(), false);
+  std::vector<std::string> missing;
+  for (const DecisionEvent& e : a) {
+    bool found = false;
+    for (size_t k = 0; k < b.size() && !found; ++k) {
+      if (!used[k] && b[k].what == e.what && std::abs(b[k].time - e.time) <= window + 1e-6) {
+        used[k] = found = true;
+      }
+    }
+    if (!found) missing.push_back(std::to_string(e.time) + " " + e.what);
+  }
+  return missing;
+}
+
+std::string Joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += "\n  " + line;
+  return text;
+}
+
+// The fast path (tracking frames rendered inside their search regions, decimated whole-frame
+// passes once every target is tracked, quiet released frames skipped) against the reference
+// (LoopConfig::full_frames): the same assignments, releases and camera-count changes, each
+// within one scheduling period, and a mean evaluation within 0.01, on scenarios with four
+// targets and obstacles, low light, and the paper's hallway, where it renders far fewer frames.
+struct FastPathRun {
+  const char* scenario;
+  double duration;    // s
+  bool skips_frames;  // every target is tracked for long enough to skip quiet released frames
+};
+
+void PrintTo(const FastPathRun& run, std::ostream* os) { *os << run.scenario; }
+
+class FastPathTest : public ::testing::TestWithParam<FastPathRun> {};
+
+TEST_P(FastPathTest, DecidesAsTheReferenceWithinAPeriod) {
+  const FastPathRun& run = GetParam();
+  const Scenario scenario =
+      LoadScenario(std::string(VANTAGE_SOURCE_DIR "/data/scenarios/") + run.scenario + ".yaml");
+  loop::LoopConfig reference;
+  reference.full_frames = true;
+  const RunOutput want = RunWith(scenario, reference, run.duration, "reference");
+  const RunOutput got = RunWith(scenario, loop::LoopConfig{}, run.duration, "fast");
+  const std::vector<DecisionEvent> a = DecisionEvents(want.events), b = DecisionEvents(got.events);
+  ASSERT_FALSE(a.empty());
+  const double period = scenario.parameters.period;
+  EXPECT_TRUE(Unmatched(a, b, period).empty())
+      << "decisions of the reference not made within " << period
+      << " s by the fast path:" << Joined(Unmatched(a, b, period));
+  EXPECT_TRUE(Unmatched(b, a, period).empty())
+      << "decisions of the fast path not made within " << period
+      << " s by the reference:" << Joined(Unmatched(b, a, period));
+  EXPECT_NEAR(got.mean_evaluation, want.mean_evaluation, 0.01);
+  EXPECT_LE(got.frames_rendered, want.frames_rendered);
+  if (run.skips_frames) {
+    EXPECT_LT(got.frames_rendered, 0.8 * want.frames_rendered);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, FastPathTest,
+                         ::testing::Values(FastPathRun{"obstacles_four_targets", 6.0, false},
+                                           FastPathRun{"suite/degraded_low_light", 8.0, false},
+                                           FastPathRun{"paper_fig6_hallway", 15.0, true}),
+                         [](const ::testing::TestParamInfo<FastPathRun>& info) {
+                           std::string name = info.param.scenario;
                            for (char& c : name) {
                              if (c == '/') c = '_';
                            }

@@ -31,6 +31,14 @@ LoopSetup Hallway(bool oracle) {
                        config);
 }
 
+std::vector<Eigen::Isometry3d> TrueCameras(const LoopSetup& setup, const LoopState& state) {
+  std::vector<Eigen::Isometry3d> X_WC;
+  for (const sim::RobotTruth& r : sim::MakeGroundTruth(setup.scenario, state.world).robots) {
+    X_WC.push_back(r.X_WC);
+  }
+  return X_WC;
+}
+
 TEST(StagesTest, CamerasAreDueAtTheirRateStaggeredByRobot) {
   const LoopSetup setup = Hallway(true);  // 30 Hz steps
   LoopState state = StartLoop(setup);
@@ -41,7 +49,7 @@ TEST(StagesTest, CamerasAreDueAtTheirRateStaggeredByRobot) {
   std::vector<int> captures(state.command.size(), 0);
   for (int step = 0; step < 12; ++step) {
     state.step = step;
-    const std::vector<bool> due = CamerasDue(setup, state);
+    const std::vector<bool> due = CamerasDue(setup, state, TrueCameras(setup, state));
     for (size_t i = 0; i < due.size(); ++i) captures[i] += due[i] ? 1 : 0;
     // Robot 2 (index 1) captures when (step + 1) % 6 == 0: released cameras do not all capture
     // in the same step.

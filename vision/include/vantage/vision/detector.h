@@ -114,6 +114,12 @@ class TagDetector {
   /// from.
   std::vector<TagDetection> Detect(const cv::Mat& grey) const;
 
+  /// As Detect, with libapriltag's quad search at `decimate` (>= 1) for this call instead of
+  /// DetectorConfig::decimate: one detector, and one decode table, serves full-resolution and
+  /// decimated searches alike.
+  /// @throws InputError as Detect, or for a `decimate` that is not finite and >= 1.
+  std::vector<TagDetection> Detect(const cv::Mat& grey, double decimate) const;
+
   /// The configuration it was made with.
   const DetectorConfig& config() const;
 

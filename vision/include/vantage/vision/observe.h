@@ -43,6 +43,16 @@ using SearchRegions = std::vector<cv::Rect>;
 std::vector<TagDetection> DetectTags(const TagDetector& detector, const cv::Mat& grey,
                                      const std::optional<SearchRegions>& regions = std::nullopt);
 
+/// A whole-frame search at a fraction of its cost: the whole of `grey` searched at `decimate`
+/// (libapriltag's quad search on the shrunk image, its edges and vantage's corners refined at
+/// full resolution), and `regions` (where tags are expected, e.g. the tracker's predictions) at
+/// full resolution, where the shrunk search loses small and distant tags. A tag found twice is
+/// reported once, the one with the larger margin. Decimation 2 makes the search of a 640x480
+/// render 3-4x cheaper (docs/benchmarks.md).
+/// @throws InputError as TagDetector::Detect.
+std::vector<TagDetection> DetectTagsDecimated(const TagDetector& detector, const cv::Mat& grey,
+                                              double decimate, const SearchRegions& regions = {});
+
 /// The poses of detected tags of `family`: each tag's pose with the size its bundle gives it (or
 /// `default_tag_size` (m) for ids in no bundle; 0 skips their poses), and the joint pose of every
 /// target in `bundles` of that family.

@@ -51,9 +51,13 @@ struct LoopConfig {
   /// Detect in whole frames only (no search regions around the tracker's predictions): slower
   /// (7.3 against 5.8 ms of vision per step in the hallway), finds new tags in every frame.
   bool no_roi = false;
-  /// Render every frame whole, as the reference path: by default a tracking camera's frame is
-  /// rendered only inside its search regions (sim::Renderer::RenderRegions), whose pixels are
-  /// the whole frame's, so a run gives the same results either way, faster.
+  /// The reference path: every frame rendered whole, a tracking camera's whole-frame passes at
+  /// full resolution every full_frame_every frames and after a miss, and every released frame
+  /// searched. By default (the fast path) a tracking camera's frame is rendered only inside its
+  /// search regions (sim::Renderer::RenderRegions, the same pixels there), and once every target
+  /// is tracked its passes after a miss are decimated, its periodic passes come once per
+  /// quiet_survey_period, and quiet released frames are skipped: the same decisions within a
+  /// scheduling period and a mean evaluation within 0.01 (docs/simulate.md, docs/benchmarks.md).
   bool full_frames = false;
   /// Threads that render and detect the cameras due in a step, each with its own renderer and
   /// detectors (>= 1). The results are the same for every count (cameras are merged in
@@ -62,6 +66,18 @@ struct LoopConfig {
   /// Robots are discs of this radius (m) for contacts and the navigation layer. Larger keeps
   /// robots further apart and blocks narrow passages.
   double robot_radius = 0.3;
+  /// Whole frames are searched decimated by this factor (>= 1, libapriltag's quad_decimate,
+  /// corners refined at full resolution): released cameras' surveys and, on the fast path with
+  /// every target tracked, a tracking camera's whole-frame pass after a miss, which searches its
+  /// predicted regions at full resolution besides. Larger is faster and notices small, distant
+  /// tags later; 1 searches whole frames at full resolution.
+  double decimate = 2.0;
+  /// On the fast path, a released camera's frame is rendered and searched only when it could
+  /// show something (CouldSeeSomething), else once in this period (s), in case the tracker is
+  /// wrong about where a target is; with every target tracked, a tracking camera's periodic
+  /// full-resolution pass comes once in this period too (its regions hold every prediction).
+  /// 0 searches every released frame. Longer is faster and notices a misplaced target later.
+  double quiet_survey_period = 1.0;
   /// A tracking camera searches its regions of interest, with a full-frame pass every so many
   /// frames (>= 1): fewer finds tags the regions miss later, more costs detection time.
   int full_frame_every = 10;
@@ -253,11 +269,9 @@ class Perception {
   int units() const;
   /// Unit `unit`'s renderer; throws InputError when this Perception was made without one.
   sim::Renderer& renderer(int unit = 0);
-  /// Unit `unit`'s full-resolution detector of `family` (tracking cameras).
+  /// Unit `unit`'s detector of `family`, which searches at full resolution or decimated
+  /// (TagDetector::Detect) with one decode table.
   const vision::TagDetector& detector(const std::string& family, int unit = 0) const;
-  /// Unit `unit`'s decimated detector of `family` (released cameras only have to notice
-  /// targets).
-  const vision::TagDetector& survey_detector(const std::string& family, int unit = 0) const;
 
  private:
   struct Impl;

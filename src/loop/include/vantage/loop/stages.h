@@ -91,8 +91,20 @@ LocalizeOutput Localize(const LoopSetup& setup, const LoopState& state,
 
 /// The one place that decides what each camera captures: whether camera i is due at `step`
 /// (its commanded frame rate, staggered by robot so released cameras do not all capture in the
-/// same step; never with the camera off or the battery empty).
-std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state);
+/// same step; never with the camera off or the battery empty). A released camera's frame is
+/// skipped when it could show nothing (CouldSeeSomething from X_WC, the cameras' poses as
+/// perception believes them), but one every LoopConfig::quiet_survey_period; not with
+/// full_frames, in an oracle run, or before the first decision.
+/// @throws InputError unless X_WC has a pose per robot.
+std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state,
+                             const std::vector<Eigen::Isometry3d>& X_WC);
+
+/// Whether the camera at X_WC (m, as perception believes it) could see something: a target of
+/// the setup's bundles that is not predicted (never found, or lost beyond the search: it may be
+/// anywhere), a predicted target within 1 m of the field of view and in line of sight (a body's
+/// half-width and a prediction that far off), or, while robots localize, a wall tag in view.
+bool CouldSeeSomething(const LoopSetup& setup, const LoopState& state,
+                       const Eigen::Isometry3d& X_WC);
 
 /// Inputs of the sense stage.
 struct SenseInput {
