@@ -20,13 +20,14 @@ void KeepBest(const TagDetection& d, std::map<int, TagDetection>& best) {
   if (!inserted && d.decision_margin > it->second.decision_margin) it->second = d;
 }
 
+// The tags inside `regions`, searched at `decimate`, into `best`.
 void DetectInRegions(const TagDetector& detector, const cv::Mat& grey, const SearchRegions& regions,
-                     std::map<int, TagDetection>& best) {
+                     double decimate, std::map<int, TagDetection>& best) {
   const cv::Rect image(0, 0, grey.cols, grey.rows);
   for (const cv::Rect& region : regions) {
     const cv::Rect r = region & image;
     if (r.empty()) continue;
-    for (TagDetection d : detector.Detect(grey(r))) {
+    for (TagDetection d : detector.Detect(grey(r), decimate)) {
       const Eigen::Vector2d offset(r.x, r.y);
       for (Eigen::Vector2d& c : d.corners_px) c += offset;
       d.center_px += offset;
@@ -47,15 +48,18 @@ std::vector<TagDetection> DetectTags(const TagDetector& detector, const cv::Mat&
                                      const std::optional<SearchRegions>& regions) {
   if (!regions) return detector.Detect(grey);
   std::map<int, TagDetection> best;
-  DetectInRegions(detector, grey, *regions, best);
+  DetectInRegions(detector, grey, *regions, 1.0, best);
   return Values(best);
 }
 
-std::vector<TagDetection> DetectTagsDecimated(const TagDetector& detector, const cv::Mat& grey,
-                                              double decimate, const SearchRegions& regions) {
+std::vector<TagDetection> DetectTagsIn(const TagDetector& detector, const cv::Mat& grey,
+                                       const SearchPlan& plan) {
   std::map<int, TagDetection> best;
-  for (const TagDetection& d : detector.Detect(grey, decimate)) KeepBest(d, best);
-  DetectInRegions(detector, grey, regions, best);
+  if (plan.whole) {
+    for (const TagDetection& d : detector.Detect(grey, plan.decimate)) KeepBest(d, best);
+  }
+  DetectInRegions(detector, grey, plan.fine, 1.0, best);
+  DetectInRegions(detector, grey, plan.coarse, plan.decimate, best);
   return Values(best);
 }
 

@@ -92,7 +92,7 @@ void RunBatch(const SimulateFlags& f) {
                   "handoffs,total_distance_m,total_energy_j,collisions,facing_error_mean_deg,"
                   "facing_error_p95_deg,frames_rendered,wall_time_s,realtime_factor,contacts,"
                   "camera_count_reversals,longest_gap_s,energy_gini,first_observation_delay_s,"
-                  "never_observed,preposition,longest_handoff_gap_s,broken_handoffs");
+                  "never_observed,preposition,longest_handoff_gap_s,broken_handoffs,full_frames");
   std::atomic<size_t> next{0};
   std::mutex lock;
   std::string failure;
@@ -108,6 +108,7 @@ void RunBatch(const SimulateFlags& f) {
         o.loop.policy = runs[i].policy;
         o.loop.oracle = runs[i].oracle;
         o.loop.preposition = runs[i].preposition;
+        o.loop.full_frames = runs[i].full_frames;
         o.seed = runs[i].seed;
         o.duration = runs[i].duration;
         o.video = !f.no_video;
@@ -124,13 +125,13 @@ void RunBatch(const SimulateFlags& f) {
         std::snprintf(
             row, sizeof(row),
             "%zu,%s,%s,%d,%u,%.3f,%.6f,%.6f,%d,%.4f,%.3f,%d,%.4f,%.4f,%ld,%.3f,%.4f,%d,%d,"
-            "%.3f,%.4f,%.3f,%d,%d,%.3f,%d",
+            "%.3f,%.4f,%.3f,%d,%d,%.3f,%d,%d",
             i, r.scenario.c_str(), r.policy.c_str(), r.oracle ? 1 : 0, r.seed, r.duration,
             r.mean_evaluation, r.fraction_above, r.handoffs, r.total_distance, r.total_energy,
             r.collisions, r.facing_error_mean_deg, r.facing_error_p95_deg, r.frames_rendered,
             r.wall_time, r.realtime_factor, r.contacts, r.camera_count_reversals, r.longest_gap,
             r.energy_gini, r.first_observation_delay, r.never_observed, runs[i].preposition ? 1 : 0,
-            r.longest_handoff_gap, r.broken_handoffs);
+            r.longest_handoff_gap, r.broken_handoffs, runs[i].full_frames ? 1 : 0);
         std::lock_guard<std::mutex> guard(lock);
         table.Row(row);
         progress.Update(++done);

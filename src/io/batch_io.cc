@@ -32,9 +32,10 @@ std::vector<BatchRun> ParseBatch(const std::string& text, const std::string& pat
     VANTAGE_THROW_UNLESS(n.IsMap(), where << ": expected a mapping");
     // Shared with the scenario reader: non-scalar and duplicate keys are errors too.
     detail::Problems problems(path);
-    detail::CheckKeys(n, "runs[" + std::to_string(i) + "]",
-                      {"duration", "oracle", "policy", "preposition", "scenario", "seed", "seeds"},
-                      problems);
+    detail::CheckKeys(
+        n, "runs[" + std::to_string(i) + "]",
+        {"duration", "full_frames", "oracle", "policy", "preposition", "scenario", "seed", "seeds"},
+        problems);
     problems.ThrowIfAny();
     BatchRun run;
     VANTAGE_THROW_UNLESS(n["scenario"].IsDefined(), where << ".scenario: missing");
@@ -44,6 +45,7 @@ std::vector<BatchRun> ParseBatch(const std::string& text, const std::string& pat
       if (n["policy"].IsDefined()) run.policy = ParsePolicy(n["policy"].as<std::string>());
       if (n["oracle"].IsDefined()) run.oracle = n["oracle"].as<bool>();
       if (n["preposition"].IsDefined()) run.preposition = n["preposition"].as<bool>();
+      if (n["full_frames"].IsDefined()) run.full_frames = n["full_frames"].as<bool>();
       if (n["duration"].IsDefined()) {
         run.duration = detail::AsDecimal(n["duration"]);
         VANTAGE_THROW_UNLESS(std::isfinite(run.duration) && run.duration > 0.0,

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <thread>
 
@@ -35,29 +36,50 @@ cv::Mat DegradeFrame(const Scenario& scenario, cv::Mat image, size_t robot, int 
                           static_cast<unsigned>(step));
 }
 
-// The predicted tag boxes of every target the camera at X_WC (as vision believes it) may see.
-vision::SearchRegions PredictedRegions(const LoopSetup& setup, const LoopState& state,
-                                       const Eigen::Isometry3d& X_WC) {
-  vision::SearchRegions rois;
+// A tag is searched for in a decimated region only when every tag of its bundle that faces
+// the camera is predicted at least this wide (px, its black border's shortest projected side):
+// 16 px after decimation by 2, where libapriltag finds the quad as surely as at full
+// resolution and refines it there.
+constexpr double kCoarseTagPx = 32.0;
+
+// The shortest projected side (px) of the black borders of `bundle`'s tags that face the camera
+// with the target at X_CG; infinity when none does, 0 when one is behind the camera.
+double SmallestFacingTagPx(const TagBundle& bundle, const Eigen::Isometry3d& X_CG,
+                           const CameraModel& camera) {
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const BundleTag& tag : bundle.tags) {
+    const Eigen::Isometry3d X_CT = X_CG * tag.X_GT;
+    // T's z goes into the tag (x right, y down as seen from its front): it faces the camera when
+    // z points away from the camera.
+    if (X_CT.linear().col(2).dot(X_CT.translation()) <= 0.0) continue;
+    std::array<Eigen::Vector2d, 4> uv;
+    const std::array<Eigen::Vector3d, 4> corners = TagCornersInTag(tag.size);
+    for (size_t k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p_C = X_CT * corners[k];
+      if (!(p_C.z() > 1e-3)) return 0.0;
+      uv[k] = Project(camera, p_C);
+    }
+    for (size_t k = 0; k < 4; ++k) smallest = std::min(smallest, (uv[(k + 1) % 4] - uv[k]).norm());
+  }
+  return smallest;
+}
+
+// The predicted tag boxes of every target the camera at X_WC (as vision believes it) may see,
+// into `plan`: fine, or (`coarse_too`) coarse for targets whose facing tags are all wide.
+void PlanRegions(const LoopSetup& setup, const LoopState& state, const Eigen::Isometry3d& X_WC,
+                 bool coarse_too, vision::SearchPlan& plan) {
   const Eigen::Isometry3d X_CW = X_WC.inverse();
   for (const TagBundle& b : setup.bundles) {
     const auto e = state.predicted.find(b.target_id);
     if (e == state.predicted.end()) continue;
-    const cv::Rect r = vision::PredictedRegion(b, X_CW * TargetPose(e->second), setup.camera,
-                                               setup.config.roi_margin_px);
-    if (!r.empty()) rois.push_back(r);
+    const Eigen::Isometry3d X_CG = X_CW * TargetPose(e->second);
+    const cv::Rect r = vision::PredictedRegion(b, X_CG, setup.camera, setup.config.roi_margin_px);
+    if (r.empty()) continue;
+    const bool coarse =
+        coarse_too && SmallestFacingTagPx(b, X_CG, setup.camera) >= kCoarseTagPx * plan.decimate;
+    (coarse ? plan.coarse : plan.fine).push_back(r);
   }
-  return rois;
 }
-
-// How vision searches one camera's frame.
-struct FrameSearch {
-  bool whole = true;  ///< the whole frame, else only `regions`
-  /// The whole frame's decimation (LoopConfig::decimate, or 1 for the reference's passes)
-  double decimate = 1.0;
-  /// Searched at full resolution: alone when not `whole`, besides a decimated whole frame
-  vision::SearchRegions regions;
-};
 
 // How far (m) from its predicted position a tracked target may show for a released camera to
 // look: its body's half-width (about 0.25 m) and a prediction up to 0.75 m off, e.g. a target
@@ -125,66 +147,60 @@ bool AllPredicted(const LoopSetup& setup, const LoopState& state) {
                      [&](const TagBundle& b) { return state.predicted.count(b.target_id) > 0; });
 }
 
-// The tags `search` finds in `image`.
-std::vector<vision::TagDetection> Search(const vision::TagDetector& detector, const cv::Mat& image,
-                                         const FrameSearch& search) {
-  if (!search.whole) return vision::DetectTags(detector, image, search.regions);
-  if (search.decimate <= 1.0) return detector.Detect(image);
-  return vision::DetectTagsDecimated(detector, image, search.decimate, search.regions);
-}
+// With every target tracked, a target that stays missed (hidden behind another, or turned
+// away) gets a whole-frame pass every this many frames, not every frame: its region is
+// searched at full resolution in between.
+constexpr int kMissedPassEvery = 3;
 
 // How camera i searches its frame. A released camera only has to notice targets: a decimated
 // whole frame is enough. A tracking camera searches the regions around the predictions, and the
 // whole frame at full resolution (the reference, full_frames) every full_frame_every frames,
 // after a miss, and with nothing predicted in view. The fast path does the same while a target
 // is not predicted (a whole pass is how a far one is found), but once every target is: it
-// searches the whole frame after a miss decimated with the regions at full resolution (the
-// missed target is near, or where the regions look), and at full resolution once per quiet
+// searches the regions of targets whose tags are all wide decimated; after a miss it searches
+// the whole frame decimated, with the regions as usual (the missed target is near, or where
+// the regions look), every kMissedPassEvery frames; and at full resolution once per quiet
 // survey period rather than every full_frame_every frames.
-FrameSearch SearchOf(const LoopSetup& setup, const LoopState& state, size_t i,
-                     const Eigen::Isometry3d& X_WC) {
+vision::SearchPlan PlanOf(const LoopSetup& setup, const LoopState& state, size_t i,
+                          const Eigen::Isometry3d& X_WC) {
   const LoopConfig& config = setup.config;
-  FrameSearch search;
-  search.decimate = config.decimate;
-  if (!JobOf(setup, state, i)) return search;
-  search.regions = PredictedRegions(setup, state, X_WC);
+  vision::SearchPlan plan;
+  plan.whole = true;
+  plan.decimate = config.decimate;
+  if (!JobOf(setup, state, i)) return plan;
+  const bool fast = !config.full_frames && !config.no_roi && AllPredicted(setup, state);
+  PlanRegions(setup, state, X_WC, fast, plan);
   const int since_full = state.since_full[i] + 1;
-  const bool periodic = since_full >= config.full_frame_every;
-  search.decimate = 1.0;
-  if (config.no_roi || search.regions.empty()) {
-    search.regions.clear();
-    return search;
-  }
-  if (config.full_frames || !AllPredicted(setup, state)) {
-    search.whole = state.missed[i] || periodic;
-    if (search.whole) search.regions.clear();
-    return search;
-  }
   const int quiet = std::max(
       config.full_frame_every,
       static_cast<int>(std::lround(config.quiet_survey_period * setup.scenario.frame_rate)));
-  if (since_full >= quiet) {
-    search.regions.clear();
-  } else if (state.missed[i]) {
-    search.decimate = config.decimate;
+  const bool none = plan.fine.empty() && plan.coarse.empty();
+  const bool reference_pass =
+      config.no_roi || none ||
+      (!fast && (state.missed[i] || since_full >= config.full_frame_every)) ||
+      (fast && since_full >= quiet);
+  if (reference_pass) {
+    plan = vision::SearchPlan{};
+    plan.whole = true;
   } else {
-    search.whole = false;
+    plan.whole = fast && state.missed[i] && since_full >= kMissedPassEvery;
   }
-  return search;
+  return plan;
 }
 
-// Vision on one camera's frame as `search` says: every family's detector, the targets as
+// Vision on one camera's frame as `plan` says: every family's detector, the targets as
 // measurements for the tracker, and whether a target of the camera's group was missed.
 void ObserveCamera(const LoopSetup& setup, const Perception& perception, int unit,
                    const LoopState& state, size_t i, const Eigen::Isometry3d& X_WC,
-                   const cv::Mat& image, const FrameSearch& search, CameraFrame& frame,
+                   const cv::Mat& image, const vision::SearchPlan& plan, CameraFrame& frame,
                    SenseOutput& out) {
   const int robot_id = setup.scenario.robots[i].id;
   const Assignment* job = JobOf(setup, state, i);
-  out.since_full[i] = search.whole ? 0 : state.since_full[i] + 1;
+  out.since_full[i] = plan.whole ? 0 : state.since_full[i] + 1;
   for (const std::string& family : setup.families) {
     const vision::TagDetector& detector = perception.detector(family, unit);
-    const std::vector<vision::TagDetection> detections = Search(detector, image, search);
+    const std::vector<vision::TagDetection> detections =
+        vision::DetectTagsIn(detector, image, plan);
     vision::FrameObservation seen = vision::ObserveDetections(detections, detector.config().family,
                                                               setup.bundles, 0.0, setup.camera);
     if (!state.belief.empty() && !setup.wall_tag_bundles.empty()) {
@@ -245,17 +261,18 @@ void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const
   }
   const auto r0 = Clock::now();
   // Searched where the estimated camera pose, as vision knows it, predicts the targets.
-  const FrameSearch search = SearchOf(setup, state, i, input.X_WC[i]);
+  const vision::SearchPlan plan = PlanOf(setup, state, i, input.X_WC[i]);
   const double exposure = setup.scenario.degradations.exposure_time;
   sim::Renderer& renderer = perception.renderer(unit);
   cv::Mat rendered;
   if (exposure > 0.0) {
     rendered = sim::RenderExposure(renderer, setup.scenario, state.world, i, exposure);
-  } else if (!search.whole && !oracle && !input.keep_images && !setup.config.full_frames) {
+  } else if (!plan.whole && !oracle && !input.keep_images && !setup.config.full_frames) {
     // Only what vision reads, unless the whole image is wanted (a recorder's video or
     // snapshot, or the full-frames reference): the regions' pixels are the same either way.
-    rendered =
-        renderer.RenderRegions(*scene, X_WC_true, RenderedRegions(setup.scenario, search.regions));
+    std::vector<cv::Rect> regions = plan.fine;
+    regions.insert(regions.end(), plan.coarse.begin(), plan.coarse.end());
+    rendered = renderer.RenderRegions(*scene, X_WC_true, RenderedRegions(setup.scenario, regions));
   } else {
     rendered = renderer.Render(*scene, X_WC_true);
   }
@@ -264,7 +281,7 @@ void SenseCamera(const LoopSetup& setup, Perception& perception, int unit, const
   const auto r1 = Clock::now();
   part.render_s += Seconds(r1 - r0);
   if (!oracle) {
-    ObserveCamera(setup, perception, unit, state, i, input.X_WC[i], image, search, frame, part);
+    ObserveCamera(setup, perception, unit, state, i, input.X_WC[i], image, plan, frame, part);
     ++part.frames_processed;
     part.vision_s += Seconds(Clock::now() - r1);
   }

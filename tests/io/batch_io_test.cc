@@ -20,7 +20,7 @@ TEST(BatchIo, ReadsRunsAndExpandsSeeds) {
   const std::vector<BatchRun> runs = ParseBatch(
       "runs:\n"
       "  - {scenario: a.yaml, policy: balanced, seeds: [3, 4], duration: 2.5}\n"
-      "  - {scenario: /abs/b.yaml, oracle: true, preposition: true}\n",
+      "  - {scenario: /abs/b.yaml, oracle: true, preposition: true, full_frames: true}\n",
       "/tmp/set/batch.yaml");
   ASSERT_EQ(runs.size(), 3u);
   EXPECT_EQ(runs[0].scenario, "/tmp/set/a.yaml");
@@ -32,6 +32,8 @@ TEST(BatchIo, ReadsRunsAndExpandsSeeds) {
   EXPECT_EQ(runs[2].policy, Policy::kPaper);
   EXPECT_TRUE(runs[2].oracle);
   EXPECT_TRUE(runs[2].preposition);
+  EXPECT_TRUE(runs[2].full_frames);
+  EXPECT_FALSE(runs[0].full_frames);
   EXPECT_LT(runs[2].seed, 0);
   EXPECT_LT(runs[2].duration, 0.0);
 }

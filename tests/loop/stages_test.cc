@@ -61,6 +61,48 @@ TEST(StagesTest, CamerasAreDueAtTheirRateStaggeredByRobot) {
   EXPECT_EQ(captures[3], 0);   // battery empty
 }
 
+// On the fast path a released camera captures at its rate only when it could see something (a
+// target not tracked, or one predicted near its view), and otherwise once per quiet period; the
+// reference (full_frames) captures every frame.
+TEST(StagesTest, AReleasedCameraSkipsTheFramesThatCouldShowNothing) {
+  LoopSetup setup = Hallway(false);
+  LoopState state = StartLoop(setup);
+  state.decided = true;  // an empty decision: every robot released
+  for (servo::ServoCommand& c : state.command) {
+    c.camera_on = true;
+    c.frame_rate = 5.0;  // every 6th step
+  }
+  const std::vector<Eigen::Isometry3d> X_WC = TrueCameras(setup, state);
+  // Robot 1 stands at (-6, 3) and robot 6 at (4, 3), both looking along -y (a 56 degree view).
+  EXPECT_TRUE(CouldSeeSomething(setup, state, X_WC[5]));  // nothing tracked: anything, anywhere
+  state.predicted = {{1, Pose2{-6.0, 0.0, 0.0}}, {2, Pose2{8.0, 0.0, 0.0}}};
+  EXPECT_TRUE(CouldSeeSomething(setup, state, X_WC[0]));   // target 1 right in front
+  EXPECT_FALSE(CouldSeeSomething(setup, state, X_WC[5]));  // target 2 is 53 degrees off axis
+  state.predicted[2] = Pose2{6.2, 0.0, 0.0};               // 36 degrees: within 1 m of the view
+  EXPECT_TRUE(CouldSeeSomething(setup, state, X_WC[5]));
+  state.predicted[2] = Pose2{8.0, 0.0, 0.0};
+
+  const auto captures = [&](const LoopSetup& s) {
+    std::vector<int> count(state.command.size(), 0);
+    LoopState at = state;
+    for (int step = 0; step < 60; ++step) {  // 2 s
+      at.step = step;
+      const std::vector<bool> due = CamerasDue(s, at, X_WC);
+      for (size_t i = 0; i < due.size(); ++i) count[i] += due[i] ? 1 : 0;
+    }
+    return count;
+  };
+  const std::vector<int> fast = captures(setup);
+  EXPECT_EQ(fast[0], 10);  // 5 Hz: it could see target 1
+  EXPECT_EQ(fast[5], 2);   // once a second
+  LoopSetup reference = setup;
+  reference.config.full_frames = true;
+  EXPECT_EQ(captures(reference)[5], 10);
+  LoopSetup every = setup;
+  every.config.quiet_survey_period = 0.0;
+  EXPECT_EQ(captures(every)[5], 10);
+}
+
 Assignment Job(int robot, std::vector<int> targets) {
   Assignment a;
   a.robot_id = robot;

@@ -125,6 +125,31 @@ TEST(DetectorTest, RealPhotoWithDecimationAndThreads) {
   std::cout << "[ measured ] decimate 2 vs 1: max corner difference " << max_error << " px\n";
 }
 
+// One detector searches at any decimation per call, as a detector made with that decimation
+// does (the decode table is shared, nothing carries over between calls).
+TEST(DetectorTest, DecimationPerCallIsTheConfiguredDetectors) {
+  const cv::Mat image = ReadPhoto();
+  const TagDetector one;
+  DetectorConfig config;
+  config.decimate = 2.0;
+  const auto configured = TagDetector(config).Detect(image);
+  const auto per_call = one.Detect(image, 2.0);
+  ASSERT_EQ(per_call.size(), configured.size());
+  ASSERT_GE(per_call.size(), 12u);
+  for (std::size_t i = 0; i < per_call.size(); ++i) {
+    EXPECT_EQ(per_call[i].id, configured[i].id);
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_EQ(per_call[i].corners_px[c], configured[i].corners_px[c]) << "tag " << i;
+    }
+  }
+  // And back at full resolution, the full-resolution detector's corners.
+  const auto full = TagDetector().Detect(image);
+  const auto again = one.Detect(image);
+  ASSERT_EQ(again.size(), full.size());
+  for (std::size_t i = 0; i < full.size(); ++i) EXPECT_EQ(again[i].corners_px, full[i].corners_px);
+  EXPECT_THAT(InputErrorOf([&] { one.Detect(image, 0.5); }), HasSubstr("decimate is 0.5"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Synthetic tags: libapriltag's own bitmap of a code, scaled up by an integer factor with
 // nearest-neighbour sampling and pasted at an integer offset on white, so the black border's

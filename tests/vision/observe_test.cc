@@ -81,6 +81,44 @@ TEST(ObserveTest, RegionsFindWhatTheFullFrameFinds) {
                   .tags.empty());
 }
 
+// A search plan: coarse regions (decimated) and fine ones (full resolution) find the tags of the
+// full-resolution frame at its corners (refined at full resolution either way); a decimated
+// whole frame with a fine region finds both, each once.
+TEST(ObserveTest, APlanFindsTheTagsAtTheirCornersDecimatedOrNot) {
+  const Scene s = TwoTargets();
+  sim::Renderer renderer{CameraIntrinsics{}};
+  const cv::Mat image = renderer.Render(s.scene, s.X_WC);
+  const TagDetector detector;
+  const CameraModel camera{CameraIntrinsics{}, {}};
+  const std::vector<TagDetection> full = detector.Detect(image);
+  ASSERT_EQ(full.size(), 2u);
+  std::vector<cv::Rect> boxes;
+  for (size_t i = 0; i < 2; ++i) {
+    const Eigen::Isometry3d X_CG = s.X_WC.inverse() * s.scene.targets[i].X_WG;
+    boxes.push_back(PredictedRegion(s.bundles[i], X_CG, camera, 20.0));
+  }
+  SearchPlan regions;
+  regions.decimate = 2.0;
+  regions.coarse = {boxes[0]};
+  regions.fine = {boxes[1]};
+  SearchPlan whole;
+  whole.whole = true;
+  whole.decimate = 2.0;
+  whole.fine = {boxes[0], boxes[1]};
+  for (const SearchPlan& plan : {regions, whole}) {
+    const std::vector<TagDetection> found = DetectTagsIn(detector, image, plan);
+    ASSERT_EQ(found.size(), 2u);
+    for (size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(found[i].id, full[i].id);
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_LT((found[i].corners_px[c] - full[i].corners_px[c]).norm(), 0.05);
+      }
+    }
+  }
+  // Nothing to search finds nothing.
+  EXPECT_TRUE(DetectTagsIn(detector, image, SearchPlan{}).empty());
+}
+
 TEST(ObserveTest, TagsInNoBundleUseTheDefaultSize) {
   const Scene s = TwoTargets();
   sim::Renderer renderer{CameraIntrinsics{}};

@@ -43,15 +43,22 @@ using SearchRegions = std::vector<cv::Rect>;
 std::vector<TagDetection> DetectTags(const TagDetector& detector, const cv::Mat& grey,
                                      const std::optional<SearchRegions>& regions = std::nullopt);
 
-/// A whole-frame search at a fraction of its cost: the whole of `grey` searched at `decimate`
-/// (libapriltag's quad search on the shrunk image, its edges and vantage's corners refined at
-/// full resolution), and `regions` (where tags are expected, e.g. the tracker's predictions) at
-/// full resolution, where the shrunk search loses small and distant tags. A tag found twice is
-/// reported once, the one with the larger margin. Decimation 2 makes the search of a 640x480
-/// render 3-4x cheaper (docs/benchmarks.md).
+/// Where, and how finely, to search a frame (DetectTagsIn): shrinking the image libapriltag
+/// searches for quads (its quad_decimate) makes a search several times cheaper and loses small
+/// and distant tags; edges, decoding and vantage's corners are refined at full resolution
+/// either way. Plain value.
+struct SearchPlan {
+  bool whole = false;     ///< search the whole frame, at `decimate`
+  double decimate = 1.0;  ///< the whole frame's and the coarse regions' decimation, >= 1
+  SearchRegions fine;     ///< searched at full resolution (small or uncertain tags)
+  SearchRegions coarse;   ///< searched at `decimate` (tags large enough to find shrunk)
+};
+
+/// The tags `plan` finds in `grey`, each reported once (the one with the larger margin).
+/// Decimation 2 makes the search of a 640x480 render 2-4x cheaper (docs/benchmarks.md).
 /// @throws InputError as TagDetector::Detect.
-std::vector<TagDetection> DetectTagsDecimated(const TagDetector& detector, const cv::Mat& grey,
-                                              double decimate, const SearchRegions& regions = {});
+std::vector<TagDetection> DetectTagsIn(const TagDetector& detector, const cv::Mat& grey,
+                                       const SearchPlan& plan);
 
 /// The poses of detected tags of `family`: each tag's pose with the size its bundle gives it (or
 /// `default_tag_size` (m) for ids in no bundle; 0 skips their poses), and the joint pose of every

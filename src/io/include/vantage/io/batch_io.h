@@ -17,11 +17,13 @@ struct BatchRun {
   Policy policy = Policy::kPaper;  ///< scheduling policy
   bool oracle = false;             ///< ground-truth estimates
   bool preposition = false;        ///< balanced: released robots drive to standby points
+  bool full_frames = false;        ///< the reference path (LoopConfig::full_frames)
   long long seed = -1;             ///< < 0 keeps the scenario's
   double duration = -1.0;          ///< simulated time (s); < 0 keeps the scenario's
 };
 
-/// Reads a batch file: `runs: [{scenario, policy, seed, seeds, oracle, duration, preposition}]`,
+/// Reads a batch file: `runs: [{scenario, policy, seed, seeds, oracle, duration, preposition,
+/// full_frames}]`,
 /// paths relative to the file; `seeds: [a, b]` expands to one run per seed.
 /// @throws InputError naming the file, line and key of the first problem.
 std::vector<BatchRun> LoadBatch(const std::string& path);
