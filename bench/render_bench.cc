@@ -74,7 +74,7 @@ void BM_RenderTwoRegions(benchmark::State& state) {
                                          cv::Rect(380, 170, side, side)};
   for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderRegions(scene, X_WC, regions));
 }
-BENCHMARK(BM_RenderTwoRegions)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderTwoRegions)->Arg(8)->Arg(80)->Arg(160)->Unit(benchmark::kMillisecond);
 
 void BM_RenderEightViews(benchmark::State& state) {
   const RenderScene scene = Hallway();

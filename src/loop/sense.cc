@@ -64,6 +64,25 @@ double SmallestFacingTagPx(const TagBundle& bundle, const Eigen::Isometry3d& X_C
   return smallest;
 }
 
+// Overlapping `regions` (clipped to `image`) merged while the box around two has no more pixels
+// than the two: one search and one draw instead of two over the same pixels.
+void MergeOverlapping(const cv::Rect& image, vision::SearchRegions& regions) {
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t a = 0; a < regions.size() && !merged; ++a) {
+      for (size_t b = a + 1; b < regions.size() && !merged; ++b) {
+        const cv::Rect ra = regions[a] & image, rb = regions[b] & image;
+        const cv::Rect box = ra | rb;
+        if (box.area() <= ra.area() + rb.area()) {
+          regions[a] = box;
+          regions.erase(regions.begin() + static_cast<std::ptrdiff_t>(b));
+          merged = true;
+        }
+      }
+    }
+  }
+}
+
 // The predicted tag boxes of every target the camera at X_WC (as vision believes it) may see,
 // into `plan`: fine, or (`coarse_too`) coarse for targets whose facing tags are all wide.
 void PlanRegions(const LoopSetup& setup, const LoopState& state, const Eigen::Isometry3d& X_WC,
@@ -78,6 +97,11 @@ void PlanRegions(const LoopSetup& setup, const LoopState& state, const Eigen::Is
     const bool coarse =
         coarse_too && SmallestFacingTagPx(b, X_CG, setup.camera) >= kCoarseTagPx * plan.decimate;
     (coarse ? plan.coarse : plan.fine).push_back(r);
+  }
+  if (coarse_too) {
+    const cv::Rect image(0, 0, setup.camera.intrinsics.width, setup.camera.intrinsics.height);
+    MergeOverlapping(image, plan.fine);
+    MergeOverlapping(image, plan.coarse);
   }
 }
 
