@@ -90,6 +90,29 @@ void BM_RenderEightViews(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderEightViews)->Unit(benchmark::kMillisecond);
 
+// OSMesa's own entry points: the gl* symbols the linker finds first may be glvnd's
+// libOpenGL (pulled in by other libraries), which knows nothing of an OSMesa context and does
+// nothing.
+struct OsMesaGl {
+  template <typename F>
+  static F Get(const char* name) {
+    return reinterpret_cast<F>(OSMesaGetProcAddress(name));
+  }
+  void (*PixelStorei)(GLenum, GLint) = Get<void (*)(GLenum, GLint)>("glPixelStorei");
+  void (*ClearColor)(GLfloat, GLfloat, GLfloat,
+                     GLfloat) = Get<void (*)(GLfloat, GLfloat, GLfloat, GLfloat)>("glClearColor");
+  void (*Clear)(GLbitfield) = Get<void (*)(GLbitfield)>("glClear");
+  void (*ReadPixels)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*) =
+      Get<void (*)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*)>("glReadPixels");
+  void (*Enable)(GLenum) = Get<void (*)(GLenum)>("glEnable");
+  void (*Begin)(GLenum) = Get<void (*)(GLenum)>("glBegin");
+  void (*End)() = Get<void (*)()>("glEnd");
+  void (*Color3f)(GLfloat, GLfloat,
+                  GLfloat) = Get<void (*)(GLfloat, GLfloat, GLfloat)>("glColor3f");
+  void (*Vertex3f)(GLfloat, GLfloat,
+                   GLfloat) = Get<void (*)(GLfloat, GLfloat, GLfloat)>("glVertex3f");
+};
+
 // The floor: an OSMesa context of the renderer's format and size that only clears and reads
 // back. Linked directly; the renderer loads the same library, so both share one llvmpipe.
 void BM_OsMesaClearRead(benchmark::State& state) {
@@ -102,13 +125,14 @@ void BM_OsMesaClearRead(benchmark::State& state) {
     state.SkipWithError("no OSMesa context");
     return;
   }
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const OsMesaGl gl;
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
   float shade = 0.0f;
   for (auto _ : state) {
     shade = shade > 0.5f ? 0.1f : shade + 0.1f;  // a different frame each time
-    glClearColor(shade, 0.5f, 0.7f, 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, out.data());
+    gl.ClearColor(shade, 0.5f, 0.7f, 1.0f);
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.ReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, out.data());
     benchmark::DoNotOptimize(out.data());
   }
   OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
@@ -128,20 +152,21 @@ void BM_OsMesaFlatFill(benchmark::State& state) {
     state.SkipWithError("no OSMesa context");
     return;
   }
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glEnable(GL_DEPTH_TEST);
+  const OsMesaGl gl;
+  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+  gl.Enable(GL_DEPTH_TEST);
   float shade = 0.0f;
   for (auto _ : state) {
     shade = shade > 0.5f ? 0.1f : shade + 0.1f;
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    glBegin(GL_QUADS);
-    glColor3f(shade, 0.5f, 0.7f);
-    glVertex3f(-1.0f, -1.0f, 0.0f);
-    glVertex3f(1.0f, -1.0f, 0.0f);
-    glVertex3f(1.0f, 1.0f, 0.0f);
-    glVertex3f(-1.0f, 1.0f, 0.0f);
-    glEnd();
-    glReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, out.data());
+    gl.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    gl.Begin(GL_QUADS);
+    gl.Color3f(shade, 0.5f, 0.7f);
+    gl.Vertex3f(-1.0f, -1.0f, 0.0f);
+    gl.Vertex3f(1.0f, -1.0f, 0.0f);
+    gl.Vertex3f(1.0f, 1.0f, 0.0f);
+    gl.Vertex3f(-1.0f, 1.0f, 0.0f);
+    gl.End();
+    gl.ReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, out.data());
     benchmark::DoNotOptimize(out.data());
   }
   OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
