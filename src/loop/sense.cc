@@ -121,13 +121,15 @@ bool NearView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, c
   const Vector2 p_WC = X_WC.translation().head<2>();
   const Vector2 d = p_WG - p_WC;
   const double distance = d.norm();
+  if (distance < 1e-6) return reach > 0.0;  // a point at the camera has no direction
   if (distance <= reach) return true;
   const Eigen::Vector3d z = X_WC.linear().col(2);
   const double off_axis = std::abs(WrapAngle(std::atan2(d.y(), d.x()) - std::atan2(z.y(), z.x())));
   if (off_axis > 0.5 * fov + std::asin(reach / distance)) return false;
+  if (HasLineOfSight(region, p_WC, p_WG)) return true;
+  if (reach <= 0.0) return false;
   const Vector2 across = reach * Vector2(-d.y(), d.x()) / distance;
-  return HasLineOfSight(region, p_WC, p_WG) || HasLineOfSight(region, p_WC, p_WG + across) ||
-         HasLineOfSight(region, p_WC, p_WG - across);
+  return HasLineOfSight(region, p_WC, p_WG + across) || HasLineOfSight(region, p_WC, p_WG - across);
 }
 
 // The job of robot i in the current decision, or nullptr when it is released.
@@ -346,13 +348,7 @@ std::vector<cv::Rect> RenderedRegions(const Scenario& scenario,
 }
 
 bool InView(const Region& region, const Eigen::Isometry3d& X_WC, double fov, const Vector2& p_WG) {
-  const Vector2 p_WC = X_WC.translation().head<2>();
-  const Eigen::Vector3d z = X_WC.linear().col(2);
-  const double view = std::atan2(z.y(), z.x());
-  const Vector2 d = p_WG - p_WC;
-  if (d.norm() < 1e-6) return false;
-  if (std::abs(WrapAngle(std::atan2(d.y(), d.x()) - view)) > 0.5 * fov) return false;
-  return HasLineOfSight(region, p_WC, p_WG);
+  return NearView(region, X_WC, fov, p_WG, 0.0);
 }
 
 std::vector<bool> CamerasDue(const LoopSetup& setup, const LoopState& state,
