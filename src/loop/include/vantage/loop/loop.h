@@ -56,8 +56,9 @@ struct LoopConfig {
   /// searched. By default (the fast path) a tracking camera's frame is rendered only inside its
   /// search regions (sim::Renderer::RenderRegions, the same pixels there), and once every target
   /// is tracked its passes after a miss are decimated, its periodic passes come once per
-  /// quiet_survey_period, and quiet released frames are skipped: the same decisions within a
-  /// scheduling period and a mean evaluation within 0.01 (docs/simulate.md, docs/benchmarks.md).
+  /// quiet_survey_period, and quiet released frames are skipped: 1.4-2.2x faster, the same
+  /// decisions within a scheduling period and a mean evaluation within 0.01 in most runs (a
+  /// chaotic run diverges, to either side; docs/simulate.md, docs/benchmarks.md).
   bool full_frames = false;
   /// Threads that render and detect the cameras due in a step, each with its own renderer and
   /// detectors (>= 1). The results are the same for every count (cameras are merged in
